@@ -1,0 +1,103 @@
+#include "common/config/config_loader.h"
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+namespace cfsnav {
+namespace {
+
+// Protobuf's messages name fields by their full proto name and sometimes omit which field a
+// bad value belongs to; rewrite them into the house form.
+// Protobuf reports an unknown field or enum value after the token; *column is moved back to
+// where the token starts.
+std::string Rephrase(const std::string& message, std::string_view line_text, int* column) {
+  static const std::regex kUnknownField(R"(Message type \"(?:[\w]+\.)*(\w+)\" has no field named \"(\w+)\"\.?)");
+  std::smatch m;
+  if (std::regex_search(message, m, kUnknownField)) {
+    const std::string name = m[2].str();
+    const auto start = line_text.substr(0, static_cast<std::size_t>(*column) + 1).rfind(name);
+    if (start != std::string_view::npos) *column = static_cast<int>(start);
+    return "unknown field \"" + name + "\" in " + m[1].str();
+  }
+  std::string text = message;
+  if (!text.empty() && text.back() == '.') text.pop_back();
+  if (!text.empty()) text[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(text[0])));
+  static const std::regex kUnknownEnum(R"(value of \"(\w+)\" for field)");
+  if (std::regex_search(message, m, kUnknownEnum)) {  // already names the field
+    const auto start = line_text.substr(0, static_cast<std::size_t>(*column) + 1).rfind(m[1].str());
+    if (start != std::string_view::npos) *column = static_cast<int>(start);
+    return text;
+  }
+  // Value errors ("Expected integer, got: abc") point at the value: name the field before it.
+  static const std::regex kFieldBeforeColon(R"((\w+)\s*:\s*$)");
+  const std::string before(line_text.substr(0, std::min<std::size_t>(*column, line_text.size())));
+  if (std::regex_search(before, m, kFieldBeforeColon)) return m[1].str() + ": " + text;
+  return text;
+}
+
+class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit FirstErrorCollector(std::string_view text) : text_(text) {}
+
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (has_error_) return;
+    has_error_ = true;
+    line_ = line;
+    column_ = column;  // Rephrase may move it
+    message_ = Rephrase(message, LineText(line), &column_);
+  }
+
+  bool has_error() const { return has_error_; }
+  std::string Format(std::string_view source) const {
+    std::ostringstream out;
+    out << source << ":" << line_ + 1 << ":" << column_ + 1 << ": " << message_;
+    return out.str();
+  }
+
+ private:
+  std::string_view LineText(int line) const {
+    std::size_t start = 0;
+    for (int i = 0; i < line && start != std::string_view::npos; ++i) {
+      start = text_.find('\n', start);
+      if (start != std::string_view::npos) ++start;
+    }
+    if (start == std::string_view::npos) return {};
+    const std::size_t end = text_.find('\n', start);
+    return text_.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+  }
+
+  std::string_view text_;
+  bool has_error_ = false;
+  int line_ = 0;
+  int column_ = 0;
+  std::string message_;
+};
+
+}  // namespace
+
+Expected<config::Config> ParseConfigText(std::string_view text, std::string_view source) {
+  config::Config cfg;
+  FirstErrorCollector errors(text);
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  const bool ok = parser.ParseFromString(std::string(text), &cfg);
+  if (errors.has_error()) return InvalidArgument(errors.Format(source));
+  if (!ok) return InvalidArgument(std::string(source) + ": not a valid config");
+  return cfg;
+}
+
+Expected<config::Config> LoadConfigFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFound(path + ": cannot open config file");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) return InvalidArgument(path + ": read error");
+  return ParseConfigText(buffer.str(), path);
+}
+
+}  // namespace cfsnav

@@ -1,0 +1,21 @@
+// Reading a configuration from protobuf text format. Every error is one line naming the source,
+// line and column (1-based) and what was wrong there, e.g.
+//   configs/x.pbtxt:12:5: unknown field "num_uav" in EnvConfig
+// Loading does not validate ranges: Validate() (config_validate.h) does, after overrides.
+// Pure functions; thread-safe.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "common/util/status.h"
+#include "config.pb.h"
+
+namespace cfsnav {
+
+// `source` names the text in error messages (a path, "<--set>", ...).
+Expected<config::Config> ParseConfigText(std::string_view text, std::string_view source);
+
+Expected<config::Config> LoadConfigFile(const std::string& path);
+
+}  // namespace cfsnav

@@ -1,0 +1,145 @@
+#include "common/util/flags.h"
+
+#include <cassert>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace cfsnav {
+namespace {
+
+Status BadValue(const std::string& name, const std::string& value, const std::string& why) {
+  return InvalidArgument("--" + name + " = \"" + value + "\": " + why);
+}
+
+}  // namespace
+
+FlagParser::FlagParser(std::string program, std::string summary)
+    : program_(std::move(program)), summary_(std::move(summary)) {}
+
+void FlagParser::Add(Flag flag) {
+  assert(Find(flag.name) == nullptr && "flag registered twice");
+  flags_.push_back(std::move(flag));
+}
+
+FlagParser::Flag* FlagParser::Find(const std::string& name) {
+  for (auto& f : flags_) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+void FlagParser::AddString(const std::string& name, std::string* out, std::string help) {
+  Add({name, std::move(help), true, false, false, [out](const std::string& v) {
+         *out = v;
+         return Status::Ok();
+       }});
+}
+
+void FlagParser::AddInt(const std::string& name, int64_t* out, std::string help) {
+  Add({name, std::move(help), true, false, false, [name, out](const std::string& v) {
+         int64_t parsed = 0;
+         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
+         if (ec != std::errc() || end != v.data() + v.size() || v.empty()) {
+           return BadValue(name, v, "expected an integer");
+         }
+         *out = parsed;
+         return Status::Ok();
+       }});
+}
+
+void FlagParser::AddDouble(const std::string& name, double* out, std::string help) {
+  Add({name, std::move(help), true, false, false, [name, out](const std::string& v) {
+         double parsed = 0;
+         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
+         if (ec != std::errc() || end != v.data() + v.size() || v.empty() || !std::isfinite(parsed)) {
+           return BadValue(name, v, "expected a finite number");
+         }
+         *out = parsed;
+         return Status::Ok();
+       }});
+}
+
+void FlagParser::AddBool(const std::string& name, bool* out, std::string help) {
+  Add({name, std::move(help), false, false, false, [name, out](const std::string& v) {
+         if (v == "true" || v == "1") {
+           *out = true;
+         } else if (v == "false" || v == "0") {
+           *out = false;
+         } else {
+           return BadValue(name, v, "expected true or false");
+         }
+         return Status::Ok();
+       }});
+}
+
+void FlagParser::AddRepeated(const std::string& name, std::vector<std::string>* out,
+                             std::string help) {
+  Add({name, std::move(help), true, false, true, [out](const std::string& v) {
+         out->push_back(v);
+         return Status::Ok();
+       }});
+}
+
+void FlagParser::AllowPositional(std::vector<std::string>* out, std::string usage) {
+  positional_ = out;
+  positional_usage_ = std::move(usage);
+}
+
+Status FlagParser::Parse(int argc, const char* const* argv) {
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
+  return Parse(args);
+}
+
+Status FlagParser::Parse(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--help" || arg == "-h") {
+      help_requested_ = true;
+      return Status::Ok();
+    }
+    if (arg.rfind("--", 0) != 0 || arg.size() == 2) {
+      if (positional_ == nullptr) {
+        return InvalidArgument("unexpected argument \"" + arg + "\" (see --help)");
+      }
+      positional_->push_back(arg);
+      continue;
+    }
+    const auto eq = arg.find('=');
+    const std::string name = arg.substr(2, eq == std::string::npos ? std::string::npos : eq - 2);
+    Flag* flag = Find(name);
+    if (flag == nullptr) return InvalidArgument("unknown flag --" + name + " (see --help)");
+    if (flag->seen && !flag->repeatable) {
+      return InvalidArgument("--" + name + " given more than once");
+    }
+    flag->seen = true;
+    std::string value;
+    if (eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+    } else if (!flag->takes_value) {
+      value = "true";
+    } else if (i + 1 < args.size()) {
+      value = args[++i];
+    } else {
+      return InvalidArgument("--" + name + ": missing value");
+    }
+    CFSNAV_RETURN_IF_ERROR(flag->set(value));
+  }
+  return Status::Ok();
+}
+
+std::string FlagParser::Usage() const {
+  std::ostringstream out;
+  out << "usage: " << program_ << (positional_ ? " " + positional_usage_ : std::string())
+      << " [flags]\n" << summary_ << "\n\nflags:\n";
+  for (const auto& f : flags_) {
+    std::string left = "  --" + f.name + (f.takes_value ? " VALUE" : "");
+    if (left.size() < 28) left.resize(28, ' ');
+    out << left << " " << f.help << (f.repeatable ? " (repeatable)" : "") << "\n";
+  }
+  out << "  --help                       this text\n";
+  return out.str();
+}
+
+}  // namespace cfsnav

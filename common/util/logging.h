@@ -1,0 +1,30 @@
+// Process-wide logging on spdlog. Every line carries the process role and, for actors, the actor
+// id, so interleaved output from a local cluster stays readable:
+//   2026-12-14 23:59:01.123 [actor-3] [info] episode 12: success 0.75
+// InitLogging() is called once from main() before any thread starts; after that the spdlog
+// default logger is thread-safe and modules simply call spdlog::info(...) and friends.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <spdlog/common.h>
+
+#include "common/util/status.h"
+
+namespace cfsnav {
+
+struct LogOptions {
+  std::string role;                // "learner", "actor", "launch", "eval", ...
+  std::optional<int> actor_id;     // appended to the role as "actor-3"
+  std::string level = "info";      // trace | debug | info | warn | error | critical | off
+  std::string file;                // also write to this file when not empty (appended)
+};
+
+// Parses a --log-level value; the error names the flag and the bad value.
+Expected<spdlog::level::level_enum> ParseLogLevel(const std::string& name);
+
+// Replaces the default logger with one writing to stderr (and the file, if given).
+Status InitLogging(const LogOptions& options);
+
+}  // namespace cfsnav

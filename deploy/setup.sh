@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# One command from a fresh Debian 12 machine to a built cfsnav: installs every Debian package
+# the project builds or runs with, then configures and builds build/. Idempotent: packages
+# already present are not reinstalled, and a second run only rebuilds what changed.
+#
+#   deploy/setup.sh                 install packages, configure, build (Release)
+#   deploy/setup.sh --no-build      install packages only
+#   BUILD_DIR=... CMAKE_ARGS=...    build elsewhere / pass extra CMake options
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir=${BUILD_DIR:-$repo/build}
+build=1
+for arg in "$@"; do
+  case "$arg" in
+    --no-build) build=0 ;;
+    -h|--help) sed -n '2,10p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    *) echo "setup.sh: unknown argument \"$arg\" (see --help)" >&2; exit 2 ;;
+  esac
+done
+
+step() { printf '\n==> %s\n' "$*"; }
+trap 'echo "setup.sh: FAILED at line $LINENO: $BASH_COMMAND" >&2' ERR
+
+# Build tools, then one line per library of the stack (README "Stack").
+packages=(
+  cmake ninja-build g++ pkg-config git ca-certificates
+  cyclonedds-dev cyclonedds-tools                        # DDS C API, idlc, ddsperf
+  libbullet-dev                                          # physics and collisions
+  libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri      # headless EGL + GL (Mesa llvmpipe)
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # images and plots
+  libprotobuf-dev protobuf-compiler                      # configs, checkpoints
+  libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
+  libgtest-dev libgmock-dev libbenchmark-dev             # tests and benchmarks
+)
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
+}
+
+step "checking Debian packages (${#packages[@]})"
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  step "installing: ${missing[*]}"
+  as_root apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+else
+  echo "all present"
+fi
+
+if [ "$build" -eq 0 ]; then
+  exit 0
+fi
+
+step "configuring $build_dir"
+# shellcheck disable=SC2086
+cmake -S "$repo" -B "$build_dir" -G Ninja ${CMAKE_ARGS:-}
+
+step "building with $(nproc) jobs"
+cmake --build "$build_dir" -j "$(nproc)"
+
+step "done: binaries in $build_dir/bin"
+ls "$build_dir/bin"

@@ -1,0 +1,88 @@
+#include "common/config/config_validate.h"
+
+#include <gtest/gtest.h>
+
+#include "common/config/config_override.h"
+
+namespace cfsnav {
+namespace {
+
+// The error Validate() gives for the default config with `overrides` applied.
+std::string ErrorWith(const std::vector<std::string>& overrides) {
+  config::Config cfg;
+  const Status applied = ApplyOverrides(overrides, &cfg);
+  if (!applied.ok()) return "override failed: " + applied.message();
+  const Status s = Validate(cfg);
+  return s.ok() ? "OK" : s.message();
+}
+
+TEST(ConfigValidateTest, DefaultsAreValid) { EXPECT_EQ(ErrorWith({}), "OK"); }
+
+TEST(ConfigValidateTest, ClosedRangesNameFieldValueAndBounds) {
+  EXPECT_EQ(ErrorWith({"env.num_uavs=0"}), "env.num_uavs = 0: must be in [1, 64]");
+  EXPECT_EQ(ErrorWith({"env.num_uavs=65"}), "env.num_uavs = 65: must be in [1, 64]");
+  EXPECT_EQ(ErrorWith({"env.num_uavs=64"}), "OK");
+}
+
+TEST(ConfigValidateTest, OpenAndOneSidedBounds) {
+  EXPECT_EQ(ErrorWith({"uav.collision_radius=0"}), "uav.collision_radius = 0: must be in (0, 5]");
+  EXPECT_EQ(ErrorWith({"sac.critic_lr=0"}), "sac.critic_lr = 0: must be > 0");
+  EXPECT_EQ(ErrorWith({"camera.horizontal_fov_deg=180"}),
+            "camera.horizontal_fov_deg = 180: must be in (0, 180)");
+  EXPECT_EQ(ErrorWith({"reward.collision_reward=1"}), "reward.collision_reward = 1: must be <= 0");
+}
+
+TEST(ConfigValidateTest, NonFiniteFloatsAreRefused) {
+  EXPECT_EQ(ErrorWith({"reward.arrival_reward=nan"}), "reward.arrival_reward = nan: must be finite");
+  EXPECT_EQ(ErrorWith({"sac.critic_lr=inf"}), "sac.critic_lr = inf: must be finite");
+}
+
+TEST(ConfigValidateTest, RepeatedMessagesAreCheckedWithTheirIndex) {
+  EXPECT_EQ(ErrorWith({"env.obstacles[0].count=4", "env.obstacles[1].count=-1"}),
+            "env.obstacles[1].count = -1: must be in [0, 256]");
+  EXPECT_EQ(ErrorWith({"env.obstacles[0].min_size=2", "env.obstacles[0].max_size=1"}),
+            "env.obstacles[0].min_size = 2: must be <= env.obstacles[0].max_size (1)");
+}
+
+TEST(ConfigValidateTest, CrossFieldRules) {
+  EXPECT_EQ(ErrorWith({"uav.min_forward_speed=2"}),
+            "uav.min_forward_speed = 2: must be < uav.max_forward_speed (1.5)");
+  EXPECT_EQ(ErrorWith({"camera.min_range=30"}), "camera.min_range = 30: must be < camera.max_range (20)");
+  EXPECT_EQ(ErrorWith({"network.log_std_min=3"}),
+            "network.log_std_min = 3: must be < network.log_std_max (2)");
+  EXPECT_EQ(ErrorWith({"env.circle_radius=7.9"}),
+            "env.circle_radius = 7.9: the circle (plus uav.collision_radius) must fit in the arena (half-width 8)");
+  EXPECT_EQ(ErrorWith({"env.action_period_s=0.205"}),
+            "env.action_period_s = 0.205: must be a whole number of physics steps (env.physics_rate_hz = 100)");
+  EXPECT_EQ(ErrorWith({"replay.min_size_to_sample=64"}),
+            "replay.min_size_to_sample = 64: must be >= sac.batch_size (128)");
+  EXPECT_EQ(ErrorWith({"replay.capacity=500"}),
+            "replay.min_size_to_sample = 1000: must be <= replay.capacity (500)");
+  EXPECT_EQ(ErrorWith({"camera.depth_bits=12"}), "camera.depth_bits = 12: must be 8 or 16");
+  EXPECT_EQ(ErrorWith({"camera.width=16"}), "OK");
+  EXPECT_EQ(ErrorWith({"camera.width=16", "network.num_conv_layers=5"}),
+            "camera.width = 16: too small for network.num_conv_layers = 5");
+  EXPECT_EQ(ErrorWith({"network.cfs.on_visual_latent=false", "network.cfs.on_hidden1=false"}),
+            "network.cfs.enabled = true: at least one of on_visual_latent, on_actor_input, on_hidden1, "
+            "on_hidden2 must be true");
+  EXPECT_EQ(ErrorWith({"network.cfs.enabled=false", "network.cfs.on_visual_latent=false",
+                       "network.cfs.on_hidden1=false"}), "OK");
+  EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0"}),
+            "dashboard.bind_address = \"0.0.0.0\": a non-loopback address needs dashboard.access_token");
+  EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0", "dashboard.access_token=s3cret"}), "OK");
+  EXPECT_EQ(ErrorWith({"logging.level=loud"}),
+            "logging.level = \"loud\": must be one of trace, debug, info, warn, error, critical, off");
+  EXPECT_EQ(ErrorWith({"transport.topic_prefix=a b"}),
+            "transport.topic_prefix = \"a b\": must be non-empty letters, digits, '_' or '/'");
+}
+
+TEST(ConfigValidateTest, EncoderOutputSizeFollowsTheConvStack) {
+  EXPECT_EQ(EncoderOutputSize(84, 4), 35);
+  EXPECT_EQ(EncoderOutputSize(64, 4), 25);
+  EXPECT_EQ(EncoderOutputSize(64, 1), 31);
+  EXPECT_EQ(EncoderOutputSize(16, 4), 1);
+  EXPECT_LT(EncoderOutputSize(16, 5), 1);
+}
+
+}  // namespace
+}  // namespace cfsnav

@@ -1,0 +1,101 @@
+#include "common/util/flags.h"
+
+#include <gtest/gtest.h>
+
+namespace cfsnav {
+namespace {
+
+struct Parsed {
+  std::string name;
+  int64_t count = 7;
+  double rate = 0.5;
+  bool verbose = false;
+  std::vector<std::string> sets;
+  std::vector<std::string> positional;
+};
+
+FlagParser MakeParser(Parsed* p, bool positional) {
+  FlagParser parser("prog", "test program");
+  parser.AddString("name", &p->name, "a name");
+  parser.AddInt("count", &p->count, "a count");
+  parser.AddDouble("rate", &p->rate, "a rate");
+  parser.AddBool("verbose", &p->verbose, "talk");
+  parser.AddRepeated("set", &p->sets, "override");
+  if (positional) parser.AllowPositional(&p->positional, "FILE");
+  return parser;
+}
+
+TEST(FlagParserTest, ParsesBothValueForms) {
+  Parsed p;
+  auto parser = MakeParser(&p, false);
+  ASSERT_TRUE(parser.Parse({"--name", "abc", "--count=12", "--rate", "2.5", "--verbose"}).ok());
+  EXPECT_EQ(p.name, "abc");
+  EXPECT_EQ(p.count, 12);
+  EXPECT_DOUBLE_EQ(p.rate, 2.5);
+  EXPECT_TRUE(p.verbose);
+}
+
+TEST(FlagParserTest, KeepsDefaultsOfFlagsNotGiven) {
+  Parsed p;
+  auto parser = MakeParser(&p, false);
+  ASSERT_TRUE(parser.Parse(std::vector<std::string>{}).ok());
+  EXPECT_EQ(p.count, 7);
+  EXPECT_FALSE(p.verbose);
+}
+
+TEST(FlagParserTest, CollectsRepeatedFlagsInOrder) {
+  Parsed p;
+  auto parser = MakeParser(&p, false);
+  ASSERT_TRUE(parser.Parse({"--set", "a=1", "--set=b=2"}).ok());
+  EXPECT_EQ(p.sets, (std::vector<std::string>{"a=1", "b=2"}));
+}
+
+TEST(FlagParserTest, RejectsUnknownFlagsNamingThem) {
+  Parsed p;
+  auto parser = MakeParser(&p, false);
+  const Status s = parser.Parse({"--nmae", "x"});
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(s.message(), "unknown flag --nmae (see --help)");
+}
+
+TEST(FlagParserTest, RejectsBadNumbersNamingFlagAndValue) {
+  Parsed p;
+  auto parser = MakeParser(&p, false);
+  EXPECT_EQ(parser.Parse({"--count", "12x"}).message(), "--count = \"12x\": expected an integer");
+  Parsed q;
+  auto parser2 = MakeParser(&q, false);
+  EXPECT_EQ(parser2.Parse({"--rate=nan"}).message(), "--rate = \"nan\": expected a finite number");
+}
+
+TEST(FlagParserTest, RejectsAMissingValueAndRepeatsOfSingleFlags) {
+  Parsed p;
+  auto parser = MakeParser(&p, false);
+  EXPECT_EQ(parser.Parse({"--name"}).message(), "--name: missing value");
+  Parsed q;
+  auto parser2 = MakeParser(&q, false);
+  EXPECT_EQ(parser2.Parse({"--count=1", "--count=2"}).message(), "--count given more than once");
+}
+
+TEST(FlagParserTest, PositionalArgumentsOnlyWhenAllowed) {
+  Parsed p;
+  auto strict = MakeParser(&p, false);
+  EXPECT_FALSE(strict.Parse({"file.txt"}).ok());
+  Parsed q;
+  auto loose = MakeParser(&q, true);
+  ASSERT_TRUE(loose.Parse({"check", "--count", "3", "file.txt"}).ok());
+  EXPECT_EQ(q.positional, (std::vector<std::string>{"check", "file.txt"}));
+}
+
+TEST(FlagParserTest, HelpStopsParsingAndListsEveryFlag) {
+  Parsed p;
+  auto parser = MakeParser(&p, false);
+  ASSERT_TRUE(parser.Parse({"--help", "--bogus"}).ok());
+  EXPECT_TRUE(parser.help_requested());
+  const std::string usage = parser.Usage();
+  for (const char* f : {"--name", "--count", "--rate", "--verbose", "--set"}) {
+    EXPECT_NE(usage.find(f), std::string::npos) << f;
+  }
+}
+
+}  // namespace
+}  // namespace cfsnav
