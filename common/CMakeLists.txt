@@ -17,3 +17,23 @@ target_link_libraries(cfsnav_config PUBLIC cfsnav_util cfsnav_proto)
 
 add_executable(cfsnav-config config/cfsnav_config_main.cc)
 target_link_libraries(cfsnav-config PRIVATE cfsnav_config)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# OpenMP only so that Eigen can use more than one thread when a config asks for it (default 1).
+find_package(OpenMP REQUIRED)
+add_library(cfsnav_nn STATIC
+  nn/parameter.cc
+  nn/conv_kernels.cc
+  nn/conv2d.cc
+  nn/conv_transpose2d.cc
+  nn/linear.cc
+  nn/layer_norm.cc
+  nn/init.cc
+  nn/adam.cc
+  nn/gradcheck.cc)
+target_link_libraries(cfsnav_nn PUBLIC cfsnav_util Eigen3::Eigen OpenMP::OpenMP_CXX)
+# GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when Eigen inlines them
+# (GCC bug 105593: _mm512_undefined_*); not ours to fix, and it drowns real warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(cfsnav_nn PUBLIC -Wno-maybe-uninitialized)
+endif()

@@ -12,3 +12,9 @@ cfsnav_add_test(NAME config_test LABEL unit
   LIBS cfsnav_config)
 target_compile_definitions(config_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(config_test cfsnav-config)
+
+cfsnav_add_test(NAME nn_test LABEL unit
+  SOURCES unit/common/nn/conv2d_test.cc unit/common/nn/conv_transpose2d_test.cc
+          unit/common/nn/linear_test.cc unit/common/nn/layer_norm_test.cc
+          unit/common/nn/adam_test.cc unit/common/nn/parameter_test.cc
+  LIBS cfsnav_nn)

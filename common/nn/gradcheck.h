@@ -1,0 +1,26 @@
+// Finite-difference gradient checks, the test oracle of every layer and every loss: central
+// differences of a scalar loss against an analytic gradient, on sampled entries.
+// Tolerances are the caller's (stated in each test). Single-threaded.
+#pragma once
+
+#include <functional>
+#include <random>
+#include <string>
+
+#include "common/nn/tensor.h"
+
+namespace cfsnav::nn {
+
+struct GradCheckResult {
+  double max_rel_error = 0;  // |analytic - numeric| / max(|analytic|, |numeric|, abs_floor)
+  int checked = 0;
+  std::string worst;         // "entry i: analytic a, numeric n"
+};
+
+// Perturbs entries of *values by +-step, re-evaluating loss() (which must read *values), and
+// compares with analytic (same shape). Checks every entry when there are at most max_entries,
+// else max_entries drawn from rng. *values is restored.
+GradCheckResult CheckGradient(Mat* values, const Mat& analytic, const std::function<double()>& loss,
+                              double step, int max_entries, std::mt19937_64* rng, double abs_floor = 1e-2);
+
+}  // namespace cfsnav::nn

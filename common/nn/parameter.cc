@@ -1,0 +1,86 @@
+#include "common/nn/parameter.h"
+
+#include <cassert>
+#include <cstring>
+#include <sstream>
+
+namespace cfsnav::nn {
+namespace {
+
+void Fnv(uint64_t* h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    *h ^= p[i];
+    *h *= 1099511628211ull;
+  }
+}
+
+std::string Hex(uint64_t v) {
+  std::ostringstream out;
+  out << std::hex << v;
+  return out.str();
+}
+
+}  // namespace
+
+void ZeroGrad(const ParameterList& params) {
+  for (Parameter* p : params) p->grad.setZero();
+}
+
+int64_t ParameterCount(const ParameterList& params) {
+  int64_t n = 0;
+  for (const Parameter* p : params) n += p->value.size();
+  return n;
+}
+
+uint64_t Fingerprint(const ParameterList& params) {
+  uint64_t h = 14695981039346656037ull;
+  for (const Parameter* p : params) {
+    Fnv(&h, p->name.data(), p->name.size());
+    const int64_t shape[2] = {p->value.rows(), p->value.cols()};
+    Fnv(&h, shape, sizeof(shape));
+  }
+  return h;
+}
+
+void FlattenValues(const ParameterList& params, std::vector<float>* out) {
+  out->resize(static_cast<std::size_t>(ParameterCount(params)));
+  float* dst = out->data();
+  for (const Parameter* p : params) {
+    std::memcpy(dst, p->value.data(), sizeof(float) * p->value.size());
+    dst += p->value.size();
+  }
+}
+
+Status LoadFlatValues(const ParameterList& params, std::span<const float> flat, uint64_t fingerprint) {
+  const uint64_t mine = Fingerprint(params);
+  if (fingerprint != mine) {
+    return InvalidArgument("architecture fingerprint " + Hex(fingerprint) + " does not match this network's " +
+                           Hex(mine) + " (different layer shapes: check the network config)");
+  }
+  const auto expected = static_cast<std::size_t>(ParameterCount(params));
+  if (flat.size() != expected) {
+    return InvalidArgument("parameter data has " + std::to_string(flat.size()) + " floats, the network needs " +
+                           std::to_string(expected));
+  }
+  const float* src = flat.data();
+  for (Parameter* p : params) {
+    std::memcpy(p->value.data(), src, sizeof(float) * p->value.size());
+    src += p->value.size();
+  }
+  return Status::Ok();
+}
+
+void SoftUpdate(const ParameterList& source, const ParameterList& target, float tau) {
+  assert(source.size() == target.size());
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    target[i]->value = (1.0f - tau) * target[i]->value + tau * source[i]->value;
+  }
+}
+
+void CopyValues(const ParameterList& source, const ParameterList& target) {
+  assert(source.size() == target.size());
+  for (std::size_t i = 0; i < source.size(); ++i) target[i]->value = source[i]->value;
+}
+
+}  // namespace cfsnav::nn

@@ -1,0 +1,38 @@
+// Float32 tensors of cfsnav's networks: batch-major Eigen matrices, one row per sample.
+// Vectors are [N, D]. Images are [N, H*W*C] in NHWC order (channels last) *inside* the
+// networks: with channels last, the 3 horizontal taps x C input channels of one output pixel
+// are contiguous, so a 3x3 convolution is three GEMMs over an overlapping strided view of the
+// input, with no im2col copy (conv_kernels.h). Observations arrive NCHW (stacked frames) and
+// the first layer's im2col reads them in that order. Value types; thread-compatible.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+namespace cfsnav::nn {
+
+using Mat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowVec = Eigen::Matrix<float, 1, Eigen::Dynamic>;
+
+struct ImageShape {
+  int h = 0;
+  int w = 0;
+  int c = 0;
+  int size() const { return h * w * c; }
+  bool operator==(const ImageShape&) const = default;
+};
+
+// Floating-point operations of what the layers computed (a multiply-add counts 2), summed over
+// all threads, for the benchmarks' GFLOP/s. Relaxed atomics: one add per layer call.
+class FlopCounter {
+ public:
+  static void Add(double flops) { total_.fetch_add(static_cast<uint64_t>(flops), std::memory_order_relaxed); }
+  static uint64_t Total() { return total_.load(std::memory_order_relaxed); }
+
+ private:
+  static inline std::atomic<uint64_t> total_{0};
+};
+
+}  // namespace cfsnav::nn
