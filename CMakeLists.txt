@@ -32,6 +32,7 @@ include(cmake/CfsnavTargets.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(learner)
 
 if(CFSNAV_BUILD_TESTS)
   enable_testing()

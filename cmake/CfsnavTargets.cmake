@@ -36,3 +36,21 @@ function(cfsnav_add_bench)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(${B_NAME} PROPERTIES LABELS bench)
 endfunction()
+
+# cfsnav_add_scalar_library(NAME <lib> SOURCES <files...> [LIBS <scalar libs...>] [PUBLIC_LIBS <other...>])
+#   The network code is written once over nn::Scalar (common/nn/tensor.h). This defines <lib>
+#   (float32, what the binaries use) and <lib>_f64 (the same sources with CFSNAV_NN_DOUBLE, built
+#   only when a test links it: the whole-loss gradient checks need double precision). LIBS are
+#   scalar libraries too: <lib>_f64 links their _f64 variants.
+function(cfsnav_add_scalar_library)
+  cmake_parse_arguments(L "" "NAME" "SOURCES;LIBS;PUBLIC_LIBS" ${ARGN})
+  add_library(${L_NAME} STATIC ${L_SOURCES})
+  target_link_libraries(${L_NAME} PUBLIC ${L_LIBS} ${L_PUBLIC_LIBS})
+  set(f64_libs)
+  foreach(lib ${L_LIBS})
+    list(APPEND f64_libs ${lib}_f64)
+  endforeach()
+  add_library(${L_NAME}_f64 STATIC EXCLUDE_FROM_ALL ${L_SOURCES})
+  target_link_libraries(${L_NAME}_f64 PUBLIC ${f64_libs} ${L_PUBLIC_LIBS})
+  target_compile_definitions(${L_NAME}_f64 PUBLIC CFSNAV_NN_DOUBLE)
+endfunction()

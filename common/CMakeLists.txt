@@ -21,19 +21,34 @@ target_link_libraries(cfsnav-config PRIVATE cfsnav_config)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # OpenMP only so that Eigen can use more than one thread when a config asks for it (default 1).
 find_package(OpenMP REQUIRED)
-add_library(cfsnav_nn STATIC
-  nn/parameter.cc
-  nn/conv_kernels.cc
-  nn/conv2d.cc
-  nn/conv_transpose2d.cc
-  nn/linear.cc
-  nn/layer_norm.cc
-  nn/init.cc
-  nn/adam.cc
-  nn/gradcheck.cc)
-target_link_libraries(cfsnav_nn PUBLIC cfsnav_util Eigen3::Eigen OpenMP::OpenMP_CXX)
 # GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when Eigen inlines them
 # (GCC bug 105593: _mm512_undefined_*); not ours to fix, and it drowns real warnings.
+add_library(cfsnav_eigen INTERFACE)
+target_link_libraries(cfsnav_eigen INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(cfsnav_nn PUBLIC -Wno-maybe-uninitialized)
+  target_compile_options(cfsnav_eigen INTERFACE -Wno-maybe-uninitialized)
 endif()
+
+cfsnav_add_scalar_library(NAME cfsnav_nn
+  SOURCES
+    nn/parameter.cc
+    nn/conv_kernels.cc
+    nn/conv2d.cc
+    nn/conv_transpose2d.cc
+    nn/linear.cc
+    nn/layer_norm.cc
+    nn/init.cc
+    nn/adam.cc
+    nn/gradcheck.cc
+  PUBLIC_LIBS cfsnav_util cfsnav_eigen)
+
+cfsnav_add_scalar_library(NAME cfsnav_policy
+  SOURCES
+    policy/policy_spec.cc
+    policy/conv_trunk.cc
+    policy/encoder_head.cc
+    policy/cfs_mask.cc
+    policy/actor.cc
+    policy/policy.cc
+  LIBS cfsnav_nn
+  PUBLIC_LIBS cfsnav_proto)

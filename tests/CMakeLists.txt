@@ -18,3 +18,18 @@ cfsnav_add_test(NAME nn_test LABEL unit
           unit/common/nn/linear_test.cc unit/common/nn/layer_norm_test.cc
           unit/common/nn/adam_test.cc unit/common/nn/parameter_test.cc
   LIBS cfsnav_nn)
+
+cfsnav_add_test(NAME policy_test LABEL unit
+  SOURCES unit/common/policy/cfs_mask_test.cc unit/common/policy/policy_test.cc
+  LIBS cfsnav_policy)
+
+# The actor and SAC tests check whole losses by finite differences through deep networks:
+# they run the same sources in double precision (cfsnav_add_scalar_library); float32 rounding
+# of such a loss exceeds the differences. nn_test checks each layer in float32.
+cfsnav_add_test(NAME actor_test LABEL unit
+  SOURCES unit/common/policy/actor_test.cc
+  LIBS cfsnav_policy_f64)
+
+cfsnav_add_test(NAME sac_test LABEL unit
+  SOURCES unit/learner/sac/sac_agent_test.cc
+  LIBS cfsnav_sac_f64)

@@ -6,12 +6,12 @@
 
 namespace cfsnav::nn {
 
-inline void ReluInPlace(Mat* x) { *x = x->cwiseMax(0.0f); }
+inline void ReluInPlace(Mat* x) { *x = x->cwiseMax(Scalar(0.0)); }
 // dy *= (y > 0), with y the ReLU's output.
-inline void ReluBackwardInPlace(const Mat& y, Mat* dy) { *dy = (y.array() > 0.0f).select(dy->array(), 0.0f); }
+inline void ReluBackwardInPlace(const Mat& y, Mat* dy) { *dy = (y.array() > Scalar(0.0)).select(dy->array(), Scalar(0.0)); }
 
 inline void TanhInPlace(Mat* x) { *x = x->array().tanh(); }
 // dy *= 1 - y^2, with y the tanh's output.
-inline void TanhBackwardInPlace(const Mat& y, Mat* dy) { *dy = dy->array() * (1.0f - y.array().square()); }
+inline void TanhBackwardInPlace(const Mat& y, Mat* dy) { *dy = dy->array() * (Scalar(1.0) - y.array().square()); }
 
 }  // namespace cfsnav::nn

@@ -12,11 +12,11 @@
 namespace cfsnav::nn {
 
 struct AdamOptions {
-  float lr = 1e-3f;
-  float beta1 = 0.9f;
-  float beta2 = 0.999f;
-  float eps = 1e-8f;
-  float weight_decay = 0.0f;
+  float lr = Scalar(1e-3);
+  float beta1 = Scalar(0.9);
+  float beta2 = Scalar(0.999);
+  float eps = Scalar(1e-8);
+  float weight_decay = Scalar(0.0);
   bool decoupled_weight_decay = false;
 };
 

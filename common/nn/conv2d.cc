@@ -42,7 +42,7 @@ void Conv2d::Forward(const Mat& x, ImageShape in, Mat* y) const {
   y->resize(n, out.size());
   const RowVec bias = bias_.value;
   if (FastPath()) {
-    float* ext = Scratch(0, static_cast<std::size_t>(ExtendedRows(in.h, in.w)) * out_c_);
+    Scalar* ext = Scratch(0, static_cast<std::size_t>(ExtendedRows(in.h, in.w)) * out_c_);
     for (Eigen::Index i = 0; i < n; ++i) {
       Correlate3x3Ext(x.row(i).data(), in.h, in.w, in_c_, weight_.value, ext);
       CompactExtended(ext, in.h, in.w, out_c_, &bias, y->row(i).data());
@@ -50,7 +50,7 @@ void Conv2d::Forward(const Mat& x, ImageShape in, Mat* y) const {
     return;
   }
   const int pixels = out.h * out.w;
-  float* cols_data = Scratch(0, static_cast<std::size_t>(pixels) * 9 * in_c_);
+  Scalar* cols_data = Scratch(0, static_cast<std::size_t>(pixels) * 9 * in_c_);
   const Eigen::Map<const Mat> cols(cols_data, pixels, 9 * in_c_);
   for (Eigen::Index i = 0; i < n; ++i) {
     Im2col(x.row(i).data(), in, layout_, stride_, out.h, out.w, cols_data);
@@ -72,10 +72,10 @@ void Conv2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* dx) {
     bias_.grad += Eigen::Map<const Mat>(dy.row(i).data(), pixels, out_c_).colwise().sum();
   }
   if (FastPath()) {
-    float* g_ext = Scratch(1, static_cast<std::size_t>(ExtendedRows(in.h, in.w)) * out_c_);
+    Scalar* g_ext = Scratch(1, static_cast<std::size_t>(ExtendedRows(in.h, in.w)) * out_c_);
     const Mat w_rt = dx != nullptr ? TransformTaps(weight_.value, in_c_, true, true) : Mat();
-    float* padded = Scratch(2, static_cast<std::size_t>(in.h + 2) * (in.w + 2) * out_c_);
-    float* dx_ext = Scratch(3, static_cast<std::size_t>(ExtendedRows(in.h + 2, in.w + 2)) * in_c_);
+    Scalar* padded = Scratch(2, static_cast<std::size_t>(in.h + 2) * (in.w + 2) * out_c_);
+    Scalar* dx_ext = Scratch(3, static_cast<std::size_t>(ExtendedRows(in.h + 2, in.w + 2)) * in_c_);
     for (Eigen::Index i = 0; i < n; ++i) {
       ExpandToExtended(dy.row(i).data(), in.h, in.w, out_c_, g_ext);
       Correlate3x3WeightGrad(x.row(i).data(), in.h, in.w, in_c_, g_ext, out_c_, &weight_.grad);
@@ -88,8 +88,8 @@ void Conv2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* dx) {
     }
     return;
   }
-  float* cols_data = Scratch(0, static_cast<std::size_t>(pixels) * 9 * in_c_);
-  float* dcols_data = Scratch(1, static_cast<std::size_t>(pixels) * 9 * in_c_);
+  Scalar* cols_data = Scratch(0, static_cast<std::size_t>(pixels) * 9 * in_c_);
+  Scalar* dcols_data = Scratch(1, static_cast<std::size_t>(pixels) * 9 * in_c_);
   const Eigen::Map<const Mat> cols(cols_data, pixels, 9 * in_c_);
   Eigen::Map<Mat> dcols(dcols_data, pixels, 9 * in_c_);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -98,7 +98,7 @@ void Conv2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* dx) {
     weight_.grad.noalias() += cols.transpose() * dyi;
     if (dx != nullptr) {
       dcols.noalias() = dyi * weight_.value.transpose();
-      std::memset(dx->row(i).data(), 0, sizeof(float) * in.size());
+      std::memset(dx->row(i).data(), 0, sizeof(Scalar) * in.size());
       Col2imAdd(dcols_data, out.h, out.w, stride_, in, dx->row(i).data());
     }
   }

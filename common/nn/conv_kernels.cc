@@ -12,7 +12,7 @@ using ConstView = Eigen::Map<const Mat, 0, Eigen::OuterStride<>>;
 
 }  // namespace
 
-void Correlate3x3Ext(const float* in, int h, int w, int c, const Mat& weight, float* out_ext) {
+void Correlate3x3Ext(const Scalar* in, int h, int w, int c, const Mat& weight, Scalar* out_ext) {
   assert(weight.rows() == 9 * c);
   const int rows = ExtendedRows(h, w);
   const int co = static_cast<int>(weight.cols());
@@ -28,7 +28,7 @@ void Correlate3x3Ext(const float* in, int h, int w, int c, const Mat& weight, fl
   FlopCounter::Add(2.0 * (h - 2) * (w - 2) * co * 9 * c);
 }
 
-void Correlate3x3WeightGrad(const float* in, int h, int w, int c, const float* g_ext, int co, Mat* dweight) {
+void Correlate3x3WeightGrad(const Scalar* in, int h, int w, int c, const Scalar* g_ext, int co, Mat* dweight) {
   assert(dweight->rows() == 9 * c && dweight->cols() == co);
   const int rows = ExtendedRows(h, w);
   const Eigen::Map<const Mat> g(g_ext, rows, co);
@@ -39,7 +39,7 @@ void Correlate3x3WeightGrad(const float* in, int h, int w, int c, const float* g
   FlopCounter::Add(2.0 * (h - 2) * (w - 2) * co * 9 * c);
 }
 
-void CompactExtended(const float* ext, int h, int w, int co, const RowVec* bias, float* out) {
+void CompactExtended(const Scalar* ext, int h, int w, int co, const RowVec* bias, Scalar* out) {
   const int oh = h - 2, ow = w - 2;
   for (int y = 0; y < oh; ++y) {
     Eigen::Map<Mat> dst(out + static_cast<std::ptrdiff_t>(y) * ow * co, ow, co);
@@ -52,27 +52,27 @@ void CompactExtended(const float* ext, int h, int w, int co, const RowVec* bias,
   }
 }
 
-void ExpandToExtended(const float* compact, int h, int w, int co, float* ext) {
+void ExpandToExtended(const Scalar* compact, int h, int w, int co, Scalar* ext) {
   const int oh = h - 2, ow = w - 2;
   for (int y = 0; y < oh; ++y) {
-    float* row = ext + static_cast<std::ptrdiff_t>(y) * w * co;
-    std::memcpy(row, compact + static_cast<std::ptrdiff_t>(y) * ow * co, sizeof(float) * ow * co);
-    if (y + 1 < oh) std::memset(row + ow * co, 0, sizeof(float) * 2 * co);
+    Scalar* row = ext + static_cast<std::ptrdiff_t>(y) * w * co;
+    std::memcpy(row, compact + static_cast<std::ptrdiff_t>(y) * ow * co, sizeof(Scalar) * ow * co);
+    if (y + 1 < oh) std::memset(row + ow * co, 0, sizeof(Scalar) * 2 * co);
   }
 }
 
-void PadImage(const float* in, int h, int w, int c, int pad, float* out) {
+void PadImage(const Scalar* in, int h, int w, int c, int pad, Scalar* out) {
   const int pw = w + 2 * pad;
-  std::memset(out, 0, sizeof(float) * static_cast<std::size_t>(h + 2 * pad) * pw * c);
+  std::memset(out, 0, sizeof(Scalar) * static_cast<std::size_t>(h + 2 * pad) * pw * c);
   for (int y = 0; y < h; ++y) {
     std::memcpy(out + (static_cast<std::ptrdiff_t>(y + pad) * pw + pad) * c,
-                in + static_cast<std::ptrdiff_t>(y) * w * c, sizeof(float) * w * c);
+                in + static_cast<std::ptrdiff_t>(y) * w * c, sizeof(Scalar) * w * c);
   }
 }
 
-void Im2col(const float* in, ImageShape s, Layout layout, int stride, int out_h, int out_w, float* cols) {
+void Im2col(const Scalar* in, ImageShape s, Layout layout, int stride, int out_h, int out_w, Scalar* cols) {
   const int c = s.c;
-  float* dst = cols;
+  Scalar* dst = cols;
   for (int oy = 0; oy < out_h; ++oy) {
     for (int ox = 0; ox < out_w; ++ox) {
       for (int kh = 0; kh < 3; ++kh) {
@@ -80,7 +80,7 @@ void Im2col(const float* in, ImageShape s, Layout layout, int stride, int out_h,
         for (int kw = 0; kw < 3; ++kw) {
           const int x = ox * stride + kw;
           if (layout == Layout::kNHWC) {
-            std::memcpy(dst, in + (static_cast<std::ptrdiff_t>(y) * s.w + x) * c, sizeof(float) * c);
+            std::memcpy(dst, in + (static_cast<std::ptrdiff_t>(y) * s.w + x) * c, sizeof(Scalar) * c);
           } else {
             for (int ci = 0; ci < c; ++ci) dst[ci] = in[(static_cast<std::ptrdiff_t>(ci) * s.h + y) * s.w + x];
           }
@@ -91,14 +91,14 @@ void Im2col(const float* in, ImageShape s, Layout layout, int stride, int out_h,
   }
 }
 
-void Col2imAdd(const float* cols, int out_h, int out_w, int stride, ImageShape s, float* img) {
+void Col2imAdd(const Scalar* cols, int out_h, int out_w, int stride, ImageShape s, Scalar* img) {
   const int c = s.c;
-  const float* src = cols;
+  const Scalar* src = cols;
   for (int oy = 0; oy < out_h; ++oy) {
     for (int ox = 0; ox < out_w; ++ox) {
       for (int kh = 0; kh < 3; ++kh) {
         for (int kw = 0; kw < 3; ++kw) {
-          float* dst = img + (static_cast<std::ptrdiff_t>(oy * stride + kh) * s.w + ox * stride + kw) * c;
+          Scalar* dst = img + (static_cast<std::ptrdiff_t>(oy * stride + kh) * s.w + ox * stride + kw) * c;
           for (int ci = 0; ci < c; ++ci) dst[ci] += src[ci];
           src += c;
         }
@@ -107,9 +107,9 @@ void Col2imAdd(const float* cols, int out_h, int out_w, int stride, ImageShape s
   }
 }
 
-float* Scratch(int slot, std::size_t n) {
+Scalar* Scratch(int slot, std::size_t n) {
   // Re-used, never shrunk: re-allocating MB-sized buffers per call costs page faults here.
-  thread_local std::array<std::vector<float>, 6> buffers;
+  thread_local std::array<std::vector<Scalar>, 6> buffers;
   auto& b = buffers.at(static_cast<std::size_t>(slot));
   if (b.size() < n) b.resize(n);
   return b.data();

@@ -36,8 +36,8 @@ void ConvTranspose2d::Forward(const Mat& x, ImageShape in, Mat* y) const {
   const RowVec bias = bias_.value;
   if (stride_ == 1) {
     const Mat w_rot = TransformTaps(weight_.value, in_c_, true, false);
-    float* padded = Scratch(0, static_cast<std::size_t>(in.h + 4) * (in.w + 4) * in_c_);
-    float* ext = Scratch(1, static_cast<std::size_t>(ExtendedRows(in.h + 4, in.w + 4)) * out_c_);
+    Scalar* padded = Scratch(0, static_cast<std::size_t>(in.h + 4) * (in.w + 4) * in_c_);
+    Scalar* ext = Scratch(1, static_cast<std::size_t>(ExtendedRows(in.h + 4, in.w + 4)) * out_c_);
     for (Eigen::Index i = 0; i < n; ++i) {
       PadImage(x.row(i).data(), in.h, in.w, in_c_, 2, padded);
       Correlate3x3Ext(padded, in.h + 4, in.w + 4, in_c_, w_rot, ext);
@@ -47,7 +47,7 @@ void ConvTranspose2d::Forward(const Mat& x, ImageShape in, Mat* y) const {
   }
   const int pixels = in.h * in.w;
   const Mat flat = FlatWeight();
-  float* cols_data = Scratch(0, static_cast<std::size_t>(pixels) * 9 * out_c_);
+  Scalar* cols_data = Scratch(0, static_cast<std::size_t>(pixels) * 9 * out_c_);
   Eigen::Map<Mat> cols(cols_data, pixels, 9 * out_c_);
   for (Eigen::Index i = 0; i < n; ++i) {
     cols.noalias() = Eigen::Map<const Mat>(x.row(i).data(), pixels, in_c_) * flat;
@@ -71,8 +71,8 @@ void ConvTranspose2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* 
     // input and output swapped, hence accumulated as [9*C_out, C_in] and transposed per tap.
     Mat swapped = Mat::Zero(9 * out_c_, in_c_);
     const Mat w_t = dx != nullptr ? TransformTaps(weight_.value, in_c_, false, true) : Mat();
-    float* x_ext = Scratch(0, static_cast<std::size_t>(ExtendedRows(out.h, out.w)) * in_c_);
-    float* dx_ext = Scratch(1, static_cast<std::size_t>(ExtendedRows(out.h, out.w)) * in_c_);
+    Scalar* x_ext = Scratch(0, static_cast<std::size_t>(ExtendedRows(out.h, out.w)) * in_c_);
+    Scalar* dx_ext = Scratch(1, static_cast<std::size_t>(ExtendedRows(out.h, out.w)) * in_c_);
     for (Eigen::Index i = 0; i < n; ++i) {
       ExpandToExtended(x.row(i).data(), out.h, out.w, in_c_, x_ext);
       Correlate3x3WeightGrad(dy.row(i).data(), out.h, out.w, out_c_, x_ext, in_c_, &swapped);
@@ -87,7 +87,7 @@ void ConvTranspose2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* 
   const int pixels = in.h * in.w;
   const Mat flat = FlatWeight();
   Mat dflat = Mat::Zero(in_c_, 9 * out_c_);
-  float* dcols_data = Scratch(0, static_cast<std::size_t>(pixels) * 9 * out_c_);
+  Scalar* dcols_data = Scratch(0, static_cast<std::size_t>(pixels) * 9 * out_c_);
   const Eigen::Map<const Mat> dcols(dcols_data, pixels, 9 * out_c_);
   for (Eigen::Index i = 0; i < n; ++i) {
     Im2col(dy.row(i).data(), out, Layout::kNHWC, stride_, in.h, in.w, dcols_data);

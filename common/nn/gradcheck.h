@@ -23,4 +23,15 @@ struct GradCheckResult {
 GradCheckResult CheckGradient(Mat* values, const Mat& analytic, const std::function<double()>& loss,
                               double step, int max_entries, std::mt19937_64* rng, double abs_floor = 1e-2);
 
+// The directional form, for whole losses through deep float32 networks: along a random unit
+// direction v over `values`, compares analytic . v with (loss(x + h v) - loss(x - h v)) / 2h.
+// Each entry moves only by about h / sqrt(n), so ReLU kinks are rarely crossed, and the signal
+// is the whole gradient's norm rather than one small entry. *values is restored.
+struct DirectionalCheck {
+  double analytic = 0, numeric = 0;
+  double rel_error() const;
+};
+DirectionalCheck CheckDirectionalGradient(Mat* values, const Mat& analytic, const std::function<double()>& loss,
+                                          double step, std::mt19937_64* rng);
+
 }  // namespace cfsnav::nn

@@ -6,7 +6,7 @@
 
 namespace cfsnav::nn {
 
-Mat Orthogonal(int rows, int cols, float gain, std::mt19937_64* rng) {
+Mat Orthogonal(int rows, int cols, Scalar gain, std::mt19937_64* rng) {
   std::normal_distribution<double> normal(0.0, 1.0);
   const int big = std::max(rows, cols), small = std::min(rows, cols);
   Eigen::MatrixXd a(big, small);
@@ -18,11 +18,11 @@ Mat Orthogonal(int rows, int cols, float gain, std::mt19937_64* rng) {
   for (int j = 0; j < small; ++j) {
     if (d(j) < 0) q.col(j) *= -1.0;
   }
-  Mat out = (rows >= cols ? q : Eigen::MatrixXd(q.transpose())).cast<float>();
+  Mat out = (rows >= cols ? q : Eigen::MatrixXd(q.transpose())).cast<Scalar>();
   return gain * out;
 }
 
-void InitOrthogonal(Parameter* weight, Parameter* bias, std::mt19937_64* rng, float gain) {
+void InitOrthogonal(Parameter* weight, Parameter* bias, std::mt19937_64* rng, Scalar gain) {
   weight->value = Orthogonal(static_cast<int>(weight->value.rows()), static_cast<int>(weight->value.cols()), gain, rng);
   if (bias != nullptr) bias->value.setZero();
 }
@@ -30,7 +30,7 @@ void InitOrthogonal(Parameter* weight, Parameter* bias, std::mt19937_64* rng, fl
 void InitDeltaOrthogonal(Parameter* weight, Parameter* bias, int in_channels, std::mt19937_64* rng) {
   weight->value.setZero();
   weight->value.middleRows(4 * in_channels, in_channels) =
-      Orthogonal(in_channels, static_cast<int>(weight->value.cols()), std::sqrt(2.0f), rng);
+      Orthogonal(in_channels, static_cast<int>(weight->value.cols()), std::sqrt(Scalar(2.0)), rng);
   if (bias != nullptr) bias->value.setZero();
 }
 

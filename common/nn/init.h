@@ -10,9 +10,9 @@
 namespace cfsnav::nn {
 
 // rows x cols with orthonormal rows or columns (whichever is fewer), scaled by gain.
-Mat Orthogonal(int rows, int cols, float gain, std::mt19937_64* rng);
+Mat Orthogonal(int rows, int cols, Scalar gain, std::mt19937_64* rng);
 
-void InitOrthogonal(Parameter* weight, Parameter* bias, std::mt19937_64* rng, float gain = 1.0f);
+void InitOrthogonal(Parameter* weight, Parameter* bias, std::mt19937_64* rng, Scalar gain = Scalar(1.0));
 // weight is [9*C_in, C_out]: the centre tap (k = 4) gets Orthogonal(C_in, C_out, gain).
 void InitDeltaOrthogonal(Parameter* weight, Parameter* bias, int in_channels, std::mt19937_64* rng);
 

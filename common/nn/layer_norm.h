@@ -11,12 +11,12 @@ namespace cfsnav::nn {
 
 struct LayerNormCache {
   Mat normalized;            // (x - mean) / sqrt(var + eps)
-  Eigen::VectorXf inv_std;   // per row
+  ColVec inv_std;   // per row
 };
 
 class LayerNorm {
  public:
-  LayerNorm(std::string name, int features, float eps = 1e-5f);
+  LayerNorm(std::string name, int features, Scalar eps = Scalar(1e-5));
 
   void Forward(const Mat& x, Mat* y, LayerNormCache* cache) const;
   void Backward(const LayerNormCache& cache, const Mat& dy, Mat* dx);
@@ -24,7 +24,7 @@ class LayerNorm {
   ParameterList Parameters() { return {&gain_, &bias_}; }
 
  private:
-  float eps_;
+  Scalar eps_;
   Parameter gain_;
   Parameter bias_;
 };

@@ -1,7 +1,6 @@
 #include "common/nn/parameter.h"
 
 #include <cassert>
-#include <cstring>
 #include <sstream>
 
 namespace cfsnav::nn {
@@ -47,7 +46,8 @@ void FlattenValues(const ParameterList& params, std::vector<float>* out) {
   out->resize(static_cast<std::size_t>(ParameterCount(params)));
   float* dst = out->data();
   for (const Parameter* p : params) {
-    std::memcpy(dst, p->value.data(), sizeof(float) * p->value.size());
+    Eigen::Map<Eigen::VectorXf>(dst, p->value.size()) =
+        Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(p->value.data(), p->value.size()).cast<float>();
     dst += p->value.size();
   }
 }
@@ -65,16 +65,17 @@ Status LoadFlatValues(const ParameterList& params, std::span<const float> flat, 
   }
   const float* src = flat.data();
   for (Parameter* p : params) {
-    std::memcpy(p->value.data(), src, sizeof(float) * p->value.size());
+    Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(p->value.data(), p->value.size()) =
+        Eigen::Map<const Eigen::VectorXf>(src, p->value.size()).cast<Scalar>();
     src += p->value.size();
   }
   return Status::Ok();
 }
 
-void SoftUpdate(const ParameterList& source, const ParameterList& target, float tau) {
+void SoftUpdate(const ParameterList& source, const ParameterList& target, Scalar tau) {
   assert(source.size() == target.size());
   for (std::size_t i = 0; i < source.size(); ++i) {
-    target[i]->value = (1.0f - tau) * target[i]->value + tau * source[i]->value;
+    target[i]->value = (Scalar(1.0) - tau) * target[i]->value + tau * source[i]->value;
   }
 }
 

@@ -38,7 +38,7 @@ void FlattenValues(const ParameterList& params, std::vector<float>* out);
 Status LoadFlatValues(const ParameterList& params, std::span<const float> flat, uint64_t fingerprint);
 
 // target = (1 - tau) * target + tau * source, parameter by parameter (same architecture).
-void SoftUpdate(const ParameterList& source, const ParameterList& target, float tau);
+void SoftUpdate(const ParameterList& source, const ParameterList& target, Scalar tau);
 void CopyValues(const ParameterList& source, const ParameterList& target);
 
 }  // namespace cfsnav::nn

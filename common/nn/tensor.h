@@ -1,4 +1,4 @@
-// Float32 tensors of cfsnav's networks: batch-major Eigen matrices, one row per sample.
+// Tensors of cfsnav's networks (float32): batch-major Eigen matrices, one row per sample.
 // Vectors are [N, D]. Images are [N, H*W*C] in NHWC order (channels last) *inside* the
 // networks: with channels last, the 3 horizontal taps x C input channels of one output pixel
 // are contiguous, so a 3x3 convolution is three GEMMs over an overlapping strided view of the
@@ -13,8 +13,18 @@
 
 namespace cfsnav::nn {
 
-using Mat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using RowVec = Eigen::Matrix<float, 1, Eigen::Dynamic>;
+// float32 everywhere, except in the double-precision build of the same sources
+// (CFSNAV_NN_DOUBLE) that the whole-loss gradient checks link: float32 rounding of a deep
+// network's loss is larger than the finite differences those checks need.
+#ifdef CFSNAV_NN_DOUBLE
+using Scalar = double;
+#else
+using Scalar = float;
+#endif
+
+using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowVec = Eigen::Matrix<Scalar, 1, Eigen::Dynamic>;
+using ColVec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 struct ImageShape {
   int h = 0;

@@ -1,0 +1,41 @@
+// The policy as an actor process holds it: its own copy of the conv trunk and the actor,
+// filled from the learner's broadcast. Parameters() is the broadcast order, the same list the
+// learner builds from its (critic-shared) trunk and actor via PolicyParameters(), so the
+// fingerprints match by construction.
+// Act() is const and may run on several threads; LoadFlat() must not run concurrently with it.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <span>
+
+#include "common/policy/actor.h"
+#include "common/policy/conv_trunk.h"
+#include "common/util/status.h"
+
+namespace cfsnav::policy {
+
+// The broadcast list: trunk parameters, then the actor's.
+nn::ParameterList PolicyParameters(ConvTrunk* trunk, Actor* actor);
+
+class Policy {
+ public:
+  explicit Policy(const PolicySpec& spec);
+
+  void Init(uint64_t seed);
+  // frames: [N, k*H*W] NCHW in [0, 1]; vec: [N, 6]. actions: [N, 3] in [-1, 1]; the mean action
+  // when deterministic, else a sample drawn with rng.
+  void Act(const nn::Mat& frames, const nn::Mat& vec, bool deterministic, std::mt19937_64* rng, nn::Mat* actions) const;
+
+  Status LoadFlat(std::span<const float> flat, uint64_t fingerprint);
+  nn::ParameterList Parameters() { return PolicyParameters(&trunk_, &actor_); }
+  uint64_t fingerprint() { return nn::Fingerprint(Parameters()); }
+  const PolicySpec& spec() const { return spec_; }
+
+ private:
+  PolicySpec spec_;
+  ConvTrunk trunk_;
+  Actor actor_;
+};
+
+}  // namespace cfsnav::policy

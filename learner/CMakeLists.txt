@@ -1,0 +1,8 @@
+# learner/: replay, the SAC+RAE+CFS update, checkpoints, dashboard, cfsnav-learner.
+cfsnav_add_scalar_library(NAME cfsnav_sac
+  SOURCES
+    sac/q_network.cc
+    sac/critic.cc
+    sac/decoder.cc
+    sac/sac_agent.cc
+  LIBS cfsnav_policy)

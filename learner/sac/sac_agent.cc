@@ -1,0 +1,212 @@
+#include "learner/sac/sac_agent.h"
+
+#include <cmath>
+
+namespace cfsnav::sac {
+namespace {
+
+nn::ParameterList Concat(nn::ParameterList a, const nn::ParameterList& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+SacOptions SacOptionsFromConfig(const config::Config& c) {
+  const auto& s = c.sac();
+  SacOptions o;
+  o.batch_size = s.batch_size();
+  o.discount = s.discount();
+  o.critic_lr = s.critic_lr();
+  o.critic_beta1 = s.critic_beta1();
+  o.critic_tau = s.critic_tau();
+  o.encoder_tau = s.encoder_tau();
+  o.actor_lr = s.actor_lr();
+  o.actor_beta1 = s.actor_beta1();
+  o.actor_update_every = s.actor_update_every();
+  o.target_update_every = s.target_update_every();
+  o.init_temperature = s.init_temperature();
+  o.temperature_lr = s.temperature_lr();
+  o.temperature_beta1 = s.temperature_beta1();
+  o.target_entropy = s.target_entropy();
+  o.encoder_lr = s.encoder_lr();
+  o.decoder_lr = s.decoder_lr();
+  o.decoder_latent_lambda = s.decoder_latent_lambda();
+  o.decoder_weight_decay = s.decoder_weight_decay();
+  o.reconstruction_bits = s.reconstruction_bits();
+  return o;
+}
+
+SacAgent::SacAgent(const policy::PolicySpec& spec, const SacOptions& o, uint64_t seed)
+    : spec_(spec),
+      options_(o),
+      rng_(seed),
+      trunk_("encoder", spec.frames, spec.height, spec.width, spec.num_conv_layers, spec.num_filters),
+      target_trunk_("target_encoder", spec.frames, spec.height, spec.width, spec.num_conv_layers, spec.num_filters),
+      critic_("critic", spec, trunk_.feature_size()),
+      target_critic_("target_critic", spec, trunk_.feature_size()),
+      actor_(spec, trunk_.feature_size()),
+      decoder_(spec, trunk_.output_shape()),
+      critic_adam_(Concat(trunk_.Parameters(), critic_.Parameters()), {.lr = o.critic_lr, .beta1 = o.critic_beta1}),
+      actor_adam_(actor_.Parameters(), {.lr = o.actor_lr, .beta1 = o.actor_beta1}),
+      alpha_adam_({&log_alpha_}, {.lr = o.temperature_lr, .beta1 = o.temperature_beta1}),
+      encoder_adam_(Concat(trunk_.Parameters(), critic_.head().Parameters()), {.lr = o.encoder_lr}),
+      decoder_adam_(decoder_.Parameters(), {.lr = o.decoder_lr, .weight_decay = o.decoder_weight_decay}) {
+  trunk_.Init(&rng_);
+  critic_.Init(&rng_);
+  actor_.Init(&rng_);
+  decoder_.Init(&rng_);
+  nn::CopyValues(trunk_.Parameters(), target_trunk_.Parameters());
+  nn::CopyValues(critic_.Parameters(), target_critic_.Parameters());
+  log_alpha_.value(0, 0) = std::log(o.init_temperature);
+}
+
+double SacAgent::alpha() const { return std::exp(static_cast<double>(log_alpha_.value(0, 0))); }
+
+nn::Mat SacAgent::DrawNoise(int rows) {
+  std::normal_distribution<Scalar> normal(Scalar(0.0), Scalar(1.0));
+  nn::Mat noise(rows, policy::kActionDim);
+  for (Eigen::Index i = 0; i < noise.size(); ++i) noise.data()[i] = normal(rng_);
+  return noise;
+}
+
+nn::Mat SacAgent::TargetQ(const Batch& b, const nn::Mat& noise) const {
+  policy::ConvTrunkActivations next_conv, target_conv;
+  trunk_.Forward(b.next_frames, &next_conv);
+  policy::ActorActivations next_act;
+  actor_.Forward(next_conv.features(), b.next_vec, &noise, &next_act);
+  target_trunk_.Forward(b.next_frames, &target_conv);
+  policy::EncoderHeadActivations target_head;
+  target_critic_.head().Forward(target_conv.features(), &target_head);
+  CriticActivations tq;
+  target_critic_.ForwardQ(target_head.latent, b.next_vec, next_act.pi_tanh, &tq);
+  const auto alpha = static_cast<Scalar>(this->alpha());
+  const nn::Mat target_v = tq.q1().cwiseMin(tq.q2()) - alpha * next_act.log_pi;
+  return b.reward.array() + options_.discount * b.not_done.array() * target_v.array();
+}
+
+double SacAgent::CriticLossAndGrad(const Batch& b, const nn::Mat& target_q, double* q_mean) {
+  nn::ZeroGrad(critic_adam_.parameters());
+  policy::ConvTrunkActivations conv;
+  trunk_.Forward(b.frames, &conv);
+  policy::EncoderHeadActivations head;
+  critic_.head().Forward(conv.features(), &head);
+  CriticActivations q;
+  critic_.ForwardQ(head.latent, b.vec, b.action, &q);
+  const nn::Mat e1 = q.q1() - target_q, e2 = q.q2() - target_q;
+  const double n = b.size();
+  const double loss = (e1.cast<double>().squaredNorm() + e2.cast<double>().squaredNorm()) / n;
+  if (q_mean != nullptr) *q_mean = q.q1().cast<double>().mean();
+  nn::Mat d_latent, d_features;
+  critic_.BackwardQ(q, (2.0 / n) * e1, (2.0 / n) * e2, &d_latent, nullptr);
+  critic_.head().Backward(conv.features(), head, d_latent, &d_features);
+  trunk_.Backward(b.frames, conv, d_features);
+  return loss;
+}
+
+void SacAgent::Encode(const nn::Mat& frames, SharedEncoding* enc) const {
+  trunk_.Forward(frames, &enc->conv);
+  critic_.head().Forward(enc->conv.features(), &enc->head);
+}
+
+double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, const nn::Mat& noise,
+                                  double* log_pi_mean, policy::MaskZeroFractions* zero_fraction) {
+  nn::ZeroGrad(actor_adam_.parameters());
+  policy::ActorActivations act;
+  actor_.Forward(enc.conv.features(), b.vec, &noise, &act);
+  CriticActivations q;
+  critic_.ForwardQ(enc.head.latent, b.vec, act.pi_tanh, &q);
+  const auto alpha = static_cast<Scalar>(this->alpha());
+  const double n = b.size();
+  const nn::Mat min_q = q.q1().cwiseMin(q.q2());
+  const double loss = (alpha * act.log_pi - min_q).cast<double>().sum() / n;
+  *log_pi_mean = act.log_pi.cast<double>().mean();
+  if (zero_fraction != nullptr) *zero_fraction = actor_.ZeroFractions(act);
+  // d(-min Q)/dQ_i goes to whichever Q is smaller, row by row. Only the action's gradient is
+  // used: the critic's own gradients from this pass are discarded (zeroed before its next
+  // loss), as SAC-AE's critic is not trained by the actor loss.
+  const nn::Mat dq1 = (q.q1().array() <= q.q2().array()).select(nn::Mat::Constant(b.size(), 1, -Scalar(1.0) / n), Scalar(0.0));
+  const nn::Mat dq2 = (q.q1().array() > q.q2().array()).select(nn::Mat::Constant(b.size(), 1, -Scalar(1.0) / n), Scalar(0.0));
+  nn::Mat d_action;
+  critic_.BackwardQ(q, dq1, dq2, nullptr, &d_action);
+  const nn::Mat d_log_pi = nn::Mat::Constant(b.size(), 1, static_cast<Scalar>(alpha / n));
+  actor_.Backward(enc.conv.features(), b.vec, act, d_action, d_log_pi);
+  return loss;
+}
+
+double SacAgent::TemperatureLossAndGrad(double log_pi_mean) {
+  const double alpha = this->alpha();
+  const double slack = -log_pi_mean - options_.target_entropy;
+  log_alpha_.grad(0, 0) = static_cast<Scalar>(alpha * slack);  // d(alpha * slack)/d(log alpha)
+  return alpha * slack;
+}
+
+nn::Mat SacAgent::ReconstructionTarget(const nn::Mat& frames) const {
+  const int k = spec_.frames, hw = spec_.height * spec_.width;
+  const Scalar bins = static_cast<Scalar>(1 << options_.reconstruction_bits);
+  const Scalar drop = static_cast<Scalar>(1 << (8 - options_.reconstruction_bits));
+  nn::Mat target(frames.rows(), frames.cols());
+  for (Eigen::Index n = 0; n < frames.rows(); ++n) {
+    for (int c = 0; c < k; ++c) {
+      for (int p = 0; p < hw; ++p) {
+        const Scalar byte = std::round(frames(n, c * hw + p) * Scalar(255.0));
+        target(n, p * k + c) = std::floor(byte / drop) / bins - Scalar(0.5);
+      }
+    }
+  }
+  return target;
+}
+
+double SacAgent::ReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& b) {
+  nn::ZeroGrad(encoder_adam_.parameters());
+  nn::ZeroGrad(decoder_adam_.parameters());
+  DecoderActivations dec;
+  const nn::Mat& z = enc.head.latent;
+  decoder_.Forward(z, &dec);
+  const nn::Mat err = dec.reconstruction() - ReconstructionTarget(b.frames);
+  const double n = b.size(), elems = static_cast<double>(err.size());
+  const double lambda = options_.decoder_latent_lambda;
+  const double loss = err.cast<double>().squaredNorm() / elems + lambda * 0.5 * z.cast<double>().squaredNorm() / n;
+  nn::Mat d_z;
+  decoder_.Backward(z, dec, static_cast<Scalar>(2.0 / elems) * err, &d_z);
+  d_z += static_cast<Scalar>(lambda / n) * z;
+  nn::Mat d_features;
+  critic_.head().Backward(enc.conv.features(), enc.head, d_z, &d_features);
+  trunk_.Backward(b.frames, enc.conv, d_features);
+  return loss;
+}
+
+UpdateMetrics SacAgent::Update(const Batch& b) {
+  UpdateMetrics m;
+  m.update = updates_;
+  const nn::Mat target_q = TargetQ(b, DrawNoise(b.size()));
+  m.target_q_mean = target_q.cast<double>().mean();
+  m.critic_loss = CriticLossAndGrad(b, target_q, &m.q_mean);
+  critic_adam_.Step();
+
+  SharedEncoding enc;
+  Encode(b.frames, &enc);
+  if (updates_ % options_.actor_update_every == 0) {
+    double log_pi_mean = 0;
+    m.actor_loss = ActorLossAndGrad(enc, b, DrawNoise(b.size()), &log_pi_mean, &last_zero_fraction_);
+    actor_adam_.Step();
+    m.alpha_loss = TemperatureLossAndGrad(log_pi_mean);
+    alpha_adam_.Step();
+    m.entropy = -log_pi_mean;
+    m.actor_updated = true;
+  }
+  if (updates_ % options_.target_update_every == 0) {
+    nn::SoftUpdate(critic_.QParameters(), target_critic_.QParameters(), options_.critic_tau);
+    nn::SoftUpdate(trunk_.Parameters(), target_trunk_.Parameters(), options_.encoder_tau);
+    nn::SoftUpdate(critic_.head().Parameters(), target_critic_.head().Parameters(), options_.encoder_tau);
+  }
+  m.reconstruction_loss = ReconstructionLossAndGrad(enc, b);
+  encoder_adam_.Step();
+  decoder_adam_.Step();
+  m.alpha = alpha();
+  m.cfs_zero_fraction = last_zero_fraction_;
+  ++updates_;
+  return m;
+}
+
+}  // namespace cfsnav::sac

@@ -1,0 +1,122 @@
+// The learner's model and its SAC+RAE+CFS update (SAC-AE structure):
+//
+//   batch --> critic:  target = r + gamma * not_done * (min Q_targ(s', a') - alpha log pi(a'|s'))
+//         |            loss (Q1 - target)^2 + (Q2 - target)^2 trains conv trunk + critic
+//         |   [trunk + critic head re-encode s once; shared by the two losses below]
+//         +-> actor:   every actor_update_every: alpha log pi - min Q (conv features detached)
+//         |            trains the actor's head, MLP and CFS masks; then the temperature
+//         +-> targets: every target_update_every: soft update (Q tau, encoder tau)
+//         +-> RAE:     MSE(decoder(z), preprocessed s) + lambda_z 0.5||z||^2 trains trunk +
+//                      critic head (its own Adam) and the decoder (Adam with L2 decay)
+//
+// Versus pytorch_sac_ae the order and every gradient are the same; the only change is that the
+// encoding of s after the critic step is computed once for the actor and RAE losses (the
+// weights do not change between them), saving one or two conv-trunk forwards per update.
+// The conv trunk is shared by the critic and the actor (tied weights) and is part of the policy
+// broadcast (PolicyParameters()).
+// Not thread-safe: the trainer thread owns the agent.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+#include "common/nn/adam.h"
+#include "common/policy/actor.h"
+#include "common/policy/conv_trunk.h"
+#include "common/policy/policy.h"
+#include "common/policy/policy_spec.h"
+#include "config.pb.h"
+#include "learner/sac/critic.h"
+#include "learner/sac/decoder.h"
+
+namespace cfsnav::sac {
+
+using nn::Scalar;
+
+struct SacOptions {
+  int batch_size = 128;
+  float discount = 0.99f;
+  float critic_lr = 1e-3f, critic_beta1 = 0.9f, critic_tau = 0.01f, encoder_tau = 0.05f;
+  float actor_lr = 1e-3f, actor_beta1 = 0.9f;
+  int actor_update_every = 2, target_update_every = 2;
+  float init_temperature = 0.1f, temperature_lr = 1e-4f, temperature_beta1 = 0.5f;
+  float target_entropy = -3.0f;
+  float encoder_lr = 1e-3f, decoder_lr = 1e-3f;
+  float decoder_latent_lambda = 1e-6f, decoder_weight_decay = 1e-7f;
+  int reconstruction_bits = 5;
+};
+
+SacOptions SacOptionsFromConfig(const config::Config& config);
+
+// One sampled batch; frames NCHW in [0, 1] (k stacked frames), actions in [-1, 1].
+struct Batch {
+  nn::Mat frames, vec, action, reward, not_done, next_frames, next_vec;
+  int size() const { return static_cast<int>(frames.rows()); }
+};
+
+struct UpdateMetrics {
+  int64_t update = 0;
+  double critic_loss = 0, q_mean = 0, target_q_mean = 0;
+  bool actor_updated = false;
+  double actor_loss = 0, alpha_loss = 0, alpha = 0, entropy = 0;
+  double reconstruction_loss = 0;
+  policy::MaskZeroFractions cfs_zero_fraction;
+};
+
+// s encoded by the online trunk and critic head (after the critic step).
+struct SharedEncoding {
+  policy::ConvTrunkActivations conv;
+  policy::EncoderHeadActivations head;
+};
+
+class SacAgent {
+ public:
+  SacAgent(const policy::PolicySpec& spec, const SacOptions& options, uint64_t seed);
+
+  // One full update: critic, (actor + temperature), (targets), RAE. Draws its noise from the
+  // agent's own generator, seeded at construction.
+  UpdateMetrics Update(const Batch& batch);
+
+  // The pieces of Update(), public for the gradient checks. Each zeroes the gradients of the
+  // parameters it trains, then leaves dLoss/dparam in them; none steps an optimiser.
+  // target_q: r + gamma * not_done * V_targ(s'), with policy noise `noise` [B, 3].
+  nn::Mat TargetQ(const Batch& batch, const nn::Mat& noise) const;
+  double CriticLossAndGrad(const Batch& batch, const nn::Mat& target_q, double* q_mean);
+  void Encode(const nn::Mat& frames, SharedEncoding* enc) const;
+  // Returns the actor loss; *log_pi_mean gets mean log pi (for the temperature loss).
+  double ActorLossAndGrad(const SharedEncoding& enc, const Batch& batch, const nn::Mat& noise,
+                          double* log_pi_mean, policy::MaskZeroFractions* zero_fraction);
+  // Temperature loss mean(alpha * (-log pi - target_entropy)); its gradient in log_alpha.grad.
+  double TemperatureLossAndGrad(double log_pi_mean);
+  double ReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& batch);
+  // The RAE target: frames quantised to reconstruction_bits as SAC-AE's preprocess_obs, in
+  // [-0.5, 0.5), NHWC to match the decoder.
+  nn::Mat ReconstructionTarget(const nn::Mat& frames) const;
+
+  policy::ConvTrunk& trunk() { return trunk_; }
+  policy::Actor& actor() { return actor_; }
+  Critic& critic() { return critic_; }
+  Decoder& decoder() { return decoder_; }
+  nn::Parameter& log_alpha() { return log_alpha_; }
+  nn::ParameterList PolicyParameters() { return policy::PolicyParameters(&trunk_, &actor_); }
+  double alpha() const;
+  int64_t updates() const { return updates_; }
+  const policy::PolicySpec& spec() const { return spec_; }
+
+ private:
+  nn::Mat DrawNoise(int rows);
+
+  policy::PolicySpec spec_;
+  SacOptions options_;
+  std::mt19937_64 rng_;
+  policy::ConvTrunk trunk_, target_trunk_;
+  Critic critic_, target_critic_;
+  policy::Actor actor_;
+  Decoder decoder_;
+  nn::Parameter log_alpha_{"log_alpha", 1, 1};
+  nn::Adam critic_adam_, actor_adam_, alpha_adam_, encoder_adam_, decoder_adam_;
+  int64_t updates_ = 0;
+  policy::MaskZeroFractions last_zero_fraction_;
+};
+
+}  // namespace cfsnav::sac

@@ -1,0 +1,177 @@
+#include "learner/sac/sac_agent.h"
+
+#include <gtest/gtest.h>
+
+#include "common/nn/gradcheck.h"
+
+namespace cfsnav::sac {
+namespace {
+
+policy::PolicySpec SmallSpec() {
+  policy::PolicySpec s;
+  s.frames = 2;
+  s.height = s.width = 20;  // 20 -> 9 -> 7 -> 5 -> 3
+  s.num_filters = 8;
+  s.latent_dim = 5;
+  s.hidden_dim = 12;
+  s.cfs.mlp_hidden = 4;
+  s.cfs.eps = 0.2f;  // smooth masks, so that their gradients are checkable
+  // Keeps pi out of tanh saturation, where log(1 - tanh^2) cancels catastrophically in float32.
+  s.log_std_max = 0.0f;
+  return s;
+}
+
+Batch RandomBatch(const policy::PolicySpec& s, int n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f), a(-1.0f, 1.0f);
+  const auto fill = [&](int r, int c, auto& dist) {
+    nn::Mat m(r, c);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = dist(rng);
+    return m;
+  };
+  Batch b;
+  const int pixels = s.frames * s.height * s.width;
+  b.frames = fill(n, pixels, u);
+  b.next_frames = fill(n, pixels, u);
+  b.vec = fill(n, policy::kVectorObsDim, a);
+  b.next_vec = fill(n, policy::kVectorObsDim, a);
+  b.action = fill(n, policy::kActionDim, a);
+  b.reward = fill(n, 1, a);
+  b.not_done = nn::Mat::Ones(n, 1);
+  b.not_done(0, 0) = 0;
+  return b;
+}
+
+nn::Mat Noise(int n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> d(0.0f, 1.0f);
+  nn::Mat m(n, policy::kActionDim);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = d(rng);
+  return m;
+}
+
+// Checks every parameter tensor's analytic gradient (already in .grad) against the directional
+// finite difference of loss() along a random unit direction over that tensor.
+void ExpectGradientsMatch(const nn::ParameterList& params, const std::function<double()>& loss, double tolerance,
+                          const char* what) {
+  std::mt19937_64 rng(99);
+  std::vector<nn::Mat> analytic;
+  for (nn::Parameter* p : params) analytic.push_back(p->grad);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    ASSERT_GT(analytic[i].cwiseAbs().maxCoeff(), 0.0) << what << " " << params[i]->name << ": no gradient at all";
+    const auto r = nn::CheckDirectionalGradient(&params[i]->value, analytic[i], loss, 1e-4, &rng);
+    EXPECT_LT(r.rel_error(), tolerance) << what << " " << params[i]->name << ": analytic " << r.analytic
+                                        << ", numeric " << r.numeric;
+  }
+}
+
+// Moves every parameter off SAC-AE's initial values: delta-orthogonal kernels with zero bias put
+// whole borders of pre-activations exactly on the ReLU kink, where no finite difference agrees
+// with a one-sided derivative.
+void Jitter(const nn::ParameterList& params, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d(0.0, 0.05);
+  for (nn::Parameter* p : params) {
+    for (Eigen::Index i = 0; i < p->value.size(); ++i) p->value.data()[i] += d(rng);
+  }
+}
+
+nn::ParameterList Concat(nn::ParameterList a, const nn::ParameterList& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// Tolerance below: relative 1e-3 between the analytic and numeric directional derivatives,
+// step 1e-4 along a unit direction, in double precision (the _f64 build of the same sources).
+// Agreement is typically 1e-7; the margin covers a ReLU kink crossed by the step in a batch
+// with thousands of pre-activations. A wrong gradient is off by O(1).
+TEST(SacAgentTest, CriticLossGradientsMatchFiniteDifferences) {
+  const auto spec = SmallSpec();
+  SacAgent agent(spec, SacOptions{}, 1);
+  Jitter(Concat(agent.trunk().Parameters(), agent.critic().Parameters()), 21);
+  const Batch b = RandomBatch(spec, 4, 2);
+  const nn::Mat target = agent.TargetQ(b, Noise(4, 3));
+  agent.CriticLossAndGrad(b, target, nullptr);
+  const auto params = Concat(agent.trunk().Parameters(), agent.critic().Parameters());
+  // loss() re-zeroes the gradients; ExpectGradientsMatch copied them first.
+  ExpectGradientsMatch(params, [&] { return agent.CriticLossAndGrad(b, target, nullptr); }, 1e-3, "critic");
+}
+
+TEST(SacAgentTest, ActorLossWithCfsGradientsMatchFiniteDifferences) {
+  auto spec = SmallSpec();
+  spec.cfs.on_actor_input = spec.cfs.on_hidden2 = true;
+  SacAgent agent(spec, SacOptions{}, 4);
+  Jitter(agent.actor().Parameters(), 22);
+  const Batch b = RandomBatch(spec, 4, 5);
+  const nn::Mat noise = Noise(4, 6);
+  SharedEncoding enc;
+  agent.Encode(b.frames, &enc);
+  double log_pi = 0;
+  agent.ActorLossAndGrad(enc, b, noise, &log_pi, nullptr);
+  ExpectGradientsMatch(agent.actor().Parameters(),
+                       [&] {
+                         double unused = 0;
+                         return agent.ActorLossAndGrad(enc, b, noise, &unused, nullptr);
+                       },
+                       1e-3, "actor");
+}
+
+TEST(SacAgentTest, TemperatureGradientMatchesFiniteDifferences) {
+  const auto spec = SmallSpec();
+  SacAgent agent(spec, SacOptions{.init_temperature = 0.3f}, 7);
+  const double log_pi_mean = -1.7;
+  agent.TemperatureLossAndGrad(log_pi_mean);
+  const nn::Mat analytic = agent.log_alpha().grad;
+  std::mt19937_64 rng(1);
+  const auto res = nn::CheckGradient(&agent.log_alpha().value, analytic,
+                                     [&] { return agent.TemperatureLossAndGrad(log_pi_mean); }, 1e-3, 1, &rng);
+  EXPECT_LT(res.max_rel_error, 1e-3) << res.worst;
+}
+
+TEST(SacAgentTest, ReconstructionLossGradientsMatchFiniteDifferences) {
+  const auto spec = SmallSpec();
+  SacAgent agent(spec, SacOptions{.decoder_latent_lambda = 0.1f}, 8);
+  Jitter(Concat(Concat(agent.trunk().Parameters(), agent.critic().head().Parameters()), agent.decoder().Parameters()), 23);
+  const Batch b = RandomBatch(spec, 3, 9);
+  const auto loss = [&] {
+    SharedEncoding enc;
+    agent.Encode(b.frames, &enc);
+    return agent.ReconstructionLossAndGrad(enc, b);
+  };
+  loss();
+  const auto params = Concat(Concat(agent.trunk().Parameters(), agent.critic().head().Parameters()),
+                             agent.decoder().Parameters());
+  ExpectGradientsMatch(params, loss, 1e-3, "rae");
+}
+
+TEST(SacAgentTest, ReconstructionTargetQuantisesLikeSacAe) {
+  auto spec = SmallSpec();
+  SacAgent agent(spec, SacOptions{}, 10);
+  nn::Mat frames = nn::Mat::Zero(1, spec.frames * spec.height * spec.width);
+  frames(0, 0) = 1.0f;                     // byte 255 -> 31 / 32 - 0.5
+  frames(0, spec.height * spec.width) = 8.0f / 255.0f;  // frame 1, pixel 0: byte 8 -> 1 / 32 - 0.5
+  const nn::Mat t = agent.ReconstructionTarget(frames);
+  EXPECT_FLOAT_EQ(t(0, 0), 31.0f / 32.0f - 0.5f);
+  EXPECT_FLOAT_EQ(t(0, 1), 1.0f / 32.0f - 0.5f);  // NHWC: pixel 0, channel 1
+  EXPECT_FLOAT_EQ(t(0, 2), -0.5f);
+}
+
+TEST(SacAgentTest, UpdateIsDeterministicForASeedAndReportsMetrics) {
+  const auto spec = SmallSpec();
+  const Batch b = RandomBatch(spec, 8, 11);
+  SacAgent a(spec, SacOptions{}, 12), c(spec, SacOptions{}, 12);
+  UpdateMetrics ma, mc;
+  for (int i = 0; i < 3; ++i) {
+    ma = a.Update(b);
+    mc = c.Update(b);
+  }
+  EXPECT_EQ(ma.critic_loss, mc.critic_loss);
+  EXPECT_EQ(ma.reconstruction_loss, mc.reconstruction_loss);
+  EXPECT_EQ(a.updates(), 3);
+  EXPECT_TRUE(ma.actor_updated);  // updates 0 and 2 are actor steps (actor_update_every 2)
+  EXPECT_EQ(ma.cfs_zero_fraction.names.size(), 2u);  // latent and hidden1 by default
+  EXPECT_TRUE(std::isfinite(ma.actor_loss) && std::isfinite(ma.alpha) && std::isfinite(ma.q_mean));
+}
+
+}  // namespace
+}  // namespace cfsnav::sac
