@@ -1,6 +1,7 @@
 #include "learner/sac/sac_agent.h"
 
 #include <cmath>
+#include <tuple>
 
 namespace cfsnav::sac {
 namespace {
@@ -34,6 +35,7 @@ SacOptions SacOptionsFromConfig(const config::Config& c) {
   o.decoder_latent_lambda = s.decoder_latent_lambda();
   o.decoder_weight_decay = s.decoder_weight_decay();
   o.reconstruction_bits = s.reconstruction_bits();
+  o.fused_encoder_update = s.fused_encoder_update();
   return o;
 }
 
@@ -85,23 +87,42 @@ nn::Mat SacAgent::TargetQ(const Batch& b, const nn::Mat& noise) const {
   return b.reward.array() + options_.discount * b.not_done.array() * target_v.array();
 }
 
-double SacAgent::CriticLossAndGrad(const Batch& b, const nn::Mat& target_q, double* q_mean) {
-  nn::ZeroGrad(critic_adam_.parameters());
-  policy::ConvTrunkActivations conv;
-  trunk_.Forward(b.frames, &conv);
-  policy::EncoderHeadActivations head;
-  critic_.head().Forward(conv.features(), &head);
+double SacAgent::CriticTerm(const SharedEncoding& enc, const Batch& b, const nn::Mat& target_q, double* q_mean,
+                            nn::Mat* d_latent) {
   CriticActivations q;
-  critic_.ForwardQ(head.latent, b.vec, b.action, &q);
+  critic_.ForwardQ(enc.head.latent, b.vec, b.action, &q);
   const nn::Mat e1 = q.q1() - target_q, e2 = q.q2() - target_q;
   const double n = b.size();
-  const double loss = (e1.cast<double>().squaredNorm() + e2.cast<double>().squaredNorm()) / n;
   if (q_mean != nullptr) *q_mean = q.q1().cast<double>().mean();
-  nn::Mat d_latent, d_features;
-  critic_.BackwardQ(q, (2.0 / n) * e1, (2.0 / n) * e2, &d_latent, nullptr);
-  critic_.head().Backward(conv.features(), head, d_latent, &d_features);
-  trunk_.Backward(b.frames, conv, d_features);
+  critic_.BackwardQ(q, (2.0 / n) * e1, (2.0 / n) * e2, d_latent, nullptr);
+  return (e1.cast<double>().squaredNorm() + e2.cast<double>().squaredNorm()) / n;
+}
+
+void SacAgent::BackwardEncoder(const SharedEncoding& enc, const Batch& b, const nn::Mat& d_latent) {
+  nn::Mat d_features;
+  critic_.head().Backward(enc.conv.features(), enc.head, d_latent, &d_features);
+  trunk_.Backward(b.frames, enc.conv, d_features);
+}
+
+double SacAgent::CriticLossAndGrad(const Batch& b, const nn::Mat& target_q, double* q_mean) {
+  nn::ZeroGrad(critic_adam_.parameters());
+  SharedEncoding enc;
+  Encode(b.frames, &enc);
+  nn::Mat d_latent;
+  const double loss = CriticTerm(enc, b, target_q, q_mean, &d_latent);
+  BackwardEncoder(enc, b, d_latent);
   return loss;
+}
+
+std::pair<double, double> SacAgent::CriticAndReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& b,
+                                                                       const nn::Mat& target_q, double* q_mean) {
+  nn::ZeroGrad(critic_adam_.parameters());
+  nn::ZeroGrad(decoder_adam_.parameters());
+  nn::Mat d_critic, d_rae;
+  const double critic = CriticTerm(enc, b, target_q, q_mean, &d_critic);
+  const double rae = ReconstructionTerm(enc, b, &d_rae);
+  BackwardEncoder(enc, b, d_critic + d_rae);
+  return {critic, rae};
 }
 
 void SacAgent::Encode(const nn::Mat& frames, SharedEncoding* enc) const {
@@ -157,23 +178,43 @@ nn::Mat SacAgent::ReconstructionTarget(const nn::Mat& frames) const {
   return target;
 }
 
-double SacAgent::ReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& b) {
-  nn::ZeroGrad(encoder_adam_.parameters());
-  nn::ZeroGrad(decoder_adam_.parameters());
+double SacAgent::ReconstructionTerm(const SharedEncoding& enc, const Batch& b, nn::Mat* d_latent) {
   DecoderActivations dec;
   const nn::Mat& z = enc.head.latent;
   decoder_.Forward(z, &dec);
   const nn::Mat err = dec.reconstruction() - ReconstructionTarget(b.frames);
   const double n = b.size(), elems = static_cast<double>(err.size());
   const double lambda = options_.decoder_latent_lambda;
-  const double loss = err.cast<double>().squaredNorm() / elems + lambda * 0.5 * z.cast<double>().squaredNorm() / n;
-  nn::Mat d_z;
-  decoder_.Backward(z, dec, static_cast<Scalar>(2.0 / elems) * err, &d_z);
-  d_z += static_cast<Scalar>(lambda / n) * z;
-  nn::Mat d_features;
-  critic_.head().Backward(enc.conv.features(), enc.head, d_z, &d_features);
-  trunk_.Backward(b.frames, enc.conv, d_features);
+  decoder_.Backward(z, dec, static_cast<Scalar>(2.0 / elems) * err, d_latent);
+  *d_latent += static_cast<Scalar>(lambda / n) * z;
+  return err.cast<double>().squaredNorm() / elems + lambda * 0.5 * z.cast<double>().squaredNorm() / n;
+}
+
+double SacAgent::ReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& b) {
+  nn::ZeroGrad(encoder_adam_.parameters());
+  nn::ZeroGrad(decoder_adam_.parameters());
+  nn::Mat d_latent;
+  const double loss = ReconstructionTerm(enc, b, &d_latent);
+  BackwardEncoder(enc, b, d_latent);
   return loss;
+}
+
+void SacAgent::ActorAndTemperatureStep(const SharedEncoding& enc, const Batch& b, UpdateMetrics* m) {
+  if (updates_ % options_.actor_update_every != 0) return;
+  double log_pi_mean = 0;
+  m->actor_loss = ActorLossAndGrad(enc, b, DrawNoise(b.size()), &log_pi_mean, &last_zero_fraction_);
+  actor_adam_.Step();
+  m->alpha_loss = TemperatureLossAndGrad(log_pi_mean);
+  alpha_adam_.Step();
+  m->entropy = -log_pi_mean;
+  m->actor_updated = true;
+}
+
+void SacAgent::TargetStep() {
+  if (updates_ % options_.target_update_every != 0) return;
+  nn::SoftUpdate(critic_.QParameters(), target_critic_.QParameters(), options_.critic_tau);
+  nn::SoftUpdate(trunk_.Parameters(), target_trunk_.Parameters(), options_.encoder_tau);
+  nn::SoftUpdate(critic_.head().Parameters(), target_critic_.head().Parameters(), options_.encoder_tau);
 }
 
 UpdateMetrics SacAgent::Update(const Batch& b) {
@@ -181,28 +222,24 @@ UpdateMetrics SacAgent::Update(const Batch& b) {
   m.update = updates_;
   const nn::Mat target_q = TargetQ(b, DrawNoise(b.size()));
   m.target_q_mean = target_q.cast<double>().mean();
-  m.critic_loss = CriticLossAndGrad(b, target_q, &m.q_mean);
-  critic_adam_.Step();
-
   SharedEncoding enc;
-  Encode(b.frames, &enc);
-  if (updates_ % options_.actor_update_every == 0) {
-    double log_pi_mean = 0;
-    m.actor_loss = ActorLossAndGrad(enc, b, DrawNoise(b.size()), &log_pi_mean, &last_zero_fraction_);
-    actor_adam_.Step();
-    m.alpha_loss = TemperatureLossAndGrad(log_pi_mean);
-    alpha_adam_.Step();
-    m.entropy = -log_pi_mean;
-    m.actor_updated = true;
+  if (options_.fused_encoder_update) {
+    Encode(b.frames, &enc);
+    std::tie(m.critic_loss, m.reconstruction_loss) = CriticAndReconstructionLossAndGrad(enc, b, target_q, &m.q_mean);
+    critic_adam_.Step();
+    decoder_adam_.Step();
+    ActorAndTemperatureStep(enc, b, &m);
+    TargetStep();
+  } else {
+    m.critic_loss = CriticLossAndGrad(b, target_q, &m.q_mean);
+    critic_adam_.Step();
+    Encode(b.frames, &enc);
+    ActorAndTemperatureStep(enc, b, &m);
+    TargetStep();
+    m.reconstruction_loss = ReconstructionLossAndGrad(enc, b);
+    encoder_adam_.Step();
+    decoder_adam_.Step();
   }
-  if (updates_ % options_.target_update_every == 0) {
-    nn::SoftUpdate(critic_.QParameters(), target_critic_.QParameters(), options_.critic_tau);
-    nn::SoftUpdate(trunk_.Parameters(), target_trunk_.Parameters(), options_.encoder_tau);
-    nn::SoftUpdate(critic_.head().Parameters(), target_critic_.head().Parameters(), options_.encoder_tau);
-  }
-  m.reconstruction_loss = ReconstructionLossAndGrad(enc, b);
-  encoder_adam_.Step();
-  decoder_adam_.Step();
   m.alpha = alpha();
   m.cfs_zero_fraction = last_zero_fraction_;
   ++updates_;

@@ -12,6 +12,9 @@
 // Versus pytorch_sac_ae the order and every gradient are the same; the only change is that the
 // encoding of s after the critic step is computed once for the actor and RAE losses (the
 // weights do not change between them), saving one or two conv-trunk forwards per update.
+// With fused_encoder_update, s is encoded once before the critic step and that encoding serves
+// the critic, RAE and actor losses; the critic and RAE gradients of the encoder are summed into
+// one backward pass and one step of the critic's Adam.
 // The conv trunk is shared by the critic and the actor (tied weights) and is part of the policy
 // broadcast (PolicyParameters()).
 // Not thread-safe: the trainer thread owns the agent.
@@ -19,6 +22,7 @@
 
 #include <cstdint>
 #include <random>
+#include <utility>
 
 #include "common/nn/adam.h"
 #include "common/policy/actor.h"
@@ -44,6 +48,7 @@ struct SacOptions {
   float encoder_lr = 1e-3f, decoder_lr = 1e-3f;
   float decoder_latent_lambda = 1e-6f, decoder_weight_decay = 1e-7f;
   int reconstruction_bits = 5;
+  bool fused_encoder_update = false;  // see config.proto, sac.fused_encoder_update
 };
 
 SacOptions SacOptionsFromConfig(const config::Config& config);
@@ -77,12 +82,15 @@ class SacAgent {
   // agent's own generator, seeded at construction.
   UpdateMetrics Update(const Batch& batch);
 
-  // The pieces of Update(), public for the gradient checks. Each zeroes the gradients of the
-  // parameters it trains, then leaves dLoss/dparam in them; none steps an optimiser.
+  // The pieces of Update(), public for the gradient checks. Each *AndGrad zeroes the gradients
+  // of the parameters it trains, then leaves dLoss/dparam in them; none steps an optimiser.
   // target_q: r + gamma * not_done * V_targ(s'), with policy noise `noise` [B, 3].
   nn::Mat TargetQ(const Batch& batch, const nn::Mat& noise) const;
-  double CriticLossAndGrad(const Batch& batch, const nn::Mat& target_q, double* q_mean);
   void Encode(const nn::Mat& frames, SharedEncoding* enc) const;
+  double CriticLossAndGrad(const Batch& batch, const nn::Mat& target_q, double* q_mean);
+  // The fused form: critic loss + RAE loss from one encoding; returns both.
+  std::pair<double, double> CriticAndReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& batch,
+                                                               const nn::Mat& target_q, double* q_mean);
   // Returns the actor loss; *log_pi_mean gets mean log pi (for the temperature loss).
   double ActorLossAndGrad(const SharedEncoding& enc, const Batch& batch, const nn::Mat& noise,
                           double* log_pi_mean, policy::MaskZeroFractions* zero_fraction);
@@ -105,6 +113,14 @@ class SacAgent {
 
  private:
   nn::Mat DrawNoise(int rows);
+  // Loss terms: gradients into their own heads (Q networks, decoder) and dL/dz out; the
+  // encoder is back-propagated separately (BackwardEncoder) so that terms can share it.
+  double CriticTerm(const SharedEncoding& enc, const Batch& batch, const nn::Mat& target_q, double* q_mean,
+                    nn::Mat* d_latent);
+  double ReconstructionTerm(const SharedEncoding& enc, const Batch& batch, nn::Mat* d_latent);
+  void BackwardEncoder(const SharedEncoding& enc, const Batch& batch, const nn::Mat& d_latent);
+  void ActorAndTemperatureStep(const SharedEncoding& enc, const Batch& batch, UpdateMetrics* m);
+  void TargetStep();
 
   policy::PolicySpec spec_;
   SacOptions options_;

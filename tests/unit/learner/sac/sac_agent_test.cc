@@ -59,7 +59,7 @@ void ExpectGradientsMatch(const nn::ParameterList& params, const std::function<d
   for (nn::Parameter* p : params) analytic.push_back(p->grad);
   for (std::size_t i = 0; i < params.size(); ++i) {
     ASSERT_GT(analytic[i].cwiseAbs().maxCoeff(), 0.0) << what << " " << params[i]->name << ": no gradient at all";
-    const auto r = nn::CheckDirectionalGradient(&params[i]->value, analytic[i], loss, 1e-4, &rng);
+    const auto r = nn::CheckDirectionalGradient(&params[i]->value, analytic[i], loss, 1e-6, &rng);
     EXPECT_LT(r.rel_error(), tolerance) << what << " " << params[i]->name << ": analytic " << r.analytic
                                         << ", numeric " << r.numeric;
   }
@@ -82,9 +82,9 @@ nn::ParameterList Concat(nn::ParameterList a, const nn::ParameterList& b) {
 }
 
 // Tolerance below: relative 1e-3 between the analytic and numeric directional derivatives,
-// step 1e-4 along a unit direction, in double precision (the _f64 build of the same sources).
-// Agreement is typically 1e-7; the margin covers a ReLU kink crossed by the step in a batch
-// with thousands of pre-activations. A wrong gradient is off by O(1).
+// step 1e-6 along a unit direction, in double precision (the _f64 build of the same sources).
+// Measured agreement: 1.4e-4 at worst; with a step of 1e-4 a ReLU kink among thousands of
+// pre-activations is sometimes crossed (0.5 % errors). A wrong gradient is off by O(1).
 TEST(SacAgentTest, CriticLossGradientsMatchFiniteDifferences) {
   const auto spec = SmallSpec();
   SacAgent agent(spec, SacOptions{}, 1);
@@ -144,6 +144,23 @@ TEST(SacAgentTest, ReconstructionLossGradientsMatchFiniteDifferences) {
   ExpectGradientsMatch(params, loss, 1e-3, "rae");
 }
 
+TEST(SacAgentTest, FusedCriticAndReconstructionGradientsMatchFiniteDifferences) {
+  const auto spec = SmallSpec();
+  SacAgent agent(spec, SacOptions{.decoder_latent_lambda = 0.1f, .fused_encoder_update = true}, 13);
+  Jitter(Concat(Concat(agent.trunk().Parameters(), agent.critic().Parameters()), agent.decoder().Parameters()), 24);
+  const Batch b = RandomBatch(spec, 3, 14);
+  const nn::Mat target = agent.TargetQ(b, Noise(3, 15));
+  const auto loss = [&] {
+    SharedEncoding enc;
+    agent.Encode(b.frames, &enc);
+    const auto [critic, rae] = agent.CriticAndReconstructionLossAndGrad(enc, b, target, nullptr);
+    return critic + rae;
+  };
+  loss();
+  const auto params = Concat(Concat(agent.trunk().Parameters(), agent.critic().Parameters()), agent.decoder().Parameters());
+  ExpectGradientsMatch(params, loss, 1e-3, "fused");
+}
+
 TEST(SacAgentTest, ReconstructionTargetQuantisesLikeSacAe) {
   auto spec = SmallSpec();
   SacAgent agent(spec, SacOptions{}, 10);
@@ -156,10 +173,13 @@ TEST(SacAgentTest, ReconstructionTargetQuantisesLikeSacAe) {
   EXPECT_FLOAT_EQ(t(0, 2), -0.5f);
 }
 
-TEST(SacAgentTest, UpdateIsDeterministicForASeedAndReportsMetrics) {
+class SacAgentUpdateTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SacAgentUpdateTest, UpdateIsDeterministicForASeedAndReportsMetrics) {
   const auto spec = SmallSpec();
   const Batch b = RandomBatch(spec, 8, 11);
-  SacAgent a(spec, SacOptions{}, 12), c(spec, SacOptions{}, 12);
+  const SacOptions options{.fused_encoder_update = GetParam()};
+  SacAgent a(spec, options, 12), c(spec, options, 12);
   UpdateMetrics ma, mc;
   for (int i = 0; i < 3; ++i) {
     ma = a.Update(b);
@@ -171,7 +191,10 @@ TEST(SacAgentTest, UpdateIsDeterministicForASeedAndReportsMetrics) {
   EXPECT_TRUE(ma.actor_updated);  // updates 0 and 2 are actor steps (actor_update_every 2)
   EXPECT_EQ(ma.cfs_zero_fraction.names.size(), 2u);  // latent and hidden1 by default
   EXPECT_TRUE(std::isfinite(ma.actor_loss) && std::isfinite(ma.alpha) && std::isfinite(ma.q_mean));
+  EXPECT_GT(ma.reconstruction_loss, 0.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentUpdateTest, ::testing::Bool());
 
 }  // namespace
 }  // namespace cfsnav::sac

@@ -1,0 +1,256 @@
+// cfsnav-bench-learner: the learner's update and the actors' inference, against single-thread
+// SGEMM measured in the same run and, with --torch-ref, against PyTorch running the same
+// networks and update (../shared/reference/sac_rae_torch.py) in the same invocation.
+//
+//   build/bin/cfsnav-bench-learner [--torch-ref] [--steps N] [--threads T] [--smoke]
+//
+// One benchmark iteration of an update case is two updates, one with and one without the actor
+// and target step (actor_update_every = target_update_every = 2), so time per iteration / 2 is
+// the amortised update, the figure sac_rae_torch.py reports as amortized_ms. FLOPs are counted
+// by the layers themselves (nn::FlopCounter), of what the update really computes.
+#include <Eigen/Core>
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <regex>
+#include <string>
+
+#include "common/policy/policy.h"
+#include "common/util/flags.h"
+#include "learner/sac/sac_agent.h"
+
+namespace {
+
+using namespace cfsnav;
+
+struct UpdateCase {
+  int image = 64;
+  int frames = 3;
+};
+
+policy::PolicySpec PaperSpec(const UpdateCase& c, bool smoke) {
+  policy::PolicySpec s;
+  s.frames = c.frames;
+  s.height = s.width = c.image;
+  // Like for like with the reference: CFS (MLP width 64) on the actor input and first hidden layer.
+  s.cfs.on_visual_latent = false;
+  s.cfs.on_actor_input = true;
+  s.cfs.on_hidden1 = true;
+  if (smoke) {
+    s.hidden_dim = 32;
+    s.num_filters = 4;
+  }
+  return s;
+}
+
+sac::Batch RandomBatch(const policy::PolicySpec& s, int n) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f), a(-1.0f, 1.0f);
+  const auto fill = [&](int r, int c, auto& dist) {
+    nn::Mat m(r, c);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = std::round(dist(rng) * 255.0f) / 255.0f;
+    return m;
+  };
+  sac::Batch b;
+  const int pixels = s.frames * s.height * s.width;
+  b.frames = fill(n, pixels, u);
+  b.next_frames = fill(n, pixels, u);
+  b.vec = fill(n, policy::kVectorObsDim, a);
+  b.next_vec = fill(n, policy::kVectorObsDim, a);
+  b.action = fill(n, policy::kActionDim, a);
+  b.reward = fill(n, 1, a);
+  b.not_done = nn::Mat::Ones(n, 1);
+  return b;
+}
+
+void BM_Sgemm(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const nn::Mat a = nn::Mat::Random(n, n), b = nn::Mat::Random(n, n);
+  nn::Mat c(n, n);
+  for (auto _ : state) {
+    c.noalias() = a * b;
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * n * n * n * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Update(benchmark::State& state, UpdateCase c, bool smoke, bool fused) {
+  const auto spec = PaperSpec(c, smoke);
+  sac::SacAgent agent(spec, sac::SacOptions{.fused_encoder_update = fused}, 1);
+  const sac::Batch batch = RandomBatch(spec, smoke ? 16 : 128);
+  for (int i = 0; i < 2; ++i) agent.Update(batch);  // warm-up: buffers, page faults
+  const uint64_t flops0 = nn::FlopCounter::Total();
+  for (auto _ : state) {
+    agent.Update(batch);
+    agent.Update(batch);
+  }
+  const double flops_per_update = static_cast<double>(nn::FlopCounter::Total() - flops0) / (2.0 * state.iterations());
+  state.counters["GFLOP/update"] = flops_per_update * 1e-9;
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * flops_per_update * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Inference(benchmark::State& state, UpdateCase c, bool smoke) {
+  const auto spec = PaperSpec(c, smoke);
+  policy::Policy policy(spec);
+  policy.Init(1);
+  const int uavs = static_cast<int>(state.range(0));
+  const sac::Batch batch = RandomBatch(spec, uavs);
+  std::mt19937_64 rng(2);
+  nn::Mat actions;
+  for (auto _ : state) {
+    policy.Act(batch.frames, batch.vec, false, &rng, &actions);
+    benchmark::DoNotOptimize(actions.data());
+  }
+}
+
+// Keeps every run's figures for the summary.
+class CapturingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) {
+      Result& out = results[r.benchmark_name()];
+      out.ms = r.GetAdjustedRealTime();  // in the benchmark's unit (ms)
+      for (const auto& [k, v] : r.counters) out.counters[k] = v.value;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  struct Result {
+    double ms = 0;
+    std::map<std::string, double> counters;
+  };
+  // The run whose name starts with `prefix` (names carry suffixes such as "/real_time").
+  const Result& Find(const std::string& prefix) const {
+    for (const auto& [name, r] : results) {
+      if (name.rfind(prefix, 0) == 0) return r;
+    }
+    std::fprintf(stderr, "no benchmark result for %s\n", prefix.c_str());
+    std::exit(1);
+  }
+  std::map<std::string, Result> results;
+};
+
+struct TorchFigures {
+  double update_ms = -1;
+  std::map<int, double> inference_ms;
+};
+
+// Runs the reference for one configuration and reads its RESULT line.
+TorchFigures RunTorch(const std::string& script, const UpdateCase& c, int steps, const std::string& env) {
+  TorchFigures f;
+  const std::string cmd = env + " /usr/bin/python3 " + script + " --imgs " + std::to_string(c.image) + " --stacks " +
+                          std::to_string(c.frames) + " --threads 1 --steps " + std::to_string(steps) +
+                          " --infer-batches 8 14 2>&1";
+  std::fprintf(stderr, "running: %s\n", cmd.c_str());
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return f;
+  std::array<char, 8192> line{};
+  static const std::regex kAmort(R"(ALL: full=.*? amort=([0-9.]+))");
+  static const std::regex kInfer(R"(B(\d+)=([0-9.]+)\()");
+  while (std::fgets(line.data(), line.size(), pipe) != nullptr) {
+    const std::string text = line.data();
+    if (text.rfind("RESULT", 0) != 0) continue;
+    std::smatch m;
+    if (std::regex_search(text, m, kAmort)) f.update_ms = std::stod(m[1]);
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), kInfer); it != std::sregex_iterator(); ++it) {
+      f.inference_ms[std::stoi((*it)[1])] = std::stod((*it)[2]);
+    }
+  }
+  const int status = ::pclose(pipe);
+  if (status != 0 || f.update_ms < 0) std::fprintf(stderr, "reference run failed (status %d)\n", status);
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  FlagParser flags("cfsnav-bench-learner", "SAC+RAE+CFS update and inference vs SGEMM and PyTorch.");
+  bool torch_ref = false, smoke = false;
+  int64_t steps = 10, threads = 1;
+  std::string script = "../shared/reference/sac_rae_torch.py";
+  flags.AddBool("torch-ref", &torch_ref, "also run the PyTorch reference and print ratios");
+  flags.AddString("reference", &script, "path of sac_rae_torch.py");
+  flags.AddInt("steps", &steps, "timed updates per configuration (even; default 10)");
+  flags.AddInt("threads", &threads, "Eigen threads (default 1)");
+  flags.AddBool("smoke", &smoke, "tiny networks, for a quick check that the benchmark runs");
+  // --benchmark_* flags go to Google Benchmark, the rest are ours.
+  std::vector<std::string> ours;
+  std::vector<char*> theirs = {argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]).rfind("--benchmark_", 0) == 0) {
+      theirs.push_back(argv[i]);
+    } else {
+      ours.emplace_back(argv[i]);
+    }
+  }
+  if (Status s = flags.Parse(ours); !s.ok() || flags.help_requested()) {
+    std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
+    return s.ok() ? 0 : 2;
+  }
+  if (torch_ref && !std::filesystem::exists(script)) {
+    std::cerr << "--reference = \"" << script << "\": no such file\n";
+    return 2;
+  }
+  Eigen::setNbThreads(static_cast<int>(threads));
+  const std::vector<UpdateCase> cases = {{64, 3}, {84, 4}};
+  const int iterations = std::max<int64_t>(1, steps / 2);
+
+  benchmark::RegisterBenchmark("sgemm_1024", BM_Sgemm)->Arg(smoke ? 128 : 1024)->Repetitions(3)->ReportAggregatesOnly(false);
+  for (const auto& c : cases) {
+    const std::string tag = std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
+    for (const bool fused : {false, true}) {
+      benchmark::RegisterBenchmark(((fused ? "update_fused_" : "update_") + tag).c_str(), BM_Update, c, smoke, fused)
+          ->Iterations(iterations)->Unit(benchmark::kMillisecond)->UseRealTime();
+    }
+    benchmark::RegisterBenchmark(("inference_" + tag).c_str(), BM_Inference, c, smoke)
+        ->Arg(8)->Arg(14)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(smoke ? 0.01 : 0.5);
+  }
+  int bench_argc = static_cast<int>(theirs.size());
+  benchmark::Initialize(&bench_argc, theirs.data());
+  CapturingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+
+  if (reporter.results.size() < 3 + 4 * cases.size()) return 0;  // filtered: no summary
+  double sgemm = 0;
+  for (const auto& [name, r] : reporter.results) {
+    if (name.rfind("sgemm", 0) == 0) sgemm = std::max(sgemm, r.counters.at("GFLOP/s"));
+  }
+  std::printf("\n== summary (Eigen threads %d; best single-thread SGEMM this run: %.1f GFLOP/s)\n",
+              static_cast<int>(threads), sgemm);
+  for (const auto& c : cases) {
+    const std::string tag = std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
+    double update_ms[2] = {0, 0};
+    for (const bool fused : {false, true}) {
+      const auto& u = reporter.Find((fused ? "update_fused_" : "update_") + tag + "/");
+      update_ms[fused] = u.ms / 2.0;
+      std::printf("update %s (%s): %.1f ms (amortised), %.1f GFLOP/update, %.1f GFLOP/s = %.0f%% of SGEMM\n", tag.c_str(),
+                  fused ? "fused encoder update" : "exact SAC-AE", update_ms[fused], u.counters.at("GFLOP/update"),
+                  u.counters.at("GFLOP/s"), 100.0 * u.counters.at("GFLOP/s") / sgemm);
+    }
+    for (int uavs : {8, 14}) {
+      std::printf("  inference %d UAVs: %.2f ms\n", uavs, reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/").ms);
+    }
+    if (!torch_ref) continue;
+    const std::pair<const char*, const char*> envs[] = {
+        {"as installed", ""},
+        {"malloc tuned", "MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776"}};
+    for (const auto& [label, env] : envs) {
+      const TorchFigures t = RunTorch(script, c, std::max<int64_t>(4, steps), env);
+      if (t.update_ms < 0) continue;
+      std::printf("  PyTorch (%s): update %.1f ms -> ours / PyTorch = %.2f exact, %.2f fused", label, t.update_ms,
+                  update_ms[0] / t.update_ms, update_ms[1] / t.update_ms);
+      for (const auto& [uavs, ms] : t.inference_ms) {
+        const double ours = reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/").ms;
+        std::printf("; inference %d UAVs %.2f ms -> %.2f", uavs, ms, ours / ms);
+      }
+      std::printf("\n");
+    }
+  }
+  std::printf("(exact: the encoding of s after the critic step is computed once for the actor and RAE losses,\n"
+              " the reference computes it for each: same results, less work. fused: sac.fused_encoder_update,\n"
+              " one encoder pass for the critic and RAE losses and one Adam step on their summed gradient)\n");
+  return 0;
+}
