@@ -3,7 +3,8 @@ add_library(cfsnav_util STATIC
   util/status.cc
   util/crc32.cc
   util/logging.cc
-  util/flags.cc)
+  util/flags.cc
+  util/memory.cc)
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 

@@ -10,6 +10,7 @@
 #include "common/config/config_text.h"
 #include "common/config/config_validate.h"
 #include "common/util/logging.h"
+#include "common/util/memory.h"
 
 namespace cfsnav {
 
@@ -41,6 +42,7 @@ int ExitCodeFor(const Status& status) {
 }
 
 int RunMain(const MainSpec& spec, int argc, const char* const* argv) {
+  KeepFreedMemory();
   if (Status s = spec.parser->Parse(argc, argv); !s.ok()) {
     std::cerr << s.message() << "\n";
     return kExitBadInput;

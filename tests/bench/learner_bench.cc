@@ -21,6 +21,7 @@
 
 #include "common/policy/policy.h"
 #include "common/util/flags.h"
+#include "common/util/memory.h"
 #include "learner/sac/sac_agent.h"
 
 namespace {
@@ -167,6 +168,7 @@ TorchFigures RunTorch(const std::string& script, const UpdateCase& c, int steps,
 }  // namespace
 
 int main(int argc, char** argv) {
+  KeepFreedMemory();  // as every cfsnav process does (common/util/memory.h)
   FlagParser flags("cfsnav-bench-learner", "SAC+RAE+CFS update and inference vs SGEMM and PyTorch.");
   bool torch_ref = false, smoke = false;
   int64_t steps = 10, threads = 1;
