@@ -34,5 +34,9 @@ cfsnav_add_test(NAME sac_test LABEL unit
   SOURCES unit/learner/sac/sac_agent_test.cc
   LIBS cfsnav_sac_f64)
 
+cfsnav_add_test(NAME sac_learning_test LABEL unit
+  SOURCES unit/learner/sac/sac_agent_learning_test.cc
+  LIBS cfsnav_sac)
+
 cfsnav_add_bench(NAME cfsnav-bench-learner SOURCES bench/learner_bench.cc
   LIBS cfsnav_sac benchmark::benchmark ARGS --smoke --steps 2)

@@ -34,6 +34,11 @@ struct ImageShape {
   bool operator==(const ImageShape&) const = default;
 };
 
+// Threads Eigen's GEMMs may use (process-wide). With OpenMP, Eigen otherwise takes every
+// core; cfsnav's default is 1 (sac.num_threads, actor.num_threads): a second vCPU here is often
+// not really free, and GEMM on two contended threads collapses to ~10 GFLOP/s.
+inline void SetThreads(int n) { Eigen::setNbThreads(n); }
+
 // Floating-point operations of what the layers computed (a multiply-add counts 2), summed over
 // all threads, for the benchmarks' GFLOP/s. Relaxed atomics: one add per layer call.
 class FlopCounter {

@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
     std::cerr << "--reference = \"" << script << "\": no such file\n";
     return 2;
   }
-  Eigen::setNbThreads(static_cast<int>(threads));
+  nn::SetThreads(static_cast<int>(threads));
   const std::vector<UpdateCase> cases = {{64, 3}, {84, 4}};
   const int iterations = std::max<int64_t>(1, steps / 2);
 
