@@ -40,3 +40,6 @@ cfsnav_add_test(NAME sac_learning_test LABEL unit
 
 cfsnav_add_bench(NAME cfsnav-bench-learner SOURCES bench/learner_bench.cc
   LIBS cfsnav_sac benchmark::benchmark ARGS --smoke --steps 2)
+
+cfsnav_add_bench(NAME cfsnav-causal-check SOURCES bench/causal_check.cc
+  LIBS cfsnav_sac ARGS --seeds 1 --updates 50)

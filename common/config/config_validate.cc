@@ -137,6 +137,12 @@ Status CheckNetwork(const config::Config& c) {
     return InvalidArgument("network.cfs.enabled = true: at least one of on_visual_latent, "
                            "on_actor_input, on_hidden1, on_hidden2 must be true");
   }
+  // The decoder's last transposed conv restores both sides with one output padding.
+  if (c.camera().width() % 2 != c.camera().height() % 2) {
+    return InvalidArgument("camera.width = " + std::to_string(c.camera().width()) +
+                           ": must have the parity of camera.height (" + std::to_string(c.camera().height()) +
+                           ") for the RAE decoder");
+  }
   for (const auto& [name, size] : {std::pair<const char*, int>{"camera.width", c.camera().width()},
                                    {"camera.height", c.camera().height()}}) {
     if (EncoderOutputSize(size, net.num_conv_layers()) < 1) {

@@ -60,6 +60,9 @@ TEST(ConfigValidateTest, CrossFieldRules) {
             "replay.min_size_to_sample = 1000: must be <= replay.capacity (500)");
   EXPECT_EQ(ErrorWith({"camera.depth_bits=12"}), "camera.depth_bits = 12: must be 8 or 16");
   EXPECT_EQ(ErrorWith({"camera.width=16"}), "OK");
+  EXPECT_EQ(ErrorWith({"camera.width=85"}),
+            "camera.width = 85: must have the parity of camera.height (84) for the RAE decoder");
+  EXPECT_EQ(ErrorWith({"camera.width=85", "camera.height=63"}), "OK");
   EXPECT_EQ(ErrorWith({"camera.width=16", "network.num_conv_layers=5"}),
             "camera.width = 16: too small for network.num_conv_layers = 5");
   EXPECT_EQ(ErrorWith({"network.cfs.on_visual_latent=false", "network.cfs.on_hidden1=false"}),
