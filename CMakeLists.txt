@@ -33,6 +33,7 @@ include(cmake/CfsnavTargets.cmake)
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(learner)
+add_subdirectory(actor)
 
 if(CFSNAV_BUILD_TESTS)
   enable_testing()

@@ -43,3 +43,11 @@ cfsnav_add_bench(NAME cfsnav-bench-learner SOURCES bench/learner_bench.cc
 
 cfsnav_add_bench(NAME cfsnav-causal-check SOURCES bench/causal_check.cc
   LIBS cfsnav_sac ARGS --seeds 1 --updates 50)
+
+cfsnav_add_test(NAME sim_test LABEL unit
+  SOURCES unit/actor/sim/uav_dynamics_test.cc unit/actor/sim/bullet_world_test.cc
+          unit/actor/sim/reward_test.cc unit/actor/sim/episode_metrics_test.cc
+          unit/actor/sim/initialisation_test.cc unit/actor/sim/obstacles_test.cc
+          unit/actor/sim/scene_test.cc unit/actor/sim/ray_cast_cameras_test.cc
+          unit/actor/sim/swarm_env_test.cc
+  LIBS cfsnav_sim)
