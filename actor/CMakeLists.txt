@@ -25,3 +25,11 @@ add_library(cfsnav_sim STATIC
   sim/swarm_env.cc)
 target_include_directories(cfsnav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(cfsnav_sim PUBLIC cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE ${BULLET_LIBRARIES})
+
+# The only target that includes EGL/GL.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+add_library(cfsnav_render STATIC
+  render/egl_context.cc
+  render/meshes.cc
+  render/depth_renderer.cc)
+target_link_libraries(cfsnav_render PUBLIC cfsnav_sim PRIVATE OpenGL::OpenGL OpenGL::EGL)

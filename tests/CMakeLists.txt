@@ -51,3 +51,7 @@ cfsnav_add_test(NAME sim_test LABEL unit
           unit/actor/sim/scene_test.cc unit/actor/sim/ray_cast_cameras_test.cc
           unit/actor/sim/swarm_env_test.cc
   LIBS cfsnav_sim)
+
+cfsnav_add_test(NAME render_test LABEL unit
+  SOURCES unit/actor/render/depth_renderer_test.cc
+  LIBS cfsnav_render)

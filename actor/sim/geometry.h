@@ -25,7 +25,8 @@ enum class PrimitiveRole { kSolid, kGround, kBoundary };
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::kBox;
   PrimitiveRole role = PrimitiveRole::kSolid;
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // centre of the bounding box
+  // Centre of the bounding box (for a prism: the centroid of its cross-section, mid-height).
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d size = Eigen::Vector3d::Ones();
   double yaw = 0;  // rotation about z, radians
 

@@ -1,0 +1,18 @@
+// Low-poly unit meshes of the primitive kinds (triangle lists of positions), matching Bullet's
+// shapes of the same kind when scaled by a primitive's size and placed at its centre: box
+// [-0.5, 0.5]^3; sphere of diameter 1; cylinder and cone of diameter 1 and height 1 centred
+// (cone apex at +0.5); triangular prism of side 1 and height 1. Curved ones are inscribed
+// polygons fine enough to agree with Bullet's exact shapes well within 1 % of a 20 m range.
+// Pure functions; thread-safe.
+#pragma once
+
+#include <vector>
+
+#include "actor/sim/geometry.h"
+
+namespace cfsnav::render {
+
+// x, y, z per vertex, three vertices per triangle.
+std::vector<float> UnitMesh(sim::PrimitiveKind kind);
+
+}  // namespace cfsnav::render
