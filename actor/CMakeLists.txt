@@ -22,7 +22,8 @@ add_library(cfsnav_sim STATIC
   sim/ray_cast_cameras.cc
   sim/reward.cc
   sim/episode_metrics.cc
-  sim/swarm_env.cc)
+  sim/swarm_env.cc
+  sim/scenario.cc)
 target_include_directories(cfsnav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(cfsnav_sim PUBLIC cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE ${BULLET_LIBRARIES})
 
@@ -31,5 +32,20 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 add_library(cfsnav_render STATIC
   render/egl_context.cc
   render/meshes.cc
-  render/depth_renderer.cc)
+  render/depth_renderer.cc
+  render/cameras_for_config.cc)
 target_link_libraries(cfsnav_render PUBLIC cfsnav_sim PRIVATE OpenGL::OpenGL OpenGL::EGL)
+
+# Only the OpenCV modules used (Debian's per-module -dev packages); OpenCV's CMake config comes
+# with libopencv-dev, which would pull in every module, so the three are found directly.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(module core imgproc imgcodecs)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  list(APPEND OPENCV_LIBRARIES ${OPENCV_${module}_LIBRARY})
+endforeach()
+add_library(cfsnav_plot STATIC plot/scene_plot.cc)
+target_include_directories(cfsnav_plot SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})
+target_link_libraries(cfsnav_plot PUBLIC cfsnav_sim ${OPENCV_LIBRARIES})
+
+add_executable(cfsnav-scene cfsnav_scene_main.cc)
+target_link_libraries(cfsnav-scene PRIVATE cfsnav_plot cfsnav_render cfsnav_config)

@@ -49,7 +49,7 @@ cfsnav_add_test(NAME sim_test LABEL unit
           unit/actor/sim/reward_test.cc unit/actor/sim/episode_metrics_test.cc
           unit/actor/sim/initialisation_test.cc unit/actor/sim/obstacles_test.cc
           unit/actor/sim/scene_test.cc unit/actor/sim/ray_cast_cameras_test.cc
-          unit/actor/sim/swarm_env_test.cc
+          unit/actor/sim/swarm_env_test.cc unit/actor/sim/scenario_test.cc
   LIBS cfsnav_sim)
 
 cfsnav_add_test(NAME render_test LABEL unit

@@ -6,6 +6,7 @@
 #include <GL/glcorearb.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 namespace cfsnav::render {
@@ -47,6 +48,9 @@ std::string EglErrorText(const char* call) {
 }
 
 Expected<std::unique_ptr<EglContext>> EglContext::Create() {
+  // llvmpipe otherwise starts a rendering thread per core; the actor is one thread by design
+  // (PLATFORM.md: LP_NUM_THREADS=0 keeps it on one core). An explicit setting wins.
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   std::unique_ptr<EglContext> ctx(new EglContext());
   std::string platform = "surfaceless";
   EGLDisplay display = TryPlatform(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY);

@@ -1,6 +1,7 @@
 // A headless OpenGL 3.3+ core context through EGL, with no display server: Mesa's surfaceless
 // platform first (llvmpipe here, a Mesa GPU driver where there is one), then the device
 // platform (e.g. NVIDIA's EGL). The only place, with depth_renderer, that includes EGL/GL.
+// Sets LP_NUM_THREADS=0 (llvmpipe on the calling thread) unless the environment already sets it.
 // Owns the display connection and the context (RAII). Current on the creating thread only:
 // one context per thread, as GL requires.
 #pragma once
