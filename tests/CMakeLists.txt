@@ -50,8 +50,12 @@ cfsnav_add_test(NAME sim_test LABEL unit
           unit/actor/sim/initialisation_test.cc unit/actor/sim/obstacles_test.cc
           unit/actor/sim/scene_test.cc unit/actor/sim/ray_cast_cameras_test.cc
           unit/actor/sim/swarm_env_test.cc unit/actor/sim/scenario_test.cc
+          unit/actor/sim/camera_model_test.cc
   LIBS cfsnav_sim)
 
 cfsnav_add_test(NAME render_test LABEL unit
   SOURCES unit/actor/render/depth_renderer_test.cc
   LIBS cfsnav_render)
+
+cfsnav_add_bench(NAME cfsnav-bench-env SOURCES bench/env_bench.cc
+  LIBS cfsnav_render benchmark::benchmark ARGS --smoke)

@@ -54,6 +54,10 @@ Expected<GLuint> Compile(GLenum type, const char* source) {
   return shader;
 }
 
+int MeshIndex(const sim::Primitive& p) {
+  return static_cast<int>(p.kind) + 5 * static_cast<int>(DetailFor(p));
+}
+
 Eigen::Matrix4f ModelMatrix(const sim::Primitive& p) {
   Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
   const float c = static_cast<float>(std::cos(p.yaw)), s = static_cast<float>(std::sin(p.yaw));
@@ -120,11 +124,11 @@ Status EglDepthCameras::Init() {
   view_loc_ = glGetUniformLocation(program_, "view");
   projection_loc_ = glGetUniformLocation(program_, "projection");
 
-  glGenVertexArrays(kKinds, vao_.data());
-  glGenBuffers(kKinds, mesh_vbo_.data());
-  glGenBuffers(kKinds, instance_vbo_.data());
-  for (int k = 0; k < kKinds; ++k) {
-    const std::vector<float> mesh = UnitMesh(static_cast<sim::PrimitiveKind>(k));
+  glGenVertexArrays(kMeshes, vao_.data());
+  glGenBuffers(kMeshes, mesh_vbo_.data());
+  glGenBuffers(kMeshes, instance_vbo_.data());
+  for (int k = 0; k < kMeshes; ++k) {
+    const std::vector<float> mesh = UnitMesh(static_cast<sim::PrimitiveKind>(k % kKinds), static_cast<Detail>(k / kKinds));
     mesh_vertices_[k] = static_cast<int>(mesh.size() / 3);
     glBindVertexArray(vao_[k]);
     glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_[k]);
@@ -167,9 +171,9 @@ EglDepthCameras::~EglDepthCameras() {
   glDeleteFramebuffers(1, &fbo_);
   glDeleteRenderbuffers(1, &depth_rb_);
   glDeleteTextures(1, &color_);
-  glDeleteBuffers(kKinds, instance_vbo_.data());
-  glDeleteBuffers(kKinds, mesh_vbo_.data());
-  glDeleteVertexArrays(kKinds, vao_.data());
+  glDeleteBuffers(kMeshes, instance_vbo_.data());
+  glDeleteBuffers(kMeshes, mesh_vbo_.data());
+  glDeleteVertexArrays(kMeshes, vao_.data());
   glDeleteProgram(program_);
 }
 
@@ -177,7 +181,7 @@ Status EglDepthCameras::SetStatics(const sim::Geometry& statics) {
   for (auto& list : statics_) list.clear();
   for (const sim::Primitive& p : statics) {
     if (p.role == sim::PrimitiveRole::kBoundary) continue;  // invisible
-    statics_[static_cast<int>(p.kind)].push_back(
+    statics_[MeshIndex(p)].push_back(
         {ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
   }
   return Status::Ok();
@@ -213,14 +217,14 @@ Status EglDepthCameras::Render(const sim::SwarmView& view, std::span<float> out)
   glUniformMatrix4fv(projection_loc_, 1, GL_FALSE, projection.data());
   const sim::Primitive uav_sphere{sim::PrimitiveKind::kSphere, sim::PrimitiveRole::kSolid, Eigen::Vector3d::Zero(),
                                   Eigen::Vector3d::Constant(2.0 * view.uav_radius), 0};
-  const int sphere = static_cast<int>(sim::PrimitiveKind::kSphere);
+  const int sphere = MeshIndex(uav_sphere);
   triangles_drawn_ = 0;
   for (int i = 0; i < n; ++i) {
     const sim::CameraPose& cam = view.cameras[i];
     const Eigen::Matrix4f v = ViewMatrix(cam.position, cam.yaw);
     glViewport(i * model_.width, 0, model_.width, model_.height);
     glUniformMatrix4fv(view_loc_, 1, GL_FALSE, v.data());
-    for (int k = 0; k < kKinds; ++k) {
+    for (int k = 0; k < kMeshes; ++k) {
       auto& visible = visible_[k];
       visible.clear();
       for (const Instance& inst : statics_[k]) {

@@ -32,7 +32,9 @@ class EglDepthCameras : public sim::DepthCameras {
   long triangles_drawn() const { return triangles_drawn_; }
 
  private:
+  // One mesh per primitive kind and level of detail (meshes.h).
   static constexpr int kKinds = 5;
+  static constexpr int kMeshes = 2 * kKinds;
   struct Instance {
     Eigen::Matrix4f model;
     Eigen::Vector3f centre;
@@ -47,10 +49,10 @@ class EglDepthCameras : public sim::DepthCameras {
   std::unique_ptr<EglContext> context_;
   unsigned program_ = 0, fbo_ = 0, color_ = 0, depth_rb_ = 0;
   int view_loc_ = -1, projection_loc_ = -1;
-  std::array<unsigned, kKinds> vao_{}, mesh_vbo_{}, instance_vbo_{};
-  std::array<int, kKinds> mesh_vertices_{};
-  std::array<std::vector<Instance>, kKinds> statics_;
-  std::array<std::vector<Eigen::Matrix4f>, kKinds> visible_;  // per camera, re-used
+  std::array<unsigned, kMeshes> vao_{}, mesh_vbo_{}, instance_vbo_{};
+  std::array<int, kMeshes> mesh_vertices_{};
+  std::array<std::vector<Instance>, kMeshes> statics_;
+  std::array<std::vector<Eigen::Matrix4f>, kMeshes> visible_;  // per camera, re-used
   std::vector<float> readback_;
   long triangles_drawn_ = 0;
 };

@@ -6,8 +6,8 @@
 namespace cfsnav::render {
 namespace {
 
-constexpr int kSegments = 24;  // around curved shapes
-constexpr int kRings = 12;     // sphere latitude bands
+int Segments(Detail d) { return d == Detail::kFine ? 24 : 12; }  // around curved shapes
+int Rings(Detail d) { return d == Detail::kFine ? 12 : 8; }        // sphere latitude bands
 
 void Triangle(std::vector<float>* v, const float* a, const float* b, const float* c) {
   v->insert(v->end(), a, a + 3);
@@ -37,23 +37,24 @@ std::vector<float> Extrusion(int sides, double r, double a0, bool apex) {
   return v;
 }
 
-std::vector<float> Sphere() {
+std::vector<float> Sphere(Detail detail) {
   std::vector<float> v;
-  const auto point = [](int ring, int seg, float* out) {
-    const double theta = std::numbers::pi * ring / kRings, phi = 2 * std::numbers::pi * seg / kSegments;
+  const int rings = Rings(detail), segments = Segments(detail);
+  const auto point = [&](int ring, int seg, float* out) {
+    const double theta = std::numbers::pi * ring / rings, phi = 2 * std::numbers::pi * seg / segments;
     out[0] = static_cast<float>(0.5 * std::sin(theta) * std::cos(phi));
     out[1] = static_cast<float>(0.5 * std::sin(theta) * std::sin(phi));
     out[2] = static_cast<float>(0.5 * std::cos(theta));
   };
-  for (int r = 0; r < kRings; ++r) {
-    for (int s = 0; s < kSegments; ++s) {
+  for (int r = 0; r < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
       float a[3], b[3], c[3], d[3];
       point(r, s, a);
       point(r + 1, s, b);
       point(r + 1, s + 1, c);
       point(r, s + 1, d);
       if (r > 0) Triangle(&v, a, b, d);
-      if (r + 1 < kRings) Triangle(&v, b, c, d);
+      if (r + 1 < rings) Triangle(&v, b, c, d);
     }
   }
   return v;
@@ -81,12 +82,16 @@ std::vector<float> Box() {
 
 }  // namespace
 
-std::vector<float> UnitMesh(sim::PrimitiveKind kind) {
+Detail DetailFor(const sim::Primitive& p) {
+  return p.FootprintRadius() <= kCoarseMaxRadius ? Detail::kCoarse : Detail::kFine;
+}
+
+std::vector<float> UnitMesh(sim::PrimitiveKind kind, Detail detail) {
   switch (kind) {
     case sim::PrimitiveKind::kBox: return Box();
-    case sim::PrimitiveKind::kSphere: return Sphere();
-    case sim::PrimitiveKind::kCylinder: return Extrusion(kSegments, 0.5, 0, false);
-    case sim::PrimitiveKind::kCone: return Extrusion(kSegments, 0.5, 0, true);
+    case sim::PrimitiveKind::kSphere: return Sphere(detail);
+    case sim::PrimitiveKind::kCylinder: return Extrusion(Segments(detail), 0.5, 0, false);
+    case sim::PrimitiveKind::kCone: return Extrusion(Segments(detail), 0.5, 0, true);
     case sim::PrimitiveKind::kTriangularPrism: return Extrusion(3, 1.0 / std::sqrt(3.0), std::numbers::pi / 2, false);
   }
   return Box();

@@ -12,7 +12,14 @@
 
 namespace cfsnav::render {
 
+// Levels of detail of curved shapes: kFine (24 segments) for large ones, kCoarse (12) for those
+// whose footprint radius is at most kCoarseMaxRadius, where a 12-sided polygon stays within
+// 0.034 r (5 cm) of the true surface. Boxes and prisms are exact at both levels.
+enum class Detail { kFine = 0, kCoarse = 1 };
+inline constexpr double kCoarseMaxRadius = 1.5;
+Detail DetailFor(const sim::Primitive& p);
+
 // x, y, z per vertex, three vertices per triangle.
-std::vector<float> UnitMesh(sim::PrimitiveKind kind);
+std::vector<float> UnitMesh(sim::PrimitiveKind kind, Detail detail = Detail::kFine);
 
 }  // namespace cfsnav::render

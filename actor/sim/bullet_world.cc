@@ -71,6 +71,9 @@ BulletWorld::BulletWorld(const Geometry& statics, int num_uavs, double uav_radiu
       uav_shape_(std::make_unique<btSphereShape>(static_cast<btScalar>(uav_radius))),
       uav_enabled_(num_uavs, true),
       uav_active_(num_uavs, true) {
+  // Statics never move and UAVs refresh their own boxes when moved (SetUavPosition): the
+  // collision pass need not recompute every box (~200 in the forest) at each sub-step.
+  world_->setForceUpdateAllAabbs(false);
   for (int i = 0; i < num_uavs; ++i) {
     auto o = std::make_unique<Object>();
     o->object.setCollisionShape(uav_shape_.get());
@@ -109,6 +112,7 @@ void BulletWorld::SetStatics(const Geometry& statics) {
     t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(p.yaw)));
     o->object.setWorldTransform(t);
     o->object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
+    o->object.setActivationState(ISLAND_SLEEPING);  // its box is computed once, when added
     const bool boundary = p.role == PrimitiveRole::kBoundary;
     o->object.setUserIndex(boundary ? kBoundaryTag : (p.role == PrimitiveRole::kGround ? kGroundTag : kSolidTag));
     o->group = boundary ? kBoundaryGroup : kSolidGroup;

@@ -103,6 +103,25 @@ INSTANTIATE_TEST_SUITE_P(AllScenes, DepthRendererTest,
                          ::testing::Values(config::EnvConfig::PLAYGROUND, config::EnvConfig::GRASSLAND,
                                            config::EnvConfig::SNOW_MOUNTAIN, config::EnvConfig::FOREST));
 
+TEST(DepthRendererTest, SameSeedSameImagesBitForBit) {
+  config::Config c = SceneConfig(config::EnvConfig::FOREST);
+  c.mutable_camera()->set_noise_stddev(0.05f);
+  std::vector<std::vector<float>> runs;
+  for (int run = 0; run < 2; ++run) {
+    const config::Config cfg = c;
+    auto env = sim::SwarmEnv::Create(cfg, 3, [](const sim::CameraModel& m) -> Expected<std::unique_ptr<sim::DepthCameras>> {
+      CFSNAV_ASSIGN_OR_RETURN(auto egl, EglDepthCameras::Create(m, 8));
+      return std::unique_ptr<sim::DepthCameras>(std::move(egl));
+    });
+    ASSERT_TRUE(env.ok()) << env.status().message();
+    ASSERT_TRUE((*env)->Reset(9).ok());
+    std::vector<float> actions(24, 0.3f);
+    for (int s = 0; s < 5; ++s) ASSERT_TRUE((*env)->Step(actions).ok());
+    runs.push_back((*env)->frames());
+  }
+  EXPECT_EQ(runs[0], runs[1]);
+}
+
 TEST(DepthRendererTest, RefusesMoreCamerasThanItWasBuiltFor) {
   sim::CameraModel model;
   model.width = model.height = 16;
@@ -116,9 +135,9 @@ TEST(DepthRendererTest, RefusesMoreCamerasThanItWasBuiltFor) {
 }
 
 TEST(MeshesTest, UnitMeshesAreTrianglesOfTheUnitShape) {
-  for (int k = 0; k < 5; ++k) {
-    const auto kind = static_cast<sim::PrimitiveKind>(k);
-    const auto mesh = UnitMesh(kind);
+  for (int k = 0; k < 10; ++k) {
+    const auto kind = static_cast<sim::PrimitiveKind>(k % 5);
+    const auto mesh = UnitMesh(kind, static_cast<Detail>(k / 5));
     ASSERT_EQ(mesh.size() % 9, 0u);
     // The prism's cross-section is centred on its centroid: its corners lie at 1 / sqrt(3).
     const float bound = kind == sim::PrimitiveKind::kTriangularPrism ? 0.5774f : 0.5f + 1e-6f;

@@ -1,0 +1,187 @@
+// cfsnav-bench-env: the simulator on one thread. UAV-steps/s (physics + depth cameras + reward)
+// for 8 and 14 UAVs at 64x64 and 84x84, in the playground and the forest with 4 obstacles, with
+// EGL rendering and with the Bullet ray-cast cameras (the baseline) in the same run; and the
+// cameras alone (frames/s). Prints the EGL / ray-cast ratios.
+//   build/bin/cfsnav-bench-env [--smoke] [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <random>
+
+#include "actor/render/cameras_for_config.h"
+#include "actor/sim/swarm_env.h"
+#include "common/util/flags.h"
+#include "common/util/memory.h"
+
+namespace {
+
+using namespace cfsnav;
+
+struct Case {
+  bool egl;
+  bool forest;
+  int uavs;
+  int size;
+  std::string Name(const char* what) const {
+    return std::string(what) + "/" + (egl ? "egl" : "raycast") + "/" + (forest ? "forest4" : "playground") + "/" +
+           std::to_string(uavs) + "uav/" + std::to_string(size) + "px";
+  }
+};
+
+config::Config ConfigFor(const Case& c) {
+  config::Config cfg;
+  cfg.mutable_env()->set_num_uavs(c.uavs);
+  cfg.mutable_env()->set_scene(c.forest ? config::EnvConfig::FOREST : config::EnvConfig::PLAYGROUND);
+  if (c.forest) {
+    auto* o = cfg.mutable_env()->add_obstacles();
+    o->set_shape(config::ObstacleSpec::CYLINDER);
+    o->set_count(4);
+  }
+  cfg.mutable_camera()->set_width(c.size);
+  cfg.mutable_camera()->set_height(c.size);
+  cfg.mutable_camera()->set_backend(c.egl ? config::CameraConfig::EGL : config::CameraConfig::RAYCAST);
+  return cfg;
+}
+
+void BM_Step(benchmark::State& state, Case c) {
+  const config::Config cfg = ConfigFor(c);
+  auto env = sim::SwarmEnv::Create(cfg, 1, render::CamerasForConfig(cfg));
+  if (!env.ok() || !(*env)->Reset(1).ok()) {
+    state.SkipWithError(env.ok() ? "reset failed" : env.status().message().c_str());
+    return;
+  }
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> actions(3 * static_cast<std::size_t>(c.uavs));
+  uint64_t episode = 1, uav_steps = 0;
+  for (auto _ : state) {
+    for (float& a : actions) a = u(rng);
+    auto out = (*env)->Step(actions);
+    if (!out.ok()) {
+      state.SkipWithError(out.status().message().c_str());
+      return;
+    }
+    for (char a : out->was_active) uav_steps += a;
+    if (out->episode_over && !(*env)->Reset(++episode).ok()) {
+      state.SkipWithError("reset failed");
+      return;
+    }
+  }
+  state.counters["UAV-steps/s"] = benchmark::Counter(static_cast<double>(uav_steps), benchmark::Counter::kIsRate);
+}
+
+void BM_Render(benchmark::State& state, Case c) {
+  const config::Config cfg = ConfigFor(c);
+  // The cameras of a freshly reset swarm, rendered again and again.
+  auto env = sim::SwarmEnv::Create(cfg, 1);
+  if (!env.ok() || !(*env)->Reset(1).ok()) {
+    state.SkipWithError("set-up failed");
+    return;
+  }
+  std::unique_ptr<sim::DepthCameras> egl;
+  std::unique_ptr<sim::BulletWorld> world;
+  sim::Geometry statics = (*env)->spec().background;
+  statics.insert(statics.end(), (*env)->obstacles().begin(), (*env)->obstacles().end());
+  if (c.egl) {
+    auto made = render::CamerasForConfig(cfg)((*env)->spec().camera);
+    if (!made.ok()) {
+      state.SkipWithError(made.status().message().c_str());
+      return;
+    }
+    egl = std::move(*made);
+    (void)egl->SetStatics(statics);
+  } else {
+    world = std::make_unique<sim::BulletWorld>(statics, c.uavs, cfg.uav().collision_radius());
+    for (int i = 0; i < c.uavs; ++i) world->SetUavPosition(i, (*env)->uavs()[i].position);
+    egl = std::make_unique<sim::RayCastCameras>(world.get(), (*env)->spec().camera);
+  }
+  std::vector<sim::CameraPose> poses;
+  std::vector<Eigen::Vector3d> positions;
+  for (int i = 0; i < c.uavs; ++i) {
+    poses.push_back({(*env)->uavs()[i].position, (*env)->uavs()[i].yaw, i});
+    positions.push_back((*env)->uavs()[i].position);
+  }
+  const std::vector<char> visible(c.uavs, 1);
+  std::vector<float> out(static_cast<std::size_t>(c.uavs) * c.size * c.size);
+  for (auto _ : state) {
+    if (!egl->Render({poses, positions, visible, cfg.uav().collision_radius()}, out).ok()) {
+      state.SkipWithError("render failed");
+      return;
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * c.uavs, benchmark::Counter::kIsRate);
+}
+
+class CapturingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) {
+      for (const auto& [k, v] : r.counters) rates[r.benchmark_name()] = v.value;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  double Rate(const std::string& prefix) const {
+    for (const auto& [name, v] : rates) {
+      if (name.rfind(prefix, 0) == 0) return v;
+    }
+    return 0;
+  }
+  std::map<std::string, double> rates;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  KeepFreedMemory();
+  FlagParser flags("cfsnav-bench-env", "Simulator UAV-steps/s and camera frames/s, EGL vs Bullet ray casting.");
+  bool smoke = false;
+  flags.AddBool("smoke", &smoke, "one small case, briefly, to check that it runs");
+  std::vector<std::string> ours;
+  std::vector<char*> theirs = {argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]).rfind("--benchmark_", 0) == 0) {
+      theirs.push_back(argv[i]);
+    } else {
+      ours.emplace_back(argv[i]);
+    }
+  }
+  if (Status s = flags.Parse(ours); !s.ok() || flags.help_requested()) {
+    std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
+    return s.ok() ? 0 : 2;
+  }
+  std::vector<Case> cases;
+  for (const bool forest : {false, true}) {
+    for (const int uavs : {8, 14}) {
+      for (const int size : {64, 84}) {
+        if (smoke && (uavs != 8 || size != 64 || !forest)) continue;
+        for (const bool egl : {true, false}) cases.push_back({egl, forest, uavs, size});
+      }
+    }
+  }
+  const double min_time = smoke ? 0.05 : 0.5;
+  for (const Case& c : cases) {
+    benchmark::RegisterBenchmark(c.Name("step").c_str(), BM_Step, c)->MinTime(min_time)->UseRealTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(c.Name("render").c_str(), BM_Render, c)->MinTime(min_time)->UseRealTime()->Unit(benchmark::kMillisecond);
+  }
+  int bench_argc = static_cast<int>(theirs.size());
+  benchmark::Initialize(&bench_argc, theirs.data());
+  CapturingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+
+  std::printf("\n== summary (one thread; LP_NUM_THREADS=0)\n");
+  std::printf("| scene | UAVs | px | UAV-steps/s EGL | ray cast | ratio | camera frames/s EGL | ray cast | ratio |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    if (!c.egl) continue;
+    Case rc = c;
+    rc.egl = false;
+    const double se = reporter.Rate(c.Name("step") + "/"), sr = reporter.Rate(rc.Name("step") + "/");
+    const double fe = reporter.Rate(c.Name("render") + "/"), fr = reporter.Rate(rc.Name("render") + "/");
+    if (se == 0 && fe == 0) continue;  // filtered out
+    std::printf("| %s | %d | %d | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", c.forest ? "forest, 4 obstacles" : "playground",
+                c.uavs, c.size, se, sr, sr > 0 ? se / sr : 0.0, fe, fr, fr > 0 ? fe / fr : 0.0);
+  }
+  return 0;
+}
