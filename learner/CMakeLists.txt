@@ -6,3 +6,7 @@ cfsnav_add_scalar_library(NAME cfsnav_sac
     sac/decoder.cc
     sac/sac_agent.cc
   LIBS cfsnav_policy)
+
+add_library(cfsnav_replay STATIC
+  replay/rate_limiter.cc)
+target_link_libraries(cfsnav_replay PUBLIC cfsnav_util)

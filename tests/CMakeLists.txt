@@ -59,3 +59,7 @@ cfsnav_add_test(NAME render_test LABEL unit
 
 cfsnav_add_bench(NAME cfsnav-bench-env SOURCES bench/env_bench.cc
   LIBS cfsnav_render benchmark::benchmark ARGS --smoke)
+
+cfsnav_add_test(NAME replay_test LABEL unit CONCURRENCY
+  SOURCES unit/learner/replay/rate_limiter_test.cc
+  LIBS cfsnav_replay)

@@ -1,0 +1,81 @@
+#include "learner/replay/rate_limiter.h"
+
+namespace cfsnav::replay {
+
+RateLimiter::RateLimiter(RateLimiterOptions o)
+    : options_(o),
+      min_diff_(o.samples_per_insert * static_cast<double>(o.min_size_to_sample) - o.error_buffer),
+      max_diff_(o.samples_per_insert * static_cast<double>(o.min_size_to_sample) + o.error_buffer) {}
+
+RateLimiter::~RateLimiter() { Close(); }
+
+bool RateLimiter::CanInsertLocked(int64_t items) const {
+  if (inserts_ + items <= options_.min_size_to_sample) return true;
+  const double diff = static_cast<double>(inserts_) * options_.samples_per_insert - static_cast<double>(samples_);
+  return diff + static_cast<double>(items) * options_.samples_per_insert <= max_diff_;
+}
+
+bool RateLimiter::CanSampleLocked(int64_t items) const {
+  if (inserts_ < options_.min_size_to_sample) return false;
+  const double diff = static_cast<double>(inserts_) * options_.samples_per_insert - static_cast<double>(samples_);
+  return diff - static_cast<double>(items) >= min_diff_;
+}
+
+bool RateLimiter::CanInsert(int64_t items) const {
+  std::lock_guard lock(mu_);
+  return CanInsertLocked(items);
+}
+
+bool RateLimiter::CanSample(int64_t items) const {
+  std::lock_guard lock(mu_);
+  return CanSampleLocked(items);
+}
+
+Status RateLimiter::AwaitAndInsert(int64_t items, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mu_);
+  if (!cv_.wait_for(lock, timeout, [&] { return closed_ || CanInsertLocked(items); })) {
+    return DeadlineExceeded("rate limiter: insert of " + std::to_string(items) + " waited " +
+                            std::to_string(timeout.count()) + " ms (the learner is behind)");
+  }
+  if (closed_) return Cancelled("rate limiter closed");
+  inserts_ += items;
+  cv_.notify_all();
+  return Status::Ok();
+}
+
+Status RateLimiter::AwaitAndSample(int64_t items, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mu_);
+  if (!cv_.wait_for(lock, timeout, [&] { return closed_ || CanSampleLocked(items); })) {
+    return DeadlineExceeded("rate limiter: sample of " + std::to_string(items) + " waited " +
+                            std::to_string(timeout.count()) + " ms (not enough new data)");
+  }
+  if (closed_) return Cancelled("rate limiter closed");
+  samples_ += items;
+  cv_.notify_all();
+  return Status::Ok();
+}
+
+void RateLimiter::Close() {
+  std::lock_guard lock(mu_);
+  closed_ = true;
+  cv_.notify_all();
+}
+
+int64_t RateLimiter::inserts() const {
+  std::lock_guard lock(mu_);
+  return inserts_;
+}
+
+int64_t RateLimiter::samples() const {
+  std::lock_guard lock(mu_);
+  return samples_;
+}
+
+void RateLimiter::Restore(int64_t inserts, int64_t samples) {
+  std::lock_guard lock(mu_);
+  inserts_ = inserts;
+  samples_ = samples;
+  cv_.notify_all();
+}
+
+}  // namespace cfsnav::replay

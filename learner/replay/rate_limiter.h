@@ -1,0 +1,63 @@
+// Samples-per-insert rate limiter with Reverb's semantics (reverb/cc/rate_limiter.h): it keeps
+// the ratio of sampled to inserted items near samples_per_insert whatever the number of
+// actors, by blocking inserts when the learner falls behind and samples when actors do.
+//
+//   diff = inserts * samples_per_insert - samples
+//   an insert may proceed when inserts < min_size_to_sample, or diff + spi <= max_diff
+//   a sample may proceed when inserts >= min_size_to_sample and diff - 1 >= min_diff
+//   with min_diff = spi * min_size - error_buffer, max_diff = spi * min_size + error_buffer
+//
+// Samples are counted per sampled item (a batch of 128 is 128 samples).
+// Thread-safe. Every wait has a timeout; Close() wakes all waiters, which then fail with
+// kCancelled. The destructor closes it.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+
+#include "common/util/status.h"
+
+namespace cfsnav::replay {
+
+struct RateLimiterOptions {
+  double samples_per_insert = 16;
+  int64_t min_size_to_sample = 1000;
+  double error_buffer = 4096;
+};
+
+class RateLimiter {
+ public:
+  explicit RateLimiter(RateLimiterOptions options);
+  ~RateLimiter();
+
+  // Waits up to `timeout` until `items` inserts may proceed, then counts them. kDeadlineExceeded
+  // on timeout, kCancelled once closed.
+  Status AwaitAndInsert(int64_t items, std::chrono::milliseconds timeout);
+  // Waits until `items` samples may proceed, then counts them.
+  Status AwaitAndSample(int64_t items, std::chrono::milliseconds timeout);
+  // Whether an insert / a sample of `items` could proceed now (no waiting, no counting).
+  bool CanInsert(int64_t items) const;
+  bool CanSample(int64_t items) const;
+
+  void Close();
+
+  int64_t inserts() const;
+  int64_t samples() const;
+  // Restores the counters (a learner resuming from a checkpoint).
+  void Restore(int64_t inserts, int64_t samples);
+
+ private:
+  bool CanInsertLocked(int64_t items) const;
+  bool CanSampleLocked(int64_t items) const;
+
+  const RateLimiterOptions options_;
+  const double min_diff_, max_diff_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  int64_t inserts_ = 0, samples_ = 0;
+  bool closed_ = false;
+};
+
+}  // namespace cfsnav::replay
