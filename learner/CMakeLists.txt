@@ -8,5 +8,6 @@ cfsnav_add_scalar_library(NAME cfsnav_sac
   LIBS cfsnav_policy)
 
 add_library(cfsnav_replay STATIC
-  replay/rate_limiter.cc)
-target_link_libraries(cfsnav_replay PUBLIC cfsnav_util)
+  replay/rate_limiter.cc
+  replay/replay_buffer.cc)
+target_link_libraries(cfsnav_replay PUBLIC cfsnav_util cfsnav_sac)

@@ -61,5 +61,5 @@ cfsnav_add_bench(NAME cfsnav-bench-env SOURCES bench/env_bench.cc
   LIBS cfsnav_render benchmark::benchmark ARGS --smoke)
 
 cfsnav_add_test(NAME replay_test LABEL unit CONCURRENCY
-  SOURCES unit/learner/replay/rate_limiter_test.cc
+  SOURCES unit/learner/replay/rate_limiter_test.cc unit/learner/replay/replay_buffer_test.cc
   LIBS cfsnav_replay)

@@ -1,0 +1,81 @@
+// The learner's replay buffer. Transitions arrive per stream (one stream per actor UAV) in
+// order; each depth frame is stored once, quantised as it came over the wire (8 or 16 bits),
+// and a transition keeps the ids of the k + 1 frames its observation and next observation
+// stack are made of (an episode's first frame repeated before it, as the actor stacks).
+//
+//   StartEpisode(stream, first frame, vector obs)
+//   Add(stream, action, reward, terminal, truncated, next frame, next vector obs) -> one
+//     transition; terminal or truncated ends the stream's episode
+//   Sample(n, rng) -> a sac::Batch: stacks rebuilt from frame ids, dequantised to [0, 1]
+//
+// Capacity: `capacity` transitions, oldest evicted first; frames live in a ring of
+// frame_capacity slots with a generation per slot, so a transition whose frames were
+// overwritten is never returned (sampling draws again). Uniform sampling; seeded by the
+// caller. Thread-safe (one mutex): the ingest thread adds, the trainer samples.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <random>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "common/util/status.h"
+#include "learner/sac/sac_agent.h"
+
+namespace cfsnav::replay {
+
+struct ReplayOptions {
+  int64_t capacity = 100000;     // transitions
+  int64_t frame_capacity = 0;    // frames; 0: capacity * 5 / 4 + 1024
+  int frame_stack = 4;
+  int height = 84, width = 84;
+  int depth_bits = 8;            // 8 or 16
+};
+
+class ReplayBuffer {
+ public:
+  explicit ReplayBuffer(ReplayOptions options);
+
+  // frame: height * width quantised values (uint8 for 8 bits, uint16 for 16); vec: 6 values.
+  Status StartEpisode(uint64_t stream, std::span<const uint16_t> frame, std::span<const float> vec);
+  Status Add(uint64_t stream, std::span<const float> action, float reward, bool terminal, bool truncated,
+             std::span<const uint16_t> next_frame, std::span<const float> next_vec);
+
+  // Fails with kFailedPrecondition when empty.
+  Expected<sac::Batch> Sample(int n, std::mt19937_64* rng) const;
+
+  int64_t size() const;
+  int64_t inserted() const;  // transitions ever added
+  // Bytes the buffer holds at capacity (for the start-up memory check).
+  static int64_t BytesAtCapacity(const ReplayOptions& options);
+
+ private:
+  struct Transition {
+    std::vector<uint64_t> frame_ids;  // k + 1 global frame ids
+    float vec[6], next_vec[6], action[3];
+    float reward;
+    bool terminal;
+  };
+  struct Stream {
+    std::vector<uint64_t> history;  // the last k frame ids
+    float vec[6];
+    bool in_episode = false;
+  };
+  uint64_t StoreFrame(std::span<const uint16_t> frame);  // returns the global id
+  bool Valid(const Transition& t) const;
+  void CopyStack(const Transition& t, int first, float* out) const;
+
+  ReplayOptions options_;
+  std::size_t pixels_;
+  mutable std::mutex mu_;
+  std::vector<uint16_t> frames_;             // frame_capacity * pixels
+  std::vector<uint64_t> slot_id_;            // global id held by each slot
+  uint64_t next_frame_id_ = 1;               // 0 marks an empty slot
+  std::vector<Transition> transitions_;      // ring of capacity
+  int64_t inserted_ = 0;
+  std::unordered_map<uint64_t, Stream> streams_;
+};
+
+}  // namespace cfsnav::replay
