@@ -7,13 +7,13 @@
 
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <random>
 
 #include "actor/render/cameras_for_config.h"
 #include "actor/sim/swarm_env.h"
 #include "common/util/flags.h"
 #include "common/util/memory.h"
+#include "tests/bench/bench_support.h"
 
 namespace {
 
@@ -115,23 +115,6 @@ void BM_Render(benchmark::State& state, Case c) {
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * c.uavs, benchmark::Counter::kIsRate);
 }
 
-class CapturingReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const auto& r : runs) {
-      for (const auto& [k, v] : r.counters) rates[r.benchmark_name()] = v.value;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  double Rate(const std::string& prefix) const {
-    for (const auto& [name, v] : rates) {
-      if (name.rfind(prefix, 0) == 0) return v;
-    }
-    return 0;
-  }
-  std::map<std::string, double> rates;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -139,16 +122,8 @@ int main(int argc, char** argv) {
   FlagParser flags("cfsnav-bench-env", "Simulator UAV-steps/s and camera frames/s, EGL vs Bullet ray casting.");
   bool smoke = false;
   flags.AddBool("smoke", &smoke, "one small case, briefly, to check that it runs");
-  std::vector<std::string> ours;
-  std::vector<char*> theirs = {argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]).rfind("--benchmark_", 0) == 0) {
-      theirs.push_back(argv[i]);
-    } else {
-      ours.emplace_back(argv[i]);
-    }
-  }
-  if (Status s = flags.Parse(ours); !s.ok() || flags.help_requested()) {
+  bench::SplitArgs args = bench::SplitBenchmarkFlags(argc, argv);
+  if (Status s = flags.Parse(args.ours); !s.ok() || flags.help_requested()) {
     std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
     return s.ok() ? 0 : 2;
   }
@@ -166,9 +141,9 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(c.Name("step").c_str(), BM_Step, c)->MinTime(min_time)->UseRealTime()->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(c.Name("render").c_str(), BM_Render, c)->MinTime(min_time)->UseRealTime()->Unit(benchmark::kMillisecond);
   }
-  int bench_argc = static_cast<int>(theirs.size());
-  benchmark::Initialize(&bench_argc, theirs.data());
-  CapturingReporter reporter;
+  int bench_argc = static_cast<int>(args.theirs.size());
+  benchmark::Initialize(&bench_argc, args.theirs.data());
+  bench::CapturingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
 
   std::printf("\n== summary (one thread; LP_NUM_THREADS=0)\n");
@@ -177,8 +152,8 @@ int main(int argc, char** argv) {
     if (!c.egl) continue;
     Case rc = c;
     rc.egl = false;
-    const double se = reporter.Rate(c.Name("step") + "/"), sr = reporter.Rate(rc.Name("step") + "/");
-    const double fe = reporter.Rate(c.Name("render") + "/"), fr = reporter.Rate(rc.Name("render") + "/");
+    const double se = reporter.Counter(c.Name("step") + "/", "UAV-steps/s"), sr = reporter.Counter(rc.Name("step") + "/", "UAV-steps/s");
+    const double fe = reporter.Counter(c.Name("render") + "/", "frames/s"), fr = reporter.Counter(rc.Name("render") + "/", "frames/s");
     if (se == 0 && fe == 0) continue;  // filtered out
     std::printf("| %s | %d | %d | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", c.forest ? "forest, 4 obstacles" : "playground",
                 c.uavs, c.size, se, sr, sr > 0 ? se / sr : 0.0, fe, fr, fr > 0 ? fe / fr : 0.0);

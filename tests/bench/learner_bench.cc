@@ -23,6 +23,8 @@
 #include "common/util/flags.h"
 #include "common/util/memory.h"
 #include "learner/sac/sac_agent.h"
+#include "tests/bench/bench_support.h"
+#include "tests/support/random_batch.h"
 
 namespace {
 
@@ -48,26 +50,6 @@ policy::PolicySpec PaperSpec(const UpdateCase& c, bool smoke) {
   return s;
 }
 
-sac::Batch RandomBatch(const policy::PolicySpec& s, int n) {
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f), a(-1.0f, 1.0f);
-  const auto fill = [&](int r, int c, auto& dist) {
-    nn::Mat m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = std::round(dist(rng) * 255.0f) / 255.0f;
-    return m;
-  };
-  sac::Batch b;
-  const int pixels = s.frames * s.height * s.width;
-  b.frames = fill(n, pixels, u);
-  b.next_frames = fill(n, pixels, u);
-  b.vec = fill(n, policy::kVectorObsDim, a);
-  b.next_vec = fill(n, policy::kVectorObsDim, a);
-  b.action = fill(n, policy::kActionDim, a);
-  b.reward = fill(n, 1, a);
-  b.not_done = nn::Mat::Ones(n, 1);
-  return b;
-}
-
 void BM_Sgemm(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const nn::Mat a = nn::Mat::Random(n, n), b = nn::Mat::Random(n, n);
@@ -82,7 +64,7 @@ void BM_Sgemm(benchmark::State& state) {
 void BM_Update(benchmark::State& state, UpdateCase c, bool smoke, bool fused) {
   const auto spec = PaperSpec(c, smoke);
   sac::SacAgent agent(spec, sac::SacOptions{.fused_encoder_update = fused}, 1);
-  const sac::Batch batch = RandomBatch(spec, smoke ? 16 : 128);
+  const sac::Batch batch = testing::RandomBatch(spec, smoke ? 16 : 128, 1);
   for (int i = 0; i < 2; ++i) agent.Update(batch);  // warm-up: buffers, page faults
   const uint64_t flops0 = nn::FlopCounter::Total();
   for (auto _ : state) {
@@ -99,7 +81,7 @@ void BM_Inference(benchmark::State& state, UpdateCase c, bool smoke) {
   policy::Policy policy(spec);
   policy.Init(1);
   const int uavs = static_cast<int>(state.range(0));
-  const sac::Batch batch = RandomBatch(spec, uavs);
+  const sac::Batch batch = testing::RandomBatch(spec, uavs, 1);
   std::mt19937_64 rng(2);
   nn::Mat actions;
   for (auto _ : state) {
@@ -107,32 +89,6 @@ void BM_Inference(benchmark::State& state, UpdateCase c, bool smoke) {
     benchmark::DoNotOptimize(actions.data());
   }
 }
-
-// Keeps every run's figures for the summary.
-class CapturingReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const auto& r : runs) {
-      Result& out = results[r.benchmark_name()];
-      out.ms = r.GetAdjustedRealTime();  // in the benchmark's unit (ms)
-      for (const auto& [k, v] : r.counters) out.counters[k] = v.value;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  struct Result {
-    double ms = 0;
-    std::map<std::string, double> counters;
-  };
-  // The run whose name starts with `prefix` (names carry suffixes such as "/real_time").
-  const Result& Find(const std::string& prefix) const {
-    for (const auto& [name, r] : results) {
-      if (name.rfind(prefix, 0) == 0) return r;
-    }
-    std::fprintf(stderr, "no benchmark result for %s\n", prefix.c_str());
-    std::exit(1);
-  }
-  std::map<std::string, Result> results;
-};
 
 struct TorchFigures {
   double update_ms = -1;
@@ -178,17 +134,8 @@ int main(int argc, char** argv) {
   flags.AddInt("steps", &steps, "timed updates per configuration (even; default 10)");
   flags.AddInt("threads", &threads, "Eigen threads (default 1)");
   flags.AddBool("smoke", &smoke, "tiny networks, for a quick check that the benchmark runs");
-  // --benchmark_* flags go to Google Benchmark, the rest are ours.
-  std::vector<std::string> ours;
-  std::vector<char*> theirs = {argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]).rfind("--benchmark_", 0) == 0) {
-      theirs.push_back(argv[i]);
-    } else {
-      ours.emplace_back(argv[i]);
-    }
-  }
-  if (Status s = flags.Parse(ours); !s.ok() || flags.help_requested()) {
+  bench::SplitArgs args = bench::SplitBenchmarkFlags(argc, argv);
+  if (Status s = flags.Parse(args.ours); !s.ok() || flags.help_requested()) {
     std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
     return s.ok() ? 0 : 2;
   }
@@ -210,30 +157,34 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("inference_" + tag).c_str(), BM_Inference, c, smoke)
         ->Arg(8)->Arg(14)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(smoke ? 0.01 : 0.5);
   }
-  int bench_argc = static_cast<int>(theirs.size());
-  benchmark::Initialize(&bench_argc, theirs.data());
-  CapturingReporter reporter;
+  int bench_argc = static_cast<int>(args.theirs.size());
+  benchmark::Initialize(&bench_argc, args.theirs.data());
+  bench::CapturingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
 
-  if (reporter.results.size() < 3 + 4 * cases.size()) return 0;  // filtered: no summary
-  double sgemm = 0;
-  for (const auto& [name, r] : reporter.results) {
-    if (name.rfind("sgemm", 0) == 0) sgemm = std::max(sgemm, r.counters.at("GFLOP/s"));
+  for (const auto& c : cases) {
+    const std::string tag = std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
+    if (reporter.Find("update_" + tag + "/") == nullptr || reporter.Find("update_fused_" + tag + "/") == nullptr ||
+        reporter.Find("inference_" + tag + "/") == nullptr) {
+      return 0;  // filtered: no summary
+    }
   }
+  const double sgemm = reporter.Counter("sgemm", "GFLOP/s");
   std::printf("\n== summary (Eigen threads %d; best single-thread SGEMM this run: %.1f GFLOP/s)\n",
               static_cast<int>(threads), sgemm);
   for (const auto& c : cases) {
     const std::string tag = std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
     double update_ms[2] = {0, 0};
     for (const bool fused : {false, true}) {
-      const auto& u = reporter.Find((fused ? "update_fused_" : "update_") + tag + "/");
-      update_ms[fused] = u.ms / 2.0;
+      const std::string name = (fused ? "update_fused_" : "update_") + tag + "/";
+      update_ms[fused] = reporter.Find(name)->time / 2.0;
+      const double rate = reporter.Counter(name, "GFLOP/s");
       std::printf("update %s (%s): %.1f ms (amortised), %.1f GFLOP/update, %.1f GFLOP/s = %.0f%% of SGEMM\n", tag.c_str(),
-                  fused ? "fused encoder update" : "exact SAC-AE", update_ms[fused], u.counters.at("GFLOP/update"),
-                  u.counters.at("GFLOP/s"), 100.0 * u.counters.at("GFLOP/s") / sgemm);
+                  fused ? "fused encoder update" : "exact SAC-AE", update_ms[fused], reporter.Counter(name, "GFLOP/update"),
+                  rate, 100.0 * rate / sgemm);
     }
     for (int uavs : {8, 14}) {
-      std::printf("  inference %d UAVs: %.2f ms\n", uavs, reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/").ms);
+      std::printf("  inference %d UAVs: %.2f ms\n", uavs, reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/")->time);
     }
     if (!torch_ref) continue;
     const std::pair<const char*, const char*> envs[] = {
@@ -245,7 +196,7 @@ int main(int argc, char** argv) {
       std::printf("  PyTorch (%s): update %.1f ms -> ours / PyTorch = %.2f exact, %.2f fused", label, t.update_ms,
                   update_ms[0] / t.update_ms, update_ms[1] / t.update_ms);
       for (const auto& [uavs, ms] : t.inference_ms) {
-        const double ours = reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/").ms;
+        const double ours = reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/")->time;
         std::printf("; inference %d UAVs %.2f ms -> %.2f", uavs, ms, ours / ms);
       }
       std::printf("\n");

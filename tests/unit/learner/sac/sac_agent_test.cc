@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/nn/gradcheck.h"
+#include "tests/support/random_batch.h"
 
 namespace cfsnav::sac {
 namespace {
@@ -21,26 +22,7 @@ policy::PolicySpec SmallSpec() {
   return s;
 }
 
-Batch RandomBatch(const policy::PolicySpec& s, int n, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f), a(-1.0f, 1.0f);
-  const auto fill = [&](int r, int c, auto& dist) {
-    nn::Mat m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = dist(rng);
-    return m;
-  };
-  Batch b;
-  const int pixels = s.frames * s.height * s.width;
-  b.frames = fill(n, pixels, u);
-  b.next_frames = fill(n, pixels, u);
-  b.vec = fill(n, policy::kVectorObsDim, a);
-  b.next_vec = fill(n, policy::kVectorObsDim, a);
-  b.action = fill(n, policy::kActionDim, a);
-  b.reward = fill(n, 1, a);
-  b.not_done = nn::Mat::Ones(n, 1);
-  b.not_done(0, 0) = 0;
-  return b;
-}
+using cfsnav::testing::RandomBatch;
 
 nn::Mat Noise(int n, uint64_t seed) {
   std::mt19937_64 rng(seed);
