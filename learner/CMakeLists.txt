@@ -11,3 +11,7 @@ add_library(cfsnav_replay STATIC
   replay/rate_limiter.cc
   replay/replay_buffer.cc)
 target_link_libraries(cfsnav_replay PUBLIC cfsnav_util cfsnav_sac)
+
+add_library(cfsnav_checkpoint STATIC
+  checkpoint/checkpoint_store.cc)
+target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)

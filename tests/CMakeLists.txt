@@ -34,8 +34,9 @@ cfsnav_add_test(NAME sac_test LABEL unit
   SOURCES unit/learner/sac/sac_agent_test.cc
   LIBS cfsnav_sac_f64)
 
-cfsnav_add_test(NAME sac_learning_test LABEL unit
-  SOURCES unit/learner/sac/sac_agent_learning_test.cc
+# float32, as the learner trains and saves.
+cfsnav_add_test(NAME sac_float_test LABEL unit
+  SOURCES unit/learner/sac/sac_agent_learning_test.cc unit/learner/sac/sac_agent_state_test.cc
   LIBS cfsnav_sac)
 
 cfsnav_add_bench(NAME cfsnav-bench-learner SOURCES bench/learner_bench.cc
@@ -63,3 +64,7 @@ cfsnav_add_bench(NAME cfsnav-bench-env SOURCES bench/env_bench.cc
 cfsnav_add_test(NAME replay_test LABEL unit CONCURRENCY
   SOURCES unit/learner/replay/rate_limiter_test.cc unit/learner/replay/replay_buffer_test.cc
   LIBS cfsnav_replay)
+
+cfsnav_add_test(NAME checkpoint_test LABEL unit
+  SOURCES unit/learner/checkpoint/checkpoint_store_test.cc
+  LIBS cfsnav_checkpoint)

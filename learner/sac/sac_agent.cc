@@ -1,6 +1,7 @@
 #include "learner/sac/sac_agent.h"
 
 #include <cmath>
+#include <sstream>
 #include <tuple>
 
 namespace cfsnav::sac {
@@ -244,6 +245,114 @@ UpdateMetrics SacAgent::Update(const Batch& b) {
   m.cfs_zero_fraction = last_zero_fraction_;
   ++updates_;
   return m;
+}
+
+nn::ParameterList SacAgent::AllParameters() {
+  nn::ParameterList all = Concat(trunk_.Parameters(), target_trunk_.Parameters());
+  for (const auto& list : {critic_.Parameters(), target_critic_.Parameters(), actor_.Parameters(), decoder_.Parameters()}) {
+    all = Concat(all, list);
+  }
+  all.push_back(&log_alpha_);
+  return all;
+}
+
+std::vector<std::pair<const char*, nn::Adam*>> SacAgent::Optimizers() {
+  return {{"critic", &critic_adam_}, {"actor", &actor_adam_}, {"alpha", &alpha_adam_},
+          {"encoder", &encoder_adam_}, {"decoder", &decoder_adam_}};
+}
+
+namespace {
+
+void PutTensor(const std::string& name, const nn::Mat& m, checkpoint::Tensor* t) {
+  t->set_name(name);
+  t->set_rows(static_cast<int>(m.rows()));
+  t->set_cols(static_cast<int>(m.cols()));
+  const Eigen::Matrix<float, Eigen::Dynamic, 1> values =
+      Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(m.data(), m.size()).cast<float>();
+  t->mutable_values()->Assign(values.data(), values.data() + values.size());
+}
+
+Status CheckTensor(const checkpoint::Tensor& t, const std::string& name, const nn::Mat& m, const std::string& where) {
+  if (t.name() == name && t.rows() == m.rows() && t.cols() == m.cols() && t.values_size() == m.size()) {
+    return Status::Ok();
+  }
+  return InvalidArgument(where + ": checkpoint has \"" + t.name() + "\" [" + std::to_string(t.rows()) + " x " +
+                         std::to_string(t.cols()) + "], this network \"" + name + "\" [" + std::to_string(m.rows()) +
+                         " x " + std::to_string(m.cols()) + "] (a different architecture: check the network config)");
+}
+
+void GetTensor(const checkpoint::Tensor& t, nn::Mat* m) {
+  Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(m->data(), m->size()) =
+      Eigen::Map<const Eigen::VectorXf>(t.values().data(), t.values_size()).cast<Scalar>();
+}
+
+}  // namespace
+
+void SacAgent::SaveState(checkpoint::Payload* out) {
+  out->set_updates(updates_);
+  out->set_architecture_fingerprint(nn::Fingerprint(PolicyParameters()));
+  out->clear_parameters();
+  for (const nn::Parameter* p : AllParameters()) PutTensor(p->name, p->value, out->add_parameters());
+  out->clear_optimizers();
+  for (auto& [name, adam] : Optimizers()) {
+    auto* o = out->add_optimizers();
+    o->set_name(name);
+    o->set_steps(adam->steps());
+    for (std::size_t i = 0; i < adam->parameters().size(); ++i) {
+      PutTensor(adam->parameters()[i]->name, adam->first_moments()[i], o->add_first_moments());
+      PutTensor(adam->parameters()[i]->name, adam->second_moments()[i], o->add_second_moments());
+    }
+  }
+  std::ostringstream rng;
+  rng << rng_;
+  out->set_rng_state(rng.str());
+}
+
+Status SacAgent::LoadState(const checkpoint::Payload& in) {
+  const nn::ParameterList params = AllParameters();
+  const auto optimizers = Optimizers();
+  if (in.parameters_size() != static_cast<int>(params.size()) || in.optimizers_size() != static_cast<int>(optimizers.size())) {
+    return InvalidArgument("checkpoint holds " + std::to_string(in.parameters_size()) + " tensors and " +
+                           std::to_string(in.optimizers_size()) + " optimisers, this learner " +
+                           std::to_string(params.size()) + " and " + std::to_string(optimizers.size()) +
+                           " (a different architecture: check the network config)");
+  }
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    CFSNAV_RETURN_IF_ERROR(CheckTensor(in.parameters(static_cast<int>(i)), params[i]->name, params[i]->value, "parameters"));
+  }
+  for (std::size_t k = 0; k < optimizers.size(); ++k) {
+    const auto& o = in.optimizers(static_cast<int>(k));
+    nn::Adam* adam = optimizers[k].second;
+    const std::string where = std::string("optimiser ") + optimizers[k].first;
+    if (o.name() != optimizers[k].first || o.first_moments_size() != static_cast<int>(adam->parameters().size()) ||
+        o.second_moments_size() != o.first_moments_size()) {
+      return InvalidArgument(where + ": checkpoint has \"" + o.name() + "\" with " + std::to_string(o.first_moments_size()) +
+                             " moments, this learner needs " + std::to_string(adam->parameters().size()));
+    }
+    for (std::size_t i = 0; i < adam->parameters().size(); ++i) {
+      const nn::Parameter* p = adam->parameters()[i];
+      CFSNAV_RETURN_IF_ERROR(CheckTensor(o.first_moments(static_cast<int>(i)), p->name, p->value, where));
+      CFSNAV_RETURN_IF_ERROR(CheckTensor(o.second_moments(static_cast<int>(i)), p->name, p->value, where));
+    }
+  }
+  std::mt19937_64 rng;
+  std::istringstream rng_text(in.rng_state());
+  rng_text >> rng;
+  if (rng_text.fail()) return InvalidArgument("checkpoint rng_state: not a generator state");
+  // Everything checked: now change the agent.
+  for (std::size_t i = 0; i < params.size(); ++i) GetTensor(in.parameters(static_cast<int>(i)), &params[i]->value);
+  for (std::size_t k = 0; k < optimizers.size(); ++k) {
+    const auto& o = in.optimizers(static_cast<int>(k));
+    nn::Adam* adam = optimizers[k].second;
+    adam->set_steps(o.steps());
+    for (std::size_t i = 0; i < adam->parameters().size(); ++i) {
+      GetTensor(o.first_moments(static_cast<int>(i)), &adam->first_moments()[i]);
+      GetTensor(o.second_moments(static_cast<int>(i)), &adam->second_moments()[i]);
+    }
+  }
+  rng_ = rng;
+  updates_ = in.updates();
+  return Status::Ok();
 }
 
 }  // namespace cfsnav::sac

@@ -29,6 +29,7 @@
 #include "common/policy/conv_trunk.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
+#include "checkpoint.pb.h"
 #include "config.pb.h"
 #include "learner/sac/critic.h"
 #include "learner/sac/decoder.h"
@@ -101,6 +102,13 @@ class SacAgent {
   // [-0.5, 0.5), NHWC to match the decoder.
   nn::Mat ReconstructionTarget(const nn::Mat& frames) const;
 
+  // The whole learner state for a checkpoint: every network (targets included), log_alpha,
+  // each optimiser's moments and step count, the update count and the noise generator.
+  void SaveState(checkpoint::Payload* out);
+  // The inverse. Names and shapes are checked first, so a mismatched checkpoint is refused with
+  // an error naming the first differing tensor and changes nothing.
+  Status LoadState(const checkpoint::Payload& in);
+
   policy::ConvTrunk& trunk() { return trunk_; }
   policy::Actor& actor() { return actor_; }
   Critic& critic() { return critic_; }
@@ -113,6 +121,8 @@ class SacAgent {
 
  private:
   nn::Mat DrawNoise(int rows);
+  nn::ParameterList AllParameters();
+  std::vector<std::pair<const char*, nn::Adam*>> Optimizers();
   // Loss terms: gradients into their own heads (Q networks, decoder) and dL/dz out; the
   // encoder is back-propagated separately (BackwardEncoder) so that terms can share it.
   double CriticTerm(const SharedEncoding& enc, const Batch& batch, const nn::Mat& target_q, double* q_mean,
