@@ -53,3 +53,13 @@ cfsnav_add_scalar_library(NAME cfsnav_policy
     policy/policy.cc
   LIBS cfsnav_nn
   PUBLIC_LIBS cfsnav_proto)
+
+# The only target that includes Cyclone DDS.
+find_package(CycloneDDS REQUIRED)
+# deploy/cyclonedds.xml is the one copy of the default profile: compiled in from there.
+file(READ ${PROJECT_SOURCE_DIR}/deploy/cyclonedds.xml CFSNAV_LOOPBACK_XML)
+configure_file(dds/loopback_xml.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/dds/loopback_xml.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/deploy/cyclonedds.xml)
+add_library(cfsnav_dds STATIC dds/dds.cc)
+target_include_directories(cfsnav_dds PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(cfsnav_dds PUBLIC cfsnav_util cfsnav_proto cfsnav_idl CycloneDDS::ddsc)

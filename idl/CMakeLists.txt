@@ -6,3 +6,7 @@ target_include_directories(cfsnav_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(cfsnav_proto PUBLIC protobuf::libprotobuf)
 # Generated code is not ours to keep warning-clean.
 target_compile_options(cfsnav_proto PRIVATE -w)
+
+# DDS topic types, one .idl per message family, compiled by idlc.
+find_package(CycloneDDS REQUIRED)
+idlc_generate(TARGET cfsnav_idl FILES transitions.idl policy.idl actor_status.idl)

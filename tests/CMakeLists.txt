@@ -68,3 +68,11 @@ cfsnav_add_test(NAME replay_test LABEL unit CONCURRENCY
 cfsnav_add_test(NAME checkpoint_test LABEL unit
   SOURCES unit/learner/checkpoint/checkpoint_store_test.cc
   LIBS cfsnav_checkpoint)
+
+cfsnav_add_test(NAME dds_test LABEL unit
+  SOURCES unit/common/dds/dds_test.cc
+  LIBS cfsnav_dds)
+
+cfsnav_add_test(NAME dds_integration_test LABEL integration
+  SOURCES integration/common/dds/transitions_between_processes_test.cc
+  LIBS cfsnav_dds)

@@ -1,0 +1,124 @@
+#include "common/dds/dds.h"
+
+#include "common/dds/loopback_xml.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace cfsnav::dds {
+
+Status FromRetcode(dds_return_t rc, const std::string& what) {
+  return Internal(what + ": " + dds_strretcode(rc < 0 ? -rc : rc) + " (" + std::to_string(rc) + ")");
+}
+
+const char* LoopbackXml() { return generated::kLoopbackXml; }
+
+std::string TransportXml(const config::TransportConfig& t) {
+  const std::string& given = t.cyclonedds_config();
+  if (!given.empty()) {
+    if (given.front() == '<') return given;
+    return "file://" + given;
+  }
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') return uri;
+  return LoopbackXml();
+}
+
+Entity& Entity::operator=(Entity&& other) noexcept {
+  if (this != &other) {
+    if (handle_ > 0) dds_delete(handle_);
+    handle_ = std::exchange(other.handle_, 0);
+  }
+  return *this;
+}
+
+Entity::~Entity() {
+  if (handle_ > 0) dds_delete(handle_);
+}
+
+Expected<std::unique_ptr<Domain>> Domain::Create(int domain_id, const std::string& xml) {
+  std::unique_ptr<Domain> d(new Domain());
+  const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), xml.c_str());
+  if (domain < 0) {
+    return FromRetcode(domain, "dds_create_domain(" + std::to_string(domain_id) +
+                                   ") (check the Cyclone DDS XML: transport.cyclonedds_config or CYCLONEDDS_URI)");
+  }
+  d->domain_ = Entity(domain);
+  const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
+  if (participant < 0) return FromRetcode(participant, "dds_create_participant");
+  d->participant_ = Entity(participant);
+  return d;
+}
+
+Expected<dds_entity_t> Domain::Topic(const dds_topic_descriptor_t* desc, const std::string& name) {
+  const dds_entity_t topic = dds_create_topic(participant(), desc, name.c_str(), nullptr, nullptr);
+  if (topic < 0) return FromRetcode(topic, "dds_create_topic(" + name + ")");
+  return topic;  // owned by the participant
+}
+
+Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::milliseconds max_blocking_time) {
+  dds_qos_t* q = dds_create_qos();
+  if (q == nullptr) return ResourceExhausted("dds_create_qos");
+  switch (profile) {
+    case Profile::kTransitions:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(max_blocking_time.count()));
+      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+      // Bounded: a full reader makes writers block (backpressure), not drop.
+      dds_qset_resource_limits(q, queue_depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      break;
+    case Profile::kPolicy:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Profile::kStatus:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(3));
+      break;
+  }
+  return q;
+}
+
+namespace {
+
+Expected<Entity> MakeEndpoint(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic_name,
+                              Profile profile, int queue_depth, std::chrono::milliseconds max_blocking, bool writer) {
+  CFSNAV_ASSIGN_OR_RETURN(const dds_entity_t topic, domain->Topic(desc, topic_name));
+  CFSNAV_ASSIGN_OR_RETURN(dds_qos_t* qos, MakeQos(profile, queue_depth, max_blocking));
+  const dds_entity_t e = writer ? dds_create_writer(domain->participant(), topic, qos, nullptr)
+                                : dds_create_reader(domain->participant(), topic, qos, nullptr);
+  dds_delete_qos(qos);
+  if (e < 0) return FromRetcode(e, std::string(writer ? "dds_create_writer(" : "dds_create_reader(") + topic_name + ")");
+  return Entity(e);
+}
+
+}  // namespace
+
+Expected<Entity> EndpointBase::MakeWriter(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
+                                          Profile profile, int queue_depth, std::chrono::milliseconds max_blocking) {
+  return MakeEndpoint(domain, desc, topic, profile, queue_depth, max_blocking, true);
+}
+
+Expected<Entity> EndpointBase::MakeReader(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
+                                          Profile profile, int queue_depth) {
+  return MakeEndpoint(domain, desc, topic, profile, queue_depth, std::chrono::milliseconds(0), false);
+}
+
+Status EndpointBase::WaitForData(dds_entity_t reader, Entity* waitset, std::chrono::milliseconds timeout) {
+  if (waitset->get() == 0) {
+    const dds_entity_t ws = dds_create_waitset(dds_get_participant(reader));
+    if (ws < 0) return FromRetcode(ws, "dds_create_waitset");
+    *waitset = Entity(ws);
+    const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
+    if (cond < 0) return FromRetcode(cond, "dds_create_readcondition");
+    const dds_return_t rc = dds_waitset_attach(ws, cond, 0);
+    if (rc < 0) return FromRetcode(rc, "dds_waitset_attach");
+  }
+  const dds_return_t n = dds_waitset_wait(waitset->get(), nullptr, 0, DDS_MSECS(timeout.count()));
+  if (n < 0) return FromRetcode(n, "dds_waitset_wait");
+  if (n == 0) return DeadlineExceeded("no sample within " + std::to_string(timeout.count()) + " ms");
+  return Status::Ok();
+}
+
+}  // namespace cfsnav::dds

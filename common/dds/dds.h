@@ -1,0 +1,145 @@
+// RAII over Cyclone DDS's C API, the only place cfsnav includes it. A Domain owns the domain
+// (created from the transport XML, so every process picks its network explicitly) and its
+// participant; Writer<T> and Reader<T> own typed endpoints whose QoS comes from one of the
+// profiles below, defined in one place (dds.cc). Every return code is checked and turned into
+// a Status with dds_strretcode's text.
+// Entities are thread-safe per Cyclone; a Reader's Take() is called by one thread.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "common/util/status.h"
+#include "config.pb.h"
+
+namespace cfsnav::dds {
+
+// The QoS of each topic family (DESIGN.md, Topics).
+enum class Profile {
+  kTransitions,  // reliable, keep-all within a bounded cache; writes block up to max_blocking_time
+  kPolicy,       // reliable, transient-local, keep-last 1
+  kStatus,       // reliable, keep-last 1 per key, liveliness
+};
+
+// "what: DDS_RETCODE_... (text)" for a negative return code.
+Status FromRetcode(dds_return_t rc, const std::string& what);
+
+// The XML a process configures Cyclone with: transport.cyclonedds_config (a file, or inline
+// XML starting with '<'), else CYCLONEDDS_URI's, else the built-in loopback profile,
+// deploy/cyclonedds.xml compiled in (tuned for large samples, peers on localhost, no multicast).
+std::string TransportXml(const config::TransportConfig& transport);
+const char* LoopbackXml();
+
+// An owned entity handle.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) : handle_(handle) {}
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept;
+  ~Entity();
+  dds_entity_t get() const { return handle_; }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+class Domain {
+ public:
+  static Expected<std::unique_ptr<Domain>> Create(int domain_id, const std::string& xml);
+  dds_entity_t participant() const { return participant_.get(); }
+  // A topic of type `desc` named name (created once per name and domain).
+  Expected<dds_entity_t> Topic(const dds_topic_descriptor_t* desc, const std::string& name);
+
+ private:
+  Domain() = default;
+  Entity domain_;  // deleting it deletes everything created in it (declared first, deleted last)
+  Entity participant_;
+};
+
+// The QoS of a profile; max_blocking_time applies to kTransitions writers.
+Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::milliseconds max_blocking_time);
+
+class EndpointBase {
+ protected:
+  static Expected<Entity> MakeWriter(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
+                                     Profile profile, int queue_depth, std::chrono::milliseconds max_blocking);
+  static Expected<Entity> MakeReader(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
+                                     Profile profile, int queue_depth);
+  // Blocks until `reader` has data or timeout passes (kDeadlineExceeded); *waitset is created on
+  // first use.
+  static Status WaitForData(dds_entity_t reader, Entity* waitset, std::chrono::milliseconds timeout);
+};
+
+template <typename T>
+class Writer : EndpointBase {
+ public:
+  static Expected<Writer> Create(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
+                                 Profile profile, int queue_depth, std::chrono::milliseconds max_blocking) {
+    CFSNAV_ASSIGN_OR_RETURN(Entity w, MakeWriter(domain, desc, topic, profile, queue_depth, max_blocking));
+    return Writer(std::move(w));
+  }
+  // kDeadlineExceeded when the reader's resource limits stayed full for max_blocking_time.
+  Status Write(const T& sample) {
+    const dds_return_t rc = dds_write(writer_.get(), &sample);
+    if (rc == DDS_RETCODE_TIMEOUT) return DeadlineExceeded("dds_write: the reader is full (timed out)");
+    return rc < 0 ? FromRetcode(rc, "dds_write") : Status::Ok();
+  }
+  // Number of matched readers.
+  Expected<int> Matched() const {
+    dds_publication_matched_status_t s;
+    const dds_return_t rc = dds_get_publication_matched_status(writer_.get(), &s);
+    if (rc < 0) return FromRetcode(rc, "dds_get_publication_matched_status");
+    return static_cast<int>(s.current_count);
+  }
+
+ private:
+  explicit Writer(Entity w) : writer_(std::move(w)) {}
+  Entity writer_;
+};
+
+template <typename T>
+class Reader : EndpointBase {
+ public:
+  static Expected<Reader> Create(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
+                                 Profile profile, int queue_depth) {
+    CFSNAV_ASSIGN_OR_RETURN(Entity r, MakeReader(domain, desc, topic, profile, queue_depth));
+    return Reader(std::move(r));
+  }
+  // Waits up to `timeout` for data, then hands every valid sample taken (up to max) to
+  // `visit` (borrowed memory: copy what you keep). Returns how many were visited.
+  Expected<int> Take(std::chrono::milliseconds timeout, int max, const std::function<void(const T&)>& visit) {
+    CFSNAV_RETURN_IF_ERROR(Wait(timeout));
+    constexpr int kBatch = 16;
+    void* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    int visited = 0;
+    while (visited < max) {
+      const dds_return_t n = dds_take(reader_.get(), samples, infos, kBatch, std::min(kBatch, max - visited));
+      if (n < 0) return FromRetcode(n, "dds_take");
+      if (n == 0) break;
+      for (int i = 0; i < n; ++i) {
+        if (infos[i].valid_data) {
+          visit(*static_cast<const T*>(samples[i]));
+          ++visited;
+        }
+      }
+      const dds_return_t rc = dds_return_loan(reader_.get(), samples, n);
+      if (rc < 0) return FromRetcode(rc, "dds_return_loan");
+    }
+    return visited;
+  }
+
+ private:
+  explicit Reader(Entity r) : reader_(std::move(r)) {}
+  Status Wait(std::chrono::milliseconds timeout) { return WaitForData(reader_.get(), &waitset_, timeout); }
+  Entity reader_;
+  Entity waitset_;
+};
+
+}  // namespace cfsnav::dds

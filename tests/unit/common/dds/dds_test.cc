@@ -1,0 +1,75 @@
+#include "common/dds/dds.h"
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "policy.h"
+
+namespace cfsnav::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+int TestDomain(int offset) { return 1 + (static_cast<int>(::getpid()) * 7 + offset) % 200; }
+
+TEST(DdsTest, TheDefaultTransportIsPinnedToLoopback) {
+  const std::string xml = TransportXml(config::TransportConfig());
+  if (std::getenv("CYCLONEDDS_URI") == nullptr) {
+    EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
+    EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  }
+  config::TransportConfig file;
+  file.set_cyclonedds_config("deploy/cyclonedds.xml");
+  EXPECT_EQ(TransportXml(file), "file://deploy/cyclonedds.xml");
+}
+
+TEST(DdsTest, ABadConfigurationIsAClearError) {
+  const auto d = Domain::Create(TestDomain(1), "<CycloneDDS><Domain><General><Bogus/></General></Domain></CycloneDDS>");
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.status().message().find("dds_create_domain"), std::string::npos) << d.status().message();
+}
+
+// Transient-local keep-last 1: a reader that joins late gets the newest policy at once.
+TEST(DdsTest, ALateReaderGetsTheNewestPolicyAtOnce) {
+  auto domain = Domain::Create(TestDomain(2), LoopbackXml());
+  ASSERT_TRUE(domain.ok()) << domain.status().message();
+  auto writer = Writer<cfsnav_msg_PolicyParameters>::Create(domain->get(), &cfsnav_msg_PolicyParameters_desc,
+                                                            "test/policy", Profile::kPolicy, 1, 100ms);
+  ASSERT_TRUE(writer.ok()) << writer.status().message();
+  std::vector<float> data = {1, 2, 3};
+  for (uint64_t v = 1; v <= 3; ++v) {
+    cfsnav_msg_PolicyParameters p{};
+    p.schema_version = 1;
+    p.version = v;
+    p.data._length = p.data._maximum = static_cast<uint32_t>(data.size());
+    p.data._buffer = data.data();
+    ASSERT_TRUE(writer->Write(p).ok());
+  }
+  auto reader = Reader<cfsnav_msg_PolicyParameters>::Create(domain->get(), &cfsnav_msg_PolicyParameters_desc,
+                                                            "test/policy", Profile::kPolicy, 1);
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+  uint64_t newest = 0;
+  int seen = 0;
+  for (int tries = 0; tries < 50 && seen == 0; ++tries) {
+    auto n = reader->Take(100ms, 10, [&](const cfsnav_msg_PolicyParameters& p) {
+      newest = p.version;
+      EXPECT_EQ(p.data._length, 3u);
+    });
+    if (n.ok()) seen += *n;
+  }
+  EXPECT_EQ(seen, 1);
+  EXPECT_EQ(newest, 3u);
+}
+
+TEST(DdsTest, TakeTimesOutWhenNothingArrives) {
+  auto domain = Domain::Create(TestDomain(3), LoopbackXml());
+  ASSERT_TRUE(domain.ok());
+  auto reader = Reader<cfsnav_msg_PolicyParameters>::Create(domain->get(), &cfsnav_msg_PolicyParameters_desc,
+                                                            "test/quiet", Profile::kPolicy, 1);
+  ASSERT_TRUE(reader.ok());
+  EXPECT_EQ(reader->Take(20ms, 1, [](const auto&) {}).status().code(), StatusCode::kDeadlineExceeded);
+}
+
+}  // namespace
+}  // namespace cfsnav::dds
