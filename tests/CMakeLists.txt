@@ -70,7 +70,7 @@ cfsnav_add_test(NAME checkpoint_test LABEL unit
   LIBS cfsnav_checkpoint)
 
 cfsnav_add_test(NAME dds_test LABEL unit
-  SOURCES unit/common/dds/dds_test.cc
+  SOURCES unit/common/dds/dds_test.cc unit/common/dds/wire_test.cc
   LIBS cfsnav_dds)
 
 cfsnav_add_test(NAME dds_integration_test LABEL integration
