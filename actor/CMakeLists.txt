@@ -49,3 +49,8 @@ target_link_libraries(cfsnav_plot PUBLIC cfsnav_sim ${OPENCV_LIBRARIES})
 
 add_executable(cfsnav-scene cfsnav_scene_main.cc)
 target_link_libraries(cfsnav-scene PRIVATE cfsnav_plot cfsnav_render cfsnav_config)
+
+add_library(cfsnav_actor STATIC actor_loop.cc)
+target_link_libraries(cfsnav_actor PUBLIC cfsnav_render cfsnav_policy cfsnav_dds)
+add_executable(cfsnav-actor cfsnav_actor_main.cc)
+target_link_libraries(cfsnav-actor PRIVATE cfsnav_actor cfsnav_config)

@@ -76,3 +76,9 @@ cfsnav_add_test(NAME dds_test LABEL unit
 cfsnav_add_test(NAME dds_integration_test LABEL integration
   SOURCES integration/common/dds/transitions_between_processes_test.cc
   LIBS cfsnav_dds)
+
+cfsnav_add_test(NAME actor_integration_test LABEL integration
+  SOURCES integration/actor/cfsnav_actor_test.cc
+  LIBS cfsnav_dds cfsnav_policy cfsnav_config)
+target_compile_definitions(actor_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(actor_integration_test cfsnav-actor)

@@ -1,0 +1,240 @@
+#include "actor/actor_loop.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <spdlog/spdlog.h>
+
+#include "actor/render/cameras_for_config.h"
+
+namespace cfsnav {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr std::size_t kRecentEpisodes = 32;  // UAV episodes behind the status means
+
+}  // namespace
+
+ActorLoop::ActorLoop(const config::Config& config, int actor_id)
+    : config_(config), actor_id_(actor_id), rng_(config.seed() + static_cast<uint64_t>(actor_id)) {}
+
+Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& config, int actor_id) {
+  std::unique_ptr<ActorLoop> a(new ActorLoop(config, actor_id));
+  CFSNAV_ASSIGN_OR_RETURN(a->env_, sim::SwarmEnv::Create(config, config.seed(), render::CamerasForConfig(config)));
+  a->policy_ = std::make_unique<policy::Policy>(policy::PolicySpecFromConfig(config));
+  a->policy_->Init(config.seed() + static_cast<uint64_t>(actor_id));
+  a->fingerprint_ = a->policy_->fingerprint();
+  const auto& t = config.transport();
+  CFSNAV_ASSIGN_OR_RETURN(a->domain_, dds::Domain::Create(t.domain_id(), dds::TransportXml(t)));
+  const std::string prefix = t.topic_prefix();
+  CFSNAV_ASSIGN_OR_RETURN(auto transitions,
+                          dds::Writer<cfsnav_msg_TransitionBatch>::Create(
+                              a->domain_.get(), &cfsnav_msg_TransitionBatch_desc, prefix + "/transitions",
+                              dds::Profile::kTransitions, t.transitions_queue_depth(),
+                              std::chrono::milliseconds(t.max_blocking_time_ms())));
+  a->transitions_.emplace(std::move(transitions));
+  CFSNAV_ASSIGN_OR_RETURN(auto policy, dds::Reader<cfsnav_msg_PolicyParameters>::Create(
+                                           a->domain_.get(), &cfsnav_msg_PolicyParameters_desc, prefix + "/policy",
+                                           dds::Profile::kPolicy, 1));
+  a->policy_reader_.emplace(std::move(policy));
+  CFSNAV_ASSIGN_OR_RETURN(auto status, dds::Writer<cfsnav_msg_ActorStatus>::Create(
+                                           a->domain_.get(), &cfsnav_msg_ActorStatus_desc, prefix + "/actor_status",
+                                           dds::Profile::kStatus, 1, 100ms));
+  a->status_.emplace(std::move(status));
+  return a;
+}
+
+void ActorLoop::Quantise(const float* normalised, std::vector<uint8_t>* bytes) const {
+  const auto& cam = env_->spec().camera;
+  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
+  if (cam.depth_bits == 16) {
+    bytes->resize(2 * pixels);
+    for (std::size_t p = 0; p < pixels; ++p) {
+      const auto v = static_cast<uint16_t>(std::lround(std::clamp(normalised[p], 0.0f, 1.0f) * 65535.0f));
+      (*bytes)[2 * p] = static_cast<uint8_t>(v & 0xff);
+      (*bytes)[2 * p + 1] = static_cast<uint8_t>(v >> 8);
+    }
+    return;
+  }
+  bytes->resize(pixels);
+  sim::QuantiseDepth8(std::span<const float>(normalised, pixels), *bytes);
+}
+
+Status ActorLoop::PollPolicy() {
+  const std::size_t size = static_cast<std::size_t>(nn::ParameterCount(policy_->Parameters()));
+  auto taken = policy_reader_->Take(0ms, 4, [&](const cfsnav_msg_PolicyParameters& msg) {
+    const Status ok = dds::CheckPolicy(msg, fingerprint_, size, policy_version_);
+    if (!ok.ok()) {
+      if (ok.code() != StatusCode::kFailedPrecondition) spdlog::warn("refused {}; keeping version {}", ok.message(), policy_version_);
+      return;
+    }
+    const Status loaded = policy_->LoadFlat(std::span<const float>(msg.data._buffer, msg.data._length), msg.fingerprint);
+    if (!loaded.ok()) {
+      spdlog::warn("refused policy version {}: {}", msg.version, loaded.message());
+      return;
+    }
+    if (policy_version_ == 0) spdlog::info("first policy: version {} (learner step {})", msg.version, msg.learner_step);
+    policy_version_ = msg.version;
+  });
+  if (!taken.ok() && taken.status().code() != StatusCode::kDeadlineExceeded) return taken.status();
+  return Status::Ok();
+}
+
+void ActorLoop::ChooseActions(std::vector<float>* actions) {
+  const int n = env_->num_uavs();
+  actions->resize(3 * static_cast<std::size_t>(n));
+  if (policy_version_ == 0 || swarm_steps_ < config_.actor().random_steps()) {
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (float& a : *actions) a = u(rng_);
+    return;
+  }
+  const auto& frames = env_->frames();
+  const nn::Mat obs = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                          frames.data(), n, static_cast<Eigen::Index>(frames.size() / n)).cast<nn::Scalar>();
+  const nn::Mat vec = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                          env_->vector_obs().data(), n, 6).cast<nn::Scalar>();
+  nn::Mat act;
+  policy_->Act(obs, vec, false, &rng_, &act);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) (*actions)[3 * i + k] = static_cast<float>(act(i, k));
+  }
+}
+
+void ActorLoop::Record(const sim::StepOutcome& out, const std::vector<float>& actions) {
+  const auto& cam = env_->spec().camera;
+  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
+  const int k = env_->spec().frame_stack;
+  for (int i = 0; i < env_->num_uavs(); ++i) {
+    if (!out.was_active[i]) continue;
+    PendingStep p;
+    p.step = cfsnav_msg_UavStep{};
+    p.step.uav = static_cast<uint16_t>(i);
+    p.step.episode_start = episode_start_[i] != 0;
+    if (p.step.episode_start) {
+      p.first_frame = first_frame_[i];
+      std::copy(&first_vec_[6 * i], &first_vec_[6 * i] + 6, p.step.first_vec);
+    }
+    std::copy(&actions[3 * i], &actions[3 * i] + 3, p.step.action);
+    p.step.reward = out.reward[i];
+    p.step.terminal = out.arrived[i] || out.collided[i];
+    p.step.truncated = out.truncated[i];
+    std::copy(&env_->vector_obs()[6 * i], &env_->vector_obs()[6 * i] + 6, p.step.next_vec);
+    Quantise(&env_->frames()[(static_cast<std::size_t>(i) * k + k - 1) * pixels], &p.next_frame);
+    pending_.push_back(std::move(p));
+    episode_start_[i] = 0;
+    returns_[i] += out.reward[i];
+    ++uav_steps_;
+  }
+}
+
+Status ActorLoop::Flush(const std::atomic<bool>& stop) {
+  steps_in_batch_ = 0;
+  if (pending_.empty()) return Status::Ok();
+  wire_steps_.clear();
+  for (PendingStep& p : pending_) {
+    cfsnav_msg_UavStep s = p.step;
+    s.first_frame._length = s.first_frame._maximum = static_cast<uint32_t>(p.first_frame.size());
+    s.first_frame._buffer = p.first_frame.data();
+    s.next_frame._length = s.next_frame._maximum = static_cast<uint32_t>(p.next_frame.size());
+    s.next_frame._buffer = p.next_frame.data();
+    wire_steps_.push_back(s);
+  }
+  const auto& cam = env_->spec().camera;
+  cfsnav_msg_TransitionBatch batch{};
+  batch.schema_version = dds::kSchemaVersion;
+  batch.actor_id = static_cast<uint32_t>(actor_id_);
+  batch.seq = seq_++;
+  batch.policy_version = policy_version_;
+  batch.height = static_cast<uint16_t>(cam.height);
+  batch.width = static_cast<uint16_t>(cam.width);
+  batch.depth_bits = static_cast<uint8_t>(cam.depth_bits);
+  batch.steps._length = batch.steps._maximum = static_cast<uint32_t>(wire_steps_.size());
+  batch.steps._buffer = wire_steps_.data();
+  // Backpressure: a full learner blocks the write; keep the batch and try again.
+  while (true) {
+    const Status s = transitions_->Write(batch);
+    if (s.ok()) break;
+    if (s.code() != StatusCode::kDeadlineExceeded) return s;
+    if (stop) {
+      spdlog::warn("stopping with an unsent batch of {} steps (the learner is not taking them)", wire_steps_.size());
+      break;
+    }
+    spdlog::debug("transitions write timed out; retrying");
+  }
+  pending_.clear();
+  return Status::Ok();
+}
+
+Status ActorLoop::PublishStatus() {
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - last_status_).count();
+  cfsnav_msg_ActorStatus s{};
+  s.schema_version = dds::kSchemaVersion;
+  s.actor_id = static_cast<uint32_t>(actor_id_);
+  char host[256] = {};
+  ::gethostname(host, sizeof(host) - 1);
+  s.host = host;
+  s.env_steps = uav_steps_;
+  s.episodes = episodes_done_;
+  s.steps_per_second = seconds > 0 ? static_cast<double>(uav_steps_ - uav_steps_at_status_) / seconds : 0.0;
+  s.policy_version = policy_version_;
+  const sim::MetricsSummary m = sim::Summarise(recent_);
+  s.success_rate = m.success_rate;
+  s.spl = m.spl;
+  s.extra_distance = m.extra_distance_mean;
+  s.average_speed = m.speed_mean;
+  double total = 0;
+  for (double r : recent_returns_) total += r;
+  s.episode_return = recent_returns_.empty() ? 0.0 : total / static_cast<double>(recent_returns_.size());
+  last_status_ = now;
+  uav_steps_at_status_ = uav_steps_;
+  return status_->Write(s);
+}
+
+Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
+  const int n = env_->num_uavs();
+  const auto& cam = env_->spec().camera;
+  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
+  const int k = env_->spec().frame_stack;
+  const auto start_episode = [&]() -> Status {
+    CFSNAV_RETURN_IF_ERROR(env_->Reset(rng_()));
+    ++episode_;
+    episode_start_.assign(n, 1);
+    first_vec_ = env_->vector_obs();
+    first_frame_.resize(n);
+    for (int i = 0; i < n; ++i) Quantise(&env_->frames()[(static_cast<std::size_t>(i) * k + k - 1) * pixels], &first_frame_[i]);
+    returns_.assign(n, 0.0);
+    return Status::Ok();
+  };
+  CFSNAV_RETURN_IF_ERROR(start_episode());
+  last_status_ = std::chrono::steady_clock::now();
+  const auto status_period = std::chrono::duration<double>(config_.actor().status_period_s());
+  std::vector<float> actions;
+  while (!stop && (max_swarm_steps <= 0 || swarm_steps_ < max_swarm_steps)) {
+    CFSNAV_RETURN_IF_ERROR(PollPolicy());
+    ChooseActions(&actions);
+    CFSNAV_ASSIGN_OR_RETURN(const sim::StepOutcome out, env_->Step(actions));
+    Record(out, actions);
+    ++swarm_steps_;
+    if (++steps_in_batch_ >= config_.actor().steps_per_batch()) CFSNAV_RETURN_IF_ERROR(Flush(stop));
+    if (out.episode_over) {
+      ++episodes_done_;
+      for (int i = 0; i < n; ++i) {
+        recent_.push_back(env_->metrics()[i]);
+        recent_returns_.push_back(returns_[i]);
+      }
+      while (recent_.size() > kRecentEpisodes) {
+        recent_.erase(recent_.begin());
+        recent_returns_.erase(recent_returns_.begin());
+      }
+      CFSNAV_RETURN_IF_ERROR(start_episode());
+    }
+    if (std::chrono::steady_clock::now() - last_status_ >= status_period) CFSNAV_RETURN_IF_ERROR(PublishStatus());
+  }
+  CFSNAV_RETURN_IF_ERROR(Flush(stop));
+  return PublishStatus();
+}
+
+}  // namespace cfsnav

@@ -1,0 +1,83 @@
+// The actor process's loop: one swarm, a local policy copy, DDS both ways.
+//
+//   policy topic --newest valid sample--> Policy (fingerprint, size, CRC, version checked;
+//   |                                      a bad one is logged and the old policy kept)
+//   SwarmEnv --frames, vector obs--> Policy::Act (uniform random actions for the first
+//   |   actor.random_steps swarm steps and until a policy arrives) --> SwarmEnv::Step
+//   +--> per-UAV steps (quantised next frame, first frame at episode start)
+//        --every actor.steps_per_batch swarm steps--> transitions topic (a full learner blocks
+//        the write: retried, never dropped)
+//   every actor.status_period_s --> actor_status topic
+//
+// Actor K seeds everything with seed + K. Not thread-safe: one loop per process; Run() returns
+// when `stop` is set (SIGTERM) after flushing the pending batch.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <optional>
+
+#include "actor/sim/swarm_env.h"
+#include "common/dds/dds.h"
+#include "actor_status.h"
+#include "common/dds/wire.h"
+#include "common/policy/policy.h"
+#include "config.pb.h"
+
+namespace cfsnav {
+
+class ActorLoop {
+ public:
+  static Expected<std::unique_ptr<ActorLoop>> Create(const config::Config& config, int actor_id);
+
+  // Runs until `stop` is set, or for max_swarm_steps swarm steps when that is positive.
+  Status Run(const std::atomic<bool>& stop, int64_t max_swarm_steps);
+
+  uint64_t policy_version() const { return policy_version_; }
+  int64_t swarm_steps() const { return swarm_steps_; }
+
+ private:
+  ActorLoop(const config::Config& config, int actor_id);
+  Status PollPolicy();
+  void ChooseActions(std::vector<float>* actions);
+  void Record(const sim::StepOutcome& out, const std::vector<float>& actions);
+  Status Flush(const std::atomic<bool>& stop);
+  Status PublishStatus();
+  void Quantise(const float* normalised, std::vector<uint8_t>* bytes) const;
+
+  config::Config config_;
+  int actor_id_;
+  std::mt19937_64 rng_;
+  std::unique_ptr<sim::SwarmEnv> env_;
+  std::unique_ptr<policy::Policy> policy_;
+  std::vector<float> policy_data_;
+  uint64_t fingerprint_ = 0;
+  std::unique_ptr<dds::Domain> domain_;
+  std::optional<dds::Reader<cfsnav_msg_PolicyParameters>> policy_reader_;
+  std::optional<dds::Writer<cfsnav_msg_TransitionBatch>> transitions_;
+  std::optional<dds::Writer<cfsnav_msg_ActorStatus>> status_;
+  // The batch being gathered: steps and the frames they own (pointers set at Flush()).
+  struct PendingStep {
+    cfsnav_msg_UavStep step;
+    std::vector<uint8_t> first_frame, next_frame;
+  };
+  std::vector<PendingStep> pending_;
+  std::vector<cfsnav_msg_UavStep> wire_steps_;
+  std::vector<char> episode_start_;  // per UAV: its next step opens an episode
+  std::vector<float> first_vec_;      // per UAV, 6 values
+  std::vector<std::vector<uint8_t>> first_frame_;
+  uint64_t seq_ = 0, policy_version_ = 0, episode_ = 0, episodes_done_ = 0, uav_steps_ = 0;
+  int64_t swarm_steps_ = 0, steps_in_batch_ = 0;
+  std::vector<sim::UavEpisode> recent_;  // last episodes' metrics, for the status
+  std::vector<double> recent_returns_;
+  std::vector<double> returns_;          // per UAV, this episode
+  std::chrono::steady_clock::time_point last_status_;
+  uint64_t uav_steps_at_status_ = 0;
+};
+
+}  // namespace cfsnav

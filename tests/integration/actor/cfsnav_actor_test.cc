@@ -1,0 +1,113 @@
+// cfsnav-actor as a process, against the learner's side of real DDS on loopback: it publishes
+// valid transition batches, refuses a policy of another architecture, takes the right one (and
+// acts with it), reports its status, and exits 0 on SIGTERM.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "actor_status.h"
+#include "common/config/config_loader.h"
+#include "common/dds/dds.h"
+#include "common/dds/wire.h"
+#include "common/policy/policy.h"
+
+namespace cfsnav {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string ConfigText(int domain) {
+  return "env { num_uavs: 3 max_episode_steps: 20 }\n"
+         "camera { width: 32 height: 32 frame_stack: 2 }\n"
+         "network { hidden_dim: 32 num_filters: 8 cfs { mlp_hidden: 8 } }\n"
+         "actor { steps_per_batch: 5 random_steps: 0 status_period_s: 0.2 }\n"
+         "transport { domain_id: " + std::to_string(domain) + " topic_prefix: \"itest\" }\n"
+         "replay { min_size_to_sample: 128 }\n";
+}
+
+TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm) {
+  const int domain = 1 + (static_cast<int>(::getpid()) * 13) % 200;
+  const auto path = std::filesystem::temp_directory_path() / ("cfsnav_actor_test_" + std::to_string(::getpid()) + ".pbtxt");
+  std::ofstream(path) << ConfigText(domain);
+  // Fork before this process touches Cyclone.
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string bin = std::string(CFSNAV_BIN_DIR) + "/cfsnav-actor";
+    ::execl(bin.c_str(), bin.c_str(), "--config", path.c_str(), "--actor-id", "2", "--log-level", "warn", nullptr);
+    ::_exit(127);
+  }
+  auto cfg = LoadConfigFile(path.string());
+  ASSERT_TRUE(cfg.ok()) << cfg.status().message();
+  auto dom = dds::Domain::Create(domain, dds::LoopbackXml());
+  ASSERT_TRUE(dom.ok()) << dom.status().message();
+  auto transitions = dds::Reader<cfsnav_msg_TransitionBatch>::Create(dom->get(), &cfsnav_msg_TransitionBatch_desc,
+                                                                    "itest/transitions", dds::Profile::kTransitions, 16);
+  auto status = dds::Reader<cfsnav_msg_ActorStatus>::Create(dom->get(), &cfsnav_msg_ActorStatus_desc, "itest/actor_status",
+                                                            dds::Profile::kStatus, 1);
+  auto policy_writer = dds::Writer<cfsnav_msg_PolicyParameters>::Create(
+      dom->get(), &cfsnav_msg_PolicyParameters_desc, "itest/policy", dds::Profile::kPolicy, 1, 100ms);
+  ASSERT_TRUE(transitions.ok() && status.ok() && policy_writer.ok());
+
+  // The learner's policy: same architecture, its own weights.
+  policy::Policy learner_policy(policy::PolicySpecFromConfig(*cfg));
+  learner_policy.Init(123);
+  std::vector<float> flat;
+  nn::FlattenValues(learner_policy.Parameters(), &flat);
+  cfsnav_msg_PolicyParameters msg;
+  dds::PackPolicy(4, 40, learner_policy.fingerprint() ^ 1, flat, &msg);  // another architecture
+  ASSERT_TRUE(policy_writer->Write(msg).ok());
+  dds::PackPolicy(5, 50, learner_policy.fingerprint(), flat, &msg);
+  ASSERT_TRUE(policy_writer->Write(msg).ok());
+
+  const dds::BatchExpectation expect{32, 32, 8, 1000};
+  int batches = 0, invalid = 0, episode_starts = 0, with_policy = 0, refused_version = 0;
+  uint64_t last_seq = 0;
+  bool in_order = true;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while ((batches < 30 || with_policy < 5) && std::chrono::steady_clock::now() < deadline) {
+    auto n = transitions->Take(500ms, 16, [&](const cfsnav_msg_TransitionBatch& b) {
+      invalid += dds::CheckTransitions(b, expect) != dds::Rejection::kNone;
+      in_order = in_order && (batches == 0 || b.seq == last_seq + 1);
+      last_seq = b.seq;
+      with_policy += b.policy_version == 5;
+      refused_version += b.policy_version == 4;
+      for (uint32_t i = 0; i < b.steps._length; ++i) episode_starts += b.steps._buffer[i].episode_start;
+      EXPECT_EQ(b.actor_id, 2u);
+      ++batches;
+    });
+    ASSERT_TRUE(n.ok() || n.status().code() == StatusCode::kDeadlineExceeded) << n.status().message();
+  }
+  uint64_t status_version = 0, status_steps = 0;
+  for (int tries = 0; tries < 40 && status_version != 5; ++tries) {
+    // Keep taking transitions: a full reader blocks the actor (backpressure), status included.
+    (void)transitions->Take(10ms, 16, [](const cfsnav_msg_TransitionBatch&) {});
+    auto n = status->Take(250ms, 4, [&](const cfsnav_msg_ActorStatus& s) {
+      status_version = s.policy_version;
+      status_steps = s.env_steps;
+      EXPECT_EQ(s.actor_id, 2u);
+    });
+  }
+  ::kill(child, SIGTERM);
+  int wstatus = 0;
+  ::waitpid(child, &wstatus, 0);
+  std::filesystem::remove(path);
+
+  EXPECT_GE(batches, 30);
+  EXPECT_EQ(invalid, 0);
+  EXPECT_TRUE(in_order);
+  EXPECT_GT(episode_starts, 0);
+  EXPECT_GE(with_policy, 5);      // it acts with version 5 ...
+  EXPECT_EQ(refused_version, 0);  // ... and never with the other architecture's 4
+  EXPECT_EQ(status_version, 5u);
+  EXPECT_GT(status_steps, 0u);
+  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "exit status " << wstatus;
+}
+
+}  // namespace
+}  // namespace cfsnav
