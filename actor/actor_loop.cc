@@ -26,23 +26,10 @@ Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& con
   a->policy_ = std::make_unique<policy::Policy>(policy::PolicySpecFromConfig(config));
   a->policy_->Init(config.seed() + static_cast<uint64_t>(actor_id));
   a->fingerprint_ = a->policy_->fingerprint();
-  const auto& t = config.transport();
-  CFSNAV_ASSIGN_OR_RETURN(a->domain_, dds::Domain::Create(t.domain_id(), dds::TransportXml(t)));
-  const std::string prefix = t.topic_prefix();
-  CFSNAV_ASSIGN_OR_RETURN(auto transitions,
-                          dds::Writer<cfsnav_msg_TransitionBatch>::Create(
-                              a->domain_.get(), &cfsnav_msg_TransitionBatch_desc, prefix + "/transitions",
-                              dds::Profile::kTransitions, t.transitions_queue_depth(),
-                              std::chrono::milliseconds(t.max_blocking_time_ms())));
-  a->transitions_.emplace(std::move(transitions));
-  CFSNAV_ASSIGN_OR_RETURN(auto policy, dds::Reader<cfsnav_msg_PolicyParameters>::Create(
-                                           a->domain_.get(), &cfsnav_msg_PolicyParameters_desc, prefix + "/policy",
-                                           dds::Profile::kPolicy, 1));
-  a->policy_reader_.emplace(std::move(policy));
-  CFSNAV_ASSIGN_OR_RETURN(auto status, dds::Writer<cfsnav_msg_ActorStatus>::Create(
-                                           a->domain_.get(), &cfsnav_msg_ActorStatus_desc, prefix + "/actor_status",
-                                           dds::Profile::kStatus, 1, 100ms));
-  a->status_.emplace(std::move(status));
+  CFSNAV_ASSIGN_OR_RETURN(a->connection_, dds::Connection::Open(config.transport()));
+  CFSNAV_ASSIGN_OR_RETURN(a->transitions_, dds::Publisher<dds::TransitionBatchMsg>::Create(a->connection_.get()));
+  CFSNAV_ASSIGN_OR_RETURN(a->policy_in_, dds::Subscriber<dds::PolicyMsg>::Create(a->connection_.get()));
+  CFSNAV_ASSIGN_OR_RETURN(a->status_, dds::Publisher<dds::ActorStatusMsg>::Create(a->connection_.get()));
   return a;
 }
 
@@ -64,13 +51,13 @@ void ActorLoop::Quantise(const float* normalised, std::vector<uint8_t>* bytes) c
 
 Status ActorLoop::PollPolicy() {
   const std::size_t size = static_cast<std::size_t>(nn::ParameterCount(policy_->Parameters()));
-  auto taken = policy_reader_->Take(0ms, 4, [&](const cfsnav_msg_PolicyParameters& msg) {
+  auto taken = policy_in_->Take(0ms, 4, [&](const dds::PolicyMsg& msg) {
     const Status ok = dds::CheckPolicy(msg, fingerprint_, size, policy_version_);
     if (!ok.ok()) {
       if (ok.code() != StatusCode::kFailedPrecondition) spdlog::warn("refused {}; keeping version {}", ok.message(), policy_version_);
       return;
     }
-    const Status loaded = policy_->LoadFlat(std::span<const float>(msg.data._buffer, msg.data._length), msg.fingerprint);
+    const Status loaded = policy_->LoadFlat(msg.data, msg.fingerprint);
     if (!loaded.ok()) {
       spdlog::warn("refused policy version {}: {}", msg.version, loaded.message());
       return;
@@ -109,18 +96,17 @@ void ActorLoop::Record(const sim::StepOutcome& out, const std::vector<float>& ac
   for (int i = 0; i < env_->num_uavs(); ++i) {
     if (!out.was_active[i]) continue;
     PendingStep p;
-    p.step = cfsnav_msg_UavStep{};
     p.step.uav = static_cast<uint16_t>(i);
     p.step.episode_start = episode_start_[i] != 0;
     if (p.step.episode_start) {
       p.first_frame = first_frame_[i];
-      std::copy(&first_vec_[6 * i], &first_vec_[6 * i] + 6, p.step.first_vec);
+      std::copy(&first_vec_[6 * i], &first_vec_[6 * i] + 6, p.step.first_vec.begin());
     }
-    std::copy(&actions[3 * i], &actions[3 * i] + 3, p.step.action);
+    std::copy(&actions[3 * i], &actions[3 * i] + 3, p.step.action.begin());
     p.step.reward = out.reward[i];
     p.step.terminal = out.arrived[i] || out.collided[i];
     p.step.truncated = out.truncated[i];
-    std::copy(&env_->vector_obs()[6 * i], &env_->vector_obs()[6 * i] + 6, p.step.next_vec);
+    std::copy(&env_->vector_obs()[6 * i], &env_->vector_obs()[6 * i] + 6, p.step.next_vec.begin());
     Quantise(&env_->frames()[(static_cast<std::size_t>(i) * k + k - 1) * pixels], &p.next_frame);
     pending_.push_back(std::move(p));
     episode_start_[i] = 0;
@@ -134,24 +120,20 @@ Status ActorLoop::Flush(const std::atomic<bool>& stop) {
   if (pending_.empty()) return Status::Ok();
   wire_steps_.clear();
   for (PendingStep& p : pending_) {
-    cfsnav_msg_UavStep s = p.step;
-    s.first_frame._length = s.first_frame._maximum = static_cast<uint32_t>(p.first_frame.size());
-    s.first_frame._buffer = p.first_frame.data();
-    s.next_frame._length = s.next_frame._maximum = static_cast<uint32_t>(p.next_frame.size());
-    s.next_frame._buffer = p.next_frame.data();
+    dds::UavStepMsg s = p.step;
+    s.first_frame = p.first_frame;
+    s.next_frame = p.next_frame;
     wire_steps_.push_back(s);
   }
   const auto& cam = env_->spec().camera;
-  cfsnav_msg_TransitionBatch batch{};
-  batch.schema_version = dds::kSchemaVersion;
+  dds::TransitionBatchMsg batch;
   batch.actor_id = static_cast<uint32_t>(actor_id_);
   batch.seq = seq_++;
   batch.policy_version = policy_version_;
   batch.height = static_cast<uint16_t>(cam.height);
   batch.width = static_cast<uint16_t>(cam.width);
   batch.depth_bits = static_cast<uint8_t>(cam.depth_bits);
-  batch.steps._length = batch.steps._maximum = static_cast<uint32_t>(wire_steps_.size());
-  batch.steps._buffer = wire_steps_.data();
+  batch.steps = wire_steps_;
   // Backpressure: a full learner blocks the write; keep the batch and try again.
   while (true) {
     const Status s = transitions_->Write(batch);
@@ -170,8 +152,7 @@ Status ActorLoop::Flush(const std::atomic<bool>& stop) {
 Status ActorLoop::PublishStatus() {
   const auto now = std::chrono::steady_clock::now();
   const double seconds = std::chrono::duration<double>(now - last_status_).count();
-  cfsnav_msg_ActorStatus s{};
-  s.schema_version = dds::kSchemaVersion;
+  dds::ActorStatusMsg s;
   s.actor_id = static_cast<uint32_t>(actor_id_);
   char host[256] = {};
   ::gethostname(host, sizeof(host) - 1);

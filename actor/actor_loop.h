@@ -20,11 +20,8 @@
 #include <random>
 #include <vector>
 
-#include <optional>
-
 #include "actor/sim/swarm_env.h"
-#include "common/dds/dds.h"
-#include "actor_status.h"
+#include "common/dds/topics.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy.h"
 #include "config.pb.h"
@@ -57,17 +54,17 @@ class ActorLoop {
   std::unique_ptr<policy::Policy> policy_;
   std::vector<float> policy_data_;
   uint64_t fingerprint_ = 0;
-  std::unique_ptr<dds::Domain> domain_;
-  std::optional<dds::Reader<cfsnav_msg_PolicyParameters>> policy_reader_;
-  std::optional<dds::Writer<cfsnav_msg_TransitionBatch>> transitions_;
-  std::optional<dds::Writer<cfsnav_msg_ActorStatus>> status_;
-  // The batch being gathered: steps and the frames they own (pointers set at Flush()).
+  std::unique_ptr<dds::Connection> connection_;
+  std::unique_ptr<dds::Subscriber<dds::PolicyMsg>> policy_in_;
+  std::unique_ptr<dds::Publisher<dds::TransitionBatchMsg>> transitions_;
+  std::unique_ptr<dds::Publisher<dds::ActorStatusMsg>> status_;
+  // The batch being gathered: steps and the frames they own (spans set at Flush()).
   struct PendingStep {
-    cfsnav_msg_UavStep step;
+    dds::UavStepMsg step;
     std::vector<uint8_t> first_frame, next_frame;
   };
   std::vector<PendingStep> pending_;
-  std::vector<cfsnav_msg_UavStep> wire_steps_;
+  std::vector<dds::UavStepMsg> wire_steps_;
   std::vector<char> episode_start_;  // per UAV: its next step opens an episode
   std::vector<float> first_vec_;      // per UAV, 6 values
   std::vector<std::vector<uint8_t>> first_frame_;

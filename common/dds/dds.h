@@ -1,4 +1,5 @@
-// RAII over Cyclone DDS's C API, the only place cfsnav includes it. A Domain owns the domain
+// RAII over Cyclone DDS's C API: internal to common/dds (and its own tests); everything else
+// uses topics.h and messages.h, which carry no Cyclone types. A Domain owns the domain
 // (created from the transport XML, so every process picks its network explicitly) and its
 // participant; Writer<T> and Reader<T> own typed endpoints whose QoS comes from one of the
 // profiles below, defined in one place (dds.cc). Every return code is checked and turned into

@@ -1,39 +1,31 @@
-// What crosses the wire, checked before it is used: a received sample is validated here, in
-// the module that owns the DDS types, and anything that fails is refused with its reason (the
-// learner counts reasons; actors log and keep their old policy). Nothing from the network can
-// crash the process: every length is checked against the declared shape before any access.
-// Pure functions; thread-safe.
+// What crosses the wire, checked before it is used: the actor checks every policy it receives
+// and keeps its old one when a check fails; the learner checks every transition batch and
+// counts refusals by reason. Nothing from the network can crash a process: lengths are checked
+// against the declared shape before any access. On the plain messages of messages.h, so that
+// fuzzers and tests need no DDS. Pure functions; thread-safe.
 #pragma once
 
 #include <cstdint>
 #include <span>
-#include <string>
 #include <vector>
 
+#include "common/dds/messages.h"
 #include "common/util/status.h"
-#include "policy.h"
-#include "transitions.h"
 
 namespace cfsnav::dds {
 
-inline constexpr uint32_t kSchemaVersion = 1;
-
-// ---- policy parameters (learner -> actors)
-
-// Fills msg around `data` (borrowed: it must outlive the write) with the CRC of its bytes.
-void PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data,
-                cfsnav_msg_PolicyParameters* msg);
+// A policy message around `data` (borrowed), with the CRC of its bytes.
+PolicyMsg PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data);
 
 // Refuses a wrong schema version, an architecture fingerprint other than `fingerprint`, a size
-// other than `size`, a CRC mismatch, and a version not newer than `newer_than`.
-Status CheckPolicy(const cfsnav_msg_PolicyParameters& msg, uint64_t fingerprint, std::size_t size, uint64_t newer_than);
-
-// ---- transition batches (actors -> learner)
+// other than `size`, a CRC mismatch (kDataLoss), and a version not newer than `newer_than`
+// (kFailedPrecondition).
+Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size, uint64_t newer_than);
 
 enum class Rejection {
   kNone = 0,
   kSchemaVersion,
-  kShape,         // image size or depth bits other than the learner's, frame or step lengths
+  kShape,         // image size or depth bits other than the learner's, frame lengths
   kNonFinite,     // NaN or infinity in a vector, action or reward
   kActionBounds,  // an action outside [-1, 1]
   kOversized,     // more steps than any actor sends
@@ -47,9 +39,9 @@ struct BatchExpectation {
   uint32_t max_steps = 64 * 10000;
 };
 
-Rejection CheckTransitions(const cfsnav_msg_TransitionBatch& batch, const BatchExpectation& expect);
+Rejection CheckTransitions(const TransitionBatchMsg& batch, const BatchExpectation& expect);
 
 // A frame of the wire (8-bit values, or 16-bit little endian) as integers.
-void DecodeFrame(const dds_sequence_octet& frame, uint8_t depth_bits, std::vector<uint16_t>* out);
+void DecodeFrame(std::span<const uint8_t> frame, uint8_t depth_bits, std::vector<uint16_t>* out);
 
 }  // namespace cfsnav::dds

@@ -10,9 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "actor_status.h"
 #include "common/config/config_loader.h"
-#include "common/dds/dds.h"
+#include "common/dds/topics.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy.h"
 
@@ -44,14 +43,11 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   }
   auto cfg = LoadConfigFile(path.string());
   ASSERT_TRUE(cfg.ok()) << cfg.status().message();
-  auto dom = dds::Domain::Create(domain, dds::LoopbackXml());
-  ASSERT_TRUE(dom.ok()) << dom.status().message();
-  auto transitions = dds::Reader<cfsnav_msg_TransitionBatch>::Create(dom->get(), &cfsnav_msg_TransitionBatch_desc,
-                                                                    "itest/transitions", dds::Profile::kTransitions, 16);
-  auto status = dds::Reader<cfsnav_msg_ActorStatus>::Create(dom->get(), &cfsnav_msg_ActorStatus_desc, "itest/actor_status",
-                                                            dds::Profile::kStatus, 1);
-  auto policy_writer = dds::Writer<cfsnav_msg_PolicyParameters>::Create(
-      dom->get(), &cfsnav_msg_PolicyParameters_desc, "itest/policy", dds::Profile::kPolicy, 1, 100ms);
+  auto connection = dds::Connection::Open(cfg->transport());
+  ASSERT_TRUE(connection.ok()) << connection.status().message();
+  auto transitions = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection->get());
+  auto status = dds::Subscriber<dds::ActorStatusMsg>::Create(connection->get());
+  auto policy_writer = dds::Publisher<dds::PolicyMsg>::Create(connection->get());
   ASSERT_TRUE(transitions.ok() && status.ok() && policy_writer.ok());
 
   // The learner's policy: same architecture, its own weights.
@@ -59,11 +55,8 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   learner_policy.Init(123);
   std::vector<float> flat;
   nn::FlattenValues(learner_policy.Parameters(), &flat);
-  cfsnav_msg_PolicyParameters msg;
-  dds::PackPolicy(4, 40, learner_policy.fingerprint() ^ 1, flat, &msg);  // another architecture
-  ASSERT_TRUE(policy_writer->Write(msg).ok());
-  dds::PackPolicy(5, 50, learner_policy.fingerprint(), flat, &msg);
-  ASSERT_TRUE(policy_writer->Write(msg).ok());
+  ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(4, 40, learner_policy.fingerprint() ^ 1, flat)).ok());  // another architecture
+  ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(5, 50, learner_policy.fingerprint(), flat)).ok());
 
   const dds::BatchExpectation expect{32, 32, 8, 1000};
   int batches = 0, invalid = 0, episode_starts = 0, with_policy = 0, refused_version = 0;
@@ -71,13 +64,13 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   bool in_order = true;
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while ((batches < 30 || with_policy < 5) && std::chrono::steady_clock::now() < deadline) {
-    auto n = transitions->Take(500ms, 16, [&](const cfsnav_msg_TransitionBatch& b) {
+    auto n = (*transitions)->Take(500ms, 16, [&](const dds::TransitionBatchMsg& b) {
       invalid += dds::CheckTransitions(b, expect) != dds::Rejection::kNone;
       in_order = in_order && (batches == 0 || b.seq == last_seq + 1);
       last_seq = b.seq;
       with_policy += b.policy_version == 5;
       refused_version += b.policy_version == 4;
-      for (uint32_t i = 0; i < b.steps._length; ++i) episode_starts += b.steps._buffer[i].episode_start;
+      for (const auto& step : b.steps) episode_starts += step.episode_start;
       EXPECT_EQ(b.actor_id, 2u);
       ++batches;
     });
@@ -86,8 +79,8 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   uint64_t status_version = 0, status_steps = 0;
   for (int tries = 0; tries < 40 && status_version != 5; ++tries) {
     // Keep taking transitions: a full reader blocks the actor (backpressure), status included.
-    (void)transitions->Take(10ms, 16, [](const cfsnav_msg_TransitionBatch&) {});
-    auto n = status->Take(250ms, 4, [&](const cfsnav_msg_ActorStatus& s) {
+    (void)(*transitions)->Take(10ms, 16, [](const dds::TransitionBatchMsg&) {});
+    auto n = (*status)->Take(250ms, 4, [&](const dds::ActorStatusMsg& s) {
       status_version = s.policy_version;
       status_steps = s.env_steps;
       EXPECT_EQ(s.actor_id, 2u);

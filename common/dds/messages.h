@@ -1,0 +1,52 @@
+// The cfsnav topics' messages as plain C++ (no Cyclone types): what the actor and the learner
+// build and read. Spans borrow memory: when publishing, the caller's buffers, valid for the
+// call; when receiving, the DDS loan, valid inside the visit callback only (copy what you keep).
+// Value types; thread-compatible.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+
+namespace cfsnav::dds {
+
+inline constexpr uint32_t kSchemaVersion = 1;
+
+struct UavStepMsg {
+  uint16_t uav = 0;
+  bool episode_start = false;
+  std::span<const uint8_t> first_frame;  // with episode_start: the first observation's frame
+  std::array<float, 6> first_vec{};      // goal in body frame, velocity
+  std::array<float, 3> action{};
+  float reward = 0;
+  bool terminal = false, truncated = false;
+  std::array<float, 6> next_vec{};
+  std::span<const uint8_t> next_frame;   // height * width values of depth_bits (16: little endian)
+};
+
+struct TransitionBatchMsg {
+  uint32_t schema_version = kSchemaVersion;
+  uint32_t actor_id = 0;
+  uint64_t seq = 0, policy_version = 0;
+  uint16_t height = 0, width = 0;
+  uint8_t depth_bits = 8;
+  std::span<const UavStepMsg> steps;
+};
+
+struct PolicyMsg {
+  uint32_t schema_version = kSchemaVersion;
+  uint64_t version = 0, learner_step = 0, fingerprint = 0;
+  uint32_t crc32 = 0;
+  std::span<const float> data;
+};
+
+struct ActorStatusMsg {
+  uint32_t schema_version = kSchemaVersion;
+  uint32_t actor_id = 0;
+  std::string host;
+  uint64_t env_steps = 0, episodes = 0, policy_version = 0;
+  double steps_per_second = 0, success_rate = 0, spl = 0, extra_distance = 0, average_speed = 0, episode_return = 0;
+};
+
+}  // namespace cfsnav::dds

@@ -1,0 +1,74 @@
+// The cfsnav topics over DDS (DESIGN.md, Topics): typed endpoints that take and give the plain
+// messages of messages.h, so that nothing outside common/dds sees Cyclone's types. Names are
+// <prefix>/transitions, <prefix>/policy, <prefix>/actor_status; QoS from the profiles of dds.h.
+// A Write() may block up to the configured max_blocking_time (transitions: backpressure) and
+// then fails with kDeadlineExceeded; Take() waits up to its timeout (kDeadlineExceeded when
+// nothing came). One thread per endpoint.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "common/dds/messages.h"
+#include "common/util/status.h"
+#include "config.pb.h"
+
+namespace cfsnav::dds {
+
+class Domain;
+
+// A domain from a process's transport config (transport.domain_id, TransportXml()).
+class Connection {
+ public:
+  static Expected<std::unique_ptr<Connection>> Open(const config::TransportConfig& transport);
+  static Expected<std::unique_ptr<Connection>> Open(int domain_id, const std::string& xml, const std::string& prefix,
+                                                    int queue_depth, std::chrono::milliseconds max_blocking);
+  ~Connection();
+  Domain* domain() { return domain_.get(); }
+  const std::string& prefix() const { return prefix_; }
+  int queue_depth() const { return queue_depth_; }
+  std::chrono::milliseconds max_blocking() const { return max_blocking_; }
+
+ private:
+  Connection() = default;
+  std::unique_ptr<Domain> domain_;
+  std::string prefix_;
+  int queue_depth_ = 16;
+  std::chrono::milliseconds max_blocking_{1000};
+};
+
+template <typename Msg>
+class Publisher {
+ public:
+  static Expected<std::unique_ptr<Publisher>> Create(Connection* connection);
+  virtual ~Publisher() = default;
+  virtual Status Write(const Msg& msg) = 0;
+  virtual Expected<int> Matched() const = 0;
+};
+
+template <typename Msg>
+class Subscriber {
+ public:
+  static Expected<std::unique_ptr<Subscriber>> Create(Connection* connection);
+  virtual ~Subscriber() = default;
+  // Visits every valid sample taken (up to max); returns how many.
+  virtual Expected<int> Take(std::chrono::milliseconds timeout, int max, const std::function<void(const Msg&)>& visit) = 0;
+};
+
+// The topics there are (defined in topics.cc).
+template <>
+Expected<std::unique_ptr<Publisher<TransitionBatchMsg>>> Publisher<TransitionBatchMsg>::Create(Connection* c);
+template <>
+Expected<std::unique_ptr<Subscriber<TransitionBatchMsg>>> Subscriber<TransitionBatchMsg>::Create(Connection* c);
+template <>
+Expected<std::unique_ptr<Publisher<PolicyMsg>>> Publisher<PolicyMsg>::Create(Connection* c);
+template <>
+Expected<std::unique_ptr<Subscriber<PolicyMsg>>> Subscriber<PolicyMsg>::Create(Connection* c);
+template <>
+Expected<std::unique_ptr<Publisher<ActorStatusMsg>>> Publisher<ActorStatusMsg>::Create(Connection* c);
+template <>
+Expected<std::unique_ptr<Subscriber<ActorStatusMsg>>> Subscriber<ActorStatusMsg>::Create(Connection* c);
+
+}  // namespace cfsnav::dds
