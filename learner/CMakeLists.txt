@@ -15,3 +15,6 @@ target_link_libraries(cfsnav_replay PUBLIC cfsnav_util cfsnav_sac)
 add_library(cfsnav_checkpoint STATIC
   checkpoint/checkpoint_store.cc)
 target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
+
+add_library(cfsnav_ingest STATIC ingest/ingest.cc)
+target_link_libraries(cfsnav_ingest PUBLIC cfsnav_replay cfsnav_dds)

@@ -82,3 +82,7 @@ cfsnav_add_test(NAME actor_integration_test LABEL integration
   LIBS cfsnav_dds cfsnav_policy cfsnav_config)
 target_compile_definitions(actor_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(actor_integration_test cfsnav-actor)
+
+cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
+  SOURCES unit/learner/ingest/ingest_test.cc
+  LIBS cfsnav_ingest)

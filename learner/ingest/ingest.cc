@@ -1,0 +1,74 @@
+#include "learner/ingest/ingest.h"
+
+namespace cfsnav::learner {
+
+using namespace std::chrono_literals;
+
+Ingest::Ingest(dds::Subscriber<dds::TransitionBatchMsg>* input, replay::ReplayBuffer* replay, replay::RateLimiter* limiter,
+               dds::BatchExpectation expect)
+    : input_(input), replay_(replay), limiter_(limiter), expect_(expect) {}
+
+IngestCounters Ingest::counters() const {
+  std::lock_guard lock(mu_);
+  return counters_;
+}
+
+Status Ingest::PollOnce(std::chrono::milliseconds timeout, const std::atomic<bool>& stop) {
+  Status admitted;
+  auto taken = input_->Take(timeout, 1, [&](const dds::TransitionBatchMsg& b) { admitted = Admit(b, stop); });
+  if (!taken.ok()) return taken.status().code() == StatusCode::kDeadlineExceeded ? Status::Ok() : taken.status();
+  return admitted;
+}
+
+Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& stop) {
+  // Sequence accounting first: a refused batch still arrived, so it leaves no gap.
+  uint64_t gaps = 0, restarts = 0;
+  if (auto it = last_seq_.find(b.actor_id); it != last_seq_.end()) {
+    if (b.seq > it->second) {
+      gaps = b.seq - it->second - 1;
+    } else {
+      restarts = 1;
+    }
+  }
+  last_seq_[b.actor_id] = b.seq;
+  {
+    std::lock_guard lock(mu_);
+    counters_.seq_gaps += gaps;
+    counters_.actor_restarts += restarts;
+  }
+  const dds::Rejection why = dds::CheckTransitions(b, expect_);
+  if (why != dds::Rejection::kNone) {
+    std::lock_guard lock(mu_);
+    ++counters_.refused[static_cast<int>(why)];
+    return Status::Ok();
+  }
+  // Held back while the learner is behind; no further batch is taken meanwhile.
+  while (true) {
+    const Status s = limiter_->AwaitAndInsert(static_cast<int64_t>(b.steps.size()), 100ms);
+    if (s.ok()) break;
+    if (s.code() != StatusCode::kDeadlineExceeded) return s;
+    if (stop) return Cancelled("ingest stopped while held back by the rate limiter");
+  }
+  uint64_t orphans = 0;
+  for (const dds::UavStepMsg& step : b.steps) {
+    const uint64_t stream = (static_cast<uint64_t>(b.actor_id) << 16) | step.uav;
+    if (step.episode_start) {
+      dds::DecodeFrame(step.first_frame, b.depth_bits, &frame_);
+      CFSNAV_RETURN_IF_ERROR(replay_->StartEpisode(stream, frame_, step.first_vec));
+    }
+    dds::DecodeFrame(step.next_frame, b.depth_bits, &frame_);
+    const Status added = replay_->Add(stream, step.action, step.reward, step.terminal, step.truncated, frame_, step.next_vec);
+    if (added.code() == StatusCode::kFailedPrecondition) {
+      ++orphans;  // e.g. the learner restarted mid-episode: wait for the stream's next start
+    } else if (!added.ok()) {
+      return added;
+    }
+  }
+  std::lock_guard lock(mu_);
+  ++counters_.batches;
+  counters_.steps += b.steps.size() - orphans;
+  counters_.orphan_steps += orphans;
+  return Status::Ok();
+}
+
+}  // namespace cfsnav::learner

@@ -1,0 +1,60 @@
+// The learner's ingest: transition batches from DDS, checked (common/dds/wire.h), admitted by
+// the rate limiter, then into replay. Refused batches are counted by reason and dropped;
+// nothing that arrives can crash or stall the learner.
+//
+//   Subscriber<TransitionBatchMsg> --take one--> CheckTransitions --> seq gap accounting
+//     --> RateLimiter::AwaitAndInsert(steps) (while held back, no more batches are taken: the
+//         reader's resource limits fill and the actors' reliable writes block = backpressure)
+//     --> ReplayBuffer::StartEpisode / Add per UAV step (stream = actor_id << 16 | uav)
+//
+// PollOnce() is called by the ingest thread only; counters() is thread-safe.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <vector>
+
+#include "common/dds/topics.h"
+#include "common/dds/wire.h"
+#include "learner/replay/rate_limiter.h"
+#include "learner/replay/replay_buffer.h"
+
+namespace cfsnav::learner {
+
+struct IngestCounters {
+  uint64_t batches = 0, steps = 0;                  // accepted
+  std::array<uint64_t, dds::kRejectionKinds> refused{};  // batches, by dds::Rejection
+  uint64_t seq_gaps = 0;      // batches missing between an actor's consecutive seq numbers
+  uint64_t actor_restarts = 0;  // an actor's seq went back (it restarted)
+  uint64_t orphan_steps = 0;  // steps of an episode whose start this learner never saw
+};
+
+class Ingest {
+ public:
+  Ingest(dds::Subscriber<dds::TransitionBatchMsg>* input, replay::ReplayBuffer* replay, replay::RateLimiter* limiter,
+         dds::BatchExpectation expect);
+
+  // Takes at most one batch (waiting up to `timeout` for it) and ingests it. kCancelled once
+  // `stop` is set while held back by the rate limiter, or the limiter is closed.
+  Status PollOnce(std::chrono::milliseconds timeout, const std::atomic<bool>& stop);
+
+  IngestCounters counters() const;
+
+ private:
+  Status Admit(const dds::TransitionBatchMsg& batch, const std::atomic<bool>& stop);
+
+  dds::Subscriber<dds::TransitionBatchMsg>* input_;
+  replay::ReplayBuffer* replay_;
+  replay::RateLimiter* limiter_;
+  dds::BatchExpectation expect_;
+  std::map<uint32_t, uint64_t> last_seq_;  // per actor
+  std::vector<uint16_t> frame_;            // decode buffer, re-used
+  mutable std::mutex mu_;                  // guards counters_
+  IngestCounters counters_;
+};
+
+}  // namespace cfsnav::learner

@@ -1,0 +1,127 @@
+#include "learner/ingest/ingest.h"
+
+#include <unistd.h>
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace cfsnav::learner {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr int kH = 4, kW = 5;
+
+class IngestTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config::TransportConfig transport;  // the loopback default, a domain of this test's own
+    transport.set_domain_id(1 + (static_cast<int>(::getpid()) * 17 + 3) % 200);
+    transport.set_topic_prefix("ingest");
+    transport.set_transitions_queue_depth(64);
+    transport.set_max_blocking_time_ms(500);
+    auto c = dds::Connection::Open(transport);
+    ASSERT_TRUE(c.ok()) << c.status().message();
+    connection_ = std::move(*c);
+    auto pub = dds::Publisher<dds::TransitionBatchMsg>::Create(connection_.get());
+    auto sub = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection_.get());
+    ASSERT_TRUE(pub.ok() && sub.ok());
+    publisher_ = std::move(*pub);
+    subscriber_ = std::move(*sub);
+    frame_.assign(kH * kW, 9);
+  }
+
+  // A batch of `n` steps of UAV 0 of `actor`; the first one opens an episode when `start`.
+  dds::TransitionBatchMsg Batch(uint32_t actor, uint64_t seq, int n, bool start) {
+    steps_.assign(n, dds::UavStepMsg{});
+    for (int i = 0; i < n; ++i) {
+      steps_[i].next_frame = frame_;
+      steps_[i].action = {0.1f, -0.2f, 0.3f};
+    }
+    if (start) {
+      steps_[0].episode_start = true;
+      steps_[0].first_frame = frame_;
+    }
+    dds::TransitionBatchMsg b;
+    b.actor_id = actor;
+    b.seq = seq;
+    b.height = kH;
+    b.width = kW;
+    b.steps = steps_;
+    return b;
+  }
+
+  // Publishes, then ingests until `batches` have been taken (or a time limit).
+  void Send(const dds::TransitionBatchMsg& b) { ASSERT_TRUE(publisher_->Write(b).ok()); }
+
+  std::unique_ptr<dds::Connection> connection_;
+  std::unique_ptr<dds::Publisher<dds::TransitionBatchMsg>> publisher_;
+  std::unique_ptr<dds::Subscriber<dds::TransitionBatchMsg>> subscriber_;
+  std::vector<uint8_t> frame_;
+  std::vector<dds::UavStepMsg> steps_;
+};
+
+uint64_t Taken(const IngestCounters& c) {
+  uint64_t refused = 0;
+  for (uint64_t r : c.refused) refused += r;
+  return c.batches + refused;
+}
+
+TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
+  replay::ReplayBuffer replay({.capacity = 1000, .frame_stack = 2, .height = kH, .width = kW, .depth_bits = 8});
+  replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e9});
+  Ingest ingest(subscriber_.get(), &replay, &limiter, {kH, kW, 8, 100});
+  const std::atomic<bool> stop{false};
+
+  Send(Batch(1, 0, 3, true));                       // valid
+  auto nan = Batch(1, 1, 2, false);
+  steps_[1].reward = std::nanf("");
+  Send(nan);                                        // NaN
+  auto schema = Batch(1, 2, 2, false);
+  schema.schema_version = 99;
+  Send(schema);                                     // wrong schema
+  Send(Batch(1, 3, 101, false));                    // oversized
+  auto shape = Batch(1, 4, 2, false);
+  shape.width = kW + 1;
+  Send(shape);                                      // wrong image size
+  auto bounds = Batch(1, 5, 2, false);
+  steps_[0].action[2] = 7.0f;
+  Send(bounds);                                     // action out of bounds
+  Send(Batch(1, 9, 2, false));                      // valid, after a gap of 3 valid seq numbers
+  Send(Batch(2, 0, 2, false));                      // valid, but its episode start was never seen
+  Send(Batch(1, 0, 1, true));                       // actor 1 restarted
+  for (int i = 0; i < 200 && Taken(ingest.counters()) < 9; ++i) ASSERT_TRUE(ingest.PollOnce(100ms, stop).ok());
+
+  const IngestCounters c = ingest.counters();
+  EXPECT_EQ(c.batches, 4u);
+  EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kNonFinite)], 1u);
+  EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kSchemaVersion)], 1u);
+  EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kOversized)], 1u);
+  EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kShape)], 1u);
+  EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kActionBounds)], 1u);
+  EXPECT_EQ(c.seq_gaps, 3u);         // 6, 7, 8: refused batches arrived, so they are no gap
+  EXPECT_EQ(c.actor_restarts, 1u);
+  EXPECT_EQ(c.orphan_steps, 2u);     // actor 2's steps
+  EXPECT_EQ(c.steps, 3u + 2u + 1u);  // actor 1: 3, 2, 1
+  EXPECT_EQ(replay.size(), 6);
+  EXPECT_EQ(limiter.inserts(), 3 + 2 + 2 + 1);  // admitted steps, orphans included
+}
+
+TEST_F(IngestTest, HeldBackByTheRateLimiterItTakesNothingMoreAndStopsOnRequest) {
+  replay::ReplayBuffer replay({.capacity = 1000, .frame_stack = 2, .height = kH, .width = kW, .depth_bits = 8});
+  // No room beyond the first 2 inserts until something is sampled.
+  replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = 2, .error_buffer = 0});
+  Ingest ingest(subscriber_.get(), &replay, &limiter, {kH, kW, 8, 100});
+  std::atomic<bool> stop{false};
+  Send(Batch(1, 0, 2, true));
+  Send(Batch(1, 1, 2, false));
+  for (int i = 0; i < 100 && ingest.counters().batches < 1; ++i) ASSERT_TRUE(ingest.PollOnce(100ms, stop).ok());
+  ASSERT_EQ(ingest.counters().batches, 1u);
+  stop = true;
+  EXPECT_EQ(ingest.PollOnce(1000ms, stop).code(), StatusCode::kCancelled);
+  EXPECT_EQ(replay.size(), 2);  // the held-back batch did not enter replay
+}
+
+}  // namespace
+}  // namespace cfsnav::learner
