@@ -34,6 +34,7 @@ add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(learner)
 add_subdirectory(actor)
+add_subdirectory(deploy)
 
 if(CFSNAV_BUILD_TESTS)
   enable_testing()

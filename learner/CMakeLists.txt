@@ -18,3 +18,8 @@ target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
 
 add_library(cfsnav_ingest STATIC ingest/ingest.cc)
 target_link_libraries(cfsnav_ingest PUBLIC cfsnav_replay cfsnav_dds)
+
+add_library(cfsnav_learner STATIC learner.cc)
+target_link_libraries(cfsnav_learner PUBLIC cfsnav_ingest cfsnav_checkpoint cfsnav_sac)
+add_executable(cfsnav-learner cfsnav_learner_main.cc)
+target_link_libraries(cfsnav-learner PRIVATE cfsnav_learner cfsnav_config)

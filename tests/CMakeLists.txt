@@ -86,3 +86,9 @@ add_dependencies(actor_integration_test cfsnav-actor)
 cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
   SOURCES unit/learner/ingest/ingest_test.cc
   LIBS cfsnav_ingest)
+
+cfsnav_add_test(NAME launch_integration_test LABEL integration
+  SOURCES integration/deploy/cfsnav_launch_test.cc
+  LIBS cfsnav_util)
+target_compile_definitions(launch_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(launch_integration_test cfsnav-launch)

@@ -1,0 +1,181 @@
+#include "learner/learner.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "common/dds/wire.h"
+#include "common/policy/policy_spec.h"
+
+namespace cfsnav::learner {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+}  // namespace
+
+Learner::Learner(const config::Config& config) : config_(config) {}
+
+Learner::~Learner() {
+  ingest_stop_ = true;
+  if (limiter_) limiter_->Close();
+  if (ingest_thread_.joinable()) ingest_thread_.join();  // joins the ingest thread
+}
+
+Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, const std::string& config_text) {
+  std::unique_ptr<Learner> l(new Learner(c));
+  l->config_text_ = config_text;
+  l->agent_ = std::make_unique<sac::SacAgent>(policy::PolicySpecFromConfig(c), sac::SacOptionsFromConfig(c), c.seed());
+  l->replay_ = std::make_unique<replay::ReplayBuffer>(replay::ReplayOptions{
+      .capacity = c.replay().capacity(), .frame_stack = c.camera().frame_stack(), .height = c.camera().height(),
+      .width = c.camera().width(), .depth_bits = c.camera().depth_bits()});
+  l->limiter_ = std::make_unique<replay::RateLimiter>(replay::RateLimiterOptions{
+      c.replay().samples_per_insert(), c.replay().min_size_to_sample(), c.replay().error_buffer()});
+  CFSNAV_ASSIGN_OR_RETURN(l->connection_, dds::Connection::Open(c.transport()));
+  CFSNAV_ASSIGN_OR_RETURN(l->transitions_, dds::Subscriber<dds::TransitionBatchMsg>::Create(l->connection_.get()));
+  CFSNAV_ASSIGN_OR_RETURN(l->policy_out_, dds::Publisher<dds::PolicyMsg>::Create(l->connection_.get()));
+  CFSNAV_ASSIGN_OR_RETURN(l->statuses_, dds::Subscriber<dds::ActorStatusMsg>::Create(l->connection_.get()));
+  const dds::BatchExpectation expect{static_cast<uint16_t>(c.camera().height()), static_cast<uint16_t>(c.camera().width()),
+                                     static_cast<uint8_t>(c.camera().depth_bits()),
+                                     static_cast<uint32_t>(c.env().num_uavs() * c.actor().steps_per_batch())};
+  l->ingest_ = std::make_unique<Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
+  l->checkpoints_ = std::make_unique<CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());
+  CFSNAV_RETURN_IF_ERROR(l->Resume());
+  const std::string metrics = (fs::path(c.learner().run_dir()) / "metrics.jsonl").string();
+  l->metrics_log_.open(metrics, std::ios::app);
+  if (!l->metrics_log_) return InvalidArgument("learner.run_dir: cannot append to " + metrics);
+  return l;
+}
+
+Status Learner::Resume() {
+  auto payload = checkpoints_->LoadNewestValid();
+  if (!payload.ok()) {
+    if (payload.status().code() != StatusCode::kNotFound) return payload.status();
+    spdlog::info("no checkpoint in {}: starting fresh", checkpoints_->directory());
+    return Status::Ok();
+  }
+  CFSNAV_RETURN_IF_ERROR(agent_->LoadState(*payload).WithContext("resuming from " + checkpoints_->directory()));
+  policy_version_ = static_cast<uint64_t>(payload->policy_version());
+  spdlog::info("resumed from checkpoint at update {} (policy version {}); replay starts empty", agent_->updates(),
+               policy_version_);
+  return Status::Ok();
+}
+
+Status Learner::Broadcast() {
+  nn::FlattenValues(agent_->PolicyParameters(), &flat_);
+  ++policy_version_;
+  return policy_out_->Write(dds::PackPolicy(policy_version_, static_cast<uint64_t>(agent_->updates()),
+                                            nn::Fingerprint(agent_->PolicyParameters()), flat_));
+}
+
+Status Learner::Checkpoint() {
+  checkpoint::Payload p;
+  agent_->SaveState(&p);
+  p.set_policy_version(static_cast<int64_t>(policy_version_));
+  p.set_env_steps(static_cast<int64_t>(ingest_->counters().steps));
+  p.set_config_text(config_text_);
+  const Status s = checkpoints_->Write(p);
+  // A full disk: the previous checkpoints are intact and training goes on.
+  if (!s.ok()) spdlog::error("checkpoint at update {} failed: {}", agent_->updates(), s.message());
+  return Status::Ok();
+}
+
+void Learner::PollStatuses() {
+  (void)statuses_->Take(0ms, 64, [&](const dds::ActorStatusMsg& s) { actors_[s.actor_id] = s; });
+}
+
+void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
+  const auto now = std::chrono::steady_clock::now();
+  const IngestCounters in = ingest_->counters();
+  double success = 0, episode_return = 0, spl = 0;
+  uint64_t episodes = 0;
+  for (const auto& [id, s] : actors_) {
+    success += s.success_rate / static_cast<double>(actors_.size());
+    spl += s.spl / static_cast<double>(actors_.size());
+    episode_return += s.episode_return / static_cast<double>(actors_.size());
+    episodes += s.episodes;
+  }
+  uint64_t refused = 0;
+  for (uint64_t r : in.refused) refused += r;
+  std::ostringstream line;
+  line << "{\"update\":" << m.update + 1 << ",\"wall_time\":" << Seconds(now - started_) << ",\"env_steps\":" << in.steps
+       << ",\"critic_loss\":" << m.critic_loss << ",\"actor_loss\":" << m.actor_loss << ",\"alpha\":" << m.alpha
+       << ",\"entropy\":" << m.entropy << ",\"reconstruction_loss\":" << m.reconstruction_loss << ",\"q_mean\":" << m.q_mean
+       << ",\"policy_version\":" << policy_version_ << ",\"replay_size\":" << replay_->size() << ",\"refused\":" << refused
+       << ",\"actors\":" << actors_.size() << ",\"episodes\":" << episodes << ",\"success_rate\":" << success
+       << ",\"spl\":" << spl << ",\"episode_return\":" << episode_return;
+  for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
+    line << ",\"cfs_zero_fraction_" << m.cfs_zero_fraction.names[i] << "\":" << m.cfs_zero_fraction.values[i];
+  }
+  line << "}";
+  metrics_log_ << line.str() << "\n";
+  metrics_log_.flush();
+  if (!progress_line) return;
+  const double dt = Seconds(now - last_progress_);
+  spdlog::info("update {} ({:.1f}/s) | env steps {} ({:.0f}/s) | replay {} | policy v{} | actors {} | episodes {} | "
+               "success {:.2f} | refused {}",
+               m.update + 1, (agent_->updates() - updates_at_progress_) / dt, in.steps,
+               static_cast<double>(in.steps - steps_at_progress_) / dt, replay_->size(), policy_version_, actors_.size(),
+               episodes, success, refused);
+  last_progress_ = now;
+  updates_at_progress_ = agent_->updates();
+  steps_at_progress_ = in.steps;
+}
+
+Status Learner::Run(const std::atomic<bool>& stop) {
+  started_ = last_progress_ = std::chrono::steady_clock::now();
+  updates_at_progress_ = agent_->updates();  // resumed runs count from where they resumed
+  CFSNAV_RETURN_IF_ERROR(Broadcast());  // actors act with the current policy after their warm-up
+  ingest_thread_ = std::thread([this] {
+    while (!ingest_stop_) {
+      const Status s = ingest_->PollOnce(100ms, ingest_stop_);
+      if (!s.ok() && s.code() != StatusCode::kCancelled) spdlog::error("ingest: {}", s.message());
+    }
+  });
+  std::mt19937_64 rng(config_.seed() ^ 0x5eed);
+  const int batch = config_.sac().batch_size();
+  const int64_t max_updates = config_.learner().max_updates();
+  sac::UpdateMetrics last;
+  while (!stop && (max_updates == 0 || agent_->updates() < max_updates)) {
+    PollStatuses();
+    const Status admitted = limiter_->AwaitAndSample(batch, 200ms);
+    if (!admitted.ok()) {
+      if (admitted.code() != StatusCode::kDeadlineExceeded) break;
+      if (Seconds(std::chrono::steady_clock::now() - last_progress_) > 5.0) Report(last, true);
+      continue;
+    }
+    auto sampled = replay_->Sample(batch, &rng);
+    if (!sampled.ok()) {
+      spdlog::warn("replay: {}", sampled.status().message());
+      continue;
+    }
+    const sac::UpdateMetrics m = agent_->Update(*sampled);
+    // Actor and temperature figures come from the latest update that had an actor step.
+    const sac::UpdateMetrics previous = last;
+    last = m;
+    if (!m.actor_updated) {
+      last.actor_loss = previous.actor_loss;
+      last.alpha_loss = previous.alpha_loss;
+      last.entropy = previous.entropy;
+    }
+    const int64_t u = agent_->updates();
+    if (u % config_.learner().broadcast_every_updates() == 0) CFSNAV_RETURN_IF_ERROR(Broadcast());
+    if (u % config_.checkpoint().every_updates() == 0) CFSNAV_RETURN_IF_ERROR(Checkpoint());
+    const bool progress = Seconds(std::chrono::steady_clock::now() - last_progress_) > 5.0;
+    if (u % config_.learner().metrics_every_updates() == 0 || progress) Report(last, progress);
+  }
+  ingest_stop_ = true;
+  limiter_->Close();
+  ingest_thread_.join();
+  CFSNAV_RETURN_IF_ERROR(Broadcast());
+  CFSNAV_RETURN_IF_ERROR(Checkpoint());
+  spdlog::info("learner done at update {} (policy version {})", agent_->updates(), policy_version_);
+  return Status::Ok();
+}
+
+}  // namespace cfsnav::learner

@@ -1,0 +1,71 @@
+// The learner process (cfsnav-learner):
+//
+//   DDS transitions --ingest thread--> checks --> rate limiter --> ReplayBuffer
+//   trainer (the calling thread): rate limiter admits batch_size samples --> Sample -->
+//     SacAgent::Update --> every broadcast_every_updates: policy topic (transient-local)
+//                      --> every checkpoint.every_updates and at shutdown: CheckpointStore
+//                      --> every metrics_every_updates: <run_dir>/metrics.jsonl line
+//   DDS actor_status --> latest per actor, folded into the progress line and status.json
+//
+// Started on a run directory that holds checkpoints, it resumes from the newest valid one
+// (weights, optimisers, update count, policy version, counters). Run() returns when `stop` is
+// set or learner.max_updates is reached, after joining the ingest thread and checkpointing.
+#pragma once
+
+#include <atomic>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "common/dds/topics.h"
+#include "config.pb.h"
+#include "learner/checkpoint/checkpoint_store.h"
+#include "learner/ingest/ingest.h"
+#include "learner/replay/rate_limiter.h"
+#include "learner/replay/replay_buffer.h"
+#include "learner/sac/sac_agent.h"
+
+namespace cfsnav::learner {
+
+class Learner {
+ public:
+  static Expected<std::unique_ptr<Learner>> Create(const config::Config& config, const std::string& config_text);
+  ~Learner();
+
+  Status Run(const std::atomic<bool>& stop);
+
+  int64_t updates() const { return agent_->updates(); }
+  uint64_t policy_version() const { return policy_version_; }
+
+ private:
+  explicit Learner(const config::Config& config);
+  Status Resume();
+  Status Broadcast();
+  Status Checkpoint();
+  void PollStatuses();
+  void Report(const sac::UpdateMetrics& m, bool progress_line);
+
+  config::Config config_;
+  std::string config_text_;
+  std::unique_ptr<sac::SacAgent> agent_;
+  std::unique_ptr<replay::ReplayBuffer> replay_;
+  std::unique_ptr<replay::RateLimiter> limiter_;
+  std::unique_ptr<dds::Connection> connection_;
+  std::unique_ptr<dds::Subscriber<dds::TransitionBatchMsg>> transitions_;
+  std::unique_ptr<dds::Publisher<dds::PolicyMsg>> policy_out_;
+  std::unique_ptr<dds::Subscriber<dds::ActorStatusMsg>> statuses_;
+  std::unique_ptr<Ingest> ingest_;
+  std::unique_ptr<CheckpointStore> checkpoints_;
+  std::thread ingest_thread_;
+  std::atomic<bool> ingest_stop_{false};
+  std::vector<float> flat_;  // broadcast buffer, re-used
+  uint64_t policy_version_ = 0;
+  std::map<uint32_t, dds::ActorStatusMsg> actors_;
+  std::ofstream metrics_log_;
+  std::chrono::steady_clock::time_point started_, last_progress_;
+  int64_t updates_at_progress_ = 0;
+  uint64_t steps_at_progress_ = 0;
+};
+
+}  // namespace cfsnav::learner
