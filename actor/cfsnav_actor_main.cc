@@ -1,17 +1,12 @@
 // cfsnav-actor: one swarm simulator publishing experience to the learner and acting with the
 // newest policy it broadcasts (actor/actor_loop.h). SIGTERM or SIGINT: flush and exit 0.
 //   build/bin/cfsnav-actor --config C --actor-id K [--max-steps N]
-#include <csignal>
 
 #include <spdlog/spdlog.h>
 
 #include "actor/actor_loop.h"
 #include "common/config/config_cli.h"
-
-namespace {
-std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
-}  // namespace
+#include "common/util/stop_signal.h"
 
 int main(int argc, char** argv) {
   using namespace cfsnav;
@@ -26,13 +21,12 @@ int main(int argc, char** argv) {
                   if (actor_id < 0 || actor_id > 65535) {
                     return InvalidArgument("--actor-id = " + std::to_string(actor_id) + ": must be in [0, 65535]");
                   }
-                  std::signal(SIGTERM, OnSignal);
-                  std::signal(SIGINT, OnSignal);
+                  const std::atomic<bool>& stop = InstallStopSignal();
                   nn::SetThreads(cfg.actor().num_threads());
                   CFSNAV_ASSIGN_OR_RETURN(auto loop, ActorLoop::Create(cfg, static_cast<int>(actor_id)));
                   spdlog::info("actor {} running ({} UAVs, domain {})", actor_id, cfg.env().num_uavs(),
                                cfg.transport().domain_id());
-                  CFSNAV_RETURN_IF_ERROR(loop->Run(g_stop, max_steps));
+                  CFSNAV_RETURN_IF_ERROR(loop->Run(stop, max_steps));
                   spdlog::info("actor {} done: {} swarm steps, policy version {}", actor_id, loop->swarm_steps(),
                                loop->policy_version());
                   return Status::Ok();

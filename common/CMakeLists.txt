@@ -4,7 +4,8 @@ add_library(cfsnav_util STATIC
   util/crc32.cc
   util/logging.cc
   util/flags.cc
-  util/memory.cc)
+  util/memory.cc
+  util/stop_signal.cc)
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 

@@ -30,14 +30,12 @@
 #include <vector>
 
 #include "common/config/config_cli.h"
+#include "common/util/stop_signal.h"
 
 namespace {
 
 using namespace cfsnav;
 using Clock = std::chrono::steady_clock;
-
-std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
 
 struct Child {
   std::string name;
@@ -148,8 +146,7 @@ int main(int argc, char** argv) {
       a.args.insert(a.args.end(), shared.begin(), shared.end());
       children.push_back(a);
     }
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
+    const std::atomic<bool>& signalled = InstallStopSignal();
     std::signal(SIGPIPE, SIG_IGN);
     for (auto& c : children) {
       if (!Start(&c)) return Internal("cannot start " + c.name + ": " + std::strerror(errno));
@@ -157,7 +154,7 @@ int main(int argc, char** argv) {
     std::cout << "cfsnav-launch: learner + " << n << " actors, run directory " << dir << "\n";
     const auto started = Clock::now();
     auto last_progress = started;
-    bool stopping = false;
+    bool stopping = false, learner_signalled = false;
     Clock::time_point stop_deadline{};
     while (true) {
       std::vector<pollfd> fds;
@@ -204,17 +201,16 @@ int main(int argc, char** argv) {
       // The learner finished (max updates): the run is over.
       const bool learner_finished = children[0].done;
       const bool timed_out = duration > 0 && std::chrono::duration<double>(now - started).count() >= duration;
-      if (!stopping && (g_stop || learner_finished || timed_out)) {
+      if (!stopping && (signalled || learner_finished || timed_out)) {
         stopping = true;
         stop_deadline = now + std::chrono::milliseconds(static_cast<int64_t>(stop_timeout * 1000));
-        std::cout << "cfsnav-launch: stopping (" << (g_stop ? "signal" : learner_finished ? "learner finished" : "duration")
+        std::cout << "cfsnav-launch: stopping (" << (signalled ? "signal" : learner_finished ? "learner finished" : "duration")
                   << ")\n";
         // Actors first: their final batches still reach the learner, which stops once they are gone.
         for (std::size_t i = 1; i < children.size(); ++i) {
           if (children[i].pid > 0) ::kill(children[i].pid, SIGTERM);
         }
       }
-      static bool learner_signalled = false;
       if (stopping && !learner_signalled && children[0].pid > 0 &&
           std::all_of(children.begin() + 1, children.end(), [](const Child& c) { return c.pid < 0; })) {
         learner_signalled = true;

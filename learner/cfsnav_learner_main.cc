@@ -1,7 +1,6 @@
 // cfsnav-learner: replay, SAC+RAE+CFS training and policy broadcast for a fleet of actors
 // (learner/learner.h). SIGTERM or SIGINT: checkpoint and exit 0.
 //   build/bin/cfsnav-learner --config C [--run-dir DIR]
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -10,14 +9,10 @@
 #include <spdlog/spdlog.h>
 
 #include "common/config/config_cli.h"
+#include "common/util/stop_signal.h"
 #include "common/config/config_text.h"
 #include "common/nn/tensor.h"
 #include "learner/learner.h"
-
-namespace {
-std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace cfsnav;
@@ -34,12 +29,11 @@ int main(int argc, char** argv) {
                   if (ec) return InvalidArgument("learner.run_dir = \"" + cfg.learner().run_dir() + "\": " + ec.message());
                   const std::string text = EffectiveConfigText(cfg);
                   std::ofstream(std::filesystem::path(cfg.learner().run_dir()) / "config.pbtxt") << text;
-                  std::signal(SIGTERM, OnSignal);
-                  std::signal(SIGINT, OnSignal);
+                  const std::atomic<bool>& stop = InstallStopSignal();
                   nn::SetThreads(cfg.sac().num_threads());
                   CFSNAV_ASSIGN_OR_RETURN(auto learner, learner::Learner::Create(cfg, text));
                   spdlog::info("learner on {} (domain {})", cfg.learner().run_dir(), cfg.transport().domain_id());
-                  CFSNAV_RETURN_IF_ERROR(learner->Run(g_stop));
+                  CFSNAV_RETURN_IF_ERROR(learner->Run(stop));
                   // Everything is on disk (final checkpoint, metrics). Exit without tearing DDS
                   // down: after a learner restart, Cyclone 0.10 was seen to block forever in
                   // dds_delete of the status reader (cluster test); peers notice by lease expiry.
