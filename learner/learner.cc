@@ -107,6 +107,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
        << ",\"critic_loss\":" << m.critic_loss << ",\"actor_loss\":" << m.actor_loss << ",\"alpha\":" << m.alpha
        << ",\"entropy\":" << m.entropy << ",\"reconstruction_loss\":" << m.reconstruction_loss << ",\"q_mean\":" << m.q_mean
        << ",\"policy_version\":" << policy_version_ << ",\"replay_size\":" << replay_->size() << ",\"refused\":" << refused
+       << ",\"orphan_steps\":" << in.orphan_steps << ",\"seq_gaps\":" << in.seq_gaps
        << ",\"actors\":" << actors_.size() << ",\"episodes\":" << episodes << ",\"success_rate\":" << success
        << ",\"spl\":" << spl << ",\"episode_return\":" << episode_return;
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {

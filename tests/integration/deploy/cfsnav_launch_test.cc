@@ -96,10 +96,12 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerAndStopsAtMaxUpdates) {
   EXPECT_EQ(updates(), 1200);
   EXPECT_NE(log.find("stopping (learner finished)"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(run / "checkpoints" / "ckpt-000000001200.pb"));
-  // The update-to-data ratio held since the resume: samples (updates x batch 32) within the
-  // rate limiter's buffer of 8 samples per inserted step.
-  const double steps = LastField(metrics, "env_steps"), since = 1200 - resumed;
-  EXPECT_NEAR(since * 32, 8 * steps, 8 * 200 + 1024 + 8 * 4 * 5) << "updates since resume " << since << ", env steps " << steps;
+  // The update-to-data ratio held since the resume: with 8 samples per inserted step, minimum
+  // size 200 and error buffer 1024, the rate limiter keeps 8 x inserted - sampled within
+  // 1600 +- 1024 (inserted: accepted steps plus those of episodes begun before the restart).
+  const double inserted = LastField(metrics, "env_steps") + LastField(metrics, "orphan_steps");
+  const double since = 1200 - resumed;
+  EXPECT_NEAR(8 * inserted - 32 * since, 1600, 1024) << "updates since resume " << since << ", inserted " << inserted;
   fs::remove_all(dir);
 }
 
