@@ -26,6 +26,7 @@ Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& con
   a->policy_ = std::make_unique<policy::Policy>(policy::PolicySpecFromConfig(config));
   a->policy_->Init(config.seed() + static_cast<uint64_t>(actor_id));
   a->fingerprint_ = a->policy_->fingerprint();
+  a->policy_size_ = static_cast<std::size_t>(nn::ParameterCount(a->policy_->Parameters()));
   CFSNAV_ASSIGN_OR_RETURN(a->connection_, dds::Connection::Open(config.transport()));
   CFSNAV_ASSIGN_OR_RETURN(a->transitions_, dds::Publisher<dds::TransitionBatchMsg>::Create(a->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(a->policy_in_, dds::Subscriber<dds::PolicyMsg>::Create(a->connection_.get()));
@@ -50,9 +51,8 @@ void ActorLoop::Quantise(const float* normalised, std::vector<uint8_t>* bytes) c
 }
 
 Status ActorLoop::PollPolicy() {
-  const std::size_t size = static_cast<std::size_t>(nn::ParameterCount(policy_->Parameters()));
   auto taken = policy_in_->Take(0ms, 4, [&](const dds::PolicyMsg& msg) {
-    const Status ok = dds::CheckPolicy(msg, fingerprint_, size, policy_version_);
+    const Status ok = dds::CheckPolicy(msg, fingerprint_, policy_size_, policy_version_);
     if (!ok.ok()) {
       if (ok.code() != StatusCode::kFailedPrecondition) spdlog::warn("refused {}; keeping version {}", ok.message(), policy_version_);
       return;

@@ -54,6 +54,7 @@ class ActorLoop {
   std::unique_ptr<policy::Policy> policy_;
   std::vector<float> policy_data_;
   uint64_t fingerprint_ = 0;
+  std::size_t policy_size_ = 0;  // parameters a valid broadcast carries
   std::unique_ptr<dds::Connection> connection_;
   std::unique_ptr<dds::Subscriber<dds::PolicyMsg>> policy_in_;
   std::unique_ptr<dds::Publisher<dds::TransitionBatchMsg>> transitions_;

@@ -22,6 +22,13 @@ std::string Hex(uint64_t v) {
 
 }  // namespace
 
+void Append(const ParameterList& more, ParameterList* list) { list->insert(list->end(), more.begin(), more.end()); }
+
+ParameterList Concat(ParameterList a, const ParameterList& b) {
+  Append(b, &a);
+  return a;
+}
+
 void ZeroGrad(const ParameterList& params) {
   for (Parameter* p : params) p->grad.setZero();
 }

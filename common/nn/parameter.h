@@ -24,6 +24,10 @@ struct Parameter {
 
 using ParameterList = std::vector<Parameter*>;
 
+// Appends `more` to *list; Concat returns a + b. How modules build their parameter lists.
+void Append(const ParameterList& more, ParameterList* list);
+ParameterList Concat(ParameterList a, const ParameterList& b);
+
 void ZeroGrad(const ParameterList& params);
 int64_t ParameterCount(const ParameterList& params);
 

@@ -134,10 +134,10 @@ nn::ParameterList Actor::Parameters() {
   nn::ParameterList out = head_.Parameters();
   for (auto* m : {&latent_mask_, &input_mask_, &hidden1_mask_, &hidden2_mask_}) {
     if (!*m) continue;
-    for (nn::Parameter* p : (*m)->Parameters()) out.push_back(p);
+    nn::Append((*m)->Parameters(), &out);
   }
   for (auto* fc : {&fc1_, &fc2_, &fc3_}) {
-    for (nn::Parameter* p : fc->Parameters()) out.push_back(p);
+    nn::Append(fc->Parameters(), &out);
   }
   return out;
 }

@@ -55,8 +55,8 @@ void CfsMask::Init(std::mt19937_64* rng) {
 
 nn::ParameterList CfsMask::Parameters() {
   nn::ParameterList out{&weight_};
-  for (nn::Parameter* p : fc1_.Parameters()) out.push_back(p);
-  for (nn::Parameter* p : fc2_.Parameters()) out.push_back(p);
+  nn::Append(fc1_.Parameters(), &out);
+  nn::Append(fc2_.Parameters(), &out);
   return out;
 }
 

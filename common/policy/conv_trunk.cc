@@ -50,7 +50,7 @@ void ConvTrunk::Init(std::mt19937_64* rng) {
 nn::ParameterList ConvTrunk::Parameters() {
   nn::ParameterList out;
   for (auto& c : convs_) {
-    for (nn::Parameter* p : c.Parameters()) out.push_back(p);
+    nn::Append(c.Parameters(), &out);
   }
   return out;
 }

@@ -27,7 +27,7 @@ void EncoderHead::Init(std::mt19937_64* rng) { nn::InitOrthogonal(&fc_.weight(),
 
 nn::ParameterList EncoderHead::Parameters() {
   nn::ParameterList out = fc_.Parameters();
-  for (nn::Parameter* p : ln_.Parameters()) out.push_back(p);
+  nn::Append(ln_.Parameters(), &out);
   return out;
 }
 

@@ -4,7 +4,7 @@ namespace cfsnav::policy {
 
 nn::ParameterList PolicyParameters(ConvTrunk* trunk, Actor* actor) {
   nn::ParameterList out = trunk->Parameters();
-  for (nn::Parameter* p : actor->Parameters()) out.push_back(p);
+  nn::Append(actor->Parameters(), &out);
   return out;
 }
 

@@ -71,11 +71,4 @@ int64_t RateLimiter::samples() const {
   return samples_;
 }
 
-void RateLimiter::Restore(int64_t inserts, int64_t samples) {
-  std::lock_guard lock(mu_);
-  inserts_ = inserts;
-  samples_ = samples;
-  cv_.notify_all();
-}
-
 }  // namespace cfsnav::replay

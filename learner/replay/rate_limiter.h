@@ -45,8 +45,6 @@ class RateLimiter {
 
   int64_t inserts() const;
   int64_t samples() const;
-  // Restores the counters (a learner resuming from a checkpoint).
-  void Restore(int64_t inserts, int64_t samples);
 
  private:
   bool CanInsertLocked(int64_t items) const;

@@ -33,13 +33,13 @@ void Critic::Init(std::mt19937_64* rng) {
 
 nn::ParameterList Critic::Parameters() {
   nn::ParameterList out = head_.Parameters();
-  for (nn::Parameter* p : QParameters()) out.push_back(p);
+  nn::Append(QParameters(), &out);
   return out;
 }
 
 nn::ParameterList Critic::QParameters() {
   nn::ParameterList out = q1_.Parameters();
-  for (nn::Parameter* p : q2_.Parameters()) out.push_back(p);
+  nn::Append(q2_.Parameters(), &out);
   return out;
 }
 

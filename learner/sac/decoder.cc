@@ -59,7 +59,7 @@ void Decoder::Init(std::mt19937_64* rng) {
 nn::ParameterList Decoder::Parameters() {
   nn::ParameterList out = fc_.Parameters();
   for (auto& d : deconvs_) {
-    for (nn::Parameter* p : d.Parameters()) out.push_back(p);
+    nn::Append(d.Parameters(), &out);
   }
   return out;
 }

@@ -32,7 +32,7 @@ void QNetwork::Init(std::mt19937_64* rng) {
 nn::ParameterList QNetwork::Parameters() {
   nn::ParameterList out;
   for (auto* fc : {&fc1_, &fc2_, &fc3_}) {
-    for (nn::Parameter* p : fc->Parameters()) out.push_back(p);
+    nn::Append(fc->Parameters(), &out);
   }
   return out;
 }

@@ -5,15 +5,8 @@
 #include <tuple>
 
 namespace cfsnav::sac {
-namespace {
 
-nn::ParameterList Concat(nn::ParameterList a, const nn::ParameterList& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
-}  // namespace
-
+using nn::Concat;
 SacOptions SacOptionsFromConfig(const config::Config& c) {
   const auto& s = c.sac();
   SacOptions o;

@@ -58,10 +58,7 @@ void Jitter(const nn::ParameterList& params, uint64_t seed) {
   }
 }
 
-nn::ParameterList Concat(nn::ParameterList a, const nn::ParameterList& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
+using nn::Concat;
 
 // Tolerance below: relative 1e-3 between the analytic and numeric directional derivatives,
 // step 1e-6 along a unit direction, in double precision (the _f64 build of the same sources).
