@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <spdlog/spdlog.h>
 
@@ -64,6 +65,9 @@ Status ActorLoop::PollPolicy() {
     }
     if (policy_version_ == 0) spdlog::info("first policy: version {} (learner step {})", msg.version, msg.learner_step);
     policy_version_ = msg.version;
+    const auto now = std::chrono::system_clock::now().time_since_epoch();
+    policy_latency_ms_ = static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() -
+                                             msg.published_unix_ns) / 1e6;
   });
   if (!taken.ok() && taken.status().code() != StatusCode::kDeadlineExceeded) return taken.status();
   return Status::Ok();
@@ -161,6 +165,7 @@ Status ActorLoop::PublishStatus() {
   s.episodes = episodes_done_;
   s.steps_per_second = seconds > 0 ? static_cast<double>(uav_steps_ - uav_steps_at_status_) / seconds : 0.0;
   s.policy_version = policy_version_;
+  s.policy_latency_ms = policy_latency_ms_;
   const sim::MetricsSummary m = sim::Summarise(recent_);
   s.success_rate = m.success_rate;
   s.spl = m.spl;

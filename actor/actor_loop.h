@@ -69,6 +69,7 @@ class ActorLoop {
   std::vector<char> episode_start_;  // per UAV: its next step opens an episode
   std::vector<float> first_vec_;      // per UAV, 6 values
   std::vector<std::vector<uint8_t>> first_frame_;
+  double policy_latency_ms_ = 0;  // publish to applied, of policy_version_
   uint64_t seq_ = 0, policy_version_ = 0, episode_ = 0, episodes_done_ = 0, uav_steps_ = 0;
   int64_t swarm_steps_ = 0, steps_in_batch_ = 0;
   std::vector<sim::UavEpisode> recent_;  // last episodes' metrics, for the status

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
@@ -61,8 +62,9 @@ Status Learner::Resume() {
   }
   CFSNAV_RETURN_IF_ERROR(agent_->LoadState(*payload).WithContext("resuming from " + checkpoints_->directory()));
   policy_version_ = static_cast<uint64_t>(payload->policy_version());
-  spdlog::info("resumed from checkpoint at update {} (policy version {}); replay starts empty", agent_->updates(),
-               policy_version_);
+  env_steps_before_resume_ = static_cast<uint64_t>(payload->env_steps());
+  spdlog::info("resumed from checkpoint at update {} (policy version {}, env steps {}); replay starts empty",
+               agent_->updates(), policy_version_, env_steps_before_resume_);
   return Status::Ok();
 }
 
@@ -77,7 +79,7 @@ Status Learner::Checkpoint() {
   checkpoint::Payload p;
   agent_->SaveState(&p);
   p.set_policy_version(static_cast<int64_t>(policy_version_));
-  p.set_env_steps(static_cast<int64_t>(ingest_->counters().steps));
+  p.set_env_steps(static_cast<int64_t>(env_steps_before_resume_ + ingest_->counters().steps));
   p.set_config_text(config_text_);
   const Status s = checkpoints_->Write(p);
   // A full disk: the previous checkpoints are intact and training goes on.
@@ -102,14 +104,36 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   }
   uint64_t refused = 0;
   for (uint64_t r : in.refused) refused += r;
+  // Refusals per reason; per actor what it sent and what it reports.
+  std::ostringstream details;
+  for (int r = 1; r < dds::kRejectionKinds; ++r) {
+    details << ",\"refused_" << dds::RejectionName(static_cast<dds::Rejection>(r)) << "\":" << in.refused[r];
+  }
+  details << ",\"per_actor\":{";
+  std::set<uint32_t> ids;
+  for (const auto& [id, steps] : in.steps_by_actor) ids.insert(id);
+  for (const auto& [id, s] : actors_) ids.insert(id);
+  for (auto it = ids.begin(); it != ids.end(); ++it) {
+    const auto steps = in.steps_by_actor.find(*it);
+    const auto status = actors_.find(*it);
+    details << (it == ids.begin() ? "" : ",") << "\"" << *it << "\":{\"ingested_steps\":"
+            << (steps == in.steps_by_actor.end() ? 0 : steps->second);
+    if (status != actors_.end()) {
+      details << ",\"env_steps\":" << status->second.env_steps << ",\"policy_version\":" << status->second.policy_version
+              << ",\"policy_latency_ms\":" << status->second.policy_latency_ms
+              << ",\"steps_per_second\":" << status->second.steps_per_second;
+    }
+    details << "}";
+  }
+  details << "}";
   std::ostringstream line;
-  line << "{\"update\":" << m.update + 1 << ",\"wall_time\":" << Seconds(now - started_) << ",\"env_steps\":" << in.steps
+  line << "{\"update\":" << m.update + 1 << ",\"wall_time\":" << Seconds(now - started_) << ",\"env_steps\":" << env_steps_before_resume_ + in.steps
        << ",\"critic_loss\":" << m.critic_loss << ",\"actor_loss\":" << m.actor_loss << ",\"alpha\":" << m.alpha
        << ",\"entropy\":" << m.entropy << ",\"reconstruction_loss\":" << m.reconstruction_loss << ",\"q_mean\":" << m.q_mean
        << ",\"policy_version\":" << policy_version_ << ",\"replay_size\":" << replay_->size() << ",\"refused\":" << refused
        << ",\"orphan_steps\":" << in.orphan_steps << ",\"seq_gaps\":" << in.seq_gaps
        << ",\"actors\":" << actors_.size() << ",\"episodes\":" << episodes << ",\"success_rate\":" << success
-       << ",\"spl\":" << spl << ",\"episode_return\":" << episode_return;
+       << ",\"spl\":" << spl << ",\"episode_return\":" << episode_return << details.str();
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
     line << ",\"cfs_zero_fraction_" << m.cfs_zero_fraction.names[i] << "\":" << m.cfs_zero_fraction.values[i];
   }
@@ -120,7 +144,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   const double dt = Seconds(now - last_progress_);
   spdlog::info("update {} ({:.1f}/s) | env steps {} ({:.0f}/s) | replay {} | policy v{} | actors {} | episodes {} | "
                "success {:.2f} | refused {}",
-               m.update + 1, (agent_->updates() - updates_at_progress_) / dt, in.steps,
+               m.update + 1, (agent_->updates() - updates_at_progress_) / dt, env_steps_before_resume_ + in.steps,
                static_cast<double>(in.steps - steps_at_progress_) / dt, replay_->size(), policy_version_, actors_.size(),
                episodes, success, refused);
   last_progress_ = now;

@@ -61,6 +61,7 @@ class Learner {
   std::atomic<bool> ingest_stop_{false};
   std::vector<float> flat_;  // broadcast buffer, re-used
   uint64_t policy_version_ = 0;
+  uint64_t env_steps_before_resume_ = 0;  // env_steps stays a run total across restarts
   std::map<uint32_t, dds::ActorStatusMsg> actors_;
   std::ofstream metrics_log_;
   std::chrono::steady_clock::time_point started_, last_progress_;

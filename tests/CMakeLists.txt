@@ -92,3 +92,9 @@ cfsnav_add_test(NAME launch_integration_test LABEL integration
   LIBS cfsnav_util)
 target_compile_definitions(launch_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(launch_integration_test cfsnav-launch)
+
+cfsnav_add_test(NAME learner_integration_test LABEL integration
+  SOURCES integration/learner/cfsnav_learner_test.cc
+  LIBS cfsnav_dds cfsnav_config)
+target_compile_definitions(learner_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(learner_integration_test cfsnav-learner cfsnav-actor)

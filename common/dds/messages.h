@@ -39,6 +39,7 @@ struct PolicyMsg {
   uint64_t version = 0, learner_step = 0, fingerprint = 0;
   uint32_t crc32 = 0;
   std::span<const float> data;
+  int64_t published_unix_ns = 0;
 };
 
 struct ActorStatusMsg {
@@ -47,6 +48,7 @@ struct ActorStatusMsg {
   std::string host;
   uint64_t env_steps = 0, episodes = 0, policy_version = 0;
   double steps_per_second = 0, success_rate = 0, spl = 0, extra_distance = 0, average_speed = 0, episode_return = 0;
+  double policy_latency_ms = 0;
 };
 
 }  // namespace cfsnav::dds

@@ -96,9 +96,11 @@ struct PolicyTopic {
     w->fingerprint = m.fingerprint;
     w->crc32 = m.crc32;
     Borrow(m.data, &w->data);
+    w->published_unix_ns = m.published_unix_ns;
   }
   Msg FromWire(const Wire& w) {
-    return {w.schema_version, w.version, w.learner_step, w.fingerprint, w.crc32, View(w.data._buffer, w.data._length)};
+    return {w.schema_version, w.version, w.learner_step, w.fingerprint, w.crc32, View(w.data._buffer, w.data._length),
+            w.published_unix_ns};
   }
 };
 
@@ -122,11 +124,12 @@ struct StatusTopic {
     w->extra_distance = m.extra_distance;
     w->average_speed = m.average_speed;
     w->episode_return = m.episode_return;
+    w->policy_latency_ms = m.policy_latency_ms;
   }
   Msg FromWire(const Wire& w) {
     return {w.schema_version, w.actor_id, w.host == nullptr ? std::string() : std::string(w.host), w.env_steps, w.episodes,
             w.policy_version, w.steps_per_second, w.success_rate, w.spl, w.extra_distance, w.average_speed,
-            w.episode_return};
+            w.episode_return, w.policy_latency_ms};
   }
 };
 

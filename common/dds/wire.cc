@@ -1,5 +1,6 @@
 #include "common/dds/wire.h"
 
+#include <chrono>
 #include <cmath>
 
 #include "common/util/crc32.h"
@@ -18,7 +19,9 @@ bool Finite(const std::array<float, N>& v) {
 }  // namespace
 
 PolicyMsg PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data) {
-  return {kSchemaVersion, version, learner_step, fingerprint, Crc32Of<float>(data), data};
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  return {kSchemaVersion, version, learner_step, fingerprint, Crc32Of<float>(data), data,
+          std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()};
 }
 
 Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size, uint64_t newer_than) {

@@ -14,7 +14,8 @@
 
 namespace cfsnav::dds {
 
-// A policy message around `data` (borrowed), with the CRC of its bytes.
+// A policy message around `data` (borrowed), with the CRC of its bytes, stamped with the wall
+// clock now (publish it at once).
 PolicyMsg PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data);
 
 // Refuses a wrong schema version, an architecture fingerprint other than `fingerprint`, a size

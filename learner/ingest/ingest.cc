@@ -1,5 +1,7 @@
 #include "learner/ingest/ingest.h"
 
+#include <algorithm>
+
 namespace cfsnav::learner {
 
 using namespace std::chrono_literals;
@@ -42,31 +44,44 @@ Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& 
     ++counters_.refused[static_cast<int>(why)];
     return Status::Ok();
   }
+  // Steps of an episode this learner never saw start (it restarted mid-episode) cannot enter
+  // replay; they are not counted as inserts, so the limiter never admits samples of an empty
+  // buffer. Only this thread changes which streams have an episode open.
+  std::vector<bool> orphan(b.steps.size());
+  std::map<uint64_t, bool> open;
+  for (std::size_t i = 0; i < b.steps.size(); ++i) {
+    const dds::UavStepMsg& step = b.steps[i];
+    const uint64_t stream = (static_cast<uint64_t>(b.actor_id) << 16) | step.uav;
+    auto [it, first] = open.try_emplace(stream, false);
+    if (first) it->second = replay_->InEpisode(stream);
+    if (step.episode_start) it->second = true;
+    orphan[i] = !it->second;
+    if (step.terminal || step.truncated) it->second = false;
+  }
+  const auto orphans = static_cast<uint64_t>(std::count(orphan.begin(), orphan.end(), true));
   // Held back while the learner is behind; no further batch is taken meanwhile.
-  while (true) {
-    const Status s = limiter_->AwaitAndInsert(static_cast<int64_t>(b.steps.size()), 100ms);
+  while (orphans < b.steps.size()) {
+    const Status s = limiter_->AwaitAndInsert(static_cast<int64_t>(b.steps.size() - orphans), 100ms);
     if (s.ok()) break;
     if (s.code() != StatusCode::kDeadlineExceeded) return s;
     if (stop) return Cancelled("ingest stopped while held back by the rate limiter");
   }
-  uint64_t orphans = 0;
-  for (const dds::UavStepMsg& step : b.steps) {
+  for (std::size_t i = 0; i < b.steps.size(); ++i) {
+    if (orphan[i]) continue;
+    const dds::UavStepMsg& step = b.steps[i];
     const uint64_t stream = (static_cast<uint64_t>(b.actor_id) << 16) | step.uav;
     if (step.episode_start) {
       dds::DecodeFrame(step.first_frame, b.depth_bits, &frame_);
       CFSNAV_RETURN_IF_ERROR(replay_->StartEpisode(stream, frame_, step.first_vec));
     }
     dds::DecodeFrame(step.next_frame, b.depth_bits, &frame_);
-    const Status added = replay_->Add(stream, step.action, step.reward, step.terminal, step.truncated, frame_, step.next_vec);
-    if (added.code() == StatusCode::kFailedPrecondition) {
-      ++orphans;  // e.g. the learner restarted mid-episode: wait for the stream's next start
-    } else if (!added.ok()) {
-      return added;
-    }
+    CFSNAV_RETURN_IF_ERROR(
+        replay_->Add(stream, step.action, step.reward, step.terminal, step.truncated, frame_, step.next_vec));
   }
   std::lock_guard lock(mu_);
   ++counters_.batches;
   counters_.steps += b.steps.size() - orphans;
+  counters_.steps_by_actor[b.actor_id] += b.steps.size() - orphans;
   counters_.orphan_steps += orphans;
   return Status::Ok();
 }

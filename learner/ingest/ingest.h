@@ -31,6 +31,7 @@ struct IngestCounters {
   uint64_t seq_gaps = 0;      // batches missing between an actor's consecutive seq numbers
   uint64_t actor_restarts = 0;  // an actor's seq went back (it restarted)
   uint64_t orphan_steps = 0;  // steps of an episode whose start this learner never saw
+  std::map<uint32_t, uint64_t> steps_by_actor;  // accepted, per actor id
 };
 
 class Ingest {

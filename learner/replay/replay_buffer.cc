@@ -48,6 +48,12 @@ Status ReplayBuffer::StartEpisode(uint64_t stream, std::span<const uint16_t> fra
   return Status::Ok();
 }
 
+bool ReplayBuffer::InEpisode(uint64_t stream) const {
+  std::lock_guard lock(mu_);
+  const auto it = streams_.find(stream);
+  return it != streams_.end() && it->second.in_episode;
+}
+
 Status ReplayBuffer::Add(uint64_t stream, std::span<const float> action, float reward, bool terminal, bool truncated,
                          std::span<const uint16_t> next_frame, std::span<const float> next_vec) {
   if (next_frame.size() != pixels_ || next_vec.size() != 6 || action.size() != 3) {

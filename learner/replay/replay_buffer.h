@@ -48,6 +48,8 @@ class ReplayBuffer {
 
   int64_t size() const;
   int64_t inserted() const;  // transitions ever added
+  // Whether `stream` has an episode open (its next Add is accepted without a StartEpisode).
+  bool InEpisode(uint64_t stream) const;
   // Bytes the buffer holds at capacity (for the start-up memory check).
   static int64_t BytesAtCapacity(const ReplayOptions& options);
 

@@ -91,10 +91,15 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   Send(Batch(1, 9, 2, false));                      // valid, after a gap of 3 valid seq numbers
   Send(Batch(2, 0, 2, false));                      // valid, but its episode start was never seen
   Send(Batch(1, 0, 1, true));                       // actor 1 restarted
-  for (int i = 0; i < 200 && Taken(ingest.counters()) < 9; ++i) ASSERT_TRUE(ingest.PollOnce(100ms, stop).ok());
+  auto rejoined = Batch(3, 0, 3, false);            // an unseen episode ends, the next is seen whole
+  steps_[0].truncated = true;
+  steps_[1].episode_start = true;
+  steps_[1].first_frame = frame_;
+  Send(rejoined);
+  for (int i = 0; i < 200 && Taken(ingest.counters()) < 10; ++i) ASSERT_TRUE(ingest.PollOnce(100ms, stop).ok());
 
   const IngestCounters c = ingest.counters();
-  EXPECT_EQ(c.batches, 4u);
+  EXPECT_EQ(c.batches, 5u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kNonFinite)], 1u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kSchemaVersion)], 1u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kOversized)], 1u);
@@ -102,10 +107,12 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kActionBounds)], 1u);
   EXPECT_EQ(c.seq_gaps, 3u);         // 6, 7, 8: refused batches arrived, so they are no gap
   EXPECT_EQ(c.actor_restarts, 1u);
-  EXPECT_EQ(c.orphan_steps, 2u);     // actor 2's steps
-  EXPECT_EQ(c.steps, 3u + 2u + 1u);  // actor 1: 3, 2, 1
-  EXPECT_EQ(replay.size(), 6);
-  EXPECT_EQ(limiter.inserts(), 3 + 2 + 2 + 1);  // admitted steps, orphans included
+  EXPECT_EQ(c.orphan_steps, 2u + 1u);     // actor 2's steps, actor 3's first
+  EXPECT_EQ(c.steps, 3u + 2u + 1u + 2u);  // actor 1: 3, 2, 1; actor 3: 2
+  EXPECT_EQ(replay.size(), 8);
+  // Orphans never reach replay, so they are not inserts: the limiter cannot admit samples of
+  // an empty buffer after a learner restart.
+  EXPECT_EQ(limiter.inserts(), replay.size());
 }
 
 TEST_F(IngestTest, HeldBackByTheRateLimiterItTakesNothingMoreAndStopsOnRequest) {

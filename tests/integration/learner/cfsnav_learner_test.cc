@@ -1,0 +1,170 @@
+// cfsnav-learner as a process, with a real cfsnav-actor on loopback DDS (a domain of each
+// test's own). A rogue publisher process sends NaN, wrong-schema, oversized, wrongly shaped and
+// out-of-bounds batches into the same topic: every one is refused and counted by reason and
+// training goes on. A corrupt newest checkpoint: the learner says which one it skips
+// and resumes from the one before, keeping the corrupt file.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "common/config/config_loader.h"
+#include "common/dds/topics.h"
+#include "common/util/stop_signal.h"
+#include "tests/support/processes.h"
+
+namespace cfsnav::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+constexpr int kSide = 32, kUavs = 3, kStepsPerBatch = 5, kRogueRounds = 10;
+
+class CfsnavLearnerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cfsnav_learner_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    config_ = dir_ / "learner.pbtxt";
+    run_ = dir_ / "run";
+    const int domain = 1 + (static_cast<int>(::getpid()) * 31 + fs::hash_value(dir_) % 97) % 200;
+    std::ofstream(config_) << "env { num_uavs: " << kUavs << " max_episode_steps: 40 }\n"
+                           << "camera { width: " << kSide << " height: " << kSide << " frame_stack: 2 }\n"
+                           << "network { hidden_dim: 32 num_filters: 8 cfs { mlp_hidden: 8 } }\n"
+                           << "sac { batch_size: 32 }\n"
+                           << "replay { capacity: 5000 min_size_to_sample: 100 samples_per_insert: 4 }\n"
+                           << "actor { steps_per_batch: " << kStepsPerBatch << " random_steps: 20 }\n"
+                           << "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
+                           << "checkpoint { every_updates: 100 keep_last: 3 }\n"
+                           << "transport { domain_id: " << domain << " topic_prefix: \"learner_test\" }\n";
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  pid_t StartLearner(int max_updates, const std::string& log) {
+    return Spawn("cfsnav-learner", {"--config", config_, "--run-dir", run_, "--set",
+                                    "learner.max_updates=" + std::to_string(max_updates)},
+                 dir_ / log);
+  }
+  pid_t StartActor() { return Spawn("cfsnav-actor", {"--config", config_, "--actor-id", "0"}, dir_ / "actor.log"); }
+
+  fs::path dir_, config_, run_;
+};
+
+// The rogue publisher, in a child process: rounds of each kind of bad batch, every 50 ms, from
+// when the learner's reader is there until SIGTERM. (Counts are not exact: a volatile reader
+// misses what a writer sends before both sides have discovered each other.) Returns the
+// child's exit code.
+int PublishRogueBatches(const fs::path& config_path) {
+  auto cfg = LoadConfigFile(config_path.string());
+  if (!cfg.ok()) return 10;
+  auto connection = dds::Connection::Open(cfg->transport());
+  if (!connection.ok()) return 11;
+  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
+  if (!out.ok()) return 12;
+  if (!WaitFor([&] { auto m = (*out)->Matched(); return m.ok() && *m > 0; }, 60s)) return 13;
+  const std::vector<uint8_t> frame(kSide * kSide, 100), short_frame(kSide * kSide - 1, 100);
+  dds::UavStepMsg good;
+  good.next_frame = frame;
+  good.action = {0.1f, 0.2f, 0.3f};
+  std::vector<std::vector<dds::UavStepMsg>> storage;  // what the batches' step spans point to
+  storage.reserve(6);
+  std::vector<dds::TransitionBatchMsg> rogue;
+  const auto add = [&](int steps, const std::function<void(dds::TransitionBatchMsg&, std::vector<dds::UavStepMsg>&)>& spoil) {
+    std::vector<dds::UavStepMsg>& s = storage.emplace_back(steps, good);
+    dds::TransitionBatchMsg b;
+    b.actor_id = 77;
+    b.height = b.width = kSide;
+    spoil(b, s);
+    b.steps = s;
+    rogue.push_back(b);
+  };
+  add(2, [](auto&, auto& s) { s[1].reward = std::nanf(""); });
+  add(2, [](auto&, auto& s) { s[0].action[1] = -3.0f; });
+  add(2, [&](auto&, auto& s) { s[0].next_frame = short_frame; });
+  add(2, [](auto& b, auto&) { b.width = kSide + 1; });
+  add(2, [](auto& b, auto&) { b.schema_version = 99; });
+  add(kUavs * kStepsPerBatch + 1, [](auto&, auto&) {});  // more steps than any actor sends
+  const std::atomic<bool>& stop = InstallStopSignal();
+  for (uint64_t seq = 0; !stop;) {
+    for (dds::TransitionBatchMsg& b : rogue) {
+      b.seq = seq++;
+      if (!(*out)->Write(b).ok()) return 14;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  return 0;
+}
+
+TEST_F(CfsnavLearnerTest, RefusesEveryRogueBatchByReasonAndTrainsOn) {
+  const pid_t learner = StartLearner(1000000, "learner.log");
+  const pid_t actor = StartActor();
+  const pid_t rogue = ::fork();
+  ASSERT_TRUE(learner > 0 && actor > 0 && rogue >= 0);
+  if (rogue == 0) ::_exit(PublishRogueBatches(config_));
+  const fs::path metrics = run_ / "metrics.jsonl";
+  const auto refused = [&](const std::string& line, const char* reason) { return Field(line, std::string("refused_") + reason); };
+  const bool all_counted = WaitFor([&] { return refused(LastLine(metrics), "oversized") >= kRogueRounds; }, 90s);
+  ::kill(rogue, SIGTERM);
+  EXPECT_EQ(WaitExit(rogue, 30s), 0);
+  // Training goes on after the attack.
+  const double after_attack = Field(LastLine(metrics), "update");
+  const bool trained_on = WaitFor([&] { return Field(LastLine(metrics), "update") >= after_attack + 100; }, 60s);
+  ::kill(learner, SIGTERM);
+  const int learner_exit = WaitExit(learner, 60s);
+  ::kill(actor, SIGTERM);
+  EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
+  ASSERT_EQ(learner_exit, 0) << ReadFile(dir_ / "learner.log");
+  const std::string last = LastLine(metrics);
+  EXPECT_TRUE(all_counted && trained_on) << last;
+  // Each round sends one batch of each kind (two of the wrong shape), so the counts agree up to
+  // the one round the last metrics line may not have seen whole.
+  const double rounds = refused(last, "oversized");
+  EXPECT_GE(rounds, kRogueRounds) << last;
+  for (const char* reason : {"non_finite", "action_bounds", "schema_version"}) {
+    EXPECT_NEAR(refused(last, reason), rounds, 1) << reason << ": " << last;
+  }
+  EXPECT_NEAR(refused(last, "shape"), 2 * rounds, 2) << last;  // a short frame, another image size
+  const double all = refused(last, "non_finite") + refused(last, "action_bounds") + refused(last, "schema_version") +
+                     refused(last, "oversized") + refused(last, "shape");
+  EXPECT_EQ(Field(last, "refused"), all) << last;
+  EXPECT_GT(ActorField(last, 0, "ingested_steps"), 0) << last;
+  EXPECT_EQ(ActorField(last, 77, "ingested_steps"), -1) << last;  // nothing of the rogue's got in
+}
+
+TEST_F(CfsnavLearnerTest, ResumesFromThePreviousCheckpointWhenTheNewestIsCorrupt) {
+  const pid_t learner = StartLearner(200, "first.log");
+  const pid_t actor = StartActor();
+  ASSERT_TRUE(learner > 0 && actor > 0);
+  const int first_exit = WaitExit(learner, 120s);
+  ::kill(actor, SIGTERM);
+  EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
+  ASSERT_EQ(first_exit, 0) << ReadFile(dir_ / "first.log");
+  const fs::path newest = run_ / "checkpoints" / "ckpt-000000000200.pb";
+  ASSERT_TRUE(fs::exists(newest) && fs::exists(run_ / "checkpoints" / "ckpt-000000000100.pb"));
+  {
+    std::fstream f(newest, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(newest) / 2));
+    f.put('\x5a');
+  }
+  const auto corrupt_size = fs::file_size(newest);
+  // Nothing to train: it resumes, stops at once (max_updates reached) and checkpoints.
+  const pid_t again = StartLearner(100, "second.log");
+  ASSERT_GT(again, 0);
+  const int second_exit = WaitExit(again, 60s);
+  const std::string log = ReadFile(dir_ / "second.log");
+  ASSERT_EQ(second_exit, 0) << log;
+  EXPECT_NE(log.find("skipping checkpoint"), std::string::npos) << log;
+  EXPECT_NE(log.find(newest.filename().string()), std::string::npos) << log;
+  EXPECT_NE(log.find("resumed from checkpoint at update 100 (policy version"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(newest) && fs::file_size(newest) == corrupt_size);  // kept for inspection
+}
+
+}  // namespace
+}  // namespace cfsnav::testing

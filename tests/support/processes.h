@@ -1,0 +1,97 @@
+// What the multi-process integration tests share: starting a project binary as a child with
+// its output in a file, waiting for a condition with a time limit, and reading the learner's
+// metrics log (one JSON object per line). Header-only; for tests only.
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace cfsnav::testing {
+
+inline std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Starts build/bin/`binary` with `args`, stdout and stderr into `log`. Call it before this
+// process touches Cyclone (a forked DDS participant is unusable). Returns the pid, -1 on failure.
+inline pid_t Spawn(const std::string& binary, const std::vector<std::string>& args, const std::filesystem::path& log) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ::dup2(fd, STDOUT_FILENO);
+  ::dup2(fd, STDERR_FILENO);
+  const std::string bin = std::string(CFSNAV_BIN_DIR) + "/" + binary;
+  std::vector<char*> argv{const_cast<char*>(bin.c_str())};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(bin.c_str(), argv.data());
+  ::_exit(127);
+}
+
+inline bool WaitFor(const std::function<bool()>& ok, std::chrono::seconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (ok()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+// Waits up to `limit` for `pid` to exit; its exit code, or -1 (killed then) when it did not,
+// or -2 when a signal ended it.
+inline int WaitExit(pid_t pid, std::chrono::seconds limit) {
+  int status = 0;
+  if (!WaitFor([&] { return ::waitpid(pid, &status, WNOHANG) == pid; }, limit)) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
+}
+
+inline void KillMatching(const std::string& pattern) { std::system(("pkill -9 -f -- '" + pattern + "'").c_str()); }
+
+inline std::string LastLine(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line)) last = line;
+  return last;
+}
+
+// The number right after the first match of `pattern` in `line`, -1 when there is none.
+inline double NumberAfter(const std::string& line, const std::string& pattern) {
+  std::smatch m;
+  return std::regex_search(line, m, std::regex(pattern + "([-0-9.eE+]+)")) ? std::stod(m[1]) : -1;
+}
+
+// A top-level field of a metrics line.
+inline double Field(const std::string& line, const std::string& key) {
+  std::string pattern = "\"";  // appended, not "lit" + string&&: GCC 12 -Wrestrict false positive
+  pattern.append(key).append("\":");
+  return NumberAfter(line, pattern);
+}
+
+// A field of actor `id`'s entry in a metrics line's per_actor object.
+inline double ActorField(const std::string& line, int id, const std::string& key) {
+  std::string pattern = "\"";
+  pattern.append(std::to_string(id)).append("\":\\{[^}]*\"").append(key).append("\":");
+  return NumberAfter(line, pattern);
+}
+
+}  // namespace cfsnav::testing
