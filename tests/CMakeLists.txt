@@ -98,3 +98,7 @@ cfsnav_add_test(NAME learner_integration_test LABEL integration
   LIBS cfsnav_dds cfsnav_config)
 target_compile_definitions(learner_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(learner_integration_test cfsnav-learner cfsnav-actor)
+
+cfsnav_add_bench(NAME cfsnav-bench-transport SOURCES bench/transport_bench.cc
+  LIBS cfsnav_ingest cfsnav_policy cfsnav_config ARGS --smoke)
+add_dependencies(cfsnav-bench-transport cfsnav-actor)

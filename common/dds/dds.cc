@@ -1,6 +1,7 @@
 #include "common/dds/dds.h"
 
 #include "common/dds/loopback_xml.h"
+#include "common/dds/topics.h"
 
 #include <cstdlib>
 #include <fstream>

@@ -30,10 +30,7 @@ enum class Profile {
 // "what: DDS_RETCODE_... (text)" for a negative return code.
 Status FromRetcode(dds_return_t rc, const std::string& what);
 
-// The XML a process configures Cyclone with: transport.cyclonedds_config (a file, or inline
-// XML starting with '<'), else CYCLONEDDS_URI's, else the built-in loopback profile,
-// deploy/cyclonedds.xml compiled in (tuned for large samples, peers on localhost, no multicast).
-std::string TransportXml(const config::TransportConfig& transport);
+// deploy/cyclonedds.xml, compiled in (TransportXml, topics.h, falls back to it).
 const char* LoopbackXml();
 
 // An owned entity handle.

@@ -11,7 +11,7 @@
 
 namespace cfsnav::dds {
 
-inline constexpr uint32_t kSchemaVersion = 1;
+inline constexpr uint32_t kSchemaVersion = 2;  // 2: frames in one sequence per batch
 
 struct UavStepMsg {
   uint16_t uav = 0;

@@ -32,24 +32,26 @@ struct TransitionsTopic {
   static constexpr Profile kProfile = Profile::kTransitions;
   static const dds_topic_descriptor_t* Desc() { return &cfsnav_msg_TransitionBatch_desc; }
   std::vector<cfsnav_msg_UavStep> wire_steps;
+  std::vector<uint8_t> frames;
   std::vector<UavStepMsg> steps;
 
   void ToWire(const Msg& m, Wire* w) {
     wire_steps.resize(m.steps.size());
+    frames.clear();
     for (std::size_t i = 0; i < m.steps.size(); ++i) {
       const UavStepMsg& s = m.steps[i];
       cfsnav_msg_UavStep& o = wire_steps[i];
       o = cfsnav_msg_UavStep{};
       o.uav = s.uav;
       o.episode_start = s.episode_start;
-      Borrow(s.first_frame, &o.first_frame);
+      if (s.episode_start) frames.insert(frames.end(), s.first_frame.begin(), s.first_frame.end());
+      frames.insert(frames.end(), s.next_frame.begin(), s.next_frame.end());
       std::copy(s.first_vec.begin(), s.first_vec.end(), o.first_vec);
       std::copy(s.action.begin(), s.action.end(), o.action);
       o.reward = s.reward;
       o.terminal = s.terminal;
       o.truncated = s.truncated;
       std::copy(s.next_vec.begin(), s.next_vec.end(), o.next_vec);
-      Borrow(s.next_frame, &o.next_frame);
     }
     *w = Wire{};
     w->schema_version = m.schema_version;
@@ -60,23 +62,37 @@ struct TransitionsTopic {
     w->width = m.width;
     w->depth_bits = m.depth_bits;
     Borrow(std::span<const cfsnav_msg_UavStep>(wire_steps), &w->steps);
+    Borrow(std::span<const uint8_t>(frames), &w->frames);
   }
+  // Frames are cut from `frames` by the declared shape. When their total is not what the steps
+  // declare, every frame is left empty, so that CheckTransitions refuses the batch (kShape).
   Msg FromWire(const Wire& w) {
     const auto wire = View(w.steps._buffer, w.steps._length);
+    const auto all_frames = View(w.frames._buffer, w.frames._length);
+    const std::size_t frame_bytes = std::size_t{w.height} * w.width * (w.depth_bits == 16 ? 2 : 1);
+    std::size_t expected = 0;
+    for (const cfsnav_msg_UavStep& s : wire) expected += (s.episode_start ? 2 : 1) * frame_bytes;
+    const bool framed = expected == all_frames.size();
+    std::size_t at = 0;
+    const auto next = [&] {
+      if (!framed) return std::span<const uint8_t>();
+      at += frame_bytes;
+      return all_frames.subspan(at - frame_bytes, frame_bytes);
+    };
     steps.resize(wire.size());
     for (std::size_t i = 0; i < wire.size(); ++i) {
       const cfsnav_msg_UavStep& s = wire[i];
       UavStepMsg& o = steps[i];
       o.uav = s.uav;
       o.episode_start = s.episode_start;
-      o.first_frame = View(s.first_frame._buffer, s.first_frame._length);
+      o.first_frame = s.episode_start ? next() : std::span<const uint8_t>();
       std::copy(s.first_vec, s.first_vec + 6, o.first_vec.begin());
       std::copy(s.action, s.action + 3, o.action.begin());
       o.reward = s.reward;
       o.terminal = s.terminal;
       o.truncated = s.truncated;
       std::copy(s.next_vec, s.next_vec + 6, o.next_vec.begin());
-      o.next_frame = View(s.next_frame._buffer, s.next_frame._length);
+      o.next_frame = next();
     }
     return {w.schema_version, w.actor_id, w.seq, w.policy_version, w.height, w.width, w.depth_bits, steps};
   }

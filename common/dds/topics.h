@@ -19,6 +19,11 @@ namespace cfsnav::dds {
 
 class Domain;
 
+// The XML a process configures Cyclone with: transport.cyclonedds_config (a file, or inline
+// XML starting with '<'), else CYCLONEDDS_URI's, else the built-in loopback profile,
+// deploy/cyclonedds.xml compiled in (tuned for large samples, peers on localhost, no multicast).
+std::string TransportXml(const config::TransportConfig& transport);
+
 // A domain from a process's transport config (transport.domain_id, TransportXml()).
 class Connection {
  public:

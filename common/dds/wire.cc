@@ -19,8 +19,9 @@ bool Finite(const std::array<float, N>& v) {
 }  // namespace
 
 PolicyMsg PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data) {
+  const uint32_t crc = Crc32Of<float>(data);
   const auto now = std::chrono::system_clock::now().time_since_epoch();
-  return {kSchemaVersion, version, learner_step, fingerprint, Crc32Of<float>(data), data,
+  return {kSchemaVersion, version, learner_step, fingerprint, crc, data,
           std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()};
 }
 
@@ -74,15 +75,5 @@ Rejection CheckTransitions(const TransitionBatchMsg& b, const BatchExpectation& 
   return Rejection::kNone;
 }
 
-void DecodeFrame(std::span<const uint8_t> frame, uint8_t depth_bits, std::vector<uint16_t>* out) {
-  if (depth_bits == 16) {
-    out->resize(frame.size() / 2);
-    for (std::size_t i = 0; i < out->size(); ++i) {
-      (*out)[i] = static_cast<uint16_t>(frame[2 * i] | (frame[2 * i + 1] << 8));
-    }
-    return;
-  }
-  out->assign(frame.begin(), frame.end());
-}
 
 }  // namespace cfsnav::dds

@@ -42,7 +42,4 @@ struct BatchExpectation {
 
 Rejection CheckTransitions(const TransitionBatchMsg& batch, const BatchExpectation& expect);
 
-// A frame of the wire (8-bit values, or 16-bit little endian) as integers.
-void DecodeFrame(std::span<const uint8_t> frame, uint8_t depth_bits, std::vector<uint16_t>* out);
-
 }  // namespace cfsnav::dds

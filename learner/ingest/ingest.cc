@@ -70,13 +70,9 @@ Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& 
     if (orphan[i]) continue;
     const dds::UavStepMsg& step = b.steps[i];
     const uint64_t stream = (static_cast<uint64_t>(b.actor_id) << 16) | step.uav;
-    if (step.episode_start) {
-      dds::DecodeFrame(step.first_frame, b.depth_bits, &frame_);
-      CFSNAV_RETURN_IF_ERROR(replay_->StartEpisode(stream, frame_, step.first_vec));
-    }
-    dds::DecodeFrame(step.next_frame, b.depth_bits, &frame_);
+    if (step.episode_start) CFSNAV_RETURN_IF_ERROR(replay_->StartEpisode(stream, step.first_frame, step.first_vec));
     CFSNAV_RETURN_IF_ERROR(
-        replay_->Add(stream, step.action, step.reward, step.terminal, step.truncated, frame_, step.next_vec));
+        replay_->Add(stream, step.action, step.reward, step.terminal, step.truncated, step.next_frame, step.next_vec));
   }
   std::lock_guard lock(mu_);
   ++counters_.batches;

@@ -53,7 +53,6 @@ class Ingest {
   replay::RateLimiter* limiter_;
   dds::BatchExpectation expect_;
   std::map<uint32_t, uint64_t> last_seq_;  // per actor
-  std::vector<uint16_t> frame_;            // decode buffer, re-used
   mutable std::mutex mu_;                  // guards counters_
   IngestCounters counters_;
 };

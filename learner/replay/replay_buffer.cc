@@ -10,35 +10,39 @@ int64_t FrameCapacity(const ReplayOptions& o) {
   return o.frame_capacity > 0 ? o.frame_capacity : o.capacity * 5 / 4 + 1024;
 }
 
+std::size_t FrameBytes(const ReplayOptions& o) {
+  return static_cast<std::size_t>(o.height) * o.width * (o.depth_bits == 16 ? 2 : 1);
+}
+
 }  // namespace
 
 ReplayBuffer::ReplayBuffer(ReplayOptions o)
     : options_(o),
       pixels_(static_cast<std::size_t>(o.height) * o.width),
-      frames_(static_cast<std::size_t>(FrameCapacity(o)) * pixels_, 0),
+      frame_bytes_(FrameBytes(o)),
+      frames_(static_cast<std::size_t>(FrameCapacity(o)) * frame_bytes_, 0),
       slot_id_(static_cast<std::size_t>(FrameCapacity(o)), 0) {
   transitions_.reserve(static_cast<std::size_t>(o.capacity));
 }
 
 int64_t ReplayBuffer::BytesAtCapacity(const ReplayOptions& o) {
-  const int64_t pixels = static_cast<int64_t>(o.height) * o.width;
-  return FrameCapacity(o) * pixels * static_cast<int64_t>(sizeof(uint16_t)) +
+  return FrameCapacity(o) * static_cast<int64_t>(FrameBytes(o)) +
          o.capacity * static_cast<int64_t>(sizeof(Transition) + (o.frame_stack + 1) * sizeof(uint64_t));
 }
 
-uint64_t ReplayBuffer::StoreFrame(std::span<const uint16_t> frame) {
+uint64_t ReplayBuffer::StoreFrame(std::span<const uint8_t> frame) {
   const uint64_t id = next_frame_id_++;
   const std::size_t slot = static_cast<std::size_t>(id % slot_id_.size());
-  std::copy(frame.begin(), frame.end(), frames_.begin() + static_cast<std::ptrdiff_t>(slot * pixels_));
+  std::copy(frame.begin(), frame.end(), frames_.begin() + static_cast<std::ptrdiff_t>(slot * frame_bytes_));
   slot_id_[slot] = id;
   return id;
 }
 
-Status ReplayBuffer::StartEpisode(uint64_t stream, std::span<const uint16_t> frame, std::span<const float> vec) {
-  if (frame.size() != pixels_ || vec.size() != 6) {
+Status ReplayBuffer::StartEpisode(uint64_t stream, std::span<const uint8_t> frame, std::span<const float> vec) {
+  if (frame.size() != frame_bytes_ || vec.size() != 6) {
     return InvalidArgument("replay: episode start of stream " + std::to_string(stream) + " has " +
-                           std::to_string(frame.size()) + " pixels and " + std::to_string(vec.size()) +
-                           " vector values (need " + std::to_string(pixels_) + " and 6)");
+                           std::to_string(frame.size()) + " frame bytes and " + std::to_string(vec.size()) +
+                           " vector values (need " + std::to_string(frame_bytes_) + " and 6)");
   }
   std::lock_guard lock(mu_);
   Stream& s = streams_[stream];
@@ -55,8 +59,8 @@ bool ReplayBuffer::InEpisode(uint64_t stream) const {
 }
 
 Status ReplayBuffer::Add(uint64_t stream, std::span<const float> action, float reward, bool terminal, bool truncated,
-                         std::span<const uint16_t> next_frame, std::span<const float> next_vec) {
-  if (next_frame.size() != pixels_ || next_vec.size() != 6 || action.size() != 3) {
+                         std::span<const uint8_t> next_frame, std::span<const float> next_vec) {
+  if (next_frame.size() != frame_bytes_ || next_vec.size() != 6 || action.size() != 3) {
     return InvalidArgument("replay: transition of stream " + std::to_string(stream) + " has the wrong shape");
   }
   std::lock_guard lock(mu_);
@@ -96,8 +100,13 @@ void ReplayBuffer::CopyStack(const Transition& t, int first, float* out) const {
   const float scale = 1.0f / static_cast<float>((1 << options_.depth_bits) - 1);
   for (int f = 0; f < options_.frame_stack; ++f) {
     const uint64_t id = t.frame_ids[static_cast<std::size_t>(first + f)];
-    const uint16_t* src = &frames_[static_cast<std::size_t>(id % slot_id_.size()) * pixels_];
-    for (std::size_t p = 0; p < pixels_; ++p) out[f * pixels_ + p] = static_cast<float>(src[p]) * scale;
+    const uint8_t* src = &frames_[static_cast<std::size_t>(id % slot_id_.size()) * frame_bytes_];
+    float* dst = out + f * pixels_;
+    if (options_.depth_bits == 16) {
+      for (std::size_t p = 0; p < pixels_; ++p) dst[p] = static_cast<float>(src[2 * p] | (src[2 * p + 1] << 8)) * scale;
+    } else {
+      for (std::size_t p = 0; p < pixels_; ++p) dst[p] = static_cast<float>(src[p]) * scale;
+    }
   }
 }
 

@@ -1,6 +1,6 @@
 // The learner's replay buffer. Transitions arrive per stream (one stream per actor UAV) in
-// order; each depth frame is stored once, quantised as it came over the wire (8 or 16 bits),
-// and a transition keeps the ids of the k + 1 frames its observation and next observation
+// order; each depth frame is stored once, in the bytes it came in over the wire (8 bits: one
+// byte a pixel, 16: two, little endian; decoded only when sampled), and a transition keeps the ids of the k + 1 frames its observation and next observation
 // stack are made of (an episode's first frame repeated before it, as the actor stacks).
 //
 //   StartEpisode(stream, first frame, vector obs)
@@ -38,10 +38,10 @@ class ReplayBuffer {
  public:
   explicit ReplayBuffer(ReplayOptions options);
 
-  // frame: height * width quantised values (uint8 for 8 bits, uint16 for 16); vec: 6 values.
-  Status StartEpisode(uint64_t stream, std::span<const uint16_t> frame, std::span<const float> vec);
+  // frame: height * width quantised values as on the wire (common/dds/messages.h); vec: 6 values.
+  Status StartEpisode(uint64_t stream, std::span<const uint8_t> frame, std::span<const float> vec);
   Status Add(uint64_t stream, std::span<const float> action, float reward, bool terminal, bool truncated,
-             std::span<const uint16_t> next_frame, std::span<const float> next_vec);
+             std::span<const uint8_t> next_frame, std::span<const float> next_vec);
 
   // Fails with kFailedPrecondition when empty.
   Expected<sac::Batch> Sample(int n, std::mt19937_64* rng) const;
@@ -65,14 +65,14 @@ class ReplayBuffer {
     float vec[6];
     bool in_episode = false;
   };
-  uint64_t StoreFrame(std::span<const uint16_t> frame);  // returns the global id
+  uint64_t StoreFrame(std::span<const uint8_t> frame);  // returns the global id
   bool Valid(const Transition& t) const;
   void CopyStack(const Transition& t, int first, float* out) const;
 
   ReplayOptions options_;
-  std::size_t pixels_;
+  std::size_t pixels_, frame_bytes_;
   mutable std::mutex mu_;
-  std::vector<uint16_t> frames_;             // frame_capacity * pixels
+  std::vector<uint8_t> frames_;              // frame_capacity * frame_bytes
   std::vector<uint64_t> slot_id_;            // global id held by each slot
   uint64_t next_frame_id_ = 1;               // 0 marks an empty slot
   std::vector<Transition> transitions_;      // ring of capacity

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/dds/dds.h"
+#include "common/dds/messages.h"
 #include "transitions.h"
 
 namespace cfsnav::dds {
@@ -26,7 +27,7 @@ int Publish(int domain_id) {
     if (m.ok() && *m > 0) break;
     ::usleep(20000);
   }
-  std::vector<uint8_t> frame(kPixels);
+  std::vector<uint8_t> frames(kSteps * kPixels);  // one next frame per step
   std::vector<cfsnav_msg_UavStep> steps(kSteps);
   for (int b = 0; b < kBatches; ++b) {
     for (int s = 0; s < kSteps; ++s) {
@@ -34,18 +35,18 @@ int Publish(int domain_id) {
       st = cfsnav_msg_UavStep{};
       st.uav = static_cast<uint16_t>(s % 8);
       st.reward = static_cast<float>(b * 1000 + s);
-      st.next_frame._length = st.next_frame._maximum = kPixels;
-      st.next_frame._buffer = frame.data();
+      std::fill_n(frames.begin() + s * kPixels, kPixels, static_cast<uint8_t>(b + s));
     }
-    std::fill(frame.begin(), frame.end(), static_cast<uint8_t>(b));
     cfsnav_msg_TransitionBatch batch{};
-    batch.schema_version = 1;
+    batch.schema_version = kSchemaVersion;
     batch.actor_id = 3;
     batch.seq = static_cast<uint64_t>(b);
     batch.height = batch.width = 84;
     batch.depth_bits = 8;
     batch.steps._length = batch.steps._maximum = kSteps;
     batch.steps._buffer = steps.data();
+    batch.frames._length = batch.frames._maximum = static_cast<uint32_t>(frames.size());
+    batch.frames._buffer = frames.data();
     for (int attempt = 0; attempt < 10; ++attempt) {  // blocked by a full reader: retry
       const Status s = writer->Write(batch);
       if (s.ok()) break;
@@ -74,8 +75,8 @@ TEST(TransitionsBetweenProcessesTest, EveryBatchArrivesIntactAndInOrder) {
   while (received < kBatches && std::chrono::steady_clock::now() < deadline) {
     auto n = reader->Take(500ms, 16, [&](const cfsnav_msg_TransitionBatch& b) {
       intact = intact && b.seq == expected_seq && b.steps._length == kSteps &&
-               b.steps._buffer[kSteps - 1].next_frame._length == kPixels &&
-               b.steps._buffer[kSteps - 1].next_frame._buffer[kPixels / 2] == static_cast<uint8_t>(b.seq) &&
+               b.frames._length == kSteps * kPixels &&
+               b.frames._buffer[(kSteps - 1) * kPixels + kPixels / 2] == static_cast<uint8_t>(b.seq + kSteps - 1) &&
                b.steps._buffer[5].reward == static_cast<float>(b.seq * 1000 + 5);
       ++expected_seq;
       ++received;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/dds/topics.h"
 #include "policy.h"
 
 namespace cfsnav::dds {
@@ -40,7 +41,7 @@ TEST(DdsTest, ALateReaderGetsTheNewestPolicyAtOnce) {
   std::vector<float> data = {1, 2, 3};
   for (uint64_t v = 1; v <= 3; ++v) {
     cfsnav_msg_PolicyParameters p{};
-    p.schema_version = 1;
+    p.schema_version = kSchemaVersion;
     p.version = v;
     p.data._length = p.data._maximum = static_cast<uint32_t>(data.size());
     p.data._buffer = data.data();

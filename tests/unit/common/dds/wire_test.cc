@@ -21,8 +21,9 @@ TEST(PolicyWireTest, EachDefectIsRefusedWithItsReason) {
   data[1] = 9.0f;  // corrupted after packing
   EXPECT_EQ(CheckPolicy(msg, 0xabc, 3, 6).code(), StatusCode::kDataLoss);
   data[1] = -1.25f;
-  msg.schema_version = 2;
-  EXPECT_NE(CheckPolicy(msg, 0xabc, 3, 6).message().find("schema version 2"), std::string::npos);
+  msg.schema_version = kSchemaVersion + 1;
+  EXPECT_NE(CheckPolicy(msg, 0xabc, 3, 6).message().find("schema version " + std::to_string(kSchemaVersion + 1)),
+            std::string::npos);
   msg.schema_version = kSchemaVersion;
   msg.data = {};
   EXPECT_FALSE(CheckPolicy(msg, 0xabc, 3, 6).ok());
@@ -77,15 +78,6 @@ TEST_F(TransitionWireTest, EveryKindOfMalformedBatchIsRefusedByReason) {
   std::vector<UavStepMsg> many(101, steps_[0]);
   batch_.steps = many;
   EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kOversized);
-}
-
-TEST(FrameWireTest, SixteenBitFramesAreLittleEndian) {
-  const std::vector<uint8_t> bytes = {0x34, 0x12, 0xff, 0xff};
-  std::vector<uint16_t> out;
-  DecodeFrame(bytes, 16, &out);
-  EXPECT_EQ(out, (std::vector<uint16_t>{0x1234, 0xffff}));
-  DecodeFrame(bytes, 8, &out);
-  EXPECT_EQ(out, (std::vector<uint16_t>{0x34, 0x12, 0xff, 0xff}));
 }
 
 }  // namespace

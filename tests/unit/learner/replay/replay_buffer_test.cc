@@ -16,8 +16,8 @@ ReplayOptions Small(int64_t capacity, int64_t frames = 0) {
 }
 
 // A frame whose every pixel encodes (stream, step): the property tests read it back.
-std::vector<uint16_t> Frame(int stream, int step) {
-  return std::vector<uint16_t>(kSide * kSide, static_cast<uint16_t>((stream * 50 + step) % 256));
+std::vector<uint8_t> Frame(int stream, int step) {
+  return std::vector<uint8_t>(kSide * kSide, static_cast<uint8_t>((stream * 50 + step) % 256));
 }
 
 float Pixel(int stream, int step) { return static_cast<float>((stream * 50 + step) % 256) / 255.0f; }
@@ -94,11 +94,33 @@ TEST(ReplayBufferTest, UniformOverWhatItHolds) {
   for (int step = 1; step <= 100; ++step) EXPECT_NEAR(counts[step], 1000, 160) << step;
 }
 
+// 16-bit frames are kept as the wire's little-endian byte pairs and decoded when sampled; the
+// memory is one byte a pixel at 8 bits, two at 16.
+TEST(ReplayBufferTest, SixteenBitFramesAreLittleEndianAndEightBitOnesTakeOneByte) {
+  ReplayOptions o{.capacity = 4, .frame_capacity = 8, .frame_stack = 1, .height = 1, .width = 2, .depth_bits = 16};
+  ReplayBuffer buffer(o);
+  const std::vector<uint8_t> first = {0x34, 0x12, 0xff, 0xff}, next = {0x00, 0x80, 0x01, 0x00};
+  ASSERT_TRUE(buffer.StartEpisode(0, first, Vec(0, 0)).ok());
+  const std::vector<float> action = {0, 0, 0};
+  ASSERT_TRUE(buffer.Add(0, action, 0, true, false, next, Vec(0, 1)).ok());
+  std::mt19937_64 rng(3);
+  const auto batch = buffer.Sample(1, &rng);
+  ASSERT_TRUE(batch.ok());
+  EXPECT_FLOAT_EQ(batch->frames(0, 0), 0x1234 / 65535.0f);
+  EXPECT_FLOAT_EQ(batch->frames(0, 1), 1.0f);
+  EXPECT_FLOAT_EQ(batch->next_frames(0, 0), 0x8000 / 65535.0f);
+  EXPECT_FLOAT_EQ(batch->next_frames(0, 1), 1 / 65535.0f);
+  EXPECT_EQ(buffer.StartEpisode(1, std::vector<uint8_t>(2), Vec(1, 0)).code(), StatusCode::kInvalidArgument);  // 8-bit size
+  ReplayOptions eight = o;
+  eight.depth_bits = 8;
+  EXPECT_EQ(ReplayBuffer::BytesAtCapacity(o) - ReplayBuffer::BytesAtCapacity(eight), 8 * 2);  // 8 frames x 2 pixels
+}
+
 TEST(ReplayBufferTest, BadInputIsRefused) {
   ReplayBuffer buffer(Small(10));
   const std::vector<float> action = {0, 0, 0};
   EXPECT_EQ(buffer.Add(7, action, 0, false, false, Frame(7, 1), Vec(7, 1)).code(), StatusCode::kFailedPrecondition);
-  EXPECT_EQ(buffer.StartEpisode(7, std::vector<uint16_t>(3), Vec(7, 0)).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(buffer.StartEpisode(7, std::vector<uint8_t>(3), Vec(7, 0)).code(), StatusCode::kInvalidArgument);
   std::mt19937_64 rng(4);
   EXPECT_EQ(buffer.Sample(1, &rng).status().code(), StatusCode::kFailedPrecondition);
   ASSERT_TRUE(buffer.StartEpisode(7, Frame(7, 0), Vec(7, 0)).ok());
