@@ -35,11 +35,14 @@ int main(int argc, char** argv) {
                   if (ec) return InvalidArgument("--out = \"" + out_dir + "\": " + ec.message());
                   CFSNAV_ASSIGN_OR_RETURN(auto env, sim::SwarmEnv::Create(cfg, cfg.seed(), render::CamerasForConfig(cfg)));
                   CFSNAV_RETURN_IF_ERROR(env->Reset(episode_seed >= 0 ? static_cast<uint64_t>(episode_seed) : cfg.seed()));
-                  const plot::SceneDrawing drawing{env->spec().arena, env->obstacles(), env->starts(), env->goals()};
-                  const std::pair<plot::View, const char*> views[] = {
-                      {plot::View::kTop, "top.png"}, {plot::View::kFront, "front.png"}, {plot::View::kSide, "side.png"}};
-                  for (const auto& [view, name] : views) {
-                    CFSNAV_RETURN_IF_ERROR(plot::WriteSceneView(drawing, view, out_dir + "/" + name));
+                  plot::SceneDrawing drawing;
+                  drawing.arena = env->spec().arena;
+                  drawing.obstacles = env->obstacles();
+                  drawing.starts = env->starts();
+                  drawing.goals = env->goals();
+                  for (plot::View view : plot::kAllViews) {
+                    CFSNAV_RETURN_IF_ERROR(
+                        plot::WriteSceneView(drawing, view, out_dir + "/" + plot::ViewName(view) + ".png"));
                   }
                   // The newest frame of each UAV's stack.
                   const auto& cam = env->spec().camera;

@@ -102,3 +102,15 @@ add_dependencies(learner_integration_test cfsnav-learner cfsnav-actor)
 cfsnav_add_bench(NAME cfsnav-bench-transport SOURCES bench/transport_bench.cc
   LIBS cfsnav_ingest cfsnav_policy cfsnav_config ARGS --smoke)
 add_dependencies(cfsnav-bench-transport cfsnav-actor)
+
+cfsnav_add_test(NAME plot_test LABEL unit
+  SOURCES unit/actor/plot/plot_test.cc
+  LIBS cfsnav_plot)
+
+cfsnav_add_test(NAME eval_test LABEL unit
+  SOURCES unit/actor/eval/eval_test.cc
+  LIBS cfsnav_eval)
+
+cfsnav_add_test(NAME configs_test LABEL unit
+  SOURCES unit/configs/configs_test.cc
+  LIBS cfsnav_config cfsnav_sim)

@@ -22,9 +22,9 @@ void AddCommonFlags(FlagParser* parser, CommonFlags* flags) {
   parser->AddString("log-file", &flags->log_file, "also append log lines to this file");
 }
 
-Expected<config::Config> ResolveConfig(const CommonFlags& flags) {
-  if (flags.config_path.empty()) return InvalidArgument("--config is required (see --help)");
-  CFSNAV_ASSIGN_OR_RETURN(config::Config cfg, LoadConfigFile(flags.config_path));
+Expected<config::Config> ResolveConfig(const CommonFlags& flags, const ConfigSource& source) {
+  if (!source && flags.config_path.empty()) return InvalidArgument("--config is required (see --help)");
+  CFSNAV_ASSIGN_OR_RETURN(config::Config cfg, source ? source() : LoadConfigFile(flags.config_path));
   CFSNAV_RETURN_IF_ERROR(ApplyOverrides(flags.overrides, &cfg));
   if (!flags.log_level.empty()) {
     CFSNAV_RETURN_IF_ERROR(ParseLogLevel(flags.log_level).status());
@@ -51,7 +51,7 @@ int RunMain(const MainSpec& spec, int argc, const char* const* argv) {
     std::cout << spec.parser->Usage();
     return 0;
   }
-  auto cfg = ResolveConfig(*spec.common);
+  auto cfg = ResolveConfig(*spec.common, spec.source);
   if (!cfg.ok()) {
     std::cerr << cfg.status().message() << "\n";
     return ExitCodeFor(cfg.status());

@@ -29,8 +29,12 @@ struct CommonFlags {
 
 void AddCommonFlags(FlagParser* parser, CommonFlags* flags);
 
-// Loads flags.config_path, applies the overrides and --log-level/--log-file, then validates.
-Expected<config::Config> ResolveConfig(const CommonFlags& flags);
+// Where a binary's config comes from before the overrides; the default loads --config.
+using ConfigSource = std::function<Expected<config::Config>()>;
+
+// Loads the base config (flags.config_path, or `source` when given), applies the overrides and
+// --log-level/--log-file, then validates.
+Expected<config::Config> ResolveConfig(const CommonFlags& flags, const ConfigSource& source = nullptr);
 
 // 0 for OK, kExitBadInput for InvalidArgument/NotFound (bad input), kExitFailure otherwise.
 int ExitCodeFor(const Status& status);
@@ -42,6 +46,7 @@ struct MainSpec {
   // Evaluated after flag parsing, for the log prefix (actors only).
   std::function<std::optional<int>()> actor_id;
   std::function<Status(const config::Config&)> run;
+  ConfigSource source = nullptr;  // default: the --config file
 };
 
 // Parses flags, handles --help and --print-config, resolves the config, starts logging, runs

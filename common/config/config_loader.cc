@@ -80,24 +80,35 @@ class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
 
 }  // namespace
 
-Expected<config::Config> ParseConfigText(std::string_view text, std::string_view source) {
-  config::Config cfg;
+Status ParseTextProto(std::string_view text, std::string_view source, google::protobuf::Message* out) {
   FirstErrorCollector errors(text);
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
-  const bool ok = parser.ParseFromString(std::string(text), &cfg);
+  const bool ok = parser.ParseFromString(std::string(text), out);
   if (errors.has_error()) return InvalidArgument(errors.Format(source));
-  if (!ok) return InvalidArgument(std::string(source) + ": not a valid config");
+  if (!ok) return InvalidArgument(std::string(source) + ": not a valid " + out->GetDescriptor()->name());
+  return Status::Ok();
+}
+
+Status LoadTextProtoFile(const std::string& path, const std::string& what, google::protobuf::Message* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFound(path + ": cannot open " + what);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) return InvalidArgument(path + ": read error");
+  return ParseTextProto(buffer.str(), path, out);
+}
+
+Expected<config::Config> ParseConfigText(std::string_view text, std::string_view source) {
+  config::Config cfg;
+  CFSNAV_RETURN_IF_ERROR(ParseTextProto(text, source, &cfg));
   return cfg;
 }
 
 Expected<config::Config> LoadConfigFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFound(path + ": cannot open config file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return InvalidArgument(path + ": read error");
-  return ParseConfigText(buffer.str(), path);
+  config::Config cfg;
+  CFSNAV_RETURN_IF_ERROR(LoadTextProtoFile(path, "config file", &cfg));
+  return cfg;
 }
 
 }  // namespace cfsnav

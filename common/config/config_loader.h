@@ -18,4 +18,9 @@ Expected<config::Config> ParseConfigText(std::string_view text, std::string_view
 
 Expected<config::Config> LoadConfigFile(const std::string& path);
 
+// The same for any message type in text format (evaluation suites, ...).
+Status ParseTextProto(std::string_view text, std::string_view source, google::protobuf::Message* out);
+// `what` names the file's kind in the error for a missing file ("config file", "suite").
+Status LoadTextProtoFile(const std::string& path, const std::string& what, google::protobuf::Message* out);
+
 }  // namespace cfsnav

@@ -109,11 +109,14 @@ Expected<checkpoint::Payload> ReadCheckpoint(const std::string& path) {
   return payload;
 }
 
-Expected<checkpoint::Payload> CheckpointStore::LoadNewestValid() const {
+Expected<checkpoint::Payload> CheckpointStore::LoadNewestValid(std::string* loaded_path) const {
   const auto files = List();
   for (auto it = files.rbegin(); it != files.rend(); ++it) {
     auto payload = ReadCheckpoint(*it);
-    if (payload.ok()) return payload;
+    if (payload.ok()) {
+      if (loaded_path != nullptr) *loaded_path = *it;
+      return payload;
+    }
     spdlog::warn("skipping checkpoint {}", payload.status().message());
   }
   return NotFound("no valid checkpoint in " + dir_);

@@ -20,7 +20,9 @@ class CheckpointStore {
   CheckpointStore(std::string run_dir, int keep_last);
 
   Status Write(const checkpoint::Payload& payload);
-  Expected<checkpoint::Payload> LoadNewestValid() const;
+  // The newest checkpoint that reads and verifies (corrupt ones are skipped with a warning);
+  // `loaded_path`, when given, receives its file name.
+  Expected<checkpoint::Payload> LoadNewestValid(std::string* loaded_path = nullptr) const;
   // Checkpoint files present, oldest first.
   std::vector<std::string> List() const;
   const std::string& directory() const { return dir_; }

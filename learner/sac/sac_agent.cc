@@ -284,6 +284,9 @@ void GetTensor(const checkpoint::Tensor& t, nn::Mat* m) {
 void SacAgent::SaveState(checkpoint::Payload* out) {
   out->set_updates(updates_);
   out->set_architecture_fingerprint(nn::Fingerprint(PolicyParameters()));
+  std::vector<float> policy;
+  nn::FlattenValues(PolicyParameters(), &policy);
+  out->mutable_policy()->Assign(policy.begin(), policy.end());
   out->clear_parameters();
   for (const nn::Parameter* p : AllParameters()) PutTensor(p->name, p->value, out->add_parameters());
   out->clear_optimizers();

@@ -1,6 +1,7 @@
 // The agent's checkpoint state, in float32 as it is saved (the f64 build would round).
 #include <gtest/gtest.h>
 
+#include "common/policy/policy.h"
 #include "learner/sac/sac_agent.h"
 #include "tests/support/random_batch.h"
 
@@ -34,6 +35,21 @@ TEST(SacAgentStateTest, ARestoredAgentContinuesBitForBit) {
     EXPECT_EQ(a.reconstruction_loss, r.reconstruction_loss) << i;
     EXPECT_EQ(a.alpha, r.alpha) << i;
   }
+}
+
+// The checkpoint carries the policy as broadcast, loadable without the learner's networks.
+TEST(SacAgentStateTest, TheSavedPolicyLoadsIntoAnActorsPolicy) {
+  SacAgent agent(Spec(), SacOptions{}, 5);
+  agent.Update(testing::RandomBatch(Spec(), 8, 1));
+  checkpoint::Payload state;
+  agent.SaveState(&state);
+  std::vector<float> broadcast;
+  nn::FlattenValues(agent.PolicyParameters(), &broadcast);
+  ASSERT_EQ(state.policy_size(), static_cast<int>(broadcast.size()));
+  EXPECT_TRUE(std::equal(broadcast.begin(), broadcast.end(), state.policy().begin()));
+  policy::Policy policy(Spec());
+  EXPECT_TRUE(policy.LoadFlat({state.policy().data(), static_cast<std::size_t>(state.policy_size())},
+                              state.architecture_fingerprint()).ok());
 }
 
 TEST(SacAgentStateTest, AnotherArchitecturesStateIsRefusedAndNothingChanges) {

@@ -1,0 +1,248 @@
+#include "actor/eval/evaluate.h"
+
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "actor/render/cameras_for_config.h"
+#include "actor/sim/scenario.h"
+#include "actor/sim/swarm_env.h"
+#include "common/policy/policy.h"
+#include "common/policy/policy_spec.h"
+
+namespace cfsnav::eval {
+namespace {
+
+uint64_t EpisodeSeed(uint64_t seed, int episode) { return seed * 1000003ULL + static_cast<uint64_t>(episode); }
+
+// The worker's side of the pipe, one line a record:
+//   E episode uav success collided path_length straight_line flight_time
+//   P episode uav x y z          (recorded episodes: a UAV's position after each step)
+//   C episode uav                (recorded episodes: the UAV collided)
+//   D episode                    (the episode is complete)
+//   X message                    (the worker failed)
+class Pipe {
+ public:
+  explicit Pipe(int fd) : out_(fdopen(fd, "w")) {}
+  ~Pipe() {
+    if (out_ != nullptr) std::fclose(out_);
+  }
+  template <typename... Args>
+  void Line(const char* format, Args... args) {
+    std::fprintf(out_, format, args...);
+  }
+  void Flush() { std::fflush(out_); }
+
+ private:
+  std::FILE* out_;
+};
+
+Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pipe* pipe) {
+  CFSNAV_ASSIGN_OR_RETURN(auto env, sim::SwarmEnv::Create(cfg, r.seed, render::CamerasForConfig(cfg)));
+  policy::Policy policy(policy::PolicySpecFromConfig(cfg));
+  CFSNAV_RETURN_IF_ERROR(policy.LoadFlat(r.policy, r.fingerprint));
+  const int n = env->num_uavs();
+  std::mt19937_64 unused;  // deterministic actions draw nothing
+  std::vector<float> actions(3 * static_cast<std::size_t>(n));
+  nn::Mat act;
+  for (int e = worker; e < r.episodes; e += r.jobs) {
+    CFSNAV_RETURN_IF_ERROR(env->Reset(EpisodeSeed(r.seed, e)));
+    const bool record = e < r.record_episodes;
+    const auto positions = [&] {
+      for (int i = 0; i < n && record; ++i) {
+        const Eigen::Vector3d& p = env->uavs()[i].position;
+        pipe->Line("P %d %d %.4f %.4f %.4f\n", e, i, p.x(), p.y(), p.z());
+      }
+    };
+    positions();
+    bool over = false;
+    while (!over) {
+      const auto& frames = env->frames();
+      const nn::Mat obs = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                              frames.data(), n, static_cast<Eigen::Index>(frames.size() / n)).cast<nn::Scalar>();
+      const nn::Mat vec = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                              env->vector_obs().data(), n, 6).cast<nn::Scalar>();
+      policy.Act(obs, vec, true, &unused, &act);
+      for (int i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k) actions[3 * i + k] = static_cast<float>(act(i, k));
+      }
+      CFSNAV_ASSIGN_OR_RETURN(const sim::StepOutcome out, env->Step(actions));
+      positions();
+      for (int i = 0; i < n && record; ++i) {
+        if (out.collided[i]) pipe->Line("C %d %d\n", e, i);
+      }
+      over = out.episode_over;
+    }
+    for (int i = 0; i < n; ++i) {
+      const sim::UavEpisode& m = env->metrics()[i];
+      pipe->Line("E %d %d %d %d %.6f %.6f %.6f\n", e, i, m.success ? 1 : 0, m.collided ? 1 : 0, m.path_length,
+                 m.straight_line, m.flight_time);
+    }
+    pipe->Line("D %d\n", e);
+    pipe->Flush();
+  }
+  return Status::Ok();
+}
+
+struct Collected {
+  std::map<int, std::vector<sim::UavEpisode>> episodes;  // by episode
+  std::map<int, Trajectory> recorded;
+  int done = 0;
+  std::string error;
+};
+
+void Parse(const std::string& line, int uavs, Collected* c) {
+  std::istringstream in(line);
+  char kind = 0;
+  int e = 0, i = 0;
+  in >> kind;
+  if (kind == 'X') {
+    c->error = line.substr(2);
+    return;
+  }
+  in >> e;
+  if (kind == 'D') {
+    ++c->done;
+    return;
+  }
+  in >> i;
+  if (i < 0 || i >= uavs) return;
+  if (kind == 'E') {
+    int success = 0, collided = 0;
+    sim::UavEpisode m;
+    in >> success >> collided >> m.path_length >> m.straight_line >> m.flight_time;
+    m.success = success != 0;
+    m.collided = collided != 0;
+    auto& list = c->episodes[e];
+    list.resize(static_cast<std::size_t>(uavs));
+    list[static_cast<std::size_t>(i)] = m;
+    return;
+  }
+  Trajectory& t = c->recorded[e];
+  t.paths.resize(static_cast<std::size_t>(uavs));
+  t.collided.resize(static_cast<std::size_t>(uavs), 0);
+  if (kind == 'P') {
+    Eigen::Vector3d p;
+    in >> p.x() >> p.y() >> p.z();
+    t.paths[static_cast<std::size_t>(i)].push_back(p);
+  } else if (kind == 'C') {
+    t.collided[static_cast<std::size_t>(i)] = 1;
+  }
+}
+
+}  // namespace
+
+Expected<config::Config> ScenarioConfig(const config::Config& base, const std::string& scenario) {
+  config::Config cfg = base;
+  CFSNAV_RETURN_IF_ERROR(sim::ApplyScenario(scenario, cfg.mutable_env()));
+  return cfg;
+}
+
+Expected<ScenarioResult> EvaluateScenario(const EvalRequest& r, const std::function<void(int, int)>& progress) {
+  if (r.episodes < 1) return InvalidArgument("episodes = " + std::to_string(r.episodes) + ": must be at least 1");
+  if (r.jobs < 1) return InvalidArgument("jobs = " + std::to_string(r.jobs) + ": must be at least 1");
+  CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg, ScenarioConfig(r.config, r.scenario));
+  {
+    policy::Policy check(policy::PolicySpecFromConfig(cfg));
+    if (check.fingerprint() != r.fingerprint || check.Parameters().empty()) {
+      return InvalidArgument("the checkpoint's policy (architecture fingerprint " + std::to_string(r.fingerprint) +
+                             ") does not match the config's network (" + std::to_string(check.fingerprint()) +
+                             "): evaluate with the config it was trained with");
+    }
+  }
+  const auto started = std::chrono::steady_clock::now();
+  const int jobs = std::min(r.jobs, r.episodes);
+  std::vector<pid_t> workers;
+  std::vector<int> fds;
+  for (int w = 0; w < jobs; ++w) {
+    int p[2];
+    if (::pipe(p) != 0) return Internal("pipe() failed");
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) return Internal("fork() failed");
+    if (pid == 0) {
+      ::close(p[0]);
+      for (int fd : fds) ::close(fd);
+      Pipe pipe(p[1]);
+      const Status s = RunWorker(r, cfg, w, &pipe);
+      if (!s.ok()) pipe.Line("X %s\n", s.message().c_str());
+      pipe.Flush();
+      std::_Exit(s.ok() ? 0 : 1);
+    }
+    ::close(p[1]);
+    workers.push_back(pid);
+    fds.push_back(p[0]);
+  }
+  Collected c;
+  std::vector<std::string> partial(fds.size());
+  std::vector<pollfd> open;
+  for (int fd : fds) open.push_back({fd, POLLIN, 0});
+  char buffer[65536];
+  while (!open.empty()) {
+    if (::poll(open.data(), open.size(), -1) < 0) continue;
+    for (std::size_t k = 0; k < open.size();) {
+      if ((open[k].revents & (POLLIN | POLLHUP)) == 0) {
+        ++k;
+        continue;
+      }
+      const std::size_t w = static_cast<std::size_t>(std::find(fds.begin(), fds.end(), open[k].fd) - fds.begin());
+      const ssize_t got = ::read(open[k].fd, buffer, sizeof(buffer));
+      if (got <= 0) {
+        ::close(open[k].fd);
+        open.erase(open.begin() + static_cast<std::ptrdiff_t>(k));
+        continue;
+      }
+      partial[w].append(buffer, static_cast<std::size_t>(got));
+      for (std::size_t nl; (nl = partial[w].find('\n')) != std::string::npos;) {
+        const int before = c.done;
+        Parse(partial[w].substr(0, nl), cfg.env().num_uavs(), &c);
+        partial[w].erase(0, nl + 1);
+        if (c.done != before && progress) progress(c.done, r.episodes);
+      }
+      ++k;
+    }
+  }
+  int failed = 0;
+  for (pid_t pid : workers) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failed;
+  }
+  if (!c.error.empty()) return Internal("evaluation worker: " + c.error);
+  if (failed > 0 || c.done != r.episodes || static_cast<int>(c.episodes.size()) != r.episodes) {
+    return Internal(std::to_string(failed) + " evaluation worker(s) died; " + std::to_string(c.done) + " of " +
+                    std::to_string(r.episodes) + " episodes finished");
+  }
+  ScenarioResult result;
+  result.scenario = r.scenario;
+  for (const auto& [e, uavs] : c.episodes) result.uavs.insert(result.uavs.end(), uavs.begin(), uavs.end());
+  result.summary = sim::Summarise(result.uavs);
+  // The recorded episodes' scenes, rebuilt here from the same seeds (ray-cast cameras: no EGL
+  // in this process).
+  if (!c.recorded.empty()) {
+    config::Config scene_cfg = cfg;
+    scene_cfg.mutable_camera()->set_backend(config::CameraConfig::RAYCAST);
+    CFSNAV_ASSIGN_OR_RETURN(auto env, sim::SwarmEnv::Create(scene_cfg, r.seed));
+    for (auto& [e, t] : c.recorded) {
+      CFSNAV_RETURN_IF_ERROR(env->Reset(EpisodeSeed(r.seed, e)));
+      t.episode = e;
+      t.config = cfg;
+      t.obstacles = env->obstacles();
+      t.starts = env->starts();
+      t.goals = env->goals();
+      t.arrived.resize(t.paths.size(), 0);
+      for (std::size_t i = 0; i < t.paths.size(); ++i) t.arrived[i] = c.episodes[e][i].success ? 1 : 0;
+      result.trajectories.push_back(std::move(t));
+    }
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace cfsnav::eval

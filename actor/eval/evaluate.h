@@ -1,0 +1,67 @@
+// Evaluation of a policy on one scenario: M episodes with fixed seeds and the deterministic
+// policy (the mean action), spread over worker processes.
+//
+//   EvaluateScenario(request):
+//     config = request.config with the scenario applied (sim/scenario.h)
+//     fork `jobs` workers (each: its own SwarmEnv, depth cameras and policy copy; episode e
+//       goes to worker e % jobs, seeded seed * 1000003 + e, the world seeded by `seed`)
+//     --> per episode, over a pipe: every UAV's episode metrics (and, for the first
+//         `record_episodes`, every UAV's path and where it collided)
+//     --> the summary of the paper's metrics over all UAVs of all episodes
+//
+// Workers are processes, not threads: each holds an EGL context and a Bullet world of its own,
+// and the caller's process touches neither. Same request, same numbers, whatever `jobs`.
+// Call from one thread; `progress` is called in that thread.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "actor/sim/episode_metrics.h"
+#include "actor/sim/geometry.h"
+#include "common/util/status.h"
+#include "config.pb.h"
+
+namespace cfsnav::eval {
+
+struct EvalRequest {
+  config::Config config;      // the training config (network, camera, env defaults)
+  std::string scenario;       // sim/scenario.h name, e.g. "forest/cylinder:4/circle/uavs:10"
+  std::vector<float> policy;  // flat, broadcast order
+  uint64_t fingerprint = 0;
+  int episodes = 20;
+  uint64_t seed = 1;
+  int jobs = 1;
+  int record_episodes = 0;    // episodes whose trajectories are kept (the first ones)
+};
+
+// One recorded episode: the scene and each UAV's path.
+struct Trajectory {
+  int episode = 0;
+  config::Config config;  // as the episode ran (scenario applied)
+  sim::Geometry obstacles;
+  std::vector<Eigen::Vector3d> starts, goals;
+  std::vector<std::vector<Eigen::Vector3d>> paths;  // per UAV, one point per step
+  std::vector<char> collided, arrived;
+};
+
+struct ScenarioResult {
+  std::string scenario;
+  sim::MetricsSummary summary;
+  std::vector<sim::UavEpisode> uavs;  // every UAV of every episode, episode after episode
+  std::vector<Trajectory> trajectories;
+  double seconds = 0;
+};
+
+// The request's config with its scenario applied (errors name the scenario's part).
+Expected<config::Config> ScenarioConfig(const config::Config& base, const std::string& scenario);
+
+// `progress(done, total)` after each finished episode.
+Expected<ScenarioResult> EvaluateScenario(const EvalRequest& request,
+                                          const std::function<void(int, int)>& progress = nullptr);
+
+}  // namespace cfsnav::eval

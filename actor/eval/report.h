@@ -1,0 +1,34 @@
+// Evaluation results as people read them: the paper's row (success %, SPL %, extra distance
+// mean/std m, average speed mean/std m/s), tables of a suite in markdown with one row per
+// evaluated policy (and their delta when two are compared), and results.json / results.csv.
+// Pure functions (the writers touch only the files named); thread-safe.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "actor/eval/evaluate.h"
+#include "common/util/status.h"
+#include "eval_suite.pb.h"
+
+namespace cfsnav::eval {
+
+// One evaluated policy: a label (e.g. "CFS", "SAC+RAE") and its results by scenario name.
+struct PolicyResults {
+  std::string label, checkpoint;
+  int64_t updates = 0;
+  std::map<std::string, ScenarioResult> by_scenario;
+};
+
+// "| 95.0 | 90.1 | 0.42 ± 0.31 | 1.21 ± 0.10 |" (empty extra distance / speed: "-").
+std::string PaperCells(const sim::MetricsSummary& m);
+
+// Each table of `suite`: per column (scenario), a row per policy, and with two policies a
+// "delta" row (second minus first). One markdown table per suite table.
+std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResults>& policies);
+
+Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults>& policies);
+Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>& policies);
+
+}  // namespace cfsnav::eval

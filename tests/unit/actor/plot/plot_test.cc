@@ -1,0 +1,68 @@
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "actor/plot/curves_plot.h"
+#include "actor/plot/scene_plot.h"
+
+namespace cfsnav::plot {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Temp(const std::string& name) {
+  return fs::temp_directory_path() / ("cfsnav_plot_" + std::to_string(::getpid()) + "_" + name);
+}
+
+// Every view of a scene with trajectories is a PNG of its own size, and the paths are drawn
+// in colour (a scene without paths has only greys, green starts, red goals and the blue box).
+TEST(ScenePlotTest, EveryViewWithTrajectoriesIsWritten) {
+  SceneDrawing d;
+  d.arena = {10, 8, 4};
+  sim::Primitive box;
+  box.center = {1, 1, 1};
+  box.size = {1, 1, 2};
+  d.obstacles = {box};
+  d.starts = {{-4, -3, 1}, {4, 3, 1}};
+  d.goals = {{4, 3, 1}, {-4, -3, 2}};
+  d.paths = {{{-4, -3, 1}, {0, 0, 1.5}, {4, 3, 1}}, {{4, 3, 1}, {2, 1, 1}}};
+  d.collided = {0, 1};
+  d.title = "test";
+  for (View view : kAllViews) {
+    const fs::path png = Temp(std::string(ViewName(view)) + ".png");
+    ASSERT_TRUE(WriteSceneView(d, view, png.string()).ok()) << ViewName(view);
+    const cv::Mat img = cv::imread(png.string());
+    ASSERT_FALSE(img.empty()) << ViewName(view);
+    EXPECT_GT(img.cols, 200);
+    fs::remove(png);
+  }
+  EXPECT_FALSE(WriteSceneView(d, View::kTop, "/nonexistent/dir/x.png").ok());
+}
+
+TEST(CurvesPlotTest, ReadsTopLevelNumbersSkipsBrokenLinesAndDraws) {
+  const fs::path log = Temp("metrics.jsonl");
+  std::ofstream(log) << "{\"update\":10,\"critic_loss\":1.5,\"per_actor\":{\"0\":{\"env_steps\":7}},\"cfs_zero_fraction_latent\":0.2}\n"
+                     << "{\"update\":20,\"critic_loss\":0.5,\"cfs_zero_fraction_latent\":0.4,\"cfs_zero_fraction_hidden1\":0.1}\n"
+                     << "{\"update\":30,\"critic_lo\n";  // cut by a crash
+  int skipped = 0;
+  auto columns = ReadMetricsLog(log.string(), &skipped);
+  ASSERT_TRUE(columns.ok()) << columns.status().message();
+  EXPECT_EQ(skipped, 1);
+  ASSERT_EQ(columns->at("critic_loss").size(), 2u);
+  EXPECT_EQ(columns->at("critic_loss")[1], std::make_pair(20.0, 0.5));
+  EXPECT_EQ(columns->count("env_steps"), 0u);  // nested: not a curve
+  EXPECT_EQ(columns->at("cfs_zero_fraction_hidden1").size(), 1u);
+  const fs::path png = Temp("curves.png");
+  ASSERT_TRUE(WriteCurves(*columns, TrainingPanels(), "run", png.string()).ok());
+  EXPECT_FALSE(cv::imread(png.string()).empty());
+  EXPECT_EQ(ReadMetricsLog("/nonexistent/metrics.jsonl").status().code(), StatusCode::kNotFound);
+  std::ofstream(log) << "not json\n";
+  EXPECT_EQ(ReadMetricsLog(log.string()).status().code(), StatusCode::kInvalidArgument);
+  fs::remove(log);
+  fs::remove(png);
+}
+
+}  // namespace
+}  // namespace cfsnav::plot

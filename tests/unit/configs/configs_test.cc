@@ -1,0 +1,67 @@
+// The shipped configs: every one loads and validates; every evaluation suite loads and names
+// scenarios that exist; each baseline is its CFS config with CFS off (and its own run directory).
+#include <filesystem>
+
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
+
+#include "actor/sim/scenario.h"
+#include "common/config/config_loader.h"
+#include "common/config/config_validate.h"
+#include "eval_suite.pb.h"
+
+namespace cfsnav {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool IsSuite(const fs::path& p) { return p.filename() == "suite.pbtxt"; }
+
+TEST(ConfigsTest, EveryShippedConfigLoadsAndValidates) {
+  int seen = 0;
+  for (const auto& entry : fs::recursive_directory_iterator("configs")) {
+    if (entry.path().extension() != ".pbtxt" || IsSuite(entry.path())) continue;
+    auto cfg = LoadConfigFile(entry.path().string());
+    ASSERT_TRUE(cfg.ok()) << cfg.status().message();
+    EXPECT_TRUE(Validate(*cfg).ok()) << entry.path() << ": " << Validate(*cfg).message();
+    ++seen;
+  }
+  EXPECT_GE(seen, 4);
+}
+
+TEST(ConfigsTest, ThePaperSuiteNamesOnlyScenariosThatExist) {
+  eval::EvalSuite suite;
+  ASSERT_TRUE(LoadTextProtoFile("configs/paper/suite.pbtxt", "suite", &suite).ok());
+  EXPECT_EQ(suite.table_size(), 5);
+  for (const auto& table : suite.table()) {
+    for (const auto& column : table.column()) {
+      config::EnvConfig env;
+      EXPECT_TRUE(sim::ApplyScenario(column.scenario(), &env).ok()) << column.scenario();
+    }
+  }
+}
+
+TEST(ConfigsTest, EachBaselineIsItsCfsConfigWithCfsOff) {
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator("configs/baseline")) {
+    const fs::path name = entry.path().filename();
+    const fs::path cfs_path = fs::exists(fs::path("configs") / name) ? fs::path("configs") / name : fs::path("configs/paper") / name;
+    auto baseline = LoadConfigFile(entry.path().string());
+    auto cfs = LoadConfigFile(cfs_path.string());
+    ASSERT_TRUE(baseline.ok() && cfs.ok()) << entry.path() << " / " << cfs_path;
+    EXPECT_FALSE(baseline->network().cfs().enabled()) << entry.path();
+    EXPECT_TRUE(cfs->network().cfs().enabled()) << cfs_path;
+    EXPECT_NE(baseline->learner().run_dir(), cfs->learner().run_dir()) << "a run directory of its own";
+    baseline->mutable_network()->mutable_cfs()->set_enabled(true);
+    baseline->mutable_learner()->set_run_dir(cfs->learner().run_dir());
+    std::string diff;
+    google::protobuf::util::MessageDifferencer differ;
+    differ.ReportDifferencesToString(&diff);
+    EXPECT_TRUE(differ.Compare(*cfs, *baseline)) << entry.path() << " differs from " << cfs_path << ":\n" << diff;
+    ++compared;
+  }
+  EXPECT_GE(compared, 2);
+}
+
+}  // namespace
+}  // namespace cfsnav
