@@ -9,6 +9,7 @@
 
 #include "common/dds/wire.h"
 #include "common/policy/policy_spec.h"
+#include "common/util/memory.h"
 
 namespace cfsnav::learner {
 namespace {
@@ -31,10 +32,20 @@ Learner::~Learner() {
 Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, const std::string& config_text) {
   std::unique_ptr<Learner> l(new Learner(c));
   l->config_text_ = config_text;
+  const replay::ReplayOptions replay_options{.capacity = c.replay().capacity(), .frame_stack = c.camera().frame_stack(),
+                                             .height = c.camera().height(), .width = c.camera().width(),
+                                             .depth_bits = c.camera().depth_bits()};
+  // A clear error now rather than an OOM kill hours in, when replay fills.
+  const int64_t need = replay::ReplayBuffer::BytesAtCapacity(replay_options), available = AvailableMemoryBytes();
+  if (available > 0 && need > available) {
+    const auto gib = [](int64_t b) { return std::to_string(static_cast<double>(b) / (1 << 30)).substr(0, 5) + " GiB"; };
+    return InvalidArgument("replay.capacity = " + std::to_string(c.replay().capacity()) + ": replay needs " + gib(need) +
+                           " at capacity (" + std::to_string(c.camera().width()) + "x" + std::to_string(c.camera().height()) +
+                           " frames of " + std::to_string(c.camera().depth_bits()) + " bits), only " + gib(available) +
+                           " of memory is available; lower replay.capacity or the image size");
+  }
   l->agent_ = std::make_unique<sac::SacAgent>(policy::PolicySpecFromConfig(c), sac::SacOptionsFromConfig(c), c.seed());
-  l->replay_ = std::make_unique<replay::ReplayBuffer>(replay::ReplayOptions{
-      .capacity = c.replay().capacity(), .frame_stack = c.camera().frame_stack(), .height = c.camera().height(),
-      .width = c.camera().width(), .depth_bits = c.camera().depth_bits()});
+  l->replay_ = std::make_unique<replay::ReplayBuffer>(replay_options);
   l->limiter_ = std::make_unique<replay::RateLimiter>(replay::RateLimiterOptions{
       c.replay().samples_per_insert(), c.replay().min_size_to_sample(), c.replay().error_buffer()});
   CFSNAV_ASSIGN_OR_RETURN(l->connection_, dds::Connection::Open(c.transport()));

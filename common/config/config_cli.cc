@@ -37,7 +37,10 @@ Expected<config::Config> ResolveConfig(const CommonFlags& flags, const ConfigSou
 
 int ExitCodeFor(const Status& status) {
   if (status.ok()) return 0;
-  const bool bad_input = status.code() == StatusCode::kInvalidArgument || status.code() == StatusCode::kNotFound;
+  // Rerunning will not help: the input is wrong, or (kFailedPrecondition) so is the state it
+  // asks for, e.g. a run directory another learner holds.
+  const bool bad_input = status.code() == StatusCode::kInvalidArgument || status.code() == StatusCode::kNotFound ||
+                         status.code() == StatusCode::kFailedPrecondition;
   return bad_input ? kExitBadInput : kExitFailure;
 }
 

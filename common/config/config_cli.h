@@ -36,7 +36,8 @@ using ConfigSource = std::function<Expected<config::Config>()>;
 // --log-level/--log-file, then validates.
 Expected<config::Config> ResolveConfig(const CommonFlags& flags, const ConfigSource& source = nullptr);
 
-// 0 for OK, kExitBadInput for InvalidArgument/NotFound (bad input), kExitFailure otherwise.
+// 0 for OK, kExitBadInput for InvalidArgument/NotFound/FailedPrecondition (bad input: rerunning
+// will not help), kExitFailure otherwise.
 int ExitCodeFor(const Status& status);
 
 struct MainSpec {

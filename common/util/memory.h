@@ -6,8 +6,14 @@
 // before threads start.
 #pragma once
 
+#include <cstdint>
+
 namespace cfsnav {
 
 void KeepFreedMemory();
+
+// Bytes of memory the kernel reports available now (MemAvailable), or -1 when unknown: what a
+// process checks its planned buffers against before allocating them.
+int64_t AvailableMemoryBytes();
 
 }  // namespace cfsnav

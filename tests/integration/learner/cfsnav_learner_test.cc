@@ -2,7 +2,8 @@
 // test's own). A rogue publisher process sends NaN, wrong-schema, oversized, wrongly shaped and
 // out-of-bounds batches into the same topic: every one is refused and counted by reason and
 // training goes on. A corrupt newest checkpoint: the learner says which one it skips
-// and resumes from the one before, keeping the corrupt file.
+// and resumes from the one before, keeping the corrupt file. A second learner on the same run
+// directory, and a replay too big for memory, are refused with a clear error.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -164,6 +165,27 @@ TEST_F(CfsnavLearnerTest, ResumesFromThePreviousCheckpointWhenTheNewestIsCorrupt
   EXPECT_NE(log.find(newest.filename().string()), std::string::npos) << log;
   EXPECT_NE(log.find("resumed from checkpoint at update 100 (policy version"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(newest) && fs::file_size(newest) == corrupt_size);  // kept for inspection
+}
+
+// One learner per run directory (a second would interleave checkpoints and metrics), and a
+// replay that cannot fit in memory is a clear error at start-up, not an OOM kill later.
+TEST_F(CfsnavLearnerTest, ASecondLearnerOnItsRunDirectoryAndAnOversizedReplayAreRefused) {
+  const pid_t first = StartLearner(1000, "first.log");
+  ASSERT_GT(first, 0);
+  ASSERT_TRUE(WaitFor([&] { return ReadFile(dir_ / "first.log").find("learner on") != std::string::npos; }, 60s))
+      << ReadFile(dir_ / "first.log");
+  const pid_t second = StartLearner(1000, "second.log");
+  EXPECT_EQ(WaitExit(second, 60s), 2);
+  const std::string refused = ReadFile(dir_ / "second.log");
+  EXPECT_NE(refused.find("is in use by another learner (pid " + std::to_string(first) + ")"), std::string::npos) << refused;
+  ::kill(first, SIGTERM);
+  EXPECT_EQ(WaitExit(first, 60s), 0) << ReadFile(dir_ / "first.log");
+  const pid_t huge = Spawn("cfsnav-learner", {"--config", config_, "--run-dir", run_, "--set", "replay.capacity=100000000",
+                                              "--set", "camera.width=84", "--set", "camera.height=84"},
+                           dir_ / "huge.log");
+  EXPECT_EQ(WaitExit(huge, 60s), 2);
+  const std::string log = ReadFile(dir_ / "huge.log");
+  EXPECT_NE(log.find("replay.capacity = 100000000: replay needs"), std::string::npos) << log;
 }
 
 }  // namespace
