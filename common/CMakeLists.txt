@@ -10,6 +10,9 @@ add_library(cfsnav_util STATIC
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 
+add_library(cfsnav_metrics STATIC metrics/registry.cc)
+target_link_libraries(cfsnav_metrics PUBLIC cfsnav_util)
+
 add_library(cfsnav_config STATIC
   config/config_loader.cc
   config/config_override.cc

@@ -32,6 +32,8 @@ packages=(
   libprotobuf-dev protobuf-compiler                      # configs, checkpoints
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
   libgtest-dev libgmock-dev libbenchmark-dev             # tests and benchmarks
+  libcpp-httplib-dev libjs-chart.js                      # the learner's dashboard and /metrics
+  prometheus chromium                                    # dashboard tests: promtool, headless page
 )
 
 as_root() {

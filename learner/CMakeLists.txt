@@ -19,7 +19,17 @@ target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
 add_library(cfsnav_ingest STATIC ingest/ingest.cc)
 target_link_libraries(cfsnav_ingest PUBLIC cfsnav_replay cfsnav_dds)
 
-add_library(cfsnav_learner STATIC learner.cc)
-target_link_libraries(cfsnav_learner PUBLIC cfsnav_ingest cfsnav_checkpoint cfsnav_sac)
+# The dashboard page is one file, compiled in from there.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # GLOBAL: the tests use it too
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/http/dashboard.html CFSNAV_DASHBOARD_HTML)
+configure_file(http/dashboard_page.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/learner/http/dashboard_page.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/http/dashboard.html)
+add_library(cfsnav_dashboard STATIC http/dashboard_server.cc)
+target_include_directories(cfsnav_dashboard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(cfsnav_dashboard PUBLIC cfsnav_metrics cfsnav_proto PRIVATE PkgConfig::HTTPLIB)
+
+add_library(cfsnav_learner STATIC learner.cc telemetry.cc)
+target_link_libraries(cfsnav_learner PUBLIC cfsnav_ingest cfsnav_checkpoint cfsnav_sac cfsnav_dashboard)
 add_executable(cfsnav-learner cfsnav_learner_main.cc)
 target_link_libraries(cfsnav-learner PRIVATE cfsnav_learner cfsnav_config)

@@ -24,6 +24,7 @@ double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 Learner::Learner(const config::Config& config) : config_(config) {}
 
 Learner::~Learner() {
+  if (dashboard_) dashboard_->Stop();
   ingest_stop_ = true;
   if (limiter_) limiter_->Close();
   if (ingest_thread_.joinable()) ingest_thread_.join();  // joins the ingest thread
@@ -58,6 +59,17 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   l->ingest_ = std::make_unique<Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
   l->checkpoints_ = std::make_unique<CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());
   CFSNAV_RETURN_IF_ERROR(l->Resume());
+  // An actor is lost after three missed statuses (at least 3 s).
+  const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(std::max(3.0, 3.0 * c.actor().status_period_s()) * 1000));
+  l->telemetry_ = std::make_unique<Telemetry>(timeout, c.replay().capacity());
+  if (c.dashboard().enabled()) {
+    Telemetry* t = l->telemetry_.get();
+    l->dashboard_ = std::make_unique<DashboardServer>(DashboardSources{
+        &t->registry(), [t] { t->RefreshActorGauges(); }, [t] { return t->StatusJson(); },
+        [t](int64_t since) { return t->HistoryJson(since); }});
+    CFSNAV_RETURN_IF_ERROR(l->dashboard_->Start(c.dashboard()));
+    spdlog::info("dashboard at http://{}:{}/ (metrics at /metrics)", c.dashboard().bind_address(), l->dashboard_->port());
+  }
   const std::string metrics = (fs::path(c.learner().run_dir()) / "metrics.jsonl").string();
   l->metrics_log_.open(metrics, std::ios::app);
   if (!l->metrics_log_) return InvalidArgument("learner.run_dir: cannot append to " + metrics);
@@ -99,18 +111,19 @@ Status Learner::Checkpoint() {
 }
 
 void Learner::PollStatuses() {
-  (void)statuses_->Take(0ms, 64, [&](const dds::ActorStatusMsg& s) { actors_[s.actor_id] = s; });
+  (void)statuses_->Take(0ms, 64, [&](const dds::ActorStatusMsg& s) { telemetry_->OnActorStatus(s); });
 }
 
 void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   const auto now = std::chrono::steady_clock::now();
   const IngestCounters in = ingest_->counters();
+  const std::map<uint32_t, dds::ActorStatusMsg> actors = telemetry_->Actors();
   double success = 0, episode_return = 0, spl = 0;
   uint64_t episodes = 0;
-  for (const auto& [id, s] : actors_) {
-    success += s.success_rate / static_cast<double>(actors_.size());
-    spl += s.spl / static_cast<double>(actors_.size());
-    episode_return += s.episode_return / static_cast<double>(actors_.size());
+  for (const auto& [id, s] : actors) {
+    success += s.success_rate / static_cast<double>(actors.size());
+    spl += s.spl / static_cast<double>(actors.size());
+    episode_return += s.episode_return / static_cast<double>(actors.size());
     episodes += s.episodes;
   }
   uint64_t refused = 0;
@@ -123,13 +136,13 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   details << ",\"per_actor\":{";
   std::set<uint32_t> ids;
   for (const auto& [id, steps] : in.steps_by_actor) ids.insert(id);
-  for (const auto& [id, s] : actors_) ids.insert(id);
+  for (const auto& [id, s] : actors) ids.insert(id);
   for (auto it = ids.begin(); it != ids.end(); ++it) {
     const auto steps = in.steps_by_actor.find(*it);
-    const auto status = actors_.find(*it);
+    const auto status = actors.find(*it);
     details << (it == ids.begin() ? "" : ",") << "\"" << *it << "\":{\"ingested_steps\":"
             << (steps == in.steps_by_actor.end() ? 0 : steps->second);
-    if (status != actors_.end()) {
+    if (status != actors.end()) {
       details << ",\"env_steps\":" << status->second.env_steps << ",\"policy_version\":" << status->second.policy_version
               << ",\"policy_latency_ms\":" << status->second.policy_latency_ms
               << ",\"steps_per_second\":" << status->second.steps_per_second;
@@ -141,9 +154,10 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   line << "{\"update\":" << m.update + 1 << ",\"wall_time\":" << Seconds(now - started_) << ",\"env_steps\":" << env_steps_before_resume_ + in.steps
        << ",\"critic_loss\":" << m.critic_loss << ",\"actor_loss\":" << m.actor_loss << ",\"alpha\":" << m.alpha
        << ",\"entropy\":" << m.entropy << ",\"reconstruction_loss\":" << m.reconstruction_loss << ",\"q_mean\":" << m.q_mean
-       << ",\"policy_version\":" << policy_version_ << ",\"replay_size\":" << replay_->size() << ",\"refused\":" << refused
+       << ",\"policy_version\":" << policy_version_ << ",\"replay_size\":" << replay_->size()
+       << ",\"replay_capacity\":" << config_.replay().capacity() << ",\"refused\":" << refused
        << ",\"orphan_steps\":" << in.orphan_steps << ",\"seq_gaps\":" << in.seq_gaps
-       << ",\"actors\":" << actors_.size() << ",\"episodes\":" << episodes << ",\"success_rate\":" << success
+       << ",\"actors\":" << telemetry_->LiveActors() << ",\"episodes\":" << episodes << ",\"success_rate\":" << success
        << ",\"spl\":" << spl << ",\"episode_return\":" << episode_return << details.str();
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
     line << ",\"cfs_zero_fraction_" << m.cfs_zero_fraction.names[i] << "\":" << m.cfs_zero_fraction.values[i];
@@ -151,12 +165,19 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   line << "}";
   metrics_log_ << line.str() << "\n";
   metrics_log_.flush();
+  ReportValues values{m.update + 1, env_steps_before_resume_ + in.steps, policy_version_, replay_->size(), m.critic_loss,
+                      m.actor_loss, m.reconstruction_loss, m.alpha, m.entropy, m.q_mean, success, spl, episode_return,
+                      {}, in};
+  for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
+    values.cfs_zero_fraction.emplace_back(m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
+  }
+  telemetry_->OnReport(line.str(), values);
   if (!progress_line) return;
   const double dt = Seconds(now - last_progress_);
   spdlog::info("update {} ({:.1f}/s) | env steps {} ({:.0f}/s) | replay {} | policy v{} | actors {} | episodes {} | "
                "success {:.2f} | refused {}",
                m.update + 1, (agent_->updates() - updates_at_progress_) / dt, env_steps_before_resume_ + in.steps,
-               static_cast<double>(in.steps - steps_at_progress_) / dt, replay_->size(), policy_version_, actors_.size(),
+               static_cast<double>(in.steps - steps_at_progress_) / dt, replay_->size(), policy_version_, telemetry_->LiveActors(),
                episodes, success, refused);
   last_progress_ = now;
   updates_at_progress_ = agent_->updates();
@@ -190,7 +211,9 @@ Status Learner::Run(const std::atomic<bool>& stop) {
       spdlog::warn("replay: {}", sampled.status().message());
       continue;
     }
+    const auto update_started = std::chrono::steady_clock::now();
     const sac::UpdateMetrics m = agent_->Update(*sampled);
+    telemetry_->OnUpdate(Seconds(std::chrono::steady_clock::now() - update_started));
     // Actor and temperature figures come from the latest update that had an actor step.
     const sac::UpdateMetrics previous = last;
     last = m;

@@ -5,7 +5,8 @@
 //     SacAgent::Update --> every broadcast_every_updates: policy topic (transient-local)
 //                      --> every checkpoint.every_updates and at shutdown: CheckpointStore
 //                      --> every metrics_every_updates: <run_dir>/metrics.jsonl line
-//   DDS actor_status --> latest per actor, folded into the progress line and status.json
+//   DDS actor_status --> Telemetry (latest per actor, last seen), folded into the metrics lines
+//   HTTP (dashboard.*): the dashboard page, /metrics, /api/status, /api/history (telemetry.h)
 //
 // Started on a run directory that holds checkpoints, it resumes from the newest valid one
 // (weights, optimisers, update count, policy version, counters). Run() returns when `stop` is
@@ -21,10 +22,12 @@
 #include "common/dds/topics.h"
 #include "config.pb.h"
 #include "learner/checkpoint/checkpoint_store.h"
+#include "learner/http/dashboard_server.h"
 #include "learner/ingest/ingest.h"
 #include "learner/replay/rate_limiter.h"
 #include "learner/replay/replay_buffer.h"
 #include "learner/sac/sac_agent.h"
+#include "learner/telemetry.h"
 
 namespace cfsnav::learner {
 
@@ -37,6 +40,7 @@ class Learner {
 
   int64_t updates() const { return agent_->updates(); }
   uint64_t policy_version() const { return policy_version_; }
+  int dashboard_port() const { return dashboard_ ? dashboard_->port() : 0; }
 
  private:
   explicit Learner(const config::Config& config);
@@ -62,7 +66,8 @@ class Learner {
   std::vector<float> flat_;  // broadcast buffer, re-used
   uint64_t policy_version_ = 0;
   uint64_t env_steps_before_resume_ = 0;  // env_steps stays a run total across restarts
-  std::map<uint32_t, dds::ActorStatusMsg> actors_;
+  std::unique_ptr<Telemetry> telemetry_;
+  std::unique_ptr<DashboardServer> dashboard_;  // after telemetry_: stops before it goes
   std::ofstream metrics_log_;
   std::chrono::steady_clock::time_point started_, last_progress_;
   int64_t updates_at_progress_ = 0;

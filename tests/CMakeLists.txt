@@ -114,3 +114,14 @@ cfsnav_add_test(NAME eval_test LABEL unit
 cfsnav_add_test(NAME configs_test LABEL unit
   SOURCES unit/configs/configs_test.cc
   LIBS cfsnav_config cfsnav_sim)
+
+cfsnav_add_test(NAME dashboard_integration_test LABEL integration
+  SOURCES integration/learner/dashboard_test.cc
+  LIBS cfsnav_util PkgConfig::HTTPLIB)
+target_compile_definitions(dashboard_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           CFSNAV_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/tests/output")
+add_dependencies(dashboard_integration_test cfsnav-launch cfsnav-learner cfsnav-actor)
+
+cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
+  SOURCES unit/common/metrics/registry_test.cc
+  LIBS cfsnav_metrics)

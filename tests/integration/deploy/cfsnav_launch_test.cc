@@ -30,6 +30,7 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerAndStopsAtMaxUpdates) {
                            "actor { steps_per_batch: 5 random_steps: 50 status_period_s: 0.5 }\n"
                            "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
                            "checkpoint { every_updates: 100 }\n"
+                           "dashboard { port: 0 }\n"
                            "transport { domain_id: " << 1 + (::getpid() * 29) % 200 << " }\n";
   const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2",
                                                  "--max-updates", "1200", "--log-level", "info"}, out);

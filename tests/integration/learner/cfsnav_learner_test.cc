@@ -42,6 +42,7 @@ class CfsnavLearnerTest : public ::testing::Test {
                            << "actor { steps_per_batch: " << kStepsPerBatch << " random_steps: 20 }\n"
                            << "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
                            << "checkpoint { every_updates: 100 keep_last: 3 }\n"
+                           << "dashboard { port: 0 }\n"
                            << "transport { domain_id: " << domain << " topic_prefix: \"learner_test\" }\n";
   }
   void TearDown() override {

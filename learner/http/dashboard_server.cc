@@ -1,0 +1,103 @@
+#include "learner/http/dashboard_server.h"
+
+#include <httplib.h>
+
+#include <fstream>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "learner/http/dashboard_page.h"
+
+namespace cfsnav::learner {
+namespace {
+
+// Debian's libjs-chart.js (a UMD build that defines window.Chart).
+constexpr const char* kChartJs = "/usr/share/javascript/chart.js/chart.min.js";
+
+}  // namespace
+
+DashboardServer::DashboardServer(DashboardSources sources) : sources_(std::move(sources)) {}
+
+DashboardServer::~DashboardServer() { Stop(); }
+
+Status DashboardServer::Start(const config::DashboardConfig& config) {
+  std::ifstream chart(kChartJs);
+  if (chart) {
+    std::stringstream s;
+    s << chart.rdbuf();
+    chart_js_ = s.str();
+  } else {
+    spdlog::warn("dashboard: {} not found (Debian package libjs-chart.js): the page shows numbers only", kChartJs);
+  }
+  server_ = std::make_unique<httplib::Server>();
+  const std::string token = config.access_token();
+  server_->set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
+    // Chart.js is a public library file, not data: a <script> tag cannot send the token.
+    if (token.empty() || req.path == "/chart.js") return httplib::Server::HandlerResponse::Unhandled;
+    const bool bearer = req.get_header_value("Authorization") == "Bearer " + token;
+    const bool query = req.has_param("token") && req.get_param_value("token") == token;
+    if (bearer || query) return httplib::Server::HandlerResponse::Unhandled;
+    res.status = 401;
+    res.set_header("WWW-Authenticate", "Bearer");
+    res.set_content("401: this dashboard needs its access token (Authorization: Bearer ..., or ?token=...)\n",
+                    "text/plain");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  server_->Get("/", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(kDashboardPage, "text/html; charset=utf-8");
+  });
+  server_->Get("/chart.js", [this](const httplib::Request&, httplib::Response& res) {
+    if (chart_js_.empty()) {
+      res.status = 404;
+      res.set_content("// libjs-chart.js is not installed\n", "application/javascript");
+      return;
+    }
+    res.set_content(chart_js_, "application/javascript");
+  });
+  server_->Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
+    if (sources_.refresh_metrics) sources_.refresh_metrics();
+    res.set_content(sources_.registry->Text(), "text/plain; version=0.0.4");
+  });
+  server_->Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(sources_.status_json(), "application/json");
+  });
+  server_->Get("/api/history", [this](const httplib::Request& req, httplib::Response& res) {
+    int64_t since = -1;
+    if (req.has_param("since")) {
+      const std::string v = req.get_param_value("since");
+      std::size_t used = 0;
+      try {
+        since = std::stoll(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != v.size() || since < -1) {
+        res.status = 400;
+        res.set_content("400: since = \"" + v.substr(0, 64) + "\": expected an update number\n", "text/plain");
+        return;
+      }
+    }
+    res.set_content(sources_.history_json(since), "application/json");
+  });
+  const std::string& host = config.bind_address();
+  if (config.port() == 0) {
+    port_ = server_->bind_to_any_port(host);
+    if (port_ <= 0) return InvalidArgument("dashboard.bind_address = \"" + host + "\": cannot listen there");
+  } else {
+    if (!server_->bind_to_port(host, config.port())) {
+      return InvalidArgument("dashboard.port = " + std::to_string(config.port()) + " on \"" + host +
+                             "\": cannot listen (in use? set dashboard.port, 0 for any free port)");
+    }
+    port_ = config.port();
+  }
+  thread_ = std::thread([this] { server_->listen_after_bind(); });
+  return Status::Ok();
+}
+
+void DashboardServer::Stop() {
+  if (server_) server_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace cfsnav::learner

@@ -1,0 +1,55 @@
+// The learner's HTTP endpoints (cpp-httplib), on a thread of their own:
+//   GET /             the dashboard page (dashboard.html, compiled in): live charts and the
+//                     actor table, polling the two JSON endpoints below
+//   GET /chart.js     Chart.js from Debian's libjs-chart.js, read from disk at start
+//   GET /metrics      the registry in the Prometheus text format
+//   GET /api/status   {"status": <the latest metrics line>, "actors": [...]} (StatusSource)
+//   GET /api/history?since=U   the metrics lines after update U (at most 2000 kept), as a list
+// Bound to dashboard.bind_address:port (port 0: any free one; port() says which). With an
+// access token every request but /chart.js needs "Authorization: Bearer <token>" or
+// ?token=<token>, else 401. Query parameters are checked (a bad `since` is 400). Start() and Stop() from one
+// thread; the sources are called from the server's threads and must be thread-safe.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "common/metrics/registry.h"
+#include "common/util/status.h"
+#include "config.pb.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace cfsnav::learner {
+
+struct DashboardSources {
+  const metrics::Registry* registry = nullptr;
+  std::function<void()> refresh_metrics;            // before each /metrics scrape
+  std::function<std::string()> status_json;         // the /api/status body
+  std::function<std::string(int64_t)> history_json; // the /api/history body for `since`
+};
+
+class DashboardServer {
+ public:
+  explicit DashboardServer(DashboardSources sources);
+  ~DashboardServer();
+
+  // Binds and starts serving; kInvalidArgument naming dashboard.bind_address/port when the
+  // address cannot be bound (in use, not local).
+  Status Start(const config::DashboardConfig& config);
+  void Stop();
+  int port() const { return port_; }
+
+ private:
+  DashboardSources sources_;
+  std::unique_ptr<httplib::Server> server_;
+  std::thread thread_;
+  std::string chart_js_;
+  int port_ = 0;
+};
+
+}  // namespace cfsnav::learner

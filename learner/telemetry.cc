@@ -1,0 +1,155 @@
+#include "learner/telemetry.h"
+
+#include <sstream>
+
+#include "common/dds/wire.h"
+
+namespace cfsnav::learner {
+namespace {
+
+double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;  // a host name has no control characters
+    out += c;
+  }
+  return out + "\"";
+}
+
+metrics::Labels Actor(uint32_t id) { return {{"actor", std::to_string(id)}}; }
+
+}  // namespace
+
+Telemetry::Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity) : actor_timeout_(actor_timeout) {
+  update_seconds_ = registry_.GetHistogram("cfsnav_update_seconds", "Duration of one SAC+RAE(+CFS) update.",
+                                           {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5});
+  registry_.GetGauge("cfsnav_replay_capacity", "Replay capacity, in transitions.")->Set(static_cast<double>(replay_capacity));
+}
+
+void Telemetry::OnActorStatus(const dds::ActorStatusMsg& status) {
+  std::lock_guard lock(mu_);
+  actors_[status.actor_id] = {status, std::chrono::steady_clock::now()};
+}
+
+void Telemetry::OnUpdate(double seconds) { update_seconds_->Observe(seconds); }
+
+void Telemetry::OnReport(const std::string& line, const ReportValues& v) {
+  {
+    std::lock_guard lock(mu_);
+    history_.emplace_back(v.update, line);
+    while (history_.size() > kHistory) history_.pop_front();
+    previous_ = latest_;
+    latest_ = {Seconds(std::chrono::steady_clock::now() - started_), static_cast<double>(v.update),
+               static_cast<double>(v.env_steps)};
+  }
+  metrics::Registry& r = registry_;
+  r.GetCounter("cfsnav_updates_total", "Learner updates done (a resumed run continues its count).")
+      ->SetTotal(static_cast<uint64_t>(v.update));
+  r.GetCounter("cfsnav_env_steps_total", "UAV steps accepted into replay over the run.")->SetTotal(v.env_steps);
+  r.GetCounter("cfsnav_ingest_batches_total", "Transition batches accepted since the learner started.")
+      ->SetTotal(v.ingest.batches);
+  for (int k = 1; k < dds::kRejectionKinds; ++k) {
+    r.GetCounter("cfsnav_ingest_refused_total", "Transition batches refused, by reason.",
+                 {{"reason", dds::RejectionName(static_cast<dds::Rejection>(k))}})
+        ->SetTotal(v.ingest.refused[k]);
+  }
+  r.GetCounter("cfsnav_ingest_orphan_steps_total", "Steps of episodes whose start this learner never saw.")
+      ->SetTotal(v.ingest.orphan_steps);
+  r.GetCounter("cfsnav_ingest_seq_gaps_total", "Batches missing between an actor's consecutive ones.")
+      ->SetTotal(v.ingest.seq_gaps);
+  r.GetGauge("cfsnav_replay_size", "Transitions in replay.")->Set(static_cast<double>(v.replay_size));
+  r.GetGauge("cfsnav_policy_version", "Newest policy version broadcast.")->Set(static_cast<double>(v.policy_version));
+  const std::pair<const char*, double> losses[] = {
+      {"critic", v.critic_loss}, {"actor", v.actor_loss}, {"reconstruction", v.reconstruction_loss}};
+  for (const auto& [name, value] : losses) {
+    r.GetGauge("cfsnav_loss", "Latest loss, by network.", {{"loss", name}})->Set(value);
+  }
+  r.GetGauge("cfsnav_temperature", "SAC temperature alpha.")->Set(v.alpha);
+  r.GetGauge("cfsnav_policy_entropy", "Policy entropy estimate of the latest actor update.")->Set(v.entropy);
+  r.GetGauge("cfsnav_q_mean", "Mean Q of the latest critic update.")->Set(v.q_mean);
+  r.GetGauge("cfsnav_success_rate", "Success rate of the actors' recent episodes (mean over actors).")->Set(v.success_rate);
+  r.GetGauge("cfsnav_spl", "SPL of the actors' recent episodes (mean over actors).")->Set(v.spl);
+  r.GetGauge("cfsnav_episode_return", "Return of the actors' recent episodes (mean over actors).")->Set(v.episode_return);
+  for (const auto& [layer, fraction] : v.cfs_zero_fraction) {
+    r.GetGauge("cfsnav_cfs_zero_fraction", "Fraction of a CFS mask's features switched off.", {{"layer", layer}})
+        ->Set(fraction);
+  }
+}
+
+std::map<uint32_t, dds::ActorStatusMsg> Telemetry::Actors() const {
+  std::lock_guard lock(mu_);
+  std::map<uint32_t, dds::ActorStatusMsg> out;
+  for (const auto& [id, seen] : actors_) out[id] = seen.status;
+  return out;
+}
+
+int Telemetry::LiveActors() const {
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard lock(mu_);
+  int live = 0;
+  for (const auto& [id, seen] : actors_) live += Seconds(now - seen.at) * 1000 <= static_cast<double>(actor_timeout_.count());
+  return live;
+}
+
+void Telemetry::RefreshActorGauges() {
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard lock(mu_);
+  int live = 0;
+  for (const auto& [id, seen] : actors_) {
+    const double ago = Seconds(now - seen.at);
+    const bool is_live = ago * 1000 <= static_cast<double>(actor_timeout_.count());
+    live += is_live ? 1 : 0;
+    registry_.GetGauge("cfsnav_actor_live", "1 while the actor's status keeps arriving.", Actor(id))->Set(is_live ? 1 : 0);
+    registry_.GetGauge("cfsnav_actor_last_seen_seconds", "Seconds since the actor's last status.", Actor(id))->Set(ago);
+    registry_.GetGauge("cfsnav_actor_steps_per_second", "The actor's UAV steps per second.", Actor(id))
+        ->Set(seen.status.steps_per_second);
+    registry_.GetGauge("cfsnav_actor_policy_version", "Policy version the actor acts with.", Actor(id))
+        ->Set(static_cast<double>(seen.status.policy_version));
+    registry_.GetGauge("cfsnav_actor_policy_latency_seconds", "Publish-to-applied latency of its policy.", Actor(id))
+        ->Set(seen.status.policy_latency_ms / 1000);
+  }
+  registry_.GetGauge("cfsnav_actors_live", "Actors whose status keeps arriving.")->Set(live);
+}
+
+std::string Telemetry::StatusJson() const {
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard lock(mu_);
+  std::ostringstream out;
+  out << "{\"status\":" << (history_.empty() ? std::string("null") : history_.back().second);
+  const double dt = latest_.seconds - previous_.seconds;
+  out << ",\"updates_per_s\":" << (dt > 0 ? (latest_.update - previous_.update) / dt : 0)
+      << ",\"env_steps_per_s\":" << (dt > 0 ? (latest_.env_steps - previous_.env_steps) / dt : 0)
+      << ",\"actor_timeout_s\":" << static_cast<double>(actor_timeout_.count()) / 1000 << ",\"actors\":[";
+  bool first = true;
+  for (const auto& [id, seen] : actors_) {
+    const dds::ActorStatusMsg& s = seen.status;
+    const double ago = Seconds(now - seen.at);
+    out << (first ? "" : ",") << "{\"id\":" << id << ",\"host\":" << JsonString(s.host) << ",\"state\":\""
+        << (ago * 1000 <= static_cast<double>(actor_timeout_.count()) ? "live" : "lost") << "\",\"last_seen_s\":" << ago
+        << ",\"env_steps\":" << s.env_steps << ",\"episodes\":" << s.episodes
+        << ",\"steps_per_second\":" << s.steps_per_second << ",\"policy_version\":" << s.policy_version
+        << ",\"policy_latency_ms\":" << s.policy_latency_ms << ",\"success_rate\":" << s.success_rate
+        << ",\"spl\":" << s.spl << ",\"episode_return\":" << s.episode_return << "}";
+    first = false;
+  }
+  out << "]}";
+  return out.str();
+}
+
+std::string Telemetry::HistoryJson(int64_t since) const {
+  std::lock_guard lock(mu_);
+  std::string out = "[";
+  bool first = true;
+  for (const auto& [update, line] : history_) {
+    if (update <= since) continue;
+    if (!first) out += ",";
+    out += line;
+    first = false;
+  }
+  return out + "]";
+}
+
+}  // namespace cfsnav::learner

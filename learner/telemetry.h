@@ -1,0 +1,78 @@
+// What the learner shows of itself while it runs: the actors it hears from (their latest
+// status and when it came: live while seen within actor_timeout, else lost), the metrics
+// lines it reported (the last 2000, for the dashboard's charts), and the Prometheus registry
+// (learner/http/dashboard_server.h serves all three).
+//
+//   trainer thread: OnActorStatus (each status taken), OnUpdate (each update's duration),
+//                   OnReport (each metrics line and the values in it)
+//   HTTP threads:   StatusJson, HistoryJson, RefreshActorGauges, registry()
+// Thread-safe (one mutex for the actor table and the history; the registry's own atomics).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/dds/messages.h"
+#include "common/metrics/registry.h"
+#include "learner/ingest/ingest.h"
+
+namespace cfsnav::learner {
+
+// The numbers of one metrics line, for the registry.
+struct ReportValues {
+  int64_t update = 0;
+  uint64_t env_steps = 0, policy_version = 0;
+  int64_t replay_size = 0;
+  double critic_loss = 0, actor_loss = 0, reconstruction_loss = 0, alpha = 0, entropy = 0, q_mean = 0;
+  double success_rate = 0, spl = 0, episode_return = 0;
+  std::vector<std::pair<std::string, double>> cfs_zero_fraction;  // per CFS layer
+  IngestCounters ingest;
+};
+
+class Telemetry {
+ public:
+  Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity);
+
+  void OnActorStatus(const dds::ActorStatusMsg& status);
+  void OnUpdate(double seconds);
+  void OnReport(const std::string& line, const ReportValues& values);
+
+  // The latest status of every actor heard from (live or not); how many are live.
+  std::map<uint32_t, dds::ActorStatusMsg> Actors() const;
+  int LiveActors() const;
+  // {"status": <latest metrics line or null>, "updates_per_s", "env_steps_per_s",
+  //  "actors": [{"id", "host", "state": "live"|"lost", "last_seen_s", ...}]}
+  std::string StatusJson() const;
+  // The kept metrics lines with update > since, as a JSON list.
+  std::string HistoryJson(int64_t since) const;
+  // Per-actor liveness and last-seen gauges, as of now (before a scrape).
+  void RefreshActorGauges();
+  const metrics::Registry& registry() const { return registry_; }
+
+ private:
+  struct Seen {
+    dds::ActorStatusMsg status;
+    std::chrono::steady_clock::time_point at;
+  };
+  static constexpr std::size_t kHistory = 2000;
+
+  const std::chrono::milliseconds actor_timeout_;
+  metrics::Registry registry_;
+  metrics::Histogram* update_seconds_;
+  mutable std::mutex mu_;
+  std::map<uint32_t, Seen> actors_;
+  std::deque<std::pair<int64_t, std::string>> history_;  // (update, line)
+  struct Point {
+    double seconds = 0, update = 0, env_steps = 0;
+  };
+  Point previous_, latest_;  // the last two reports, for the rates
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace cfsnav::learner

@@ -1,0 +1,140 @@
+// The learner's dashboard while a learner and two actors train (real processes, DDS on
+// loopback, the dashboard on a free port with an access token): /api/status shows both actors
+// live and a rising update count; /metrics passes `promtool check metrics`; headless Chromium
+// renders the page with live values (charts fed, the actor table filled) and saves a
+// screenshot; requests without the token get 401 and a bad parameter 400.
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include "tests/support/processes.h"
+
+namespace cfsnav::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+constexpr const char* kToken = "s3cret-token";
+
+bool Have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
+
+// Runs `command` with its output in `out`; its exit code.
+int Shell(const std::string& command, const fs::path& out) {
+  const int rc = std::system((command + " > '" + out.string() + "' 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
+  const fs::path dir = fs::temp_directory_path() / ("cfsnav_dashboard_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path config = dir / "cluster.pbtxt", run = dir / "run", log = dir / "launch.log";
+  std::ofstream(config) << "env { num_uavs: 3 max_episode_steps: 40 }\n"
+                           "camera { width: 32 height: 32 frame_stack: 2 }\n"
+                           "network { hidden_dim: 32 num_filters: 8 cfs { mlp_hidden: 8 } }\n"
+                           "sac { batch_size: 32 }\n"
+                           "replay { capacity: 20000 min_size_to_sample: 200 samples_per_insert: 4 }\n"
+                           "actor { steps_per_batch: 5 random_steps: 50 status_period_s: 0.5 }\n"
+                           "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
+                           "dashboard { port: 0 access_token: \""
+                        << kToken << "\" }\n"
+                        << "transport { domain_id: " << 1 + (::getpid() * 37) % 200 << " }\n";
+  const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2"}, log);
+  ASSERT_GT(launcher, 0);
+  std::smatch m;
+  int port = 0;
+  ASSERT_TRUE(WaitFor([&] {
+    const std::string text = ReadFile(log);
+    if (!std::regex_search(text, m, std::regex(R"(dashboard at http://127\.0\.0\.1:(\d+)/)"))) return false;
+    port = std::stoi(m[1]);
+    return true;
+  }, 60s)) << ReadFile(log);
+  httplib::Client client("127.0.0.1", port);
+  client.set_read_timeout(10, 0);
+  const httplib::Headers auth = {{"Authorization", std::string("Bearer ") + kToken}};
+
+  // Without the token: 401 on every path; a bad parameter: 400.
+  for (const char* path : {"/", "/metrics", "/api/status"}) {
+    auto res = client.Get(path);
+    ASSERT_TRUE(res) << path;
+    EXPECT_EQ(res->status, 401) << path;
+  }
+  auto bad = client.Get("/api/history?since=abc", auth);
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+
+  // Both actors live, updates rising.
+  const auto status = [&] {
+    auto res = client.Get("/api/status", auth);
+    return res && res->status == 200 ? res->body : std::string();
+  };
+  const auto live_actors = [](const std::string& body) {
+    int n = 0;
+    for (std::size_t at = 0; (at = body.find("\"state\":\"live\"", at)) != std::string::npos; ++at) ++n;
+    return n;
+  };
+  std::string first;
+  ASSERT_TRUE(WaitFor([&] {
+    first = status();
+    return live_actors(first) == 2 && Field(first, "update") >= 50;
+  }, 120s)) << first << "\n" << ReadFile(log);
+  std::string later;
+  ASSERT_TRUE(WaitFor([&] {
+    later = status();
+    return Field(later, "update") > Field(first, "update") + 20;
+  }, 60s)) << later;
+  EXPECT_NE(later.find("\"host\":"), std::string::npos);
+
+  // The Prometheus exposition, checked by Prometheus's own linter.
+  auto metrics = client.Get("/metrics", auth);
+  ASSERT_TRUE(metrics && metrics->status == 200);
+  for (const char* name : {"cfsnav_updates_total", "cfsnav_update_seconds_bucket", "cfsnav_actor_live{actor=\"1\"} 1",
+                           "cfsnav_ingest_refused_total{reason=\"non_finite\"}", "cfsnav_cfs_zero_fraction{layer="}) {
+    EXPECT_NE(metrics->body.find(name), std::string::npos) << name << "\n" << metrics->body;
+  }
+  if (Have("promtool")) {
+    const fs::path exposition = dir / "metrics.txt";
+    std::ofstream(exposition) << metrics->body;
+    EXPECT_EQ(Shell("promtool check metrics < '" + exposition.string() + "'", dir / "promtool.txt"), 0)
+        << ReadFile(dir / "promtool.txt");
+  } else {
+    ADD_FAILURE() << "promtool (Debian package prometheus) is not installed: deploy/setup.sh installs it";
+  }
+
+  // The page in headless Chromium: after its scripts ran, the charts hold points and the actor
+  // table has both actors, live; and a screenshot for people.
+  ASSERT_TRUE(Have("chromium")) << "chromium is not installed: deploy/setup.sh installs it";
+  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/?token=" + kToken;
+  const std::string chromium = "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run "
+                               "--disable-background-networking --user-data-dir='" + (dir / "chromium").string() +
+                               "' --virtual-time-budget=6000 --window-size=1400,1300 ";
+  const fs::path dom = dir / "dom.html";
+  ASSERT_EQ(Shell(chromium + "--dump-dom '" + url + "'", dom), 0) << ReadFile(dom);
+  const std::string page = ReadFile(dom);
+  EXPECT_GT(NumberAfter(page, "data-points=\""), 0) << page;
+  // Chart.js sizes every canvas it draws on.
+  EXPECT_TRUE(std::regex_search(page, std::regex("<canvas[^>]*box-sizing: border-box"))) << "Chart.js did not run";
+  int live_rows = 0;
+  for (std::size_t at = 0; (at = page.find("<td class=\"live\">live</td>", at)) != std::string::npos; ++at) ++live_rows;
+  EXPECT_EQ(live_rows, 2) << page;
+  EXPECT_NE(page.find("<div id=\"error\"></div>"), std::string::npos) << "the page could not reach the learner";
+  const fs::path shots = fs::path(CFSNAV_TEST_OUTPUT_DIR);
+  fs::create_directories(shots);
+  const fs::path png = shots / "dashboard.png";
+  fs::remove(png);
+  EXPECT_EQ(Shell(chromium + "--screenshot='" + png.string() + "' '" + url + "'", dir / "screenshot.log"), 0)
+      << ReadFile(dir / "screenshot.log");
+  EXPECT_TRUE(fs::exists(png) && fs::file_size(png) > 10000) << png;
+  std::printf("dashboard screenshot: %s\n", png.c_str());
+
+  ::kill(launcher, SIGTERM);
+  EXPECT_EQ(WaitExit(launcher, 90s), 0) << ReadFile(log);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cfsnav::testing
