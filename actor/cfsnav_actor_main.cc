@@ -1,6 +1,11 @@
 // cfsnav-actor: one swarm simulator publishing experience to the learner and acting with the
 // newest policy it broadcasts (actor/actor_loop.h). SIGTERM or SIGINT: flush and exit 0.
 //   build/bin/cfsnav-actor --config C --actor-id K [--max-steps N]
+//   build/bin/cfsnav-actor --config C --actor-id-from-host   (replicas of one container spec)
+#include <unistd.h>
+
+#include <functional>
+#include <string>
 
 #include <spdlog/spdlog.h>
 
@@ -14,9 +19,21 @@ int main(int argc, char** argv) {
   CommonFlags common;
   AddCommonFlags(&flags, &common);
   int64_t actor_id = 0, max_steps = 0;
+  bool from_host = false;
   flags.AddInt("actor-id", &actor_id, "this actor's id K (seeds with seed + K); default 0");
+  flags.AddBool("actor-id-from-host", &from_host,
+                "derive the id from the host name (a hash, in [0, 65535]): scaled containers, one name each");
   flags.AddInt("max-steps", &max_steps, "stop after this many swarm steps (0: until signalled)");
-  MainSpec spec{"actor", &flags, &common, [&]() -> std::optional<int> { return static_cast<int>(actor_id); },
+  const auto resolve_id = [&] {
+    if (!from_host) return;
+    char host[256] = {};
+    ::gethostname(host, sizeof(host) - 1);
+    actor_id = static_cast<int64_t>(std::hash<std::string>{}(host) % 65536);
+  };
+  MainSpec spec{"actor", &flags, &common, [&]() -> std::optional<int> {
+                  resolve_id();
+                  return static_cast<int>(actor_id);
+                },
                 [&](const config::Config& cfg) -> Status {
                   if (actor_id < 0 || actor_id > 65535) {
                     return InvalidArgument("--actor-id = " + std::to_string(actor_id) + ": must be in [0, 65535]");

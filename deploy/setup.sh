@@ -5,16 +5,20 @@
 #
 #   deploy/setup.sh                 install packages, configure, build (Release)
 #   deploy/setup.sh --no-build      install packages only
+#   deploy/setup.sh --no-test-tools without the tools only tests use (promtool, chromium):
+#                                   the container build (deploy/Dockerfile)
 #   BUILD_DIR=... CMAKE_ARGS=...    build elsewhere / pass extra CMake options
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${BUILD_DIR:-$repo/build}
 build=1
+test_tools=1
 for arg in "$@"; do
   case "$arg" in
     --no-build) build=0 ;;
-    -h|--help) sed -n '2,10p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --no-test-tools) test_tools=0 ;;
+    -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "setup.sh: unknown argument \"$arg\" (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -33,8 +37,10 @@ packages=(
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
   libgtest-dev libgmock-dev libbenchmark-dev             # tests and benchmarks
   libcpp-httplib-dev libjs-chart.js                      # the learner's dashboard and /metrics
-  prometheus chromium                                    # dashboard tests: promtool, headless page
 )
+if [ "$test_tools" -eq 1 ]; then
+  packages+=(prometheus chromium curl)                   # tests: promtool, headless page, HTTP
+fi
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi

@@ -125,3 +125,7 @@ add_dependencies(dashboard_integration_test cfsnav-launch cfsnav-learner cfsnav-
 cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
   SOURCES unit/common/metrics/registry_test.cc
   LIBS cfsnav_metrics)
+
+# The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).
+add_test(NAME DockerComposeTest COMMAND ${PROJECT_SOURCE_DIR}/tests/docker/compose_test.sh)
+set_tests_properties(DockerComposeTest PROPERTIES LABELS docker TIMEOUT 1800)

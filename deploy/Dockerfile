@@ -1,0 +1,39 @@
+# cfsnav in containers: a build stage that runs deploy/setup.sh (the same one command as on a
+# laptop), and a runtime stage with the binaries, the configs and the shared libraries they
+# load, nothing else. Build from the repository root:
+#   deploy/make-base-image.sh        # only where the engine reaches no registry
+#   docker build -f deploy/Dockerfile -t cfsnav .
+# deploy/docker-compose.yml runs a learner and N actors from this image.
+FROM debian:bookworm-slim AS build
+COPY . /src
+# Then the Debian packages of the shared libraries the binaries link, for the runtime stage.
+RUN BUILD_DIR=/build CMAKE_ARGS=-DCFSNAV_BUILD_TESTS=OFF /src/deploy/setup.sh --no-test-tools \
+ && mkdir -p /out/bin \
+ && cp /build/bin/cfsnav-learner /build/bin/cfsnav-actor /build/bin/cfsnav-launch /build/bin/cfsnav-eval \
+       /build/bin/cfsnav-plot /build/bin/cfsnav-config /build/bin/cfsnav-scene /out/bin/ \
+ && ldd /out/bin/* | awk '/=> \// {print $3}' | sort -u | xargs -r dpkg -S 2>/dev/null \
+      | cut -d: -f1 | sort -u > /out/runtime-packages.txt \
+ && cat /out/runtime-packages.txt
+
+FROM debian:bookworm-slim
+COPY --from=build /out/runtime-packages.txt /opt/cfsnav/runtime-packages.txt
+# Plus what is loaded at run time, not linked: Mesa's EGL and software GL, Chart.js.
+RUN apt-get update -q \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
+      $(cat /opt/cfsnav/runtime-packages.txt) libegl-mesa0 libgl1-mesa-dri libjs-chart.js \
+ && rm -rf /var/lib/apt/lists/*
+COPY --from=build /out/bin/ /opt/cfsnav/bin/
+COPY configs/ /opt/cfsnav/configs/
+COPY deploy/cyclonedds.xml deploy/cyclonedds-compose.xml /opt/cfsnav/deploy/
+ENV PATH=/opt/cfsnav/bin:$PATH
+WORKDIR /opt/cfsnav
+CMD ["cfsnav-learner", "--help"]
+
+# The optional Prometheus of deploy/docker-compose.yml (profile "prometheus"), scraping the
+# learner's /metrics with the dashboard token. Built with --target prometheus.
+FROM debian:bookworm-slim AS prometheus
+RUN apt-get update -q \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends prometheus \
+ && rm -rf /var/lib/apt/lists/*
+COPY deploy/prometheus.yml /etc/prometheus/prometheus.yml
+ENTRYPOINT ["sh", "-c", "printf %s \"$CFSNAV_DASHBOARD_TOKEN\" > /etc/prometheus/token && exec prometheus --config.file=/etc/prometheus/prometheus.yml --storage.tsdb.path=/prometheus"]

@@ -1,0 +1,9 @@
+# Prometheus scraping the cfsnav learner (deploy/docker-compose.yml, profile "prometheus").
+global:
+  scrape_interval: 5s
+scrape_configs:
+  - job_name: cfsnav-learner
+    authorization:
+      credentials_file: /etc/prometheus/token  # the dashboard's access token, written at start
+    static_configs:
+      - targets: ["learner:8080"]
