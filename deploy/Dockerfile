@@ -5,8 +5,12 @@
 #   docker build -f deploy/Dockerfile -t cfsnav .
 # deploy/docker-compose.yml runs a learner and N actors from this image.
 FROM debian:bookworm-slim AS build
+# The packages first, in a layer of their own: a source change rebuilds only what follows.
+COPY deploy/setup.sh /src/deploy/setup.sh
+RUN /src/deploy/setup.sh --no-build --no-test-tools
 COPY . /src
-# Then the Debian packages of the shared libraries the binaries link, for the runtime stage.
+# Build; then list the Debian packages of the shared libraries the binaries link (the runtime
+# stage installs those).
 RUN BUILD_DIR=/build CMAKE_ARGS=-DCFSNAV_BUILD_TESTS=OFF /src/deploy/setup.sh --no-test-tools \
  && mkdir -p /out/bin \
  && cp /build/bin/cfsnav-learner /build/bin/cfsnav-actor /build/bin/cfsnav-launch /build/bin/cfsnav-eval \
