@@ -10,14 +10,17 @@ COPY deploy/setup.sh /src/deploy/setup.sh
 RUN /src/deploy/setup.sh --no-build --no-test-tools
 COPY . /src
 # Build; then list the Debian packages of the shared libraries the binaries link (the runtime
-# stage installs those).
+# stage installs those). ldd names /lib/... where dpkg may know /usr/lib/... (merged /usr):
+# both are asked.
 RUN BUILD_DIR=/build CMAKE_ARGS=-DCFSNAV_BUILD_TESTS=OFF /src/deploy/setup.sh --no-test-tools \
  && mkdir -p /out/bin \
  && cp /build/bin/cfsnav-learner /build/bin/cfsnav-actor /build/bin/cfsnav-launch /build/bin/cfsnav-eval \
        /build/bin/cfsnav-plot /build/bin/cfsnav-config /build/bin/cfsnav-scene /out/bin/ \
- && ldd /out/bin/* | awk '/=> \// {print $3}' | sort -u | xargs -r dpkg -S 2>/dev/null \
-      | cut -d: -f1 | sort -u > /out/runtime-packages.txt \
- && cat /out/runtime-packages.txt
+ && for lib in $(ldd /out/bin/* | awk '/=> \// {print $3}' | sort -u); do \
+      dpkg -S "$lib" 2>/dev/null || dpkg -S "$(readlink -f "$lib")" 2>/dev/null || echo "unowned: $lib" >&2; \
+    done | cut -d: -f1 | sort -u > /out/runtime-packages.txt \
+ && cat /out/runtime-packages.txt \
+ && [ "$(wc -l < /out/runtime-packages.txt)" -gt 10 ]
 
 FROM debian:bookworm-slim
 COPY --from=build /out/runtime-packages.txt /opt/cfsnav/runtime-packages.txt
@@ -33,11 +36,3 @@ ENV PATH=/opt/cfsnav/bin:$PATH
 WORKDIR /opt/cfsnav
 CMD ["cfsnav-learner", "--help"]
 
-# The optional Prometheus of deploy/docker-compose.yml (profile "prometheus"), scraping the
-# learner's /metrics with the dashboard token. Built with --target prometheus.
-FROM debian:bookworm-slim AS prometheus
-RUN apt-get update -q \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends prometheus \
- && rm -rf /var/lib/apt/lists/*
-COPY deploy/prometheus.yml /etc/prometheus/prometheus.yml
-ENTRYPOINT ["sh", "-c", "printf %s \"$CFSNAV_DASHBOARD_TOKEN\" > /etc/prometheus/token && exec prometheus --config.file=/etc/prometheus/prometheus.yml --storage.tsdb.path=/prometheus"]

@@ -56,8 +56,7 @@ services:
   prometheus:
     build:
       context: ..
-      dockerfile: deploy/Dockerfile
-      target: prometheus
+      dockerfile: deploy/prometheus.Dockerfile
     image: cfsnav-prometheus:latest
     profiles: ["prometheus"]
     environment:

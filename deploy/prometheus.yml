@@ -1,4 +1,5 @@
-# Prometheus scraping the cfsnav learner (deploy/docker-compose.yml, profile "prometheus").
+# Prometheus scraping the cfsnav learner (deploy/docker-compose.yml, profile "prometheus",
+# image deploy/prometheus.Dockerfile).
 global:
   scrape_interval: 5s
 scrape_configs:

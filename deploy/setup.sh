@@ -31,7 +31,7 @@ packages=(
   cmake ninja-build g++ pkg-config git ca-certificates
   cyclonedds-dev cyclonedds-tools                        # DDS C API, idlc, ddsperf
   libbullet-dev                                          # physics and collisions
-  libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri      # headless EGL + GL (Mesa llvmpipe)
+  libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # headless EGL + GL (Mesa llvmpipe)
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # images and plots
   libprotobuf-dev protobuf-compiler                      # configs, checkpoints
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
