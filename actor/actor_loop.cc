@@ -148,9 +148,16 @@ Status ActorLoop::Flush(const std::atomic<bool>& stop) {
       break;
     }
     spdlog::debug("transitions write timed out; retrying");
+    // Held back by the learner is not lost: keep reporting while waiting.
+    CFSNAV_RETURN_IF_ERROR(PublishStatusWhenDue());
   }
   pending_.clear();
   return Status::Ok();
+}
+
+Status ActorLoop::PublishStatusWhenDue() {
+  const auto period = std::chrono::duration<double>(config_.actor().status_period_s());
+  return std::chrono::steady_clock::now() - last_status_ >= period ? PublishStatus() : Status::Ok();
 }
 
 Status ActorLoop::PublishStatus() {
@@ -196,7 +203,6 @@ Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
   };
   CFSNAV_RETURN_IF_ERROR(start_episode());
   last_status_ = std::chrono::steady_clock::now();
-  const auto status_period = std::chrono::duration<double>(config_.actor().status_period_s());
   std::vector<float> actions;
   while (!stop && (max_swarm_steps <= 0 || swarm_steps_ < max_swarm_steps)) {
     CFSNAV_RETURN_IF_ERROR(PollPolicy());
@@ -217,7 +223,7 @@ Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
       }
       CFSNAV_RETURN_IF_ERROR(start_episode());
     }
-    if (std::chrono::steady_clock::now() - last_status_ >= status_period) CFSNAV_RETURN_IF_ERROR(PublishStatus());
+    CFSNAV_RETURN_IF_ERROR(PublishStatusWhenDue());
   }
   CFSNAV_RETURN_IF_ERROR(Flush(stop));
   return PublishStatus();

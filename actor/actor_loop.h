@@ -45,6 +45,7 @@ class ActorLoop {
   void Record(const sim::StepOutcome& out, const std::vector<float>& actions);
   Status Flush(const std::atomic<bool>& stop);
   Status PublishStatus();
+  Status PublishStatusWhenDue();  // every actor.status_period_s, also while a write is held back
   void Quantise(const float* normalised, std::vector<uint8_t>* bytes) const;
 
   config::Config config_;

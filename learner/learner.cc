@@ -59,8 +59,8 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   l->ingest_ = std::make_unique<Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
   l->checkpoints_ = std::make_unique<CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());
   CFSNAV_RETURN_IF_ERROR(l->Resume());
-  // An actor is lost after three missed statuses (at least 3 s).
-  const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(std::max(3.0, 3.0 * c.actor().status_period_s()) * 1000));
+  // An actor is lost after three missed statuses (at least 5 s: a held-back write delays one).
+  const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(std::max(5.0, 3.0 * c.actor().status_period_s()) * 1000));
   l->telemetry_ = std::make_unique<Telemetry>(timeout, c.replay().capacity());
   if (c.dashboard().enabled()) {
     Telemetry* t = l->telemetry_.get();
