@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The docker-compose deployment on a real Docker engine (CTest label `docker`; .ci/run runs it
 # when an engine answers): build the images (base image made locally if missing), a learner
-# and 3 actors up; /api/status shows 3 live actors and a rising update count; `docker kill`
-# one actor: it comes back and training goes on; `down` then `up`: the learner resumes from
+# and 3 actors up; /api/status shows 3 live actors and a rising update count; one actor killed
+# (SIGKILL): it comes back and training goes on; `down` then `up`: the learner resumes from
 # the checkpoint on its volume. Everything is removed afterwards, on failure too.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -31,7 +31,7 @@ status() {
   port=$("${compose[@]}" port learner 8080 2>/dev/null | sed 's/.*://')
   [ -n "$port" ] && curl -sf -H "Authorization: Bearer $CFSNAV_DASHBOARD_TOKEN" "http://127.0.0.1:$port/api/status" || true
 }
-updates() { status | grep -o '"update":[0-9]*' | head -1 | cut -d: -f2; }
+updates() { status | grep -o '"update":[0-9]*' | sed -n 1p | cut -d: -f2; }
 live_actors() { status | grep -o '"state":"live"' | wc -l; }
 # until_true SECONDS DESCRIPTION COMMAND...: polls COMMAND once a second.
 until_true() {
@@ -60,10 +60,12 @@ first=$(updates)
 until_true 120 "updates rising past $first" updates_past $((first + 20))
 log "3 live actors, updates $first -> $(updates)"
 
-victim=$("${compose[@]}" ps -q actor | head -1)
+victim=$("${compose[@]}" ps -q actor | sed -n 1p)
 restarts=$(docker inspect -f '{{.RestartCount}}' "$victim")
-log "docker kill ${victim:0:12}"
-docker kill "$victim" >/dev/null
+# SIGKILL to the container's process from outside, as a crash is: Docker applies the restart
+# policy to that, while `docker kill` counts as a manual stop and is never restarted.
+log "kill -9 the process of actor container ${victim:0:12}"
+kill -9 "$(docker inspect -f '{{.State.Pid}}' "$victim")"
 until_true 120 "the killed actor restarted" restarted "$victim" "$restarts"
 before=$(updates)
 until_true 120 "training going on after the kill" updates_past $((before + 20))
