@@ -86,11 +86,15 @@ std::map<uint32_t, dds::ActorStatusMsg> Telemetry::Actors() const {
   return out;
 }
 
+bool Telemetry::Live(const Seen& seen, std::chrono::steady_clock::time_point now) const {
+  return now - seen.at <= actor_timeout_;
+}
+
 int Telemetry::LiveActors() const {
   const auto now = std::chrono::steady_clock::now();
   std::lock_guard lock(mu_);
   int live = 0;
-  for (const auto& [id, seen] : actors_) live += Seconds(now - seen.at) * 1000 <= static_cast<double>(actor_timeout_.count());
+  for (const auto& [id, seen] : actors_) live += Live(seen, now) ? 1 : 0;
   return live;
 }
 
@@ -100,7 +104,7 @@ void Telemetry::RefreshActorGauges() {
   int live = 0;
   for (const auto& [id, seen] : actors_) {
     const double ago = Seconds(now - seen.at);
-    const bool is_live = ago * 1000 <= static_cast<double>(actor_timeout_.count());
+    const bool is_live = Live(seen, now);
     live += is_live ? 1 : 0;
     registry_.GetGauge("cfsnav_actor_live", "1 while the actor's status keeps arriving.", Actor(id))->Set(is_live ? 1 : 0);
     registry_.GetGauge("cfsnav_actor_last_seen_seconds", "Seconds since the actor's last status.", Actor(id))->Set(ago);
@@ -128,7 +132,7 @@ std::string Telemetry::StatusJson() const {
     const dds::ActorStatusMsg& s = seen.status;
     const double ago = Seconds(now - seen.at);
     out << (first ? "" : ",") << "{\"id\":" << id << ",\"host\":" << JsonString(s.host) << ",\"state\":\""
-        << (ago * 1000 <= static_cast<double>(actor_timeout_.count()) ? "live" : "lost") << "\",\"last_seen_s\":" << ago
+        << (Live(seen, now) ? "live" : "lost") << "\",\"last_seen_s\":" << ago
         << ",\"env_steps\":" << s.env_steps << ",\"episodes\":" << s.episodes
         << ",\"steps_per_second\":" << s.steps_per_second << ",\"policy_version\":" << s.policy_version
         << ",\"policy_latency_ms\":" << s.policy_latency_ms << ",\"success_rate\":" << s.success_rate

@@ -61,6 +61,7 @@ class Telemetry {
     std::chrono::steady_clock::time_point at;
   };
   static constexpr std::size_t kHistory = 2000;
+  bool Live(const Seen& seen, std::chrono::steady_clock::time_point now) const;  // seen within actor_timeout_
 
   const std::chrono::milliseconds actor_timeout_;
   metrics::Registry registry_;

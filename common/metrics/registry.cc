@@ -83,32 +83,28 @@ Registry::Family* Registry::FamilyFor(const std::string& name, const std::string
   return it->second.type == type ? &it->second : nullptr;
 }
 
-Counter* Registry::GetCounter(const std::string& name, const std::string& help, const Labels& labels) {
+template <typename M, typename... Args>
+M* Registry::Get(const std::string& name, const std::string& help, Type type,
+                 std::map<Labels, std::unique_ptr<M>> Family::*metrics, const Labels& labels, Args&&... args) {
   std::lock_guard lock(mu_);
-  Family* f = FamilyFor(name, help, Type::kCounter);
+  Family* f = FamilyFor(name, help, type);
   if (f == nullptr) return nullptr;
-  auto& slot = f->counters[labels];
-  if (!slot) slot = std::make_unique<Counter>();
+  auto& slot = (f->*metrics)[labels];
+  if (!slot) slot = std::make_unique<M>(std::forward<Args>(args)...);
   return slot.get();
 }
 
+Counter* Registry::GetCounter(const std::string& name, const std::string& help, const Labels& labels) {
+  return Get(name, help, Type::kCounter, &Family::counters, labels);
+}
+
 Gauge* Registry::GetGauge(const std::string& name, const std::string& help, const Labels& labels) {
-  std::lock_guard lock(mu_);
-  Family* f = FamilyFor(name, help, Type::kGauge);
-  if (f == nullptr) return nullptr;
-  auto& slot = f->gauges[labels];
-  if (!slot) slot = std::make_unique<Gauge>();
-  return slot.get();
+  return Get(name, help, Type::kGauge, &Family::gauges, labels);
 }
 
 Histogram* Registry::GetHistogram(const std::string& name, const std::string& help, std::vector<double> upper_bounds,
                                   const Labels& labels) {
-  std::lock_guard lock(mu_);
-  Family* f = FamilyFor(name, help, Type::kHistogram);
-  if (f == nullptr) return nullptr;
-  auto& slot = f->histograms[labels];
-  if (!slot) slot = std::make_unique<Histogram>(std::move(upper_bounds));
-  return slot.get();
+  return Get(name, help, Type::kHistogram, &Family::histograms, labels, std::move(upper_bounds));
 }
 
 void Registry::Remove(const std::string& name, const Labels& labels) {

@@ -78,6 +78,10 @@ class Registry {
     std::map<Labels, std::unique_ptr<Histogram>> histograms;
   };
   Family* FamilyFor(const std::string& name, const std::string& help, Type type);
+  // The metric of `labels` in family `name`, made with `args` the first time.
+  template <typename M, typename... Args>
+  M* Get(const std::string& name, const std::string& help, Type type,
+         std::map<Labels, std::unique_ptr<M>> Family::*metrics, const Labels& labels, Args&&... args);
 
   mutable std::mutex mu_;
   std::map<std::string, Family> families_;
