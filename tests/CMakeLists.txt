@@ -128,4 +128,4 @@ cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
 
 # The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).
 add_test(NAME DockerComposeTest COMMAND ${PROJECT_SOURCE_DIR}/tests/docker/compose_test.sh)
-set_tests_properties(DockerComposeTest PROPERTIES LABELS docker TIMEOUT 1800)
+set_tests_properties(DockerComposeTest PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77)

@@ -15,6 +15,11 @@ export CFSNAV_CONFIG=configs/quickstart.pbtxt
 compose=(docker-compose -p "$project" -f deploy/docker-compose.yml)
 
 log() { printf '[compose_test %s] %s\n' "$(date +%T)" "$*"; }
+# Without an engine there is nothing to test here: CTest reports it skipped (SKIP_RETURN_CODE).
+if ! command -v docker-compose >/dev/null 2>&1 || ! timeout 10 docker info >/dev/null 2>&1; then
+  log "no Docker engine (or no docker-compose) answers: skipped"
+  exit 77
+fi
 cleanup() {
   local rc=$?
   if [ $rc -ne 0 ]; then
