@@ -49,7 +49,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   l->replay_ = std::make_unique<replay::ReplayBuffer>(replay_options);
   l->limiter_ = std::make_unique<replay::RateLimiter>(replay::RateLimiterOptions{
       c.replay().samples_per_insert(), c.replay().min_size_to_sample(), c.replay().error_buffer()});
-  CFSNAV_ASSIGN_OR_RETURN(l->connection_, dds::Connection::Open(c.transport()));
+  CFSNAV_ASSIGN_OR_RETURN(l->connection_, dds::Connection::Open(c.transport(), "learner"));
   CFSNAV_ASSIGN_OR_RETURN(l->transitions_, dds::Subscriber<dds::TransitionBatchMsg>::Create(l->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(l->policy_out_, dds::Publisher<dds::PolicyMsg>::Create(l->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(l->statuses_, dds::Subscriber<dds::ActorStatusMsg>::Create(l->connection_.get()));

@@ -37,7 +37,8 @@ Entity::~Entity() {
   if (handle_ > 0) dds_delete(handle_);
 }
 
-Expected<std::unique_ptr<Domain>> Domain::Create(int domain_id, const std::string& xml) {
+Expected<std::unique_ptr<Domain>> Domain::Create(int domain_id, const std::string& xml,
+                                                 const std::vector<std::pair<std::string, std::string>>& participant_properties) {
   std::unique_ptr<Domain> d(new Domain());
   const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), xml.c_str());
   if (domain < 0) {
@@ -45,8 +46,17 @@ Expected<std::unique_ptr<Domain>> Domain::Create(int domain_id, const std::strin
                                    ") (check the Cyclone DDS XML: transport.cyclonedds_config or CYCLONEDDS_URI)");
   }
   d->domain_ = Entity(domain);
-  const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
-  if (participant < 0) return FromRetcode(participant, "dds_create_participant");
+  dds_qos_t* qos = dds_create_qos();
+  if (qos == nullptr) return ResourceExhausted("dds_create_qos");
+  for (const auto& [name, value] : participant_properties) dds_qset_prop(qos, name.c_str(), value.c_str());
+  const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(domain_id), qos, nullptr);
+  dds_delete_qos(qos);
+  if (participant < 0) {
+    return FromRetcode(participant, participant_properties.empty()
+                                        ? "dds_create_participant"
+                                        : "dds_create_participant with DDS Security (check the certificates, the "
+                                          "signatures of governance and permissions, and their validity dates)");
+  }
   d->participant_ = Entity(participant);
   return d;
 }

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "common/util/status.h"
 #include "config.pb.h"
@@ -49,7 +50,9 @@ class Entity {
 
 class Domain {
  public:
-  static Expected<std::unique_ptr<Domain>> Create(int domain_id, const std::string& xml);
+  // `participant_properties` go into the participant's QoS (DDS Security's dds.sec.*).
+  static Expected<std::unique_ptr<Domain>> Create(int domain_id, const std::string& xml,
+                                                  const std::vector<std::pair<std::string, std::string>>& participant_properties = {});
   dds_entity_t participant() const { return participant_.get(); }
   // A topic of type `desc` named name (created once per name and domain).
   Expected<dds_entity_t> Topic(const dds_topic_descriptor_t* desc, const std::string& name);

@@ -24,12 +24,14 @@ class Domain;
 // deploy/cyclonedds.xml compiled in (tuned for large samples, peers on localhost, no multicast).
 std::string TransportXml(const config::TransportConfig& transport);
 
-// A domain from a process's transport config (transport.domain_id, TransportXml()).
+// A domain from a process's transport config (transport.domain_id, TransportXml()), with DDS
+// Security when transport.security is on (security.h): `role_identity` ("learner",
+// "actor-<id>") picks this process's certificate, key and permissions unless
+// security.identity names one. A participant whose permissions do not allow a topic's
+// endpoint gets an error from Publisher/Subscriber::Create naming the topic.
 class Connection {
  public:
-  static Expected<std::unique_ptr<Connection>> Open(const config::TransportConfig& transport);
-  static Expected<std::unique_ptr<Connection>> Open(int domain_id, const std::string& xml, const std::string& prefix,
-                                                    int queue_depth, std::chrono::milliseconds max_blocking);
+  static Expected<std::unique_ptr<Connection>> Open(const config::TransportConfig& transport, const std::string& role_identity);
   ~Connection();
   Domain* domain() { return domain_.get(); }
   const std::string& prefix() const { return prefix_; }

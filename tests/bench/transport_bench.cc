@@ -121,7 +121,7 @@ struct BatchBuilder {
 
 // Child mode: once matched, publish for `seconds`; writes "sent failed" to `result`.
 int Publish(const config::Config& c, uint32_t actor_id, double seconds, const fs::path& result) {
-  auto connection = dds::Connection::Open(c.transport());
+  auto connection = dds::Connection::Open(c.transport(), "actor-" + std::to_string(actor_id));
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 3;
   auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
   if (!out.ok()) return std::fprintf(stderr, "%s\n", out.status().message().c_str()), 3;
@@ -167,7 +167,7 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
                             std::to_string(seconds), "--result", (tmp / ("sent." + std::to_string(k))).string()},
                            tmp / ("publisher." + std::to_string(k) + ".log")));
   }
-  auto connection = dds::Connection::Open(c.transport());
+  auto connection = dds::Connection::Open(c.transport(), "learner");
   auto input = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection->get());
   replay::ReplayBuffer replay({.capacity = c.replay().capacity(), .frame_stack = c.camera().frame_stack(),
                                .height = c.camera().height(), .width = c.camera().width(),
@@ -297,7 +297,7 @@ LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_c
                           "actor.status_period_s=0.05", "--log-level", "warn"},
                          tmp / ("actor." + std::to_string(k) + ".log")));
   }
-  auto connection = dds::Connection::Open(cfg->transport());
+  auto connection = dds::Connection::Open(cfg->transport(), "learner");
   auto writer = dds::Publisher<dds::PolicyMsg>::Create(connection->get());
   auto statuses = dds::Subscriber<dds::ActorStatusMsg>::Create(connection->get());
   policy::Policy policy(policy::PolicySpecFromConfig(*cfg));

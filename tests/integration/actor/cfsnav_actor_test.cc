@@ -43,7 +43,7 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   }
   auto cfg = LoadConfigFile(path.string());
   ASSERT_TRUE(cfg.ok()) << cfg.status().message();
-  auto connection = dds::Connection::Open(cfg->transport());
+  auto connection = dds::Connection::Open(cfg->transport(), "test");
   ASSERT_TRUE(connection.ok()) << connection.status().message();
   auto transitions = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection->get());
   auto status = dds::Subscriber<dds::ActorStatusMsg>::Create(connection->get());

@@ -3,7 +3,10 @@
 // out-of-bounds batches into the same topic: every one is refused and counted by reason and
 // training goes on. A corrupt newest checkpoint: the learner says which one it skips
 // and resumes from the one before, keeping the corrupt file. A second learner on the same run
-// directory, and a replay too big for memory, are refused with a clear error.
+// directory, and a replay too big for memory, are refused with a clear error. A stopped, then
+// dead, actor holds back neither the learner nor the other actor. With DDS Security on, the
+// authorised actor trains; a participant with another CA's certificate, or none, gets nothing in
+// or out, and an actor's identity may not publish policies.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "common/config/config_loader.h"
+#include "common/config/config_override.h"
 #include "common/dds/topics.h"
 #include "common/util/stop_signal.h"
 #include "tests/support/processes.h"
@@ -50,13 +54,19 @@ class CfsnavLearnerTest : public ::testing::Test {
   }
 
   pid_t StartLearner(int max_updates, const std::string& log) {
-    return Spawn("cfsnav-learner", {"--config", config_, "--run-dir", run_, "--set",
-                                    "learner.max_updates=" + std::to_string(max_updates)},
-                 dir_ / log);
+    std::vector<std::string> args = {"--config", config_, "--run-dir", run_, "--set",
+                                     "learner.max_updates=" + std::to_string(max_updates)};
+    args.insert(args.end(), overrides_.begin(), overrides_.end());
+    return Spawn("cfsnav-learner", args, dir_ / log);
   }
-  pid_t StartActor() { return Spawn("cfsnav-actor", {"--config", config_, "--actor-id", "0"}, dir_ / "actor.log"); }
+  pid_t StartActor(int id = 0) {
+    std::vector<std::string> args = {"--config", config_, "--actor-id", std::to_string(id)};
+    args.insert(args.end(), overrides_.begin(), overrides_.end());
+    return Spawn("cfsnav-actor", args, dir_ / ("actor" + (id == 0 ? std::string() : std::to_string(id)) + ".log"));
+  }
 
   fs::path dir_, config_, run_;
+  std::vector<std::string> overrides_;  // --set flags of every process started
 };
 
 // The rogue publisher, in a child process: rounds of each kind of bad batch, every 50 ms, from
@@ -66,7 +76,7 @@ class CfsnavLearnerTest : public ::testing::Test {
 int PublishRogueBatches(const fs::path& config_path) {
   auto cfg = LoadConfigFile(config_path.string());
   if (!cfg.ok()) return 10;
-  auto connection = dds::Connection::Open(cfg->transport());
+  auto connection = dds::Connection::Open(cfg->transport(), "rogue");
   if (!connection.ok()) return 11;
   auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
   if (!out.ok()) return 12;
@@ -187,6 +197,143 @@ TEST_F(CfsnavLearnerTest, ASecondLearnerOnItsRunDirectoryAndAnOversizedReplayAre
   EXPECT_EQ(WaitExit(huge, 60s), 2);
   const std::string log = ReadFile(dir_ / "huge.log");
   EXPECT_NE(log.find("replay.capacity = 100000000: replay needs"), std::string::npos) << log;
+}
+
+// Stops (SIGSTOP: alive but silent, its DDS acks and all) then kills actor 1 while actor 0 goes
+// on: the learner keeps training and broadcasting, and actor 0 keeps receiving policies, through
+// both. Cyclone takes up to its participant lease (10 s) to drop a silent reader; until then
+// the policy writer must not wait for it.
+TEST_F(CfsnavLearnerTest, AStalledThenDeadActorHoldsBackNeitherTheLearnerNorTheOtherActor) {
+  // A policy of ~5 MB, as large as a writer's history cache is not: a reliable write of it waits
+  // for every matched reader's acknowledgement.
+  overrides_ = {"--set", "network.hidden_dim=1024"};
+  const pid_t learner = StartLearner(1000000, "learner.log");
+  const pid_t actor0 = StartActor(0), actor1 = StartActor(1);
+  ASSERT_TRUE(learner > 0 && actor0 > 0 && actor1 > 0);
+  const fs::path metrics = run_ / "metrics.jsonl";
+  const auto both_going = [&] {
+    const std::string l = LastLine(metrics);
+    return Field(l, "update") >= 50 && ActorField(l, 0, "policy_version") > 0 && ActorField(l, 1, "policy_version") > 0;
+  };
+  ASSERT_TRUE(WaitFor(both_going, 120s)) << LastLine(metrics) << ReadFile(dir_ / "learner.log");
+  // In each phase, over windows of 3 s: updates advance, and so does actor 0's policy version.
+  const auto goes_on_for = [&](const char* phase, int windows) {
+    for (int w = 0; w < windows; ++w) {
+      const std::string before = LastLine(metrics);
+      std::this_thread::sleep_for(3s);
+      const std::string after = LastLine(metrics);
+      EXPECT_GT(Field(after, "update"), Field(before, "update")) << phase << ", window " << w << ": " << after;
+      EXPECT_GT(ActorField(after, 0, "policy_version"), ActorField(before, 0, "policy_version"))
+          << phase << ", window " << w << ": " << after;
+    }
+  };
+  ::kill(actor1, SIGSTOP);
+  goes_on_for("actor 1 stopped", 5);  // 15 s: past the lease, so also after Cyclone drops it
+  ::kill(actor1, SIGKILL);
+  EXPECT_EQ(WaitExit(actor1, 10s), -2);
+  goes_on_for("actor 1 dead", 2);
+  ::kill(learner, SIGTERM);
+  EXPECT_EQ(WaitExit(learner, 60s), 0) << ReadFile(dir_ / "learner.log");
+  ::kill(actor0, SIGTERM);
+  EXPECT_EQ(WaitExit(actor0, 30s), 0) << ReadFile(dir_ / "actor.log");
+}
+
+// A participant that is not the run's: it publishes well-formed batches as actor 77 and reads
+// policies for `seconds`, then writes "matched <max readers matched> policies <taken>" to
+// `result`. Returns the child's exit code.
+int Intrude(const fs::path& config_path, const std::vector<std::string>& overrides, const fs::path& result) {
+  auto cfg = LoadConfigFile(config_path.string());
+  if (!cfg.ok() || !ApplyOverrides(overrides, &*cfg).ok()) return 10;
+  auto connection = dds::Connection::Open(cfg->transport(), "actor-0");
+  if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
+  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
+  auto in = dds::Subscriber<dds::PolicyMsg>::Create(connection->get());
+  if (!out.ok() || !in.ok()) return 12;
+  const std::vector<uint8_t> frame(kSide * kSide, 100);
+  std::vector<dds::UavStepMsg> steps(1);
+  steps[0].episode_start = true;
+  steps[0].first_frame = steps[0].next_frame = frame;
+  dds::TransitionBatchMsg batch;
+  batch.actor_id = 77;
+  batch.height = batch.width = kSide;
+  batch.steps = steps;
+  int matched = 0, policies = 0;
+  const auto end = std::chrono::steady_clock::now() + 12s;
+  while (std::chrono::steady_clock::now() < end) {
+    if (auto m = (*out)->Matched(); m.ok()) matched = std::max(matched, *m);
+    (void)(*out)->Write(batch);
+    ++batch.seq;
+    if (auto n = (*in)->Take(100ms, 4, [](const dds::PolicyMsg&) {}); n.ok()) policies += *n;
+  }
+  std::ofstream(result) << "matched " << matched << " policies " << policies;
+  return 0;
+}
+
+// An authorised actor's identity trying to publish policies: writes the error to `result`.
+int PublishPolicyAsActor(const fs::path& config_path, const std::vector<std::string>& overrides, const fs::path& result) {
+  auto cfg = LoadConfigFile(config_path.string());
+  if (!cfg.ok() || !ApplyOverrides(overrides, &*cfg).ok()) return 10;
+  auto connection = dds::Connection::Open(cfg->transport(), "actor-0");
+  if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
+  auto writer = dds::Publisher<dds::PolicyMsg>::Create(connection->get());
+  std::ofstream(result) << (writer.ok() ? std::string("created") : writer.status().message());
+  return 0;
+}
+
+TEST_F(CfsnavLearnerTest, WithDdsSecurityOnlyTheRunsIdentitiesTakePart) {
+  const fs::path certs = dir_ / "certs", foreign = dir_ / "foreign";
+  for (const fs::path& pki : {certs, foreign}) {
+    const std::string make = "deploy/make-certs.sh --out " + pki.string() + " --actors 1 > " + pki.string() + ".log 2>&1";
+    ASSERT_EQ(std::system(make.c_str()), 0) << ReadFile(pki.string() + ".log");
+  }
+  overrides_ = {"--set", "transport.security.enabled=true", "--set", "transport.security.certs_dir=" + certs.string()};
+  const pid_t learner = StartLearner(1000000, "learner.log");
+  const pid_t actor = StartActor();
+  ASSERT_TRUE(learner > 0 && actor > 0);
+  const fs::path metrics = run_ / "metrics.jsonl";
+  const bool trains = WaitFor([&] {
+    const std::string l = LastLine(metrics);
+    return Field(l, "update") >= 50 && ActorField(l, 0, "policy_version") > 0;
+  }, 120s);
+  EXPECT_TRUE(trains) << LastLine(metrics) << ReadFile(dir_ / "learner.log") << ReadFile(dir_ / "actor.log");
+
+  // Children (this process never opened DDS): another CA's "actor-0", one without security, and
+  // the run's own actor-0 asking for a policy writer.
+  const std::vector<std::string> other_ca = {"transport.security.enabled=true", "transport.security.certs_dir=" + foreign.string()};
+  const std::vector<std::string> no_security = {"transport.security.enabled=false"};
+  const std::vector<std::string> own = {"transport.security.enabled=true", "transport.security.certs_dir=" + certs.string()};
+  const fs::path foreign_result = dir_ / "foreign.result", plain_result = dir_ / "plain.result",
+                 writer_result = dir_ / "writer.result";
+  std::vector<pid_t> children;
+  for (const auto& run : std::vector<std::function<int()>>{
+           [&] { return Intrude(config_, other_ca, foreign_result); },
+           [&] { return Intrude(config_, no_security, plain_result); },
+           [&] { return PublishPolicyAsActor(config_, own, writer_result); }}) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      // Cyclone logs each failed handshake: into a file of the child's own.
+      const std::string log = (dir_ / ("intruder" + std::to_string(children.size()) + ".log")).string();
+      if (std::freopen(log.c_str(), "w", stderr) == nullptr) ::_exit(9);
+      ::_exit(run());
+    }
+    children.push_back(child);
+  }
+  for (const pid_t child : children) EXPECT_EQ(WaitExit(child, 60s), 0);
+  EXPECT_EQ(ReadFile(foreign_result), "matched 0 policies 0");
+  EXPECT_EQ(ReadFile(plain_result), "matched 0 policies 0");
+  const std::string refused = ReadFile(writer_result);
+  EXPECT_NE(refused.find("dds_create_writer(learner_test/policy)"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("Not Allowed By Security"), std::string::npos) << refused;
+
+  ::kill(learner, SIGTERM);
+  EXPECT_EQ(WaitExit(learner, 60s), 0) << ReadFile(dir_ / "learner.log");
+  ::kill(actor, SIGTERM);
+  EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
+  const std::string last = LastLine(metrics);
+  EXPECT_GT(ActorField(last, 0, "ingested_steps"), 0) << last;
+  EXPECT_EQ(ActorField(last, 77, "ingested_steps"), -1) << last;  // nothing foreign got in
+  EXPECT_EQ(Field(last, "refused"), 0) << last;
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ class IngestTest : public ::testing::Test {
     transport.set_topic_prefix("ingest");
     transport.set_transitions_queue_depth(64);
     transport.set_max_blocking_time_ms(500);
-    auto c = dds::Connection::Open(transport);
+    auto c = dds::Connection::Open(transport, "ingest-test");
     ASSERT_TRUE(c.ok()) << c.status().message();
     connection_ = std::move(*c);
     auto pub = dds::Publisher<dds::TransitionBatchMsg>::Create(connection_.get());
