@@ -24,6 +24,28 @@ if(CFSNAV_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# Sanitized variants (.ci/run builds one of each in a tree of its own): every target of the tree,
+# the tests included, is instrumented; the first report aborts the process (no recovery), so a
+# finding fails its test.
+set(CFSNAV_SANITIZE "" CACHE STRING "Sanitizers: address,undefined | thread | empty (none)")
+if(CFSNAV_SANITIZE)
+  if(NOT CFSNAV_SANITIZE MATCHES "^(address,undefined|address|undefined|thread)$")
+    message(FATAL_ERROR "CFSNAV_SANITIZE = \"${CFSNAV_SANITIZE}\": must be address,undefined, address, undefined or thread")
+  endif()
+  add_compile_options(-fsanitize=${CFSNAV_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${CFSNAV_SANITIZE})
+endif()
+
+# libFuzzer targets (tests/fuzz, label fuzz): needs clang. Every library of the tree gets
+# libFuzzer's coverage instrumentation; combine with CFSNAV_SANITIZE=address,undefined.
+option(CFSNAV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(CFSNAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CFSNAV_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(ZLIB REQUIRED)

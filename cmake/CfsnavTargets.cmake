@@ -3,7 +3,8 @@
 # cfsnav_add_test(NAME <name> SOURCES <files...> [LIBS <targets...>] LABEL unit|integration|docker
 #                 [CONCURRENCY])
 #   A GoogleTest executable whose cases are discovered into CTest, each labelled LABEL
-#   (and `concurrency` too when CONCURRENCY is given, for the sanitizer runs).
+#   (and `concurrency` too when CONCURRENCY is given, for the sanitizer runs). The target
+#   tests-<label> builds every test executable of a label (cfsnav_add_test_groups).
 #
 # cfsnav_add_bench(NAME <name> SOURCES <files...> [LIBS <targets...>] [ARGS <smoke args...>])
 #   A Google Benchmark (or end-to-end throughput) executable in build/bin, registered with CTest
@@ -22,6 +23,9 @@ function(cfsnav_add_test)
   if(T_CONCURRENCY)
     list(APPEND labels concurrency)
   endif()
+  foreach(label ${labels})
+    set_property(GLOBAL APPEND PROPERTY CFSNAV_TESTS_${label} ${T_NAME})
+  endforeach()
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES LABELS "${labels}"
@@ -53,4 +57,39 @@ function(cfsnav_add_scalar_library)
   add_library(${L_NAME}_f64 STATIC EXCLUDE_FROM_ALL ${L_SOURCES})
   target_link_libraries(${L_NAME}_f64 PUBLIC ${f64_libs} ${L_PUBLIC_LIBS})
   target_compile_definitions(${L_NAME}_f64 PUBLIC CFSNAV_NN_DOUBLE)
+endfunction()
+
+# cfsnav_add_fuzzer(NAME <name> SOURCES <files...> [LIBS <targets...>] [SEED_DIRS <dirs...>])
+#   A libFuzzer target in build/fuzz (CFSNAV_FUZZ trees only) and two tests running it through
+#   tests/fuzz/run_fuzzer.sh: <name>_smoke (label fuzz-smoke, CI: the regression inputs of
+#   tests/fuzz/regressions/<name>, then 30 s of fuzzing) and <name>_1M (label fuzz: 1,000,000
+#   executions). Inputs are read from tests/fuzz/corpus/<name> and SEED_DIRS; new ones are
+#   written under the build tree only.
+function(cfsnav_add_fuzzer)
+  cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS;SEED_DIRS" ${ARGN})
+  add_executable(${F_NAME} ${F_SOURCES})
+  set_target_properties(${F_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  target_link_libraries(${F_NAME} PRIVATE ${F_LIBS})
+  target_link_options(${F_NAME} PRIVATE -fsanitize=fuzzer)
+  set(script ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzzer.sh)
+  set(common $<TARGET_FILE:${F_NAME}> ${CMAKE_BINARY_DIR}/fuzz/corpus/${F_NAME}
+             ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions/${F_NAME} ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/${F_NAME}
+             ${F_SEED_DIRS})
+  add_test(NAME ${F_NAME}_smoke COMMAND ${script} -max_total_time=30 ${common} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${F_NAME}_smoke PROPERTIES LABELS fuzz-smoke TIMEOUT 300)
+  add_test(NAME ${F_NAME}_1M COMMAND ${script} -runs=1000000 ${common} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${F_NAME}_1M PROPERTIES LABELS fuzz TIMEOUT 7200)
+endfunction()
+
+# One target per test label, tests-unit, tests-concurrency, ...: what a sanitized tree builds
+# (.ci/run), so that it compiles only what the tests it runs need. Call after every
+# cfsnav_add_test.
+function(cfsnav_add_test_groups)
+  foreach(label unit integration concurrency)
+    get_property(tests GLOBAL PROPERTY CFSNAV_TESTS_${label})
+    add_custom_target(tests-${label})
+    if(tests)
+      add_dependencies(tests-${label} ${tests})
+    endif()
+  endforeach()
 endfunction()

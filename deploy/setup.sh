@@ -37,9 +37,11 @@ packages=(
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
   libgtest-dev libgmock-dev libbenchmark-dev             # tests and benchmarks
   libcpp-httplib-dev libjs-chart.js                      # the learner's dashboard and /metrics
+  openssl                                                # deploy/make-certs.sh (DDS Security)
 )
 if [ "$test_tools" -eq 1 ]; then
   packages+=(prometheus chromium curl)                   # tests: promtool, headless page, HTTP
+  packages+=(clang libclang-rt-14-dev libomp-14-dev)     # sanitized and libFuzzer trees (.ci/run)
 fi
 
 as_root() {

@@ -70,7 +70,7 @@ cfsnav_add_test(NAME checkpoint_test LABEL unit
   LIBS cfsnav_checkpoint)
 
 cfsnav_add_test(NAME dds_test LABEL unit
-  SOURCES unit/common/dds/dds_test.cc unit/common/dds/wire_test.cc
+  SOURCES unit/common/dds/dds_test.cc unit/common/dds/wire_test.cc unit/common/dds/security_test.cc
   LIBS cfsnav_dds)
 
 cfsnav_add_test(NAME dds_integration_test LABEL integration
@@ -129,3 +129,16 @@ cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
 # The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).
 add_test(NAME DockerComposeTest COMMAND ${PROJECT_SOURCE_DIR}/tests/docker/compose_test.sh)
 set_tests_properties(DockerComposeTest PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77)
+
+cfsnav_add_test_groups()
+
+# libFuzzer targets: a clang tree with -DCFSNAV_FUZZ=ON (-DCFSNAV_SANITIZE=address,undefined),
+# see .ci/run. Each feeds its input through the code a process runs on it.
+if(CFSNAV_FUZZ)
+  cfsnav_add_fuzzer(NAME config_fuzz SOURCES fuzz/config_fuzz.cc LIBS cfsnav_config
+                    SEED_DIRS ${PROJECT_SOURCE_DIR}/configs ${PROJECT_SOURCE_DIR}/configs/paper)
+  cfsnav_add_fuzzer(NAME checkpoint_fuzz SOURCES fuzz/checkpoint_fuzz.cc LIBS cfsnav_checkpoint cfsnav_sac cfsnav_config)
+  cfsnav_add_fuzzer(NAME transitions_fuzz SOURCES fuzz/transitions_fuzz.cc LIBS cfsnav_ingest)
+  cfsnav_add_fuzzer(NAME policy_fuzz SOURCES fuzz/policy_fuzz.cc LIBS cfsnav_dds cfsnav_policy cfsnav_config)
+  add_custom_target(fuzzers DEPENDS config_fuzz checkpoint_fuzz transitions_fuzz policy_fuzz)
+endif()

@@ -39,6 +39,10 @@ Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size,
     return InvalidArgument(v + ": " + std::to_string(msg.data.size()) + " parameters, expected " + std::to_string(size));
   }
   if (Crc32Of<float>(msg.data) != msg.crc32) return DataLoss(v + ": CRC mismatch");
+  // A diverged learner (or a hostile sender) must not make actors act on NaN weights.
+  for (std::size_t i = 0; i < msg.data.size(); ++i) {
+    if (!std::isfinite(msg.data[i])) return InvalidArgument(v + ": parameter " + std::to_string(i) + " is not finite");
+  }
   if (msg.version <= newer_than) {
     return FailedPrecondition(v + ": not newer than the policy in use (" + std::to_string(newer_than) + ")");
   }

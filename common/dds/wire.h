@@ -19,8 +19,8 @@ namespace cfsnav::dds {
 PolicyMsg PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data);
 
 // Refuses a wrong schema version, an architecture fingerprint other than `fingerprint`, a size
-// other than `size`, a CRC mismatch (kDataLoss), and a version not newer than `newer_than`
-// (kFailedPrecondition).
+// other than `size`, a CRC mismatch (kDataLoss), a parameter that is not finite, and a version
+// not newer than `newer_than` (kFailedPrecondition).
 Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size, uint64_t newer_than);
 
 enum class Rejection {

@@ -93,20 +93,24 @@ Status CheckpointStore::Write(const checkpoint::Payload& payload) {
   return Status::Ok();
 }
 
+Expected<checkpoint::Payload> ParseCheckpoint(std::string_view bytes, const std::string& name) {
+  checkpoint::Checkpoint file;
+  if (!file.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) || !file.has_payload() || !file.has_crc32()) {
+    return DataLoss(name + ": not a checkpoint (truncated or corrupt)");
+  }
+  const uint32_t crc = Crc32(std::as_bytes(std::span(file.payload().data(), file.payload().size())));
+  if (crc != file.crc32()) return DataLoss(name + ": CRC mismatch (corrupt)");
+  checkpoint::Payload payload;
+  if (!payload.ParseFromString(file.payload())) return DataLoss(name + ": payload does not parse");
+  return payload;
+}
+
 Expected<checkpoint::Payload> ReadCheckpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFound(path + ": cannot open checkpoint");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  checkpoint::Checkpoint file;
-  if (!file.ParseFromString(buffer.str()) || !file.has_payload() || !file.has_crc32()) {
-    return DataLoss(path + ": not a checkpoint (truncated or corrupt)");
-  }
-  const uint32_t crc = Crc32(std::as_bytes(std::span(file.payload().data(), file.payload().size())));
-  if (crc != file.crc32()) return DataLoss(path + ": CRC mismatch (corrupt)");
-  checkpoint::Payload payload;
-  if (!payload.ParseFromString(file.payload())) return DataLoss(path + ": payload does not parse");
-  return payload;
+  return ParseCheckpoint(buffer.str(), path);
 }
 
 Expected<checkpoint::Payload> CheckpointStore::LoadNewestValid(std::string* loaded_path) const {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "checkpoint.pb.h"
@@ -34,5 +35,8 @@ class CheckpointStore {
 
 // Reads and verifies one checkpoint file (CRC, parse); the error names the file.
 Expected<checkpoint::Payload> ReadCheckpoint(const std::string& path);
+// The same on a file's bytes (what ReadCheckpoint does after reading; the fuzzer's entry):
+// `name` names them in the error.
+Expected<checkpoint::Payload> ParseCheckpoint(std::string_view bytes, const std::string& name);
 
 }  // namespace cfsnav::learner

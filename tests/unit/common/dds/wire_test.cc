@@ -29,6 +29,15 @@ TEST(PolicyWireTest, EachDefectIsRefusedWithItsReason) {
   EXPECT_FALSE(CheckPolicy(msg, 0xabc, 3, 6).ok());
 }
 
+TEST(PolicyWireTest, ANonFiniteParameterIsRefusedEvenWithAValidCrc) {
+  for (const float bad : {std::nanf(""), INFINITY, -INFINITY}) {
+    const std::vector<float> data = {0.5f, bad, 3.0f};
+    const Status s = CheckPolicy(PackPolicy(7, 700, 0xabc, data), 0xabc, 3, 6);
+    EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(s.message().find("parameter 1 is not finite"), std::string::npos) << s.message();
+  }
+}
+
 class TransitionWireTest : public ::testing::Test {
  protected:
   void SetUp() override {
