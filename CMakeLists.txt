@@ -32,7 +32,8 @@ if(CFSNAV_SANITIZE)
   if(NOT CFSNAV_SANITIZE MATCHES "^(address,undefined|address|undefined|thread)$")
     message(FATAL_ERROR "CFSNAV_SANITIZE = \"${CFSNAV_SANITIZE}\": must be address,undefined, address, undefined or thread")
   endif()
-  add_compile_options(-fsanitize=${CFSNAV_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # -g1: line tables for the reports' stacks, at a fraction of -g's compile time (Eigen).
+  add_compile_options(-fsanitize=${CFSNAV_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${CFSNAV_SANITIZE})
 endif()
 

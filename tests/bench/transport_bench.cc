@@ -12,7 +12,9 @@
 //     (its status reports it: CRC check and load included, and the wait for its step loop).
 //   build/bin/cfsnav-bench-transport [--config configs/quickstart.pbtxt]
 //       [--paper-config configs/paper/train_playground.pbtxt] [--seconds 6] [--publishers 1,2,4]
-//       [--versions 8] [--smoke]
+//       [--versions 8] [--smoke] [--security]
+//  3. With --security: ingest again with DDS Security on (deploy/make-certs.sh's PKI and
+//     governance: samples encrypted), beside the figures without.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -149,22 +151,31 @@ int Publish(const config::Config& c, uint32_t actor_id, double seconds, const fs
   std::_Exit(0);  // as the learner does: no Cyclone teardown
 }
 
+void Secure(const std::string& certs, config::Config* c) {
+  if (certs.empty()) return;
+  c->mutable_transport()->mutable_security()->set_enabled(true);
+  c->mutable_transport()->mutable_security()->set_certs_dir(certs);
+}
+
 struct IngestPoint {
   double steps_per_s = 0, mb_per_s = 0;
   uint64_t sent = 0, taken = 0, failed_writes = 0;
 };
 
 // `admit`: through the learner's Ingest; otherwise only taken from DDS (where the time goes).
+// `certs`: with DDS Security, the PKI of deploy/make-certs.sh there (empty: without).
 IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_path, int publishers, double seconds,
-                          bool admit, const fs::path& tmp) {
+                          bool admit, const std::string& certs, const fs::path& tmp) {
   config::Config c = base;
-  const int domain = (admit ? 100 : 120) + publishers;
+  const int domain = (certs.empty() ? (admit ? 100 : 120) : 140) + publishers;
   c.mutable_transport()->set_domain_id(domain);
+  Secure(certs, &c);
   std::vector<pid_t> children;
   for (int k = 0; k < publishers; ++k) {
     children.push_back(Run({(SelfDir() / "cfsnav-bench-transport").string(), "--config", config_path.string(),
                             "--publish-as", std::to_string(k), "--domain", std::to_string(domain), "--seconds",
-                            std::to_string(seconds), "--result", (tmp / ("sent." + std::to_string(k))).string()},
+                            std::to_string(seconds), "--result", (tmp / ("sent." + std::to_string(k))).string(),
+                            "--security-certs", certs},
                            tmp / ("publisher." + std::to_string(k) + ".log")));
   }
   auto connection = dds::Connection::Open(c.transport(), "learner");
@@ -338,8 +349,9 @@ int main(int argc, char** argv) {
   std::string config_path = "configs/quickstart.pbtxt", paper_path = "configs/paper/train_playground.pbtxt";
   std::string publishers_list = "1,2,4", result;
   double seconds = 6;
+  std::string security_certs;
   int64_t versions = 10, latency_actors = 2, publish_as = -1, domain = -1;
-  bool smoke = false;
+  bool smoke = false, security = false;
   FlagParser flags("cfsnav-bench-transport", "Ingest throughput beside ddsperf, and policy broadcast latency.");
   flags.AddString("config", &config_path, "batch shape and transport (default configs/quickstart.pbtxt)");
   flags.AddString("paper-config", &paper_path, "the paper network, for the latency part");
@@ -348,6 +360,8 @@ int main(int argc, char** argv) {
   flags.AddInt("versions", &versions, "policy versions per latency run, the first 2 not counted (default 10)");
   flags.AddInt("latency-actors", &latency_actors, "cfsnav-actor processes in the latency part (default 2)");
   flags.AddBool("smoke", &smoke, "1 publisher, 3 s, 4 versions (the CTest bench entry)");
+  flags.AddBool("security", &security, "also measure ingest with DDS Security on (a PKI by deploy/make-certs.sh)");
+  flags.AddString("security-certs", &security_certs, "internal: the publisher's PKI (empty: no security)");
   flags.AddInt("publish-as", &publish_as, "internal: run as publisher number N");
   flags.AddInt("domain", &domain, "internal: the publisher's domain");
   flags.AddString("result", &result, "internal: where the publisher writes its counts");
@@ -364,6 +378,7 @@ int main(int argc, char** argv) {
   KeepFreedMemory();  // as every cfsnav process does (common/util/memory.h)
   if (publish_as >= 0) {
     cfg->mutable_transport()->set_domain_id(static_cast<int>(domain));
+    Secure(security_certs, &*cfg);
     return Publish(*cfg, static_cast<uint32_t>(publish_as), seconds, result);
   }
   std::vector<int> counts;
@@ -386,9 +401,11 @@ int main(int argc, char** argv) {
   std::printf("%-11s %13s %9s %12s %7s | %12s | %12s %6s | %6s\n", "publishers", "transitions/s", "MB/s",
               "batches sent", "lost", "take-only", "ddsperf MB/s", "lost", "ratio");
   bool met = true;
+  std::vector<double> plain_mb_per_s;
   for (int n : counts) {
-    const IngestPoint p = MeasureIngest(*cfg, config_path, n, seconds, true, tmp);
-    const IngestPoint raw = MeasureIngest(*cfg, config_path, n, seconds, false, tmp);
+    const IngestPoint p = MeasureIngest(*cfg, config_path, n, seconds, true, "", tmp);
+    const IngestPoint raw = MeasureIngest(*cfg, config_path, n, seconds, false, "", tmp);
+    plain_mb_per_s.push_back(p.mb_per_s);
     const DdsperfPoint d = MeasureDdsperf(xml, n, bytes, seconds, tmp);
     const uint64_t lost = p.sent - std::min(p.sent, p.taken);
     const double ratio = d.mb_per_s > 0 ? p.mb_per_s / d.mb_per_s : 0;
@@ -400,6 +417,21 @@ int main(int argc, char** argv) {
     met = met && lost == 0 && ratio >= 0.8;
   }
   std::printf("target (ingest >= 0.80 x ddsperf MB/s, zero loss): %s\n\n", met ? "met" : "NOT met");
+  if (security) {
+    // The cost of DDS Security as deploy/make-certs.sh's governance sets it up: every sample
+    // encrypted (AES-GCM), submessages signed, discovery and liveliness encrypted.
+    const fs::path certs = tmp / "certs";
+    const std::string make = "deploy/make-certs.sh --out " + certs.string() + " --actors 16 > " + (tmp / "certs.log").string() + " 2>&1";
+    if (std::system(make.c_str()) != 0) return std::fprintf(stderr, "deploy/make-certs.sh failed: %s\n", (tmp / "certs.log").c_str()), 1;
+    std::printf("%-11s %13s %9s %7s | %12s | %6s\n", "publishers", "transitions/s", "MB/s", "lost", "no security", "ratio");
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+      const IngestPoint p = MeasureIngest(*cfg, config_path, counts[i], seconds, true, certs.string(), tmp);
+      std::printf("%-11d %13.0f %9.1f %7llu | %12.1f | %5.2fx  (DDS Security)\n", counts[i], p.steps_per_s, p.mb_per_s,
+                  static_cast<unsigned long long>(p.sent - std::min(p.sent, p.taken)), plain_mb_per_s[i],
+                  plain_mb_per_s[i] > 0 ? p.mb_per_s / plain_mb_per_s[i] : 0);
+    }
+    std::printf("\n");
+  }
   std::printf("%-34s %10s %6s %11s %11s %14s\n", "policy broadcast", "floats", "actor", "median ms", "max ms",
               "swarm steps/s");
   bool within = true;

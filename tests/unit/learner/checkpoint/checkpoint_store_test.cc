@@ -1,5 +1,7 @@
 #include "learner/checkpoint/checkpoint_store.h"
 
+#include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -89,6 +91,37 @@ TEST_F(CheckpointStoreTest, AFailedWriteLeavesEarlierCheckpointsIntact) {
   const auto loaded = store.LoadNewestValid();
   ASSERT_TRUE(loaded.ok());
   EXPECT_EQ(loaded->updates(), 1);
+}
+
+// The disk fills up while a checkpoint is written: RLIMIT_FSIZE makes write() fail part-way
+// (EFBIG) as ENOSPC would. The error names the file, nothing partial is left, the earlier
+// checkpoints load, and the next write, with room again, succeeds.
+TEST_F(CheckpointStoreTest, ADiskFillingUpMidWriteLeavesEarlierCheckpointsIntact) {
+  CheckpointStore store(dir_.string(), 3);
+  ASSERT_TRUE(store.Write(Payload(1)).ok());
+  checkpoint::Payload big = Payload(2);
+  big.set_config_text(std::string(1 << 20, 'x'));  // 1 MB: the write outgrows the limit below
+  rlimit before{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &before), 0);
+  const auto previous_handler = ::signal(SIGXFSZ, SIG_IGN);  // the write fails instead of killing us
+  rlimit limited = before;
+  limited.rlim_cur = 64 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
+  const Status s = store.Write(big);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &before), 0);
+  ::signal(SIGXFSZ, previous_handler);
+  EXPECT_EQ(s.code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(s.message().find("cannot write " + store.directory() + "/ckpt-000000000002.pb.tmp"), std::string::npos)
+      << s.message();
+  EXPECT_EQ(store.List().size(), 1u);
+  EXPECT_FALSE(fs::exists(fs::path(store.directory()) / "ckpt-000000000002.pb.tmp"));
+  auto loaded = store.LoadNewestValid();
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->updates(), 1);
+  ASSERT_TRUE(store.Write(big).ok());
+  loaded = store.LoadNewestValid();
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->updates(), 2);
 }
 
 }  // namespace
