@@ -29,7 +29,10 @@ add_library(cfsnav_dashboard STATIC http/dashboard_server.cc)
 target_include_directories(cfsnav_dashboard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cfsnav_dashboard PUBLIC cfsnav_metrics cfsnav_proto PRIVATE PkgConfig::HTTPLIB)
 
-add_library(cfsnav_learner STATIC learner.cc telemetry.cc)
-target_link_libraries(cfsnav_learner PUBLIC cfsnav_ingest cfsnav_checkpoint cfsnav_sac cfsnav_dashboard)
+add_library(cfsnav_telemetry STATIC telemetry.cc)
+target_link_libraries(cfsnav_telemetry PUBLIC cfsnav_ingest cfsnav_metrics)
+
+add_library(cfsnav_learner STATIC learner.cc)
+target_link_libraries(cfsnav_learner PUBLIC cfsnav_telemetry cfsnav_ingest cfsnav_checkpoint cfsnav_sac cfsnav_dashboard)
 add_executable(cfsnav-learner cfsnav_learner_main.cc)
 target_link_libraries(cfsnav-learner PRIVATE cfsnav_learner cfsnav_config)

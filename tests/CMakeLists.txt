@@ -122,6 +122,10 @@ target_compile_definitions(dashboard_integration_test PRIVATE CFSNAV_BIN_DIR="${
                            CFSNAV_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/tests/output")
 add_dependencies(dashboard_integration_test cfsnav-launch cfsnav-learner cfsnav-actor)
 
+cfsnav_add_test(NAME telemetry_test LABEL unit CONCURRENCY
+  SOURCES unit/learner/telemetry_test.cc
+  LIBS cfsnav_telemetry)
+
 cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
   SOURCES unit/common/metrics/registry_test.cc
   LIBS cfsnav_metrics)

@@ -1,0 +1,91 @@
+#include "learner/telemetry.h"
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace cfsnav::learner {
+namespace {
+
+using namespace std::chrono_literals;
+
+dds::ActorStatusMsg Status(uint32_t id, uint64_t version) {
+  dds::ActorStatusMsg s;
+  s.actor_id = id;
+  s.host = "host-" + std::to_string(id);
+  s.policy_version = version;
+  return s;
+}
+
+ReportValues Values(int64_t update) {
+  ReportValues v;
+  v.update = update;
+  v.env_steps = static_cast<uint64_t>(update) * 8;
+  return v;
+}
+
+std::string Line(int64_t update) { return "{\"update\":" + std::to_string(update) + "}"; }
+
+TEST(TelemetryTest, ActorsAreLiveUntilTheyGoSilentForTheTimeout) {
+  Telemetry t(200ms, 1000);
+  t.OnActorStatus(Status(0, 3));
+  t.OnActorStatus(Status(1, 4));
+  EXPECT_EQ(t.LiveActors(), 2);
+  EXPECT_EQ(t.Actors().at(1).policy_version, 4u);
+  std::this_thread::sleep_for(300ms);
+  t.OnActorStatus(Status(1, 5));
+  EXPECT_EQ(t.LiveActors(), 1);
+  EXPECT_EQ(t.Actors().size(), 2u);  // the lost one is still listed
+  const std::string status = t.StatusJson();
+  EXPECT_NE(status.find("\"state\":\"lost\""), std::string::npos) << status;
+  EXPECT_NE(status.find("\"state\":\"live\""), std::string::npos) << status;
+}
+
+TEST(TelemetryTest, HistoryKeepsTheLast2000LinesAndFiltersBySince) {
+  Telemetry t(1s, 1000);
+  for (int64_t u = 1; u <= 2500; ++u) t.OnReport(Line(u), Values(u));
+  const std::string all = t.HistoryJson(0);
+  EXPECT_EQ(all.find(Line(500)), std::string::npos);  // dropped
+  EXPECT_NE(all.find(Line(501)), std::string::npos);
+  EXPECT_EQ(t.HistoryJson(2498), "[" + Line(2499) + "," + Line(2500) + "]");
+}
+
+// The trainer thread reports while HTTP threads read: every reader sees whole lines, counts only
+// grow, and nothing races (the TSan tree runs this: label concurrency).
+TEST(TelemetryTest, ReportsAndReadsFromSeveralThreadsAtOnce) {
+  Telemetry t(1s, 1000);
+  constexpr int64_t kReports = 3000;
+  std::atomic<bool> done{false};
+  std::thread trainer([&] {
+    for (int64_t u = 1; u <= kReports; ++u) {
+      t.OnActorStatus(Status(static_cast<uint32_t>(u % 4), static_cast<uint64_t>(u)));
+      t.OnUpdate(0.001);
+      t.OnReport(Line(u), Values(u));
+    }
+    done = true;
+  });
+  std::vector<std::thread> readers;
+  std::atomic<int> bad{0};
+  for (int r = 0; r < 3; ++r) {
+    readers.emplace_back([&] {
+      while (!done) {
+        const std::string h = t.HistoryJson(kReports - 10);
+        if (h.front() != '[' || h.back() != ']') ++bad;
+        if (t.StatusJson().find("\"actors\"") == std::string::npos) ++bad;
+        t.RefreshActorGauges();
+        if (t.registry().Text().find("cfsnav_update_seconds") == std::string::npos) ++bad;
+        (void)t.Actors();
+      }
+    });
+  }
+  trainer.join();
+  for (std::thread& r : readers) r.join();
+  EXPECT_EQ(bad, 0);
+  EXPECT_EQ(t.LiveActors(), 4);
+  EXPECT_NE(t.HistoryJson(kReports - 1).find(Line(kReports)), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cfsnav::learner
