@@ -1,9 +1,9 @@
 # The two helpers every test and benchmark goes through.
 #
 # cfsnav_add_test(NAME <name> SOURCES <files...> [LIBS <targets...>] LABEL unit|integration|docker
-#                 [CONCURRENCY])
+#                 [CONCURRENCY] [ENVIRONMENT_MODIFICATION <CTest's VAR=op:value...>])
 #   A GoogleTest executable whose cases are discovered into CTest, each labelled LABEL
-#   (and `concurrency` too when CONCURRENCY is given, for the sanitizer runs). The target
+#   (LABEL-concurrency when CONCURRENCY is given: the TSan run selects -L concurrency). The target
 #   tests-<label> builds every test executable of a label (cfsnav_add_test_groups).
 #
 # cfsnav_add_bench(NAME <name> SOURCES <files...> [LIBS <targets...>] [ARGS <smoke args...>])
@@ -12,23 +12,30 @@
 #   `ctest -C bench -L bench` runs it.
 
 function(cfsnav_add_test)
-  cmake_parse_arguments(T "CONCURRENCY" "NAME;LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "CONCURRENCY" "NAME;LABEL" "SOURCES;LIBS;ENVIRONMENT_MODIFICATION" ${ARGN})
   if(NOT T_LABEL MATCHES "^(unit|integration|docker)$")
     message(FATAL_ERROR "cfsnav_add_test(${T_NAME}): LABEL must be unit, integration or docker")
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
-  set(labels ${T_LABEL})
+  # One label per test: gtest_discover_tests writes properties out flat, so a list of labels
+  # would read as "LABELS unit" plus a property named after the second. A CONCURRENCY test is
+  # labelled unit-concurrency, which both `ctest -L unit` and `ctest -L concurrency` select
+  # (-L is a regular expression).
+  set(label ${T_LABEL})
   if(T_CONCURRENCY)
-    list(APPEND labels concurrency)
+    set(label ${T_LABEL}-concurrency)
+    set_property(GLOBAL APPEND PROPERTY CFSNAV_TESTS_concurrency ${T_NAME})
   endif()
-  foreach(label ${labels})
-    set_property(GLOBAL APPEND PROPERTY CFSNAV_TESTS_${label} ${T_NAME})
-  endforeach()
+  set_property(GLOBAL APPEND PROPERTY CFSNAV_TESTS_${T_LABEL} ${T_NAME})
+  set(properties LABELS ${label})
+  if(T_ENVIRONMENT_MODIFICATION)
+    list(APPEND properties ENVIRONMENT_MODIFICATION "${T_ENVIRONMENT_MODIFICATION}")
+  endif()
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES LABELS "${labels}"
+    PROPERTIES ${properties}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

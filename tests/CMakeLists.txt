@@ -54,9 +54,13 @@ cfsnav_add_test(NAME sim_test LABEL unit
           unit/actor/sim/camera_model_test.cc
   LIBS cfsnav_sim)
 
+# Under ASan, Mesa's llvmpipe leaves a few blocks allocated from its JIT-compiled shaders at
+# exit: frames of no module, which no LSan suppression can name. Leak checks are off for this
+# test only (appended to what the environment sets); every other ASan check stays on.
 cfsnav_add_test(NAME render_test LABEL unit
   SOURCES unit/actor/render/depth_renderer_test.cc
-  LIBS cfsnav_render)
+  LIBS cfsnav_render
+  ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
 
 cfsnav_add_bench(NAME cfsnav-bench-env SOURCES bench/env_bench.cc
   LIBS cfsnav_render benchmark::benchmark ARGS --smoke)

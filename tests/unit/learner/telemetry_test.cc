@@ -49,7 +49,9 @@ TEST(TelemetryTest, HistoryKeepsTheLast2000LinesAndFiltersBySince) {
   const std::string all = t.HistoryJson(0);
   EXPECT_EQ(all.find(Line(500)), std::string::npos);  // dropped
   EXPECT_NE(all.find(Line(501)), std::string::npos);
-  EXPECT_EQ(t.HistoryJson(2498), "[" + Line(2499) + "," + Line(2500) + "]");
+  std::string expected = "[";  // appended, not "[" + string&&: GCC 12 -Wrestrict false positive
+  expected.append(Line(2499)).append(",").append(Line(2500)).append("]");
+  EXPECT_EQ(t.HistoryJson(2498), expected);
 }
 
 // The trainer thread reports while HTTP threads read: every reader sees whole lines, counts only
