@@ -1,7 +1,8 @@
 #include "common/config/config_loader.h"
 
+#include <cctype>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 
 #include <google/protobuf/io/tokenizer.h>
@@ -10,32 +11,61 @@
 namespace cfsnav {
 namespace {
 
+// The text between `open` (searched from `from`) and the next double quote, or nothing.
+std::optional<std::string> Quoted(const std::string& message, const std::string& open, std::size_t from = 0) {
+  const std::size_t at = message.find(open, from);
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t begin = at + open.size(), close = message.find('"', begin);
+  if (close == std::string::npos) return std::nullopt;
+  return message.substr(begin, close - begin);
+}
+
+bool IsWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// "name" when `before` ends in "name :" (spaces allowed around the colon), else nothing.
+std::optional<std::string> FieldBeforeColon(std::string_view before) {
+  std::size_t end = before.size();
+  while (end > 0 && std::isspace(static_cast<unsigned char>(before[end - 1]))) --end;
+  if (end == 0 || before[end - 1] != ':') return std::nullopt;
+  --end;
+  while (end > 0 && std::isspace(static_cast<unsigned char>(before[end - 1]))) --end;
+  std::size_t start = end;
+  while (start > 0 && IsWordChar(before[start - 1])) --start;
+  if (start == end) return std::nullopt;
+  return std::string(before.substr(start, end - start));
+}
+
+// Moves *column back to where `token` starts on the line, when it is found before it.
+void BackToToken(std::string_view line_text, const std::string& token, int* column) {
+  const auto start = line_text.substr(0, static_cast<std::size_t>(*column) + 1).rfind(token);
+  if (start != std::string_view::npos) *column = static_cast<int>(start);
+}
+
 // Protobuf's messages name fields by their full proto name and sometimes omit which field a
 // bad value belongs to; rewrite them into the house form.
 // Protobuf reports an unknown field or enum value after the token; *column is moved back to
-// where the token starts.
+// where the token starts. Plain string scanning, no std::regex: the fuzzer found regex
+// matching to cost milliseconds per error, growing with the line's length.
 std::string Rephrase(const std::string& message, std::string_view line_text, int* column) {
-  static const std::regex kUnknownField(R"(Message type \"(?:[\w]+\.)*(\w+)\" has no field named \"(\w+)\"\.?)");
-  std::smatch m;
-  if (std::regex_search(message, m, kUnknownField)) {
-    const std::string name = m[2].str();
-    const auto start = line_text.substr(0, static_cast<std::size_t>(*column) + 1).rfind(name);
-    if (start != std::string_view::npos) *column = static_cast<int>(start);
-    return "unknown field \"" + name + "\" in " + m[1].str();
+  if (message.rfind("Message type \"", 0) == 0) {
+    const auto type = Quoted(message, "Message type \"");
+    const auto name = Quoted(message, "\" has no field named \"");
+    if (type && name) {
+      BackToToken(line_text, *name, column);
+      return "unknown field \"" + *name + "\" in " + type->substr(type->rfind('.') + 1);
+    }
   }
   std::string text = message;
   if (!text.empty() && text.back() == '.') text.pop_back();
   if (!text.empty()) text[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(text[0])));
-  static const std::regex kUnknownEnum(R"(value of \"(\w+)\" for field)");
-  if (std::regex_search(message, m, kUnknownEnum)) {  // already names the field
-    const auto start = line_text.substr(0, static_cast<std::size_t>(*column) + 1).rfind(m[1].str());
-    if (start != std::string_view::npos) *column = static_cast<int>(start);
+  if (const auto value = Quoted(message, "value of \""); value && message.find("\" for field", 0) != std::string::npos) {
+    BackToToken(line_text, *value, column);  // the message already names the field
     return text;
   }
   // Value errors ("Expected integer, got: abc") point at the value: name the field before it.
-  static const std::regex kFieldBeforeColon(R"((\w+)\s*:\s*$)");
-  const std::string before(line_text.substr(0, std::min<std::size_t>(*column, line_text.size())));
-  if (std::regex_search(before, m, kFieldBeforeColon)) return m[1].str() + ": " + text;
+  if (const auto field = FieldBeforeColon(line_text.substr(0, std::min<std::size_t>(*column, line_text.size())))) {
+    return *field + ": " + text;
+  }
   return text;
 }
 
