@@ -11,9 +11,9 @@
 namespace cfsnav {
 namespace {
 
-// The text between `open` (searched from `from`) and the next double quote, or nothing.
-std::optional<std::string> Quoted(const std::string& message, const std::string& open, std::size_t from = 0) {
-  const std::size_t at = message.find(open, from);
+// The text between the first `open` and the next double quote, or nothing.
+std::optional<std::string> Quoted(const std::string& message, const std::string& open) {
+  const std::size_t at = message.find(open);
   if (at == std::string::npos) return std::nullopt;
   const std::size_t begin = at + open.size(), close = message.find('"', begin);
   if (close == std::string::npos) return std::nullopt;
@@ -58,7 +58,7 @@ std::string Rephrase(const std::string& message, std::string_view line_text, int
   std::string text = message;
   if (!text.empty() && text.back() == '.') text.pop_back();
   if (!text.empty()) text[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(text[0])));
-  if (const auto value = Quoted(message, "value of \""); value && message.find("\" for field", 0) != std::string::npos) {
+  if (const auto value = Quoted(message, "value of \""); value && message.find("\" for field") != std::string::npos) {
     BackToToken(line_text, *value, column);  // the message already names the field
     return text;
   }

@@ -13,25 +13,18 @@
 #include <span>
 #include <string>
 
-#include "common/config/config_loader.h"
-#include "common/config/config_validate.h"
 #include "common/util/crc32.h"
 #include "learner/checkpoint/checkpoint_store.h"
 #include "learner/sac/sac_agent.h"
+#include "tests/fuzz/small_config.h"
 
 namespace {
 
 using cfsnav::sac::SacAgent;
 
-constexpr const char* kConfig =
-    "camera { width: 16 height: 16 frame_stack: 2 }\n"
-    "network { num_filters: 2 latent_dim: 4 hidden_dim: 8 cfs { mlp_hidden: 2 } }\n";
-
 std::unique_ptr<SacAgent> MakeAgent() {
-  auto config = cfsnav::ParseConfigText(kConfig, "<checkpoint_fuzz>");
-  if (!config.ok() || !cfsnav::Validate(*config).ok()) std::abort();
-  return std::make_unique<SacAgent>(cfsnav::policy::PolicySpecFromConfig(*config),
-                                    cfsnav::sac::SacOptionsFromConfig(*config), 1);
+  const cfsnav::config::Config config = cfsnav::fuzz::SmallConfig();
+  return std::make_unique<SacAgent>(cfsnav::policy::PolicySpecFromConfig(config), cfsnav::sac::SacOptionsFromConfig(config), 1);
 }
 
 std::string Framed(const std::string& payload) {

@@ -14,25 +14,18 @@
 #include <memory>
 #include <vector>
 
-#include "common/config/config_loader.h"
-#include "common/config/config_validate.h"
 #include "common/dds/topic_codecs.h"
 #include "common/dds/wire.h"
 #include "common/nn/parameter.h"
 #include "common/policy/policy.h"
 #include "common/util/crc32.h"
+#include "tests/fuzz/small_config.h"
 
 namespace {
 
-constexpr const char* kConfig =
-    "camera { width: 16 height: 16 frame_stack: 2 }\n"
-    "network { num_filters: 2 latent_dim: 4 hidden_dim: 8 cfs { mlp_hidden: 2 } }\n";
-
 struct Fixture {
   Fixture() {
-    auto config = cfsnav::ParseConfigText(kConfig, "<policy_fuzz>");
-    if (!config.ok() || !cfsnav::Validate(*config).ok()) std::abort();
-    policy = std::make_unique<cfsnav::policy::Policy>(cfsnav::policy::PolicySpecFromConfig(*config));
+    policy = std::make_unique<cfsnav::policy::Policy>(cfsnav::policy::PolicySpecFromConfig(cfsnav::fuzz::SmallConfig()));
     cfsnav::nn::ParameterList params = policy->Parameters();
     fingerprint = cfsnav::nn::Fingerprint(params);
     cfsnav::nn::FlattenValues(params, &good);

@@ -69,15 +69,21 @@ class CfsnavLearnerTest : public ::testing::Test {
   std::vector<std::string> overrides_;  // --set flags of every process started
 };
 
+// A child process's connection: the test's config with `overrides`, as `identity`.
+Expected<std::unique_ptr<dds::Connection>> ConnectAs(const fs::path& config_path, const std::vector<std::string>& overrides,
+                                                     const std::string& identity) {
+  CFSNAV_ASSIGN_OR_RETURN(config::Config cfg, LoadConfigFile(config_path.string()));
+  CFSNAV_RETURN_IF_ERROR(ApplyOverrides(overrides, &cfg));
+  return dds::Connection::Open(cfg.transport(), identity);
+}
+
 // The rogue publisher, in a child process: rounds of each kind of bad batch, every 50 ms, from
 // when the learner's reader is there until SIGTERM. (Counts are not exact: a volatile reader
 // misses what a writer sends before both sides have discovered each other.) Returns the
 // child's exit code.
 int PublishRogueBatches(const fs::path& config_path) {
-  auto cfg = LoadConfigFile(config_path.string());
-  if (!cfg.ok()) return 10;
-  auto connection = dds::Connection::Open(cfg->transport(), "rogue");
-  if (!connection.ok()) return 11;
+  auto connection = ConnectAs(config_path, {}, "rogue");
+  if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
   auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
   if (!out.ok()) return 12;
   if (!WaitFor([&] { auto m = (*out)->Matched(); return m.ok() && *m > 0; }, 60s)) return 13;
@@ -239,12 +245,10 @@ TEST_F(CfsnavLearnerTest, AStalledThenDeadActorHoldsBackNeitherTheLearnerNorTheO
 }
 
 // A participant that is not the run's: it publishes well-formed batches as actor 77 and reads
-// policies for `seconds`, then writes "matched <max readers matched> policies <taken>" to
+// policies for 12 s, then writes "matched <max readers matched> policies <taken>" to
 // `result`. Returns the child's exit code.
 int Intrude(const fs::path& config_path, const std::vector<std::string>& overrides, const fs::path& result) {
-  auto cfg = LoadConfigFile(config_path.string());
-  if (!cfg.ok() || !ApplyOverrides(overrides, &*cfg).ok()) return 10;
-  auto connection = dds::Connection::Open(cfg->transport(), "actor-0");
+  auto connection = ConnectAs(config_path, overrides, "actor-0");
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
   auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
   auto in = dds::Subscriber<dds::PolicyMsg>::Create(connection->get());
@@ -271,9 +275,7 @@ int Intrude(const fs::path& config_path, const std::vector<std::string>& overrid
 
 // An authorised actor's identity trying to publish policies: writes the error to `result`.
 int PublishPolicyAsActor(const fs::path& config_path, const std::vector<std::string>& overrides, const fs::path& result) {
-  auto cfg = LoadConfigFile(config_path.string());
-  if (!cfg.ok() || !ApplyOverrides(overrides, &*cfg).ok()) return 10;
-  auto connection = dds::Connection::Open(cfg->transport(), "actor-0");
+  auto connection = ConnectAs(config_path, overrides, "actor-0");
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
   auto writer = dds::Publisher<dds::PolicyMsg>::Create(connection->get());
   std::ofstream(result) << (writer.ok() ? std::string("created") : writer.status().message());
