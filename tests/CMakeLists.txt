@@ -95,7 +95,7 @@ cfsnav_add_test(NAME launch_integration_test LABEL integration
   SOURCES integration/deploy/cfsnav_launch_test.cc
   LIBS cfsnav_util)
 target_compile_definitions(launch_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-add_dependencies(launch_integration_test cfsnav-launch)
+add_dependencies(launch_integration_test cfsnav-launch cfsnav-eval)
 
 cfsnav_add_test(NAME learner_integration_test LABEL integration
   SOURCES integration/learner/cfsnav_learner_test.cc

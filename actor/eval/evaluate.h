@@ -1,5 +1,6 @@
 // Evaluation of a policy on one scenario: M episodes with fixed seeds and the deterministic
-// policy (the mean action), spread over worker processes.
+// policy (the mean action; or, `stochastic`, actions sampled as in training), spread over
+// worker processes.
 //
 //   EvaluateScenario(request):
 //     config = request.config with the scenario applied (sim/scenario.h)
@@ -37,6 +38,7 @@ struct EvalRequest {
   uint64_t seed = 1;
   int jobs = 1;
   int record_episodes = 0;    // episodes whose trajectories are kept (the first ones)
+  bool stochastic = false;    // sample actions (seeded per episode) instead of the mean action
 };
 
 // One recorded episode: the scene and each UAV's path.

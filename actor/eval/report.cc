@@ -70,7 +70,8 @@ Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults
   for (std::size_t k = 0; k < policies.size(); ++k) {
     const PolicyResults& p = policies[k];
     out << (k ? "," : "") << "{\"label\":" << JsonString(p.label) << ",\"checkpoint\":" << JsonString(p.checkpoint)
-        << ",\"updates\":" << p.updates << ",\"scenarios\":[";
+        << ",\"updates\":" << p.updates << ",\"actions\":\"" << (p.stochastic ? "sampled" : "mean")
+        << "\",\"scenarios\":[";
     bool first = true;
     for (const auto& [name, r] : p.by_scenario) {
       const sim::MetricsSummary& m = r.summary;
@@ -89,12 +90,12 @@ Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults
 Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>& policies) {
   std::ofstream out(path);
   if (!out) return InvalidArgument(path + ": cannot write");
-  out << "policy,checkpoint,updates,scenario,uav_episodes,success_rate,collision_rate,spl,extra_distance_mean,"
+  out << "policy,checkpoint,updates,actions,scenario,uav_episodes,success_rate,collision_rate,spl,extra_distance_mean,"
          "extra_distance_std,speed_mean,speed_std,seconds\n";
   for (const PolicyResults& p : policies) {
     for (const auto& [name, r] : p.by_scenario) {
       const sim::MetricsSummary& m = r.summary;
-      out << p.label << "," << p.checkpoint << "," << p.updates << "," << name << "," << m.uavs << "," << m.success_rate
+      out << p.label << "," << p.checkpoint << "," << p.updates << "," << (p.stochastic ? "sampled" : "mean") << "," << name << "," << m.uavs << "," << m.success_rate
           << "," << m.collision_rate << "," << m.spl << "," << m.extra_distance_mean << "," << m.extra_distance_std << ","
           << m.speed_mean << "," << m.speed_std << "," << r.seconds << "\n";
     }

@@ -18,6 +18,7 @@ namespace cfsnav::eval {
 struct PolicyResults {
   std::string label, checkpoint;
   int64_t updates = 0;
+  bool stochastic = false;  // actions sampled, not the mean action ("actions": sampled | mean)
   std::map<std::string, ScenarioResult> by_scenario;
 };
 

@@ -2,7 +2,8 @@
 // processes and real DDS on loopback (a domain of the test's own). kill -9 an actor: the
 // launcher restarts it and training continues; kill -9 the learner: it comes back and resumes
 // from its checkpoint (updates continue, not from zero); the run ends by itself at
-// --max-updates with exit code 0, and the update-to-data ratio held.
+// --max-updates with exit code 0, and the update-to-data ratio held. Then what a user does next
+// with the run directory: cfsnav-eval on its newest checkpoint, and on every checkpoint it kept.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -17,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerAndStopsAtMaxUpdates) {
+TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvaluated) {
   const fs::path dir = fs::temp_directory_path() / ("cfsnav_launch_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -83,6 +84,34 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerAndStopsAtMaxUpdates) {
   EXPECT_GT(steps_at_resume, 0);
   const double since = 1200 - resumed;
   EXPECT_NEAR(8 * inserted - 32 * since, 1600, 1024) << "updates since resume " << since << ", inserted " << inserted;
+
+  const auto eval = [&](std::vector<std::string> args, const fs::path& log) {
+    for (const char* a : {"--scenario", "playground/cube:1", "--episodes", "2", "--jobs", "2"}) args.push_back(a);
+    const pid_t pid = Spawn("cfsnav-eval", args, log);
+    return pid < 0 ? -3 : WaitExit(pid, 180s);
+  };
+  // The run directory: its newest checkpoint.
+  ASSERT_EQ(eval({"--checkpoint", run, "--out", dir / "newest"}, dir / "newest.log"), 0) << ReadFile(dir / "newest.log");
+  EXPECT_NE(ReadFile(dir / "newest" / "results.json").find("\"updates\":1200,\"actions\":\"mean\""), std::string::npos)
+      << ReadFile(dir / "newest" / "results.json");
+  // Every checkpoint kept (the newest 3), oldest first, sampled actions, and the curves.
+  ASSERT_EQ(eval({"--checkpoint", run, "--every-checkpoint", "--stochastic", "--label", "run", "--out", dir / "every"},
+                 dir / "every.log"), 0) << ReadFile(dir / "every.log");
+  std::ifstream csv(dir / "every" / "results.csv");
+  std::string line;
+  std::vector<std::string> rows;
+  std::getline(csv, line);  // header
+  while (std::getline(csv, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 3u) << ReadFile(dir / "every" / "results.csv");
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string updates = std::to_string(1000 + 100 * i);
+    EXPECT_NE(rows[i].find("," + updates + ",sampled,playground/cube:1,8,"), std::string::npos) << rows[i];
+  }
+  EXPECT_GT(fs::file_size(dir / "every" / "checkpoints.png"), 1000u);
+  // --every-checkpoint on a file is one clear error line, exit code 2.
+  EXPECT_EQ(eval({"--checkpoint", run / "checkpoints" / "ckpt-000000001200.pb", "--every-checkpoint"}, dir / "bad.log"), 2);
+  EXPECT_NE(ReadFile(dir / "bad.log").find("--every-checkpoint takes run directories"), std::string::npos)
+      << ReadFile(dir / "bad.log");
   fs::remove_all(dir);
 }
 

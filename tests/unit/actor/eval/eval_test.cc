@@ -44,28 +44,49 @@ EvalRequest Request(const config::Config& c, int jobs) {
   return r;
 }
 
-// Same request, same numbers, whatever the number of worker processes.
+EvalRequest Request(const config::Config& c, int jobs, bool stochastic) {
+  EvalRequest r = Request(c, jobs);
+  r.stochastic = stochastic;
+  return r;
+}
+
+// Same request, same numbers, whatever the number of worker processes; sampled actions too,
+// which are seeded per episode.
 TEST(EvaluateTest, ResultsDoNotDependOnTheNumberOfWorkers) {
   const config::Config c = Small();
-  auto one = EvaluateScenario(Request(c, 1));
-  int calls = 0, last = 0;
-  auto two = EvaluateScenario(Request(c, 2), [&](int done, int total) {
-    ++calls;
-    last = done;
-    EXPECT_EQ(total, 4);
-  });
-  ASSERT_TRUE(one.ok()) << one.status().message();
-  ASSERT_TRUE(two.ok()) << two.status().message();
-  EXPECT_EQ(calls, 4);
-  EXPECT_EQ(last, 4);
-  ASSERT_EQ(one->uavs.size(), 12u);  // 4 episodes x 3 UAVs
-  ASSERT_EQ(two->uavs.size(), 12u);
-  for (std::size_t i = 0; i < one->uavs.size(); ++i) {
-    EXPECT_EQ(one->uavs[i].path_length, two->uavs[i].path_length) << i;
-    EXPECT_EQ(one->uavs[i].collided, two->uavs[i].collided) << i;
+  for (const bool stochastic : {false, true}) {
+    SCOPED_TRACE(stochastic ? "stochastic" : "deterministic");
+    auto one = EvaluateScenario(Request(c, 1, stochastic));
+    int calls = 0, last = 0;
+    auto two = EvaluateScenario(Request(c, 2, stochastic), [&](int done, int total) {
+      ++calls;
+      last = done;
+      EXPECT_EQ(total, 4);
+    });
+    ASSERT_TRUE(one.ok()) << one.status().message();
+    ASSERT_TRUE(two.ok()) << two.status().message();
+    EXPECT_EQ(calls, 4);
+    EXPECT_EQ(last, 4);
+    ASSERT_EQ(one->uavs.size(), 12u);  // 4 episodes x 3 UAVs
+    ASSERT_EQ(two->uavs.size(), 12u);
+    for (std::size_t i = 0; i < one->uavs.size(); ++i) {
+      EXPECT_EQ(one->uavs[i].path_length, two->uavs[i].path_length) << i;
+      EXPECT_EQ(one->uavs[i].collided, two->uavs[i].collided) << i;
+    }
+    EXPECT_EQ(one->summary.spl, two->summary.spl);
+    EXPECT_GT(one->uavs[0].straight_line, 0);
   }
-  EXPECT_EQ(one->summary.spl, two->summary.spl);
-  EXPECT_GT(one->uavs[0].straight_line, 0);
+}
+
+TEST(EvaluateTest, AStochasticEvaluationSamplesActions) {
+  const config::Config c = Small();
+  auto mean = EvaluateScenario(Request(c, 1, false));
+  auto sampled = EvaluateScenario(Request(c, 1, true));
+  ASSERT_TRUE(mean.ok()) << mean.status().message();
+  ASSERT_TRUE(sampled.ok()) << sampled.status().message();
+  int differ = 0;
+  for (std::size_t i = 0; i < mean->uavs.size(); ++i) differ += mean->uavs[i].path_length != sampled->uavs[i].path_length;
+  EXPECT_GT(differ, 6) << "of 12 UAV-episodes, sampled actions took as many paths as the mean action";
 }
 
 TEST(EvaluateTest, RecordsTrajectoriesOfTheFirstEpisodes) {
@@ -183,7 +204,7 @@ TEST(ReportTest, PaperCellsTablesAndFiles) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_EQ(first.rfind("SAC+RAE,,0,forest,0,0,", 0), 0u) << first;
+  EXPECT_EQ(first.rfind("SAC+RAE,,0,mean,forest,0,0,", 0), 0u) << first;
   fs::remove(json);
   fs::remove(csv);
 }
