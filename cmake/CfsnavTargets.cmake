@@ -4,7 +4,8 @@
 #                 [CONCURRENCY] [ENVIRONMENT_MODIFICATION <CTest's VAR=op:value...>])
 #   A GoogleTest executable whose cases are discovered into CTest, each labelled LABEL
 #   (LABEL-concurrency when CONCURRENCY is given: the TSan run selects -L concurrency). The target
-#   tests-<label> builds every test executable of a label (cfsnav_add_test_groups).
+#   tests-<label> builds every test executable of a label (cfsnav_add_test_groups). Under
+#   CFSNAV_SANITIZE=thread it carries TSan's suppressions (tests/support/tsan_suppressions.cc).
 #
 # cfsnav_add_bench(NAME <name> SOURCES <files...> [LIBS <targets...>] [ARGS <smoke args...>])
 #   A Google Benchmark (or end-to-end throughput) executable in build/bin, registered with CTest
@@ -19,6 +20,9 @@ function(cfsnav_add_test)
   add_executable(${T_NAME} ${T_SOURCES})
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  if(CFSNAV_SANITIZE STREQUAL "thread")
+    target_sources(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/tsan_suppressions.cc)
+  endif()
   # One label per test: gtest_discover_tests writes properties out flat, so a list of labels
   # would read as "LABELS unit" plus a property named after the second. A CONCURRENCY test is
   # labelled unit-concurrency, which both `ctest -L unit` and `ctest -L concurrency` select
