@@ -6,7 +6,8 @@ add_library(cfsnav_util STATIC
   util/flags.cc
   util/memory.cc
   util/stop_signal.cc
-  util/run_dir_lock.cc)
+  util/run_dir_lock.cc
+  util/json.cc)
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 

@@ -3,21 +3,12 @@
 #include <sstream>
 
 #include "common/dds/wire.h"
+#include "common/util/json.h"
 
 namespace cfsnav::learner {
 namespace {
 
 double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;  // a host name has no control characters
-    out += c;
-  }
-  return out + "\"";
-}
 
 metrics::Labels Actor(uint32_t id) { return {{"actor", std::to_string(id)}}; }
 
@@ -131,7 +122,7 @@ std::string Telemetry::StatusJson() const {
   for (const auto& [id, seen] : actors_) {
     const dds::ActorStatusMsg& s = seen.status;
     const double ago = Seconds(now - seen.at);
-    out << (first ? "" : ",") << "{\"id\":" << id << ",\"host\":" << JsonString(s.host) << ",\"state\":\""
+    out << (first ? "" : ",") << "{\"id\":" << id << ",\"host\":" << JsonQuote(s.host) << ",\"state\":\""
         << (Live(seen, now) ? "live" : "lost") << "\",\"last_seen_s\":" << ago
         << ",\"env_steps\":" << s.env_steps << ",\"episodes\":" << s.episodes
         << ",\"steps_per_second\":" << s.steps_per_second << ",\"policy_version\":" << s.policy_version

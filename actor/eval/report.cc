@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/util/json.h"
+
 namespace cfsnav::eval {
 namespace {
 
@@ -16,15 +18,6 @@ std::string Format(const char* format, double a, double b = 0) {
 // Extra distance and speed are over successful UAVs: none, nothing to show.
 std::string MeanStd(const sim::MetricsSummary& m, double mean, double std) {
   return m.success_rate > 0 ? Format("%.2f ± %.2f", mean, std) : "-";
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
 }
 
 }  // namespace
@@ -69,13 +62,13 @@ Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults
   out << "{\"policies\":[";
   for (std::size_t k = 0; k < policies.size(); ++k) {
     const PolicyResults& p = policies[k];
-    out << (k ? "," : "") << "{\"label\":" << JsonString(p.label) << ",\"checkpoint\":" << JsonString(p.checkpoint)
+    out << (k ? "," : "") << "{\"label\":" << JsonQuote(p.label) << ",\"checkpoint\":" << JsonQuote(p.checkpoint)
         << ",\"updates\":" << p.updates << ",\"actions\":\"" << (p.stochastic ? "sampled" : "mean")
         << "\",\"scenarios\":[";
     bool first = true;
     for (const auto& [name, r] : p.by_scenario) {
       const sim::MetricsSummary& m = r.summary;
-      out << (first ? "" : ",") << "{\"scenario\":" << JsonString(name) << ",\"uav_episodes\":" << m.uavs
+      out << (first ? "" : ",") << "{\"scenario\":" << JsonQuote(name) << ",\"uav_episodes\":" << m.uavs
           << ",\"success_rate\":" << m.success_rate << ",\"collision_rate\":" << m.collision_rate << ",\"spl\":" << m.spl
           << ",\"extra_distance_mean\":" << m.extra_distance_mean << ",\"extra_distance_std\":" << m.extra_distance_std
           << ",\"speed_mean\":" << m.speed_mean << ",\"speed_std\":" << m.speed_std << ",\"seconds\":" << r.seconds << "}";

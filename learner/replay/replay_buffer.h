@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "common/util/status.h"
-#include "learner/sac/sac_agent.h"
+#include "learner/sac/batch.h"
 
 namespace cfsnav::replay {
 

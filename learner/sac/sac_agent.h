@@ -31,6 +31,7 @@
 #include "common/policy/policy_spec.h"
 #include "checkpoint.pb.h"
 #include "config.pb.h"
+#include "learner/sac/batch.h"
 #include "learner/sac/critic.h"
 #include "learner/sac/decoder.h"
 
@@ -53,12 +54,6 @@ struct SacOptions {
 };
 
 SacOptions SacOptionsFromConfig(const config::Config& config);
-
-// One sampled batch; frames NCHW in [0, 1] (k stacked frames), actions in [-1, 1].
-struct Batch {
-  nn::Mat frames, vec, action, reward, not_done, next_frames, next_vec;
-  int size() const { return static_cast<int>(frames.rows()); }
-};
 
 struct UpdateMetrics {
   int64_t update = 0;

@@ -5,7 +5,8 @@
 #include <cstdint>
 #include <random>
 
-#include "learner/sac/sac_agent.h"
+#include "common/policy/policy_spec.h"
+#include "learner/sac/batch.h"
 
 namespace cfsnav::testing {
 
