@@ -13,6 +13,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -59,9 +60,18 @@ Child MakeChild(std::string name, std::vector<std::string> args) {
 bool Start(Child* c) {
   int fds[2];
   if (::pipe(fds) != 0) return false;
+  const pid_t launcher = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) return false;
   if (pid == 0) {
+    // A launcher that dies without stopping its children (kill -9, a crash) takes them along:
+    // SIGTERM, which they handle as a clean stop (the learner writes its final checkpoint).
+    // Without it they ran on for ever as orphans, simulating and training for no one. Their
+    // writes to the dead launcher's pipe then fail quietly: SIGPIPE stays ignored, as the
+    // launcher set it and exec keeps it. The launcher is single-threaded, so "the thread that
+    // forked exits" is "the launcher exits".
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != launcher) ::_exit(127);  // it died before prctl took effect
     ::dup2(fds[1], STDOUT_FILENO);
     ::dup2(fds[1], STDERR_FILENO);
     ::close(fds[0]);

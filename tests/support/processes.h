@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -66,6 +67,20 @@ inline int WaitExit(pid_t pid, std::chrono::seconds limit) {
 }
 
 inline void KillMatching(const std::string& pattern) { std::system(("pkill -9 -f -- '" + pattern + "'").c_str()); }
+
+// Processes other than this one whose command line (arguments joined by spaces) contains `text`.
+inline int CountMatching(const std::string& text) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid == std::to_string(::getpid())) continue;
+    std::string cmdline = ReadFile(e.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    n += cmdline.find(text) != std::string::npos;
+  }
+  return n;
+}
 
 inline std::string LastLine(const std::filesystem::path& file) {
   std::ifstream in(file);

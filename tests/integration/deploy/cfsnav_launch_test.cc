@@ -4,6 +4,8 @@
 // from its checkpoint (updates continue, not from zero); the run ends by itself at
 // --max-updates with exit code 0, and the update-to-data ratio held. Then what a user does next
 // with the run directory: cfsnav-eval on its newest checkpoint, and on every checkpoint it kept.
+// And kill -9 the launcher: what it started stops with it.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -18,11 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvaluated) {
-  const fs::path dir = fs::temp_directory_path() / ("cfsnav_launch_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path config = dir / "cluster.pbtxt", run = dir / "run", out = dir / "launch.log";
+// A small cluster's config: it trains in seconds, checkpoints every 100 updates, on a DDS
+// domain of this test process's own.
+void WriteClusterConfig(const fs::path& config) {
   std::ofstream(config) << "env { num_uavs: 4 max_episode_steps: 60 }\n"
                            "camera { width: 32 height: 32 frame_stack: 2 }\n"
                            "network { hidden_dim: 64 num_filters: 8 cfs { mlp_hidden: 16 } }\n"
@@ -33,6 +33,14 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
                            "checkpoint { every_updates: 100 }\n"
                            "dashboard { port: 0 }\n"
                            "transport { domain_id: " << 1 + (::getpid() * 29) % 200 << " }\n";
+}
+
+TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvaluated) {
+  const fs::path dir = fs::temp_directory_path() / ("cfsnav_launch_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path config = dir / "cluster.pbtxt", run = dir / "run", out = dir / "launch.log";
+  WriteClusterConfig(config);
   const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2",
                                                  "--max-updates", "1200", "--log-level", "info"}, out);
   ASSERT_GE(launcher, 0);
@@ -112,6 +120,36 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   EXPECT_EQ(eval({"--checkpoint", run / "checkpoints" / "ckpt-000000001200.pb", "--every-checkpoint"}, dir / "bad.log"), 2);
   EXPECT_NE(ReadFile(dir / "bad.log").find("--every-checkpoint takes run directories"), std::string::npos)
       << ReadFile(dir / "bad.log");
+  fs::remove_all(dir);
+}
+
+// kill -9 the launcher itself: the learner and the actors it started stop too (a clean stop:
+// the learner writes its final checkpoint) instead of running on as orphans.
+TEST(CfsnavLaunchTest, AKilledLauncherTakesItsProcessesAlong) {
+  const fs::path dir = fs::temp_directory_path() / ("cfsnav_launch_orphans_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path config = dir / "cluster.pbtxt", run = dir / "run", out = dir / "launch.log";
+  WriteClusterConfig(config);
+  const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2"}, out);
+  ASSERT_GE(launcher, 0);
+  const std::string mine = "--config " + config.string();
+  ASSERT_TRUE(WaitFor([&] { return Field(LastLine(run / "metrics.jsonl"), "update") >= 50; }, 90s)) << ReadFile(out);
+  EXPECT_EQ(CountMatching(mine), 4);  // the launcher, the learner and two actors
+  const double update_at_kill = Field(LastLine(run / "metrics.jsonl"), "update");
+  ::kill(launcher, SIGKILL);
+  EXPECT_EQ(WaitExit(launcher, 10s), -2);
+  const bool stopped = WaitFor([&] { return CountMatching(mine) == 0; }, 60s);
+  const int left = CountMatching(mine);
+  if (!stopped) KillMatching(mine);
+  ASSERT_TRUE(stopped) << left << " processes left running after the launcher died";
+  // The learner stopped cleanly: its final checkpoint is at or past the update it had logged
+  // (the periodic ones, every 100, are before it).
+  double newest = 0;
+  for (const auto& e : fs::directory_iterator(run / "checkpoints")) {
+    newest = std::max(newest, std::stod(e.path().stem().string().substr(5)));  // ckpt-<updates>
+  }
+  EXPECT_GE(newest, update_at_kill) << "no shutdown checkpoint";
   fs::remove_all(dir);
 }
 
