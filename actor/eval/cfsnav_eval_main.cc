@@ -172,10 +172,14 @@ int main(int argc, char** argv) {
   flags.AddBool("every-checkpoint", &every_checkpoint,
                 "every checkpoint of the run directories given, on one scenario, drawn in checkpoints.png");
   flags.AddRepeated("label", &labels, "names of the policies in the tables, in order (default: checkpoint names)");
-  const auto checkpoint_config = [&](const std::string& path) -> Expected<config::Config> {
+  // The config a checkpoint is evaluated with: --config's, else the one it was trained with.
+  const auto config_of = [&](const eval::CheckpointPolicy& p) -> Expected<config::Config> {
     if (!common.config_path.empty()) return LoadConfigFile(common.config_path);
-    CFSNAV_ASSIGN_OR_RETURN(const eval::CheckpointPolicy p, eval::LoadCheckpointPolicy(path));
     return p.config;
+  };
+  const auto checkpoint_config = [&](const std::string& path) -> Expected<config::Config> {
+    CFSNAV_ASSIGN_OR_RETURN(const eval::CheckpointPolicy p, eval::LoadCheckpointPolicy(path));
+    return config_of(p);
   };
   MainSpec spec{"eval", &flags, &common, nullptr, [&](const config::Config&) -> Status {
                   if (!scenario.empty() && !suite_name.empty()) return InvalidArgument("--scenario and --suite: give one");
@@ -240,7 +244,7 @@ int main(int argc, char** argv) {
                       if (!loaded.ok()) return loaded.status();
                       const eval::CheckpointPolicy& p = *loaded;
                       CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg,
-                                              ResolveConfig(common, [&] { return checkpoint_config(file); }));
+                                              ResolveConfig(common, [&] { return config_of(p); }));
                       spdlog::info("{}: {} ({} updates)", label, p.source, p.updates);
                       CFSNAV_ASSIGN_OR_RETURN(eval::PolicyResults r, EvaluateCheckpoint(settings, p, cfg, label));
                       results.push_back(std::move(r));

@@ -35,12 +35,23 @@ void WriteClusterConfig(const fs::path& config) {
                            "transport { domain_id: " << 1 + (::getpid() * 29) % 200 << " }\n";
 }
 
-TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvaluated) {
-  const fs::path dir = fs::temp_directory_path() / ("cfsnav_launch_" + std::to_string(::getpid()));
+// A fresh temporary directory <prefix><pid> holding that config; the run directory and the
+// launcher's log go there too.
+struct Cluster {
+  fs::path dir, config, run, out;
+};
+Cluster MakeCluster(const std::string& prefix) {
+  const fs::path dir = fs::temp_directory_path() / (prefix + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const fs::path config = dir / "cluster.pbtxt", run = dir / "run", out = dir / "launch.log";
-  WriteClusterConfig(config);
+  WriteClusterConfig(dir / "cluster.pbtxt");
+  return {dir, dir / "cluster.pbtxt", dir / "run", dir / "launch.log"};
+}
+
+TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvaluated) {
+  const Cluster cluster = MakeCluster("cfsnav_launch_");
+  // Plain references, not a structured binding: the lambdas below capture them (clang < 16).
+  const fs::path &dir = cluster.dir, &config = cluster.config, &run = cluster.run, &out = cluster.out;
   const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2",
                                                  "--max-updates", "1200", "--log-level", "info"}, out);
   ASSERT_GE(launcher, 0);
@@ -126,11 +137,8 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
 // kill -9 the launcher itself: the learner and the actors it started stop too (a clean stop:
 // the learner writes its final checkpoint) instead of running on as orphans.
 TEST(CfsnavLaunchTest, AKilledLauncherTakesItsProcessesAlong) {
-  const fs::path dir = fs::temp_directory_path() / ("cfsnav_launch_orphans_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path config = dir / "cluster.pbtxt", run = dir / "run", out = dir / "launch.log";
-  WriteClusterConfig(config);
+  const Cluster cluster = MakeCluster("cfsnav_launch_orphans_");
+  const fs::path &dir = cluster.dir, &config = cluster.config, &run = cluster.run, &out = cluster.out;
   const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2"}, out);
   ASSERT_GE(launcher, 0);
   const std::string mine = "--config " + config.string();
