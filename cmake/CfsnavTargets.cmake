@@ -6,6 +6,7 @@
 #   (LABEL-concurrency when CONCURRENCY is given: the TSan run selects -L concurrency). The target
 #   tests-<label> builds every test executable of a label (cfsnav_add_test_groups). Under
 #   CFSNAV_SANITIZE=thread it carries TSan's suppressions (tests/support/tsan_suppressions.cc).
+#   Tests and benchmarks know build/bin as CFSNAV_BIN_DIR (tests/support/processes.h's Spawn).
 #
 # cfsnav_add_bench(NAME <name> SOURCES <files...> [LIBS <targets...>] [ARGS <smoke args...>])
 #   A Google Benchmark (or end-to-end throughput) executable in build/bin, registered with CTest
@@ -20,6 +21,7 @@ function(cfsnav_add_test)
   add_executable(${T_NAME} ${T_SOURCES})
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${T_NAME} PRIVATE CFSNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   if(CFSNAV_SANITIZE STREQUAL "thread")
     target_sources(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/tsan_suppressions.cc)
   endif()
@@ -47,6 +49,7 @@ function(cfsnav_add_bench)
   cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS;ARGS" ${ARGN})
   add_executable(${B_NAME} ${B_SOURCES})
   target_link_libraries(${B_NAME} PRIVATE ${B_LIBS})
+  target_compile_definitions(${B_NAME} PRIVATE CFSNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_test(NAME ${B_NAME} COMMAND ${B_NAME} ${B_ARGS} CONFIGURATIONS bench
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(${B_NAME} PROPERTIES LABELS bench)

@@ -11,7 +11,6 @@ cfsnav_add_test(NAME config_test LABEL unit
           unit/common/config/config_validate_test.cc unit/common/config/config_text_test.cc
           unit/common/config/cfsnav_config_main_test.cc
   LIBS cfsnav_config)
-target_compile_definitions(config_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(config_test cfsnav-config)
 
 cfsnav_add_test(NAME nn_test LABEL unit
@@ -85,7 +84,6 @@ cfsnav_add_test(NAME dds_integration_test LABEL integration
 cfsnav_add_test(NAME actor_integration_test LABEL integration
   SOURCES integration/actor/cfsnav_actor_test.cc
   LIBS cfsnav_dds cfsnav_policy cfsnav_config)
-target_compile_definitions(actor_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(actor_integration_test cfsnav-actor)
 
 cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
@@ -95,13 +93,11 @@ cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
 cfsnav_add_test(NAME launch_integration_test LABEL integration
   SOURCES integration/deploy/cfsnav_launch_test.cc
   LIBS cfsnav_util)
-target_compile_definitions(launch_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(launch_integration_test cfsnav-launch cfsnav-eval)
 
 cfsnav_add_test(NAME learner_integration_test LABEL integration
   SOURCES integration/learner/cfsnav_learner_test.cc
   LIBS cfsnav_dds cfsnav_config)
-target_compile_definitions(learner_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(learner_integration_test cfsnav-learner cfsnav-actor)
 
 cfsnav_add_bench(NAME cfsnav-bench-transport SOURCES bench/transport_bench.cc
@@ -123,8 +119,7 @@ cfsnav_add_test(NAME configs_test LABEL unit
 cfsnav_add_test(NAME dashboard_integration_test LABEL integration
   SOURCES integration/learner/dashboard_test.cc
   LIBS cfsnav_util PkgConfig::HTTPLIB)
-target_compile_definitions(dashboard_integration_test PRIVATE CFSNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
-                           CFSNAV_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/tests/output")
+target_compile_definitions(dashboard_integration_test PRIVATE CFSNAV_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/tests/output")
 add_dependencies(dashboard_integration_test cfsnav-launch cfsnav-learner cfsnav-actor)
 
 cfsnav_add_test(NAME telemetry_test LABEL unit CONCURRENCY

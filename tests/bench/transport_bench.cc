@@ -16,7 +16,6 @@
 //  3. With --security: ingest again with DDS Security on (deploy/make-certs.sh's PKI and
 //     governance: samples encrypted), beside the figures without.
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -38,6 +37,7 @@
 #include "common/util/flags.h"
 #include "common/util/memory.h"
 #include "learner/ingest/ingest.h"
+#include "tests/support/processes.h"
 
 namespace {
 
@@ -46,35 +46,16 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// A child that has not exited this long after it should have is killed: a hung publisher or
+// actor ends the benchmark's case instead of the benchmark.
+constexpr std::chrono::seconds kChildLimit{120};
+
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
-}
-
-fs::path SelfDir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
-
-// fork + exec (safe after this process has started DDS: the child only execs), output to `log`.
-pid_t Run(const std::vector<std::string>& argv, const fs::path& log, const std::map<std::string, std::string>& env = {}) {
-  std::fflush(nullptr);  // or the child's freopen writes our pending output a second time
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  std::FILE* out = std::freopen(log.c_str(), "w", stdout);
-  if (out != nullptr) ::dup2(::fileno(out), STDERR_FILENO);
-  for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  ::execvp(args[0], args.data());
-  ::_exit(127);
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 // One steady-state batch of the config's shape, with storage for what its spans point to.
@@ -172,11 +153,11 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
   Secure(certs, &c);
   std::vector<pid_t> children;
   for (int k = 0; k < publishers; ++k) {
-    children.push_back(Run({(SelfDir() / "cfsnav-bench-transport").string(), "--config", config_path.string(),
+    children.push_back(testing::Spawn("cfsnav-bench-transport", {"--config", config_path.string(),
                             "--publish-as", std::to_string(k), "--domain", std::to_string(domain), "--seconds",
                             std::to_string(seconds), "--result", (tmp / ("sent." + std::to_string(k))).string(),
                             "--security-certs", certs},
-                           tmp / ("publisher." + std::to_string(k) + ".log")));
+                                      tmp / ("publisher." + std::to_string(k) + ".log")));
   }
   auto connection = dds::Connection::Open(c.transport(), "learner");
   auto input = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection->get());
@@ -222,7 +203,7 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
   const double dt = Seconds(Clock::now() - ta);
   p.steps_per_s = static_cast<double>(b.second - a.second) / dt;
   p.mb_per_s = static_cast<double>(b.first - a.first) * static_cast<double>(shape.WireBytes()) / dt / 1e6;
-  for (pid_t child : children) Wait(child);
+  for (pid_t child : children) testing::WaitExit(child, kChildLimit);
   for (auto last = taken(); ; ) {  // drain
     std::this_thread::sleep_for(500ms);
     const auto now = taken();
@@ -257,17 +238,18 @@ DdsperfPoint MeasureDdsperf(const std::string& xml, int publishers, std::size_t 
   const std::string domain = std::to_string(150 + publishers), size = std::to_string(bytes);
   const std::string run_for = std::to_string(static_cast<int>(seconds + 0.5));
   const fs::path sub_log = tmp / "ddsperf.sub.log";
-  const pid_t sub = Run({"ddsperf", "-k", "all", "-i", domain, "-D", std::to_string(static_cast<int>(seconds + 3.5)), "sub"},
+  const pid_t sub = testing::SpawnCommand({"ddsperf", "-k", "all", "-i", domain, "-D", std::to_string(static_cast<int>(seconds + 3.5)), "sub"},
                         sub_log, env);
   std::this_thread::sleep_for(500ms);
   std::vector<pid_t> pubs;
   for (int k = 0; k < publishers; ++k) {
-    pubs.push_back(Run({"ddsperf", "-k", "all", "-i", domain, "-D", run_for, "pub", "size", size},
+    pubs.push_back(testing::SpawnCommand({"ddsperf", "-k", "all", "-i", domain, "-D", run_for, "pub", "size", size},
                        tmp / ("ddsperf.pub." + std::to_string(k) + ".log"), env));
   }
-  for (pid_t p : pubs) Wait(p);
+  const auto limit = kChildLimit + std::chrono::seconds(static_cast<int64_t>(seconds) + 4);
+  for (pid_t p : pubs) testing::WaitExit(p, limit);
   DdsperfPoint out;
-  out.ran = Wait(sub) == 0;
+  out.ran = testing::WaitExit(sub, limit) == 0;
   std::ifstream in(sub_log);
   const std::regex line(R"(lost (\d+) delta \d+ lost \d+ rate [0-9.]+ kS/s ([0-9.]+) Mb/s)");
   std::vector<double> rates;
@@ -303,7 +285,7 @@ LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_c
   cfg->mutable_transport()->set_domain_id(domain);
   std::vector<pid_t> actors;
   for (int k = 0; k < actor_count; ++k) {
-    actors.push_back(Run({(SelfDir() / "cfsnav-actor").string(), "--config", config_path.string(), "--actor-id",
+    actors.push_back(testing::Spawn("cfsnav-actor", {"--config", config_path.string(), "--actor-id",
                           std::to_string(k), "--set", "transport.domain_id=" + std::to_string(domain), "--set",
                           "actor.status_period_s=0.05", "--log-level", "warn"},
                          tmp / ("actor." + std::to_string(k) + ".log")));
@@ -339,7 +321,7 @@ LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_c
     for (const auto& [id, s] : last) out.swarm_steps_per_s[id] = s.steps_per_second / cfg->env().num_uavs();
   }
   for (pid_t a : actors) ::kill(a, SIGTERM);
-  for (pid_t a : actors) Wait(a);
+  for (pid_t a : actors) testing::WaitExit(a, kChildLimit);
   return out;
 }
 

@@ -1,5 +1,5 @@
-// What the multi-process integration tests share: starting a project binary as a child with
-// its output in a file, waiting for a condition with a time limit, and reading the learner's
+// What the multi-process integration tests and benchmarks share: starting a project binary or
+// another command as a child with its output in a file, waiting for a condition with a time limit, and reading the learner's
 // metrics log (one JSON object per line). Header-only; for tests only.
 #pragma once
 
@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -29,20 +30,30 @@ inline std::string ReadFile(const std::filesystem::path& p) {
   return s.str();
 }
 
-// Starts build/bin/`binary` with `args`, stdout and stderr into `log`. Call it before this
-// process touches Cyclone (a forked DDS participant is unusable). Returns the pid, -1 on failure.
-inline pid_t Spawn(const std::string& binary, const std::vector<std::string>& args, const std::filesystem::path& log) {
+// Starts `argv` as a child (argv[0] a path, or a name looked up on PATH), stdout and stderr
+// into `log`, `env` set on top of this process's environment. The child only execs, so this
+// is safe in a process that has started DDS (a forked participant would be unusable, but the
+// exec replaces it). Returns the pid, -1 on failure; a command that cannot start exits 127.
+inline pid_t SpawnCommand(const std::vector<std::string>& argv, const std::filesystem::path& log,
+                          const std::map<std::string, std::string>& env = {}) {
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   ::dup2(fd, STDOUT_FILENO);
   ::dup2(fd, STDERR_FILENO);
-  const std::string bin = std::string(CFSNAV_BIN_DIR) + "/" + binary;
-  std::vector<char*> argv{const_cast<char*>(bin.c_str())};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  ::execv(bin.c_str(), argv.data());
+  for (const auto& [name, value] : env) ::setenv(name.c_str(), value.c_str(), 1);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  ::execvp(args[0], args.data());
   ::_exit(127);
+}
+
+// Starts build/bin/`binary` (CFSNAV_BIN_DIR, defined by the including target) with `args`.
+inline pid_t Spawn(const std::string& binary, const std::vector<std::string>& args, const std::filesystem::path& log) {
+  std::vector<std::string> argv{std::string(CFSNAV_BIN_DIR) + "/" + binary};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return SpawnCommand(argv, log);
 }
 
 inline bool WaitFor(const std::function<bool()>& ok, std::chrono::seconds limit) {

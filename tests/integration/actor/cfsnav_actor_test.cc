@@ -2,7 +2,6 @@
 // valid transition batches, refuses a policy of another architecture, takes the right one (and
 // acts with it), reports its status, and exits 0 on SIGTERM.
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include "common/dds/topics.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy.h"
+#include "tests/support/processes.h"
 
 namespace cfsnav {
 namespace {
@@ -33,14 +33,9 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   const int domain = 1 + (static_cast<int>(::getpid()) * 13) % 200;
   const auto path = std::filesystem::temp_directory_path() / ("cfsnav_actor_test_" + std::to_string(::getpid()) + ".pbtxt");
   std::ofstream(path) << ConfigText(domain);
-  // Fork before this process touches Cyclone.
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    const std::string bin = std::string(CFSNAV_BIN_DIR) + "/cfsnav-actor";
-    ::execl(bin.c_str(), bin.c_str(), "--config", path.c_str(), "--actor-id", "2", "--log-level", "warn", nullptr);
-    ::_exit(127);
-  }
+  const std::filesystem::path log = path.string() + ".log";
+  const pid_t child = testing::Spawn("cfsnav-actor", {"--config", path.string(), "--actor-id", "2", "--log-level", "warn"}, log);
+  ASSERT_GT(child, 0);
   auto cfg = LoadConfigFile(path.string());
   ASSERT_TRUE(cfg.ok()) << cfg.status().message();
   auto connection = dds::Connection::Open(cfg->transport(), "test");
@@ -87,9 +82,10 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
     });
   }
   ::kill(child, SIGTERM);
-  int wstatus = 0;
-  ::waitpid(child, &wstatus, 0);
+  const int exit_code = testing::WaitExit(child, std::chrono::seconds(60));
+  const std::string actor_log = testing::ReadFile(log);
   std::filesystem::remove(path);
+  std::filesystem::remove(log);
 
   EXPECT_GE(batches, 30);
   EXPECT_EQ(invalid, 0);
@@ -99,7 +95,7 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   EXPECT_EQ(refused_version, 0);  // ... and never with the other architecture's 4
   EXPECT_EQ(status_version, 5u);
   EXPECT_GT(status_steps, 0u);
-  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "exit status " << wstatus;
+  EXPECT_EQ(exit_code, 0) << actor_log;
 }
 
 }  // namespace
