@@ -39,7 +39,10 @@ function(cfsnav_add_test)
   if(T_ENVIRONMENT_MODIFICATION)
     list(APPEND properties ENVIRONMENT_MODIFICATION "${T_ENVIRONMENT_MODIFICATION}")
   endif()
+  # Parameterised suites name their cases (INSTANTIATE_TEST_SUITE_P's name generator); CMake's
+  # "pretty values" would append gtest's byte dump of the parameter to those names.
   gtest_discover_tests(${T_NAME}
+    NO_PRETTY_VALUES
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES ${properties}
     DISCOVERY_TIMEOUT 60)

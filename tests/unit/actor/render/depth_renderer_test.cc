@@ -101,7 +101,10 @@ TEST_P(DepthRendererTest, AgreesWithBulletRayCastsAwayFromSilhouettes) {
 
 INSTANTIATE_TEST_SUITE_P(AllScenes, DepthRendererTest,
                          ::testing::Values(config::EnvConfig::PLAYGROUND, config::EnvConfig::GRASSLAND,
-                                           config::EnvConfig::SNOW_MOUNTAIN, config::EnvConfig::FOREST));
+                                           config::EnvConfig::SNOW_MOUNTAIN, config::EnvConfig::FOREST),
+                         [](const ::testing::TestParamInfo<config::EnvConfig::Scene>& info) {
+                           return config::EnvConfig::Scene_Name(info.param);
+                         });
 
 TEST(DepthRendererTest, SameSeedSameImagesBitForBit) {
   config::Config c = SceneConfig(config::EnvConfig::FOREST);

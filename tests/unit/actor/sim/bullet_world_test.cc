@@ -40,6 +40,11 @@ TEST(BulletWorldTest, TwoUavsFlownHeadOnCollide) {
 
 class ObstacleCollisionTest : public ::testing::TestWithParam<PrimitiveKind> {};
 
+std::string ShapeName(const ::testing::TestParamInfo<PrimitiveKind>& info) {
+  constexpr const char* kNames[] = {"Box", "Sphere", "Cylinder", "TriangularPrism", "Cone"};
+  return kNames[static_cast<int>(info.param)];
+}
+
 TEST_P(ObstacleCollisionTest, AUavFlownIntoEachShapeCollidesAtItsSurface) {
   Primitive p;
   p.kind = GetParam();
@@ -54,7 +59,8 @@ TEST_P(ObstacleCollisionTest, AUavFlownIntoEachShapeCollidesAtItsSurface) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ObstacleCollisionTest,
                          ::testing::Values(PrimitiveKind::kBox, PrimitiveKind::kSphere, PrimitiveKind::kCylinder,
-                                           PrimitiveKind::kTriangularPrism, PrimitiveKind::kCone));
+                                           PrimitiveKind::kTriangularPrism, PrimitiveKind::kCone),
+                         ShapeName);
 
 TEST(BulletWorldTest, GroundAndBoundaryContactsAreTold) {
   const ArenaSize arena;

@@ -27,7 +27,10 @@ TEST_P(SceneTest, SceneryStaysOutsideTheFlightVolumeAndIsSeeded) {
 
 INSTANTIATE_TEST_SUITE_P(AllScenes, SceneTest,
                          ::testing::Values(config::EnvConfig::PLAYGROUND, config::EnvConfig::GRASSLAND,
-                                           config::EnvConfig::SNOW_MOUNTAIN, config::EnvConfig::FOREST));
+                                           config::EnvConfig::SNOW_MOUNTAIN, config::EnvConfig::FOREST),
+                         [](const ::testing::TestParamInfo<config::EnvConfig::Scene>& info) {
+                           return config::EnvConfig::Scene_Name(info.param);
+                         });
 
 TEST(SceneTest, BackgroundsDifferBeyondTheArena) {
   const ArenaSize arena;

@@ -94,7 +94,13 @@ INSTANTIATE_TEST_SUITE_P(Shapes, Conv2dTest,
                                            ConvCase{10, 8, 2, 3, 2, Layout::kNHWC},
                                            ConvCase{9, 11, 3, 4, 2, Layout::kNCHW},
                                            ConvCase{6, 7, 2, 3, 1, Layout::kNCHW},
-                                           ConvCase{8, 8, 4, 4, 3, Layout::kNHWC}));
+                                           ConvCase{8, 8, 4, 4, 3, Layout::kNHWC}),
+                         [](const ::testing::TestParamInfo<ConvCase>& info) {
+                           const ConvCase& c = info.param;
+                           return std::to_string(c.h) + "x" + std::to_string(c.w) + "_" + std::to_string(c.cin) + "to" +
+                                  std::to_string(c.cout) + "_stride" + std::to_string(c.stride) +
+                                  (c.layout == Layout::kNHWC ? "_NHWC" : "_NCHW");
+                         });
 
 TEST(Conv2dInitTest, DeltaOrthogonalHasOnlyAnOrthogonalCentreTap) {
   std::mt19937_64 rng(3);

@@ -79,7 +79,13 @@ TEST_P(ConvTranspose2dTest, GradientsMatchFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvTranspose2dTest,
                          ::testing::Values(Case{4, 5, 5, 4, 1, 0}, Case{5, 5, 3, 2, 2, 1}, Case{4, 3, 4, 3, 2, 0},
-                                           Case{3, 3, 2, 2, 3, 2}));
+                                           Case{3, 3, 2, 2, 3, 2}),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           const Case& c = info.param;
+                           return std::to_string(c.h) + "x" + std::to_string(c.w) + "_" + std::to_string(c.cin) + "to" +
+                                  std::to_string(c.cout) + "_stride" + std::to_string(c.stride) + "_outpad" +
+                                  std::to_string(c.output_padding);
+                         });
 
 }  // namespace
 }  // namespace cfsnav::nn

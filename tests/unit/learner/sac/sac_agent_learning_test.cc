@@ -123,7 +123,8 @@ TEST_P(SacAgentLearningTest, LearnsToSteerTowardTheGoalSeenInTheImage) {
   EXPECT_GT(after, 0.8);
 }
 
-INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentLearningTest, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentLearningTest, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& info) { return std::string(info.param ? "Fused" : "Exact"); });
 
 }  // namespace
 }  // namespace cfsnav::sac

@@ -173,7 +173,8 @@ TEST_P(SacAgentUpdateTest, UpdateIsDeterministicForASeedAndReportsMetrics) {
   EXPECT_GT(ma.reconstruction_loss, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentUpdateTest, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentUpdateTest, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& info) { return std::string(info.param ? "Fused" : "Exact"); });
 
 }  // namespace
 }  // namespace cfsnav::sac
