@@ -154,7 +154,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   line << "{\"update\":" << m.update + 1 << ",\"wall_time\":" << Seconds(now - started_) << ",\"env_steps\":" << env_steps_before_resume_ + in.steps
        << ",\"critic_loss\":" << m.critic_loss << ",\"actor_loss\":" << m.actor_loss << ",\"alpha\":" << m.alpha
        << ",\"entropy\":" << m.entropy << ",\"reconstruction_loss\":" << m.reconstruction_loss << ",\"q_mean\":" << m.q_mean
-       << ",\"policy_version\":" << policy_version_ << ",\"replay_size\":" << replay_->size()
+       << ",\"lr_scale\":" << m.lr_scale << ",\"policy_version\":" << policy_version_ << ",\"replay_size\":" << replay_->size()
        << ",\"replay_capacity\":" << config_.replay().capacity() << ",\"refused\":" << refused
        << ",\"orphan_steps\":" << in.orphan_steps << ",\"seq_gaps\":" << in.seq_gaps
        << ",\"actors\":" << telemetry_->LiveActors() << ",\"episodes\":" << episodes << ",\"success_rate\":" << success

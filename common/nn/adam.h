@@ -33,6 +33,8 @@ class Adam {
   std::vector<Mat>& first_moments() { return m_; }
   std::vector<Mat>& second_moments() { return v_; }
   void set_steps(int64_t steps) { steps_ = steps; }
+  // For a learning-rate schedule: the rate of the next steps.
+  void set_lr(float lr) { options_.lr = lr; }
   const ParameterList& parameters() const { return params_; }
 
  private:

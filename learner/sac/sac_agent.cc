@@ -1,5 +1,6 @@
 #include "learner/sac/sac_agent.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <tuple>
@@ -30,7 +31,15 @@ SacOptions SacOptionsFromConfig(const config::Config& c) {
   o.decoder_weight_decay = s.decoder_weight_decay();
   o.reconstruction_bits = s.reconstruction_bits();
   o.fused_encoder_update = s.fused_encoder_update();
+  o.lr_decay_updates = s.lr_decay_updates();
+  o.final_lr_fraction = s.final_lr_fraction();
   return o;
+}
+
+double LearningRateScale(const SacOptions& o, int64_t update) {
+  if (o.lr_decay_updates <= 0) return 1.0;
+  const double progress = std::min(1.0, static_cast<double>(update) / o.lr_decay_updates);
+  return 1.0 - progress * (1.0 - o.final_lr_fraction);
 }
 
 SacAgent::SacAgent(const policy::PolicySpec& spec, const SacOptions& o, uint64_t seed)
@@ -214,6 +223,12 @@ void SacAgent::TargetStep() {
 UpdateMetrics SacAgent::Update(const Batch& b) {
   UpdateMetrics m;
   m.update = updates_;
+  m.lr_scale = LearningRateScale(options_, updates_);
+  const auto scaled = [&](float lr) { return static_cast<float>(lr * m.lr_scale); };
+  critic_adam_.set_lr(scaled(options_.critic_lr));
+  actor_adam_.set_lr(scaled(options_.actor_lr));
+  encoder_adam_.set_lr(scaled(options_.encoder_lr));
+  decoder_adam_.set_lr(scaled(options_.decoder_lr));
   const nn::Mat target_q = TargetQ(b, DrawNoise(b.size()));
   m.target_q_mean = target_q.cast<double>().mean();
   SharedEncoding enc;

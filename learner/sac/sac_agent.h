@@ -51,7 +51,13 @@ struct SacOptions {
   float decoder_latent_lambda = 1e-6f, decoder_weight_decay = 1e-7f;
   int reconstruction_bits = 5;
   bool fused_encoder_update = false;  // see config.proto, sac.fused_encoder_update
+  int lr_decay_updates = 0;           // see config.proto: 0 = constant learning rates
+  float final_lr_fraction = 0.1f;
 };
+
+// The factor on the configured learning rates before update `update` (counted from 0): 1
+// without decay, linear down to final_lr_fraction at lr_decay_updates, constant after.
+double LearningRateScale(const SacOptions& options, int64_t update);
 
 SacOptions SacOptionsFromConfig(const config::Config& config);
 
@@ -61,6 +67,7 @@ struct UpdateMetrics {
   bool actor_updated = false;
   double actor_loss = 0, alpha_loss = 0, alpha = 0, entropy = 0;
   double reconstruction_loss = 0;
+  double lr_scale = 1;  // LearningRateScale of this update
   policy::MaskZeroFractions cfs_zero_fraction;
 };
 

@@ -173,6 +173,42 @@ TEST_P(SacAgentUpdateTest, UpdateIsDeterministicForASeedAndReportsMetrics) {
   EXPECT_GT(ma.reconstruction_loss, 0.0);
 }
 
+TEST(LearningRateScaleTest, ConstantWithoutDecayElseLinearDownToTheFinalFraction) {
+  SacOptions o;
+  EXPECT_EQ(LearningRateScale(o, 0), 1.0);
+  EXPECT_EQ(LearningRateScale(o, 1000000), 1.0);
+  o.lr_decay_updates = 100;
+  o.final_lr_fraction = 0.2f;
+  EXPECT_EQ(LearningRateScale(o, 0), 1.0);
+  EXPECT_NEAR(LearningRateScale(o, 50), 0.6, 1e-7);
+  EXPECT_NEAR(LearningRateScale(o, 100), 0.2, 1e-7);
+  EXPECT_NEAR(LearningRateScale(o, 5000), 0.2, 1e-7);
+}
+
+// Adam's step is linear in its rate: from the same state, batch and noise, the critic's step
+// at half the rate moves every Q-network parameter half as far, in the same direction.
+TEST(SacAgentLearningRateTest, TheScheduleScalesTheOptimisersSteps) {
+  const auto spec = SmallSpec();
+  const Batch batch = RandomBatch(spec, 8, 11);
+  const SacOptions constant{.fused_encoder_update = true};
+  SacOptions decayed = constant;
+  decayed.lr_decay_updates = 1;
+  decayed.final_lr_fraction = 0.5f;
+  SacAgent a(spec, constant, 12), b(spec, decayed, 12);
+  EXPECT_EQ(a.Update(batch).lr_scale, 1.0);
+  EXPECT_EQ(b.Update(batch).lr_scale, 1.0);  // update 0: the configured rates
+  std::vector<nn::Mat> before;
+  for (const nn::Parameter* p : a.critic().Parameters()) before.push_back(p->value);
+  EXPECT_EQ(a.Update(batch).lr_scale, 1.0);
+  EXPECT_NEAR(b.Update(batch).lr_scale, 0.5, 1e-7);
+  const nn::ParameterList pa = a.critic().Parameters(), pb = b.critic().Parameters();
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    const nn::Mat full = pa[i]->value - before[i], half = pb[i]->value - before[i];
+    ASSERT_GT(full.norm(), 0.0f) << pa[i]->name;
+    EXPECT_LT((half - 0.5f * full).norm(), 1e-3f * full.norm()) << pa[i]->name;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentUpdateTest, ::testing::Bool(),
                          [](const ::testing::TestParamInfo<bool>& info) { return std::string(info.param ? "Fused" : "Exact"); });
 
