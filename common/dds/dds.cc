@@ -38,7 +38,7 @@ Entity::~Entity() {
 }
 
 Expected<std::unique_ptr<Domain>> Domain::Create(int domain_id, const std::string& xml,
-                                                 const std::vector<std::pair<std::string, std::string>>& participant_properties) {
+                                                 const Properties& participant_properties) {
   std::unique_ptr<Domain> d(new Domain());
   const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), xml.c_str());
   if (domain < 0) {

@@ -48,11 +48,14 @@ class Entity {
   dds_entity_t handle_ = 0;
 };
 
+// Name-value pairs of a participant's QoS property list.
+using Properties = std::vector<std::pair<std::string, std::string>>;
+
 class Domain {
  public:
   // `participant_properties` go into the participant's QoS (DDS Security's dds.sec.*).
   static Expected<std::unique_ptr<Domain>> Create(int domain_id, const std::string& xml,
-                                                  const std::vector<std::pair<std::string, std::string>>& participant_properties = {});
+                                                  const Properties& participant_properties = {});
   dds_entity_t participant() const { return participant_.get(); }
   // A topic of type `desc` named name (created once per name and domain).
   Expected<dds_entity_t> Topic(const dds_topic_descriptor_t* desc, const std::string& name);

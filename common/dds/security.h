@@ -6,15 +6,12 @@
 #pragma once
 
 #include <string>
-#include <utility>
-#include <vector>
 
+#include "common/dds/dds.h"
 #include "common/util/status.h"
 #include "config.pb.h"
 
 namespace cfsnav::dds {
-
-using Properties = std::vector<std::pair<std::string, std::string>>;
 
 // Empty when security is off. `role_identity` is the identity when security.identity is empty
 // ("learner", "actor-3").
