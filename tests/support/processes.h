@@ -56,6 +56,18 @@ inline pid_t Spawn(const std::string& binary, const std::vector<std::string>& ar
   return SpawnCommand(argv, log);
 }
 
+// An empty directory <temp>/<name><pid> of this test process (emptied if it exists).
+inline std::filesystem::path FreshTempDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// A DDS domain id in [1, 200] for this test process: tests run side by side (ctest -j) in
+// different processes, and a different `salt` per test keeps their domains apart.
+inline int TestDomainId(std::size_t salt) { return 1 + static_cast<int>((static_cast<std::size_t>(::getpid()) * salt) % 200); }
+
 inline bool WaitFor(const std::function<bool()>& ok, std::chrono::seconds limit) {
   const auto end = std::chrono::steady_clock::now() + limit;
   while (std::chrono::steady_clock::now() < end) {

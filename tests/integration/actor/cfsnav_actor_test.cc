@@ -30,10 +30,10 @@ std::string ConfigText(int domain) {
 }
 
 TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm) {
-  const int domain = 1 + (static_cast<int>(::getpid()) * 13) % 200;
-  const auto path = std::filesystem::temp_directory_path() / ("cfsnav_actor_test_" + std::to_string(::getpid()) + ".pbtxt");
+  const int domain = testing::TestDomainId(13);
+  const std::filesystem::path dir = testing::FreshTempDir("cfsnav_actor_test_"), path = dir / "actor.pbtxt";
   std::ofstream(path) << ConfigText(domain);
-  const std::filesystem::path log = path.string() + ".log";
+  const std::filesystem::path log = dir / "actor.log";
   const pid_t child = testing::Spawn("cfsnav-actor", {"--config", path.string(), "--actor-id", "2", "--log-level", "warn"}, log);
   ASSERT_GT(child, 0);
   auto cfg = LoadConfigFile(path.string());
@@ -84,8 +84,7 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   ::kill(child, SIGTERM);
   const int exit_code = testing::WaitExit(child, std::chrono::seconds(60));
   const std::string actor_log = testing::ReadFile(log);
-  std::filesystem::remove(path);
-  std::filesystem::remove(log);
+  std::filesystem::remove_all(dir);
 
   EXPECT_GE(batches, 30);
   EXPECT_EQ(invalid, 0);

@@ -32,7 +32,7 @@ void WriteClusterConfig(const fs::path& config) {
                            "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
                            "checkpoint { every_updates: 100 }\n"
                            "dashboard { port: 0 }\n"
-                           "transport { domain_id: " << 1 + (::getpid() * 29) % 200 << " }\n";
+                           "transport { domain_id: " << TestDomainId(29) << " }\n";
 }
 
 // A fresh temporary directory <prefix><pid> holding that config; the run directory and the
@@ -41,9 +41,7 @@ struct Cluster {
   fs::path dir, config, run, out;
 };
 Cluster MakeCluster(const std::string& prefix) {
-  const fs::path dir = fs::temp_directory_path() / (prefix + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = FreshTempDir(prefix);
   WriteClusterConfig(dir / "cluster.pbtxt");
   return {dir, dir / "cluster.pbtxt", dir / "run", dir / "launch.log"};
 }

@@ -31,13 +31,11 @@ constexpr int kSide = 32, kUavs = 3, kStepsPerBatch = 5, kRogueRounds = 10;
 class CfsnavLearnerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cfsnav_learner_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = FreshTempDir("cfsnav_learner_" + test + "_");
     config_ = dir_ / "learner.pbtxt";
     run_ = dir_ / "run";
-    const int domain = 1 + (static_cast<int>(::getpid()) * 31 + fs::hash_value(dir_) % 97) % 200;
+    const int domain = TestDomainId(31 + std::hash<std::string>{}(test) % 97);
     std::ofstream(config_) << "env { num_uavs: " << kUavs << " max_episode_steps: 40 }\n"
                            << "camera { width: " << kSide << " height: " << kSide << " frame_stack: 2 }\n"
                            << "network { hidden_dim: 32 num_filters: 8 cfs { mlp_hidden: 8 } }\n"

@@ -29,9 +29,7 @@ int Shell(const std::string& command, const fs::path& out) {
 }
 
 TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
-  const fs::path dir = fs::temp_directory_path() / ("cfsnav_dashboard_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = FreshTempDir("cfsnav_dashboard_");
   const fs::path config = dir / "cluster.pbtxt", run = dir / "run", log = dir / "launch.log";
   std::ofstream(config) << "env { num_uavs: 3 max_episode_steps: 40 }\n"
                            "camera { width: 32 height: 32 frame_stack: 2 }\n"
@@ -42,7 +40,7 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
                            "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
                            "dashboard { port: 0 access_token: \""
                         << kToken << "\" }\n"
-                        << "transport { domain_id: " << 1 + (::getpid() * 37) % 200 << " }\n";
+                        << "transport { domain_id: " << TestDomainId(37) << " }\n";
   const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2"}, log);
   ASSERT_GT(launcher, 0);
   std::smatch m;

@@ -7,6 +7,7 @@
 
 #include "common/dds/dds.h"
 #include "common/dds/messages.h"
+#include "tests/support/processes.h"
 #include "transitions.h"
 
 namespace cfsnav::dds {
@@ -58,7 +59,7 @@ int Publish(int domain_id) {
 }
 
 TEST(TransitionsBetweenProcessesTest, EveryBatchArrivesIntactAndInOrder) {
-  const int domain_id = 1 + static_cast<int>(::getpid()) % 200;
+  const int domain_id = cfsnav::testing::TestDomainId(1);
   // Fork before either side touches Cyclone: a forked copy of an initialised DDS has no threads.
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
