@@ -30,6 +30,13 @@ std::string Short(double v) {
   return b;
 }
 
+// An update count as people write it: 12000, not 1.20e+04.
+std::string Updates(double v) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.0f", v);
+  return b;
+}
+
 void DrawPanel(cv::Mat* img, cv::Rect area, const Panel& panel, const MetricsColumns& columns) {
   const cv::Scalar black(0, 0, 0), grey(190, 190, 190);
   static const cv::Scalar colours[] = {{200, 80, 20}, {30, 30, 200}, {40, 150, 40}, {160, 40, 160}, {20, 140, 200}};
@@ -62,8 +69,8 @@ void DrawPanel(cv::Mat* img, cv::Rect area, const Panel& panel, const MetricsCol
   };
   cv::putText(*img, Short(y_hi), {area.x + 4, plot.y + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
   cv::putText(*img, Short(y_lo), {area.x + 4, plot.y + plot.height}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
-  cv::putText(*img, Short(x_lo), {plot.x, plot.y + plot.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
-  const std::string right = Short(x_hi) + " updates";
+  cv::putText(*img, Updates(x_lo), {plot.x, plot.y + plot.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
+  const std::string right = Updates(x_hi) + " updates";
   cv::putText(*img, right, {plot.x + plot.width - 8 * static_cast<int>(right.size()), plot.y + plot.height + 16},
               cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
   for (std::size_t k = 0; k < names.size(); ++k) {
@@ -136,11 +143,14 @@ std::vector<Panel> TrainingPanels() {
 
 Status WriteCurves(const MetricsColumns& columns, const std::vector<Panel>& panels, const std::string& title,
                    const std::string& path) {
-  const int rows = (static_cast<int>(panels.size()) + kColumns - 1) / kColumns;
-  cv::Mat img(rows * kPanelHeight + 36, kColumns * kPanelWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Fewer panels than a row holds make a narrower image, not an empty right-hand side.
+  const int panel_count = static_cast<int>(panels.size());
+  const int columns_used = std::max(1, std::min(kColumns, panel_count));
+  const int rows = (panel_count + columns_used - 1) / columns_used;
+  cv::Mat img(rows * kPanelHeight + 36, columns_used * kPanelWidth, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(img, title, {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   for (std::size_t k = 0; k < panels.size(); ++k) {
-    const int r = static_cast<int>(k) / kColumns, c = static_cast<int>(k) % kColumns;
+    const int r = static_cast<int>(k) / columns_used, c = static_cast<int>(k) % columns_used;
     DrawPanel(&img, cv::Rect(c * kPanelWidth, 36 + r * kPanelHeight, kPanelWidth, kPanelHeight), panels[k], columns);
   }
   if (!cv::imwrite(path, img)) return InvalidArgument(path + ": cannot write PNG");

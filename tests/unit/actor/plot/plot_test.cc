@@ -64,5 +64,17 @@ TEST(CurvesPlotTest, ReadsTopLevelNumbersSkipsBrokenLinesAndDraws) {
   fs::remove(png);
 }
 
+// Two panels make an image two panels wide: its right-hand quarter is drawn on, not blank.
+TEST(CurvesPlotTest, FewerPanelsThanARowHoldsLeaveNoEmptyColumn) {
+  const MetricsColumns columns = {{"a", {{0, 1}, {12000, 2}}}, {"b", {{0, 3}, {12000, 1}}}};
+  const fs::path png = Temp("two.png");
+  ASSERT_TRUE(WriteCurves(columns, {{"a", {"a"}}, {"b", {"b"}}}, "two", png.string()).ok());
+  const cv::Mat img = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(img.empty());
+  const cv::Mat right_quarter = img(cv::Rect(img.cols * 3 / 4, 0, img.cols / 4, img.rows));
+  EXPECT_GT(cv::countNonZero(right_quarter < 128), 0);
+  fs::remove(png);
+}
+
 }  // namespace
 }  // namespace cfsnav::plot
