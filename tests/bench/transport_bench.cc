@@ -153,11 +153,12 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
   Secure(certs, &c);
   std::vector<pid_t> children;
   for (int k = 0; k < publishers; ++k) {
-    children.push_back(testing::Spawn("cfsnav-bench-transport", {"--config", config_path.string(),
-                            "--publish-as", std::to_string(k), "--domain", std::to_string(domain), "--seconds",
-                            std::to_string(seconds), "--result", (tmp / ("sent." + std::to_string(k))).string(),
-                            "--security-certs", certs},
-                                      tmp / ("publisher." + std::to_string(k) + ".log")));
+    children.push_back(testing::Spawn(
+        "cfsnav-bench-transport",
+        {"--config", config_path.string(), "--publish-as", std::to_string(k), "--domain", std::to_string(domain),
+         "--seconds", std::to_string(seconds), "--result", (tmp / ("sent." + std::to_string(k))).string(),
+         "--security-certs", certs},
+        tmp / ("publisher." + std::to_string(k) + ".log")));
   }
   auto connection = dds::Connection::Open(c.transport(), "learner");
   auto input = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection->get());
@@ -238,13 +239,13 @@ DdsperfPoint MeasureDdsperf(const std::string& xml, int publishers, std::size_t 
   const std::string domain = std::to_string(150 + publishers), size = std::to_string(bytes);
   const std::string run_for = std::to_string(static_cast<int>(seconds + 0.5));
   const fs::path sub_log = tmp / "ddsperf.sub.log";
-  const pid_t sub = testing::SpawnCommand({"ddsperf", "-k", "all", "-i", domain, "-D", std::to_string(static_cast<int>(seconds + 3.5)), "sub"},
-                        sub_log, env);
+  const std::string sub_for = std::to_string(static_cast<int>(seconds + 3.5));
+  const pid_t sub = testing::SpawnCommand({"ddsperf", "-k", "all", "-i", domain, "-D", sub_for, "sub"}, sub_log, env);
   std::this_thread::sleep_for(500ms);
   std::vector<pid_t> pubs;
   for (int k = 0; k < publishers; ++k) {
     pubs.push_back(testing::SpawnCommand({"ddsperf", "-k", "all", "-i", domain, "-D", run_for, "pub", "size", size},
-                       tmp / ("ddsperf.pub." + std::to_string(k) + ".log"), env));
+                                         tmp / ("ddsperf.pub." + std::to_string(k) + ".log"), env));
   }
   const auto limit = kChildLimit + std::chrono::seconds(static_cast<int64_t>(seconds) + 4);
   for (pid_t p : pubs) testing::WaitExit(p, limit);
@@ -285,10 +286,11 @@ LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_c
   cfg->mutable_transport()->set_domain_id(domain);
   std::vector<pid_t> actors;
   for (int k = 0; k < actor_count; ++k) {
-    actors.push_back(testing::Spawn("cfsnav-actor", {"--config", config_path.string(), "--actor-id",
-                          std::to_string(k), "--set", "transport.domain_id=" + std::to_string(domain), "--set",
-                          "actor.status_period_s=0.05", "--log-level", "warn"},
-                         tmp / ("actor." + std::to_string(k) + ".log")));
+    actors.push_back(testing::Spawn("cfsnav-actor",
+                                    {"--config", config_path.string(), "--actor-id", std::to_string(k), "--set",
+                                     "transport.domain_id=" + std::to_string(domain), "--set",
+                                     "actor.status_period_s=0.05", "--log-level", "warn"},
+                                    tmp / ("actor." + std::to_string(k) + ".log")));
   }
   auto connection = dds::Connection::Open(cfg->transport(), "learner");
   auto writer = dds::Publisher<dds::PolicyMsg>::Create(connection->get());

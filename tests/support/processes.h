@@ -1,6 +1,7 @@
-// What the multi-process integration tests and benchmarks share: starting a project binary or
-// another command as a child with its output in a file, waiting for a condition with a time limit, and reading the learner's
-// metrics log (one JSON object per line). Header-only; for tests only.
+// What the multi-process integration tests and benchmarks share: a temporary directory and a
+// DDS domain per test process, starting a project binary or another command as a child with
+// its output in a file, waiting for a condition or a child with a time limit, and reading the
+// learner's metrics log (one JSON object per line). Header-only; for tests only.
 #pragma once
 
 #include <fcntl.h>
@@ -66,7 +67,9 @@ inline std::filesystem::path FreshTempDir(const std::string& name) {
 
 // A DDS domain id in [1, 200] for this test process: tests run side by side (ctest -j) in
 // different processes, and a different `salt` per test keeps their domains apart.
-inline int TestDomainId(std::size_t salt) { return 1 + static_cast<int>((static_cast<std::size_t>(::getpid()) * salt) % 200); }
+inline int TestDomainId(std::size_t salt) {
+  return 1 + static_cast<int>((static_cast<std::size_t>(::getpid()) * salt) % 200);
+}
 
 inline bool WaitFor(const std::function<bool()>& ok, std::chrono::seconds limit) {
   const auto end = std::chrono::steady_clock::now() + limit;
