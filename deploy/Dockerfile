@@ -8,7 +8,15 @@ FROM debian:bookworm-slim AS build
 # The packages first, in a layer of their own: a source change rebuilds only what follows.
 COPY deploy/setup.sh /src/deploy/setup.sh
 RUN /src/deploy/setup.sh --no-build --no-test-tools
-COPY . /src
+# Only what the binaries are built from: a change to the docs, tests or configs alone
+# (configs are copied into the runtime stage below) does not recompile the image.
+COPY CMakeLists.txt /src/
+COPY cmake/ /src/cmake/
+COPY idl/ /src/idl/
+COPY common/ /src/common/
+COPY learner/ /src/learner/
+COPY actor/ /src/actor/
+COPY deploy/ /src/deploy/
 # Build; then list the Debian packages of the shared libraries the binaries link (the runtime
 # stage installs those). ldd names /lib/... where dpkg may know /usr/lib/... (merged /usr):
 # both are asked.
