@@ -92,7 +92,7 @@ cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
 
 cfsnav_add_test(NAME launch_integration_test LABEL integration
   SOURCES integration/deploy/cfsnav_launch_test.cc
-  LIBS cfsnav_util)
+  LIBS cfsnav_checkpoint)
 add_dependencies(launch_integration_test cfsnav-launch cfsnav-eval)
 
 cfsnav_add_test(NAME learner_integration_test LABEL integration

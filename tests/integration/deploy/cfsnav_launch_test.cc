@@ -5,13 +5,13 @@
 // --max-updates with exit code 0, and the update-to-data ratio held. Then what a user does next
 // with the run directory: cfsnav-eval on its newest checkpoint, and on every checkpoint it kept.
 // And kill -9 the launcher: what it started stops with it.
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 
 #include <gtest/gtest.h>
 
+#include "learner/checkpoint/checkpoint_store.h"
 #include "tests/support/processes.h"
 
 namespace cfsnav::testing {
@@ -149,13 +149,13 @@ TEST(CfsnavLaunchTest, AKilledLauncherTakesItsProcessesAlong) {
   const int left = CountMatching(mine);
   if (!stopped) KillMatching(mine);
   ASSERT_TRUE(stopped) << left << " processes left running after the launcher died";
-  // The learner stopped cleanly: its final checkpoint is at or past the update it had logged
-  // (the periodic ones, every 100, are before it).
-  double newest = 0;
-  for (const auto& e : fs::directory_iterator(run / "checkpoints")) {
-    newest = std::max(newest, std::stod(e.path().stem().string().substr(5)));  // ckpt-<updates>
-  }
-  EXPECT_GE(newest, update_at_kill) << "no shutdown checkpoint";
+  // The learner stopped cleanly: its newest checkpoint reads back and is at or past the update
+  // it had logged (the periodic ones, every 100, are before it).
+  const std::vector<std::string> checkpoints = learner::CheckpointStore(run.string(), 1).List();
+  ASSERT_FALSE(checkpoints.empty());
+  const auto newest = learner::ReadCheckpoint(checkpoints.back());
+  ASSERT_TRUE(newest.ok()) << newest.status().message();
+  EXPECT_GE(static_cast<double>(newest->updates()), update_at_kill) << "no shutdown checkpoint";
   fs::remove_all(dir);
 }
 
