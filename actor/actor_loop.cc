@@ -7,9 +7,9 @@
 #include <cmath>
 #include <spdlog/spdlog.h>
 
-#include "actor/render/cameras_for_config.h"
+#include "actor/env/render/cameras_for_config.h"
 
-namespace cfsnav {
+namespace cfsnav::actor {
 namespace {
 
 using namespace std::chrono_literals;
@@ -23,7 +23,7 @@ ActorLoop::ActorLoop(const config::Config& config, int actor_id)
 
 Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& config, int actor_id) {
   std::unique_ptr<ActorLoop> a(new ActorLoop(config, actor_id));
-  CFSNAV_ASSIGN_OR_RETURN(a->env_, sim::SwarmEnv::Create(config, config.seed(), render::CamerasForConfig(config)));
+  CFSNAV_ASSIGN_OR_RETURN(a->env_, env::SwarmEnv::Create(config, config.seed(), env::render::CamerasForConfig(config)));
   a->policy_ = std::make_unique<policy::Policy>(policy::PolicySpecFromConfig(config));
   a->policy_->Init(config.seed() + static_cast<uint64_t>(actor_id));
   a->fingerprint_ = a->policy_->fingerprint();
@@ -48,7 +48,7 @@ void ActorLoop::Quantise(const float* normalised, std::vector<uint8_t>* bytes) c
     return;
   }
   bytes->resize(pixels);
-  sim::QuantiseDepth8(std::span<const float>(normalised, pixels), *bytes);
+  env::QuantiseDepth8(std::span<const float>(normalised, pixels), *bytes);
 }
 
 Status ActorLoop::PollPolicy() {
@@ -93,7 +93,7 @@ void ActorLoop::ChooseActions(std::vector<float>* actions) {
   }
 }
 
-void ActorLoop::Record(const sim::StepOutcome& out, const std::vector<float>& actions) {
+void ActorLoop::Record(const env::StepOutcome& out, const std::vector<float>& actions) {
   const auto& cam = env_->spec().camera;
   const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
   const int k = env_->spec().frame_stack;
@@ -173,7 +173,7 @@ Status ActorLoop::PublishStatus() {
   s.steps_per_second = seconds > 0 ? static_cast<double>(uav_steps_ - uav_steps_at_status_) / seconds : 0.0;
   s.policy_version = policy_version_;
   s.policy_latency_ms = policy_latency_ms_;
-  const sim::MetricsSummary m = sim::Summarise(recent_);
+  const env::MetricsSummary m = env::Summarise(recent_);
   s.success_rate = m.success_rate;
   s.spl = m.spl;
   s.extra_distance = m.extra_distance_mean;
@@ -207,7 +207,7 @@ Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
   while (!stop && (max_swarm_steps <= 0 || swarm_steps_ < max_swarm_steps)) {
     CFSNAV_RETURN_IF_ERROR(PollPolicy());
     ChooseActions(&actions);
-    CFSNAV_ASSIGN_OR_RETURN(const sim::StepOutcome out, env_->Step(actions));
+    CFSNAV_ASSIGN_OR_RETURN(const env::StepOutcome out, env_->Step(actions));
     Record(out, actions);
     ++swarm_steps_;
     if (++steps_in_batch_ >= config_.actor().steps_per_batch()) CFSNAV_RETURN_IF_ERROR(Flush(stop));
@@ -229,4 +229,4 @@ Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
   return PublishStatus();
 }
 
-}  // namespace cfsnav
+}  // namespace cfsnav::actor

@@ -20,13 +20,13 @@
 #include <random>
 #include <vector>
 
-#include "actor/sim/swarm_env.h"
+#include "actor/env/swarm_env.h"
 #include "common/dds/topics.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy.h"
 #include "config.pb.h"
 
-namespace cfsnav {
+namespace cfsnav::actor {
 
 class ActorLoop {
  public:
@@ -42,7 +42,7 @@ class ActorLoop {
   ActorLoop(const config::Config& config, int actor_id);
   Status PollPolicy();
   void ChooseActions(std::vector<float>* actions);
-  void Record(const sim::StepOutcome& out, const std::vector<float>& actions);
+  void Record(const env::StepOutcome& out, const std::vector<float>& actions);
   Status Flush(const std::atomic<bool>& stop);
   Status PublishStatus();
   Status PublishStatusWhenDue();  // every actor.status_period_s, also while a write is held back
@@ -51,7 +51,7 @@ class ActorLoop {
   config::Config config_;
   int actor_id_;
   std::mt19937_64 rng_;
-  std::unique_ptr<sim::SwarmEnv> env_;
+  std::unique_ptr<env::SwarmEnv> env_;
   std::unique_ptr<policy::Policy> policy_;
   std::vector<float> policy_data_;
   uint64_t fingerprint_ = 0;
@@ -73,11 +73,11 @@ class ActorLoop {
   double policy_latency_ms_ = 0;  // publish to applied, of policy_version_
   uint64_t seq_ = 0, policy_version_ = 0, episode_ = 0, episodes_done_ = 0, uav_steps_ = 0;
   int64_t swarm_steps_ = 0, steps_in_batch_ = 0;
-  std::vector<sim::UavEpisode> recent_;  // last episodes' metrics, for the status
+  std::vector<env::UavEpisode> recent_;  // last episodes' metrics, for the status
   std::vector<double> recent_returns_;
   std::vector<double> returns_;          // per UAV, this episode
   std::chrono::steady_clock::time_point last_status_;
   uint64_t uav_steps_at_status_ = 0;
 };
 
-}  // namespace cfsnav
+}  // namespace cfsnav::actor

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
                   }
                   const std::atomic<bool>& stop = InstallStopSignal();
                   nn::SetThreads(cfg.actor().num_threads());
-                  CFSNAV_ASSIGN_OR_RETURN(auto loop, ActorLoop::Create(cfg, static_cast<int>(actor_id)));
+                  CFSNAV_ASSIGN_OR_RETURN(auto loop, actor::ActorLoop::Create(cfg, static_cast<int>(actor_id)));
                   spdlog::info("actor {} running ({} UAVs, domain {})", actor_id, cfg.env().num_uavs(),
                                cfg.transport().domain_id());
                   CFSNAV_RETURN_IF_ERROR(loop->Run(stop, max_steps));

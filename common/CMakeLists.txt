@@ -11,7 +11,7 @@ add_library(cfsnav_util STATIC
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 
-add_library(cfsnav_metrics STATIC metrics/registry.cc)
+add_library(cfsnav_metrics STATIC metrics/registry.cc metrics/metrics_record.cc)
 target_link_libraries(cfsnav_metrics PUBLIC cfsnav_util)
 
 add_library(cfsnav_config STATIC
@@ -55,7 +55,7 @@ cfsnav_add_scalar_library(NAME cfsnav_policy
     policy/conv_trunk.cc
     policy/encoder_head.cc
     policy/cfs_mask.cc
-    policy/actor.cc
+    policy/gaussian_actor.cc
     policy/policy.cc
   LIBS cfsnav_nn
   PUBLIC_LIBS cfsnav_proto)
@@ -79,3 +79,26 @@ add_library(cfsnav_dds STATIC dds/dds.cc dds/security.cc dds/topics.cc dds/wire.
 target_include_directories(cfsnav_dds PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(cfsnav_dds PRIVATE CFSNAV_DDS_SECURITY_PLUGIN_DIR="${CFSNAV_DDS_SECURITY_PLUGIN_DIR}")
 target_link_libraries(cfsnav_dds PUBLIC cfsnav_util cfsnav_proto cfsnav_idl CycloneDDS::ddsc)
+
+# Checkpoint files: the store of a run directory, reading and verifying one file.
+add_library(cfsnav_checkpoint STATIC checkpoint/checkpoint_store.cc)
+target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
+
+# Only the OpenCV modules used (Debian's per-module -dev packages); OpenCV's CMake config comes
+# with libopencv-dev, which would pull in every module, so the three are found directly. GLOBAL
+# variables of this directory: actor/env's scene views use them too.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+set(OPENCV_LIBRARIES)
+foreach(module core imgproc imgcodecs)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  list(APPEND OPENCV_LIBRARIES ${OPENCV_${module}_LIBRARY})
+endforeach()
+set(OPENCV_LIBRARIES ${OPENCV_LIBRARIES} CACHE INTERNAL "OpenCV core, imgproc, imgcodecs")
+
+# Charts of the learner's metrics and the evaluations' results, and cfsnav-plot.
+add_library(cfsnav_plot STATIC plot/curves_plot.cc)
+target_include_directories(cfsnav_plot SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})
+target_link_libraries(cfsnav_plot PUBLIC cfsnav_metrics ${OPENCV_LIBRARIES})
+
+add_executable(cfsnav-plot plot/cfsnav_plot_main.cc)
+target_link_libraries(cfsnav-plot PRIVATE cfsnav_plot)

@@ -24,13 +24,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <regex>
 #include <string>
 #include <vector>
 
 #include "common/config/config_cli.h"
+#include "common/metrics/metrics_record.h"
 #include "common/util/stop_signal.h"
 
 namespace {
@@ -107,20 +106,6 @@ void Drain(Child* c, bool flush) {
     c->partial.clear();
   }
   std::cout.flush();
-}
-
-// The learner's latest metrics line, for the progress line.
-std::string LastLine(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line)) last = line;
-  return last;
-}
-
-double Field(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\":([-0-9.eE+]+)");
-  std::smatch m;
-  return std::regex_search(json, m, re) ? std::stod(m[1]) : 0.0;
 }
 
 }  // namespace
@@ -239,12 +224,12 @@ int main(int argc, char** argv) {
       if (stopping && std::all_of(children.begin(), children.end(), [](const Child& c) { return c.pid < 0; })) break;
       if (std::chrono::duration<double>(now - last_progress).count() >= 5.0) {
         last_progress = now;
-        const std::string m = LastLine(dir + "/metrics.jsonl");
-        if (!m.empty()) {
+        if (const auto m = metrics::ReadLastMetricsRecord(dir + "/metrics.jsonl"); m.ok()) {
+          const auto field = [&m](const char* name) { return m->Get(name).value_or(0.0); };
           std::printf("cfsnav-launch: %.0fs | updates %.0f | env steps %.0f | replay %.0f | policy v%.0f | episodes %.0f | "
                       "success %.2f | alive %d/%d\n",
-                      std::chrono::duration<double>(now - started).count(), Field(m, "update"), Field(m, "env_steps"),
-                      Field(m, "replay_size"), Field(m, "policy_version"), Field(m, "episodes"), Field(m, "success_rate"),
+                      std::chrono::duration<double>(now - started).count(), field("update"), field("env_steps"),
+                      field("replay_size"), field("policy_version"), field("episodes"), field("success_rate"),
                       static_cast<int>(std::count_if(children.begin(), children.end(), [](const Child& c) { return c.pid > 0; })),
                       static_cast<int>(children.size()));
           std::fflush(stdout);

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- cfsnav's Cyclone DDS profile for one host: everything on loopback (no multicast; peers
      found on localhost), tuned for MB-sized samples as measured on this kind of machine
-     (PLATFORM.md: 1.5-2.4 GB/s for 1-8 MB samples): 65500 B messages, 63 KiB fragments,
+     (docs/architecture.md, platform facts: 1.5-2.4 GB/s for 1-8 MB samples): 65500 B messages, 63 KiB fragments,
      4 MiB socket buffers, 1 ms NACK delay, 2 ms heartbeats; participant indices up to 120 so
      that dozens of actors fit on one host. It is also compiled into the binaries as the
      default (common/dds); select another with transport.cyclonedds_config or CYCLONEDDS_URI. -->

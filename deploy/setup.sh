@@ -40,7 +40,8 @@ packages=(
   openssl                                                # deploy/make-certs.sh (DDS Security)
 )
 if [ "$test_tools" -eq 1 ]; then
-  packages+=(prometheus chromium curl)                   # tests: promtool, headless page, HTTP
+  packages+=(prometheus chromium curl python3)           # tests: promtool, headless page, HTTP, layout check
+  packages+=(clang-format)                               # .ci/run: the formatting check
   packages+=(clang libclang-rt-14-dev libomp-14-dev)     # sanitized and libFuzzer trees (.ci/run)
 fi
 

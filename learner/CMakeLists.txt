@@ -1,4 +1,4 @@
-# learner/: replay, the SAC+RAE+CFS update, checkpoints, dashboard, cfsnav-learner.
+# learner/: replay, ingest, the SAC+RAE+CFS update, telemetry, the dashboard, cfsnav-learner.
 cfsnav_add_scalar_library(NAME cfsnav_sac
   SOURCES
     sac/q_network.cc
@@ -11,10 +11,6 @@ add_library(cfsnav_replay STATIC
   replay/rate_limiter.cc
   replay/replay_buffer.cc)
 target_link_libraries(cfsnav_replay PUBLIC cfsnav_util cfsnav_eigen)
-
-add_library(cfsnav_checkpoint STATIC
-  checkpoint/checkpoint_store.cc)
-target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
 
 add_library(cfsnav_ingest STATIC ingest/ingest.cc)
 target_link_libraries(cfsnav_ingest PUBLIC cfsnav_replay cfsnav_dds)

@@ -2,12 +2,11 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <set>
-#include <sstream>
 
 #include <spdlog/spdlog.h>
 
 #include "common/dds/wire.h"
+#include "common/metrics/metrics_record.h"
 #include "common/policy/policy_spec.h"
 #include "common/util/memory.h"
 
@@ -56,15 +55,15 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   const dds::BatchExpectation expect{static_cast<uint16_t>(c.camera().height()), static_cast<uint16_t>(c.camera().width()),
                                      static_cast<uint8_t>(c.camera().depth_bits()),
                                      static_cast<uint32_t>(c.env().num_uavs() * c.actor().steps_per_batch())};
-  l->ingest_ = std::make_unique<Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
-  l->checkpoints_ = std::make_unique<CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());
+  l->ingest_ = std::make_unique<ingest::Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
+  l->checkpoints_ = std::make_unique<checkpoint::CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());
   CFSNAV_RETURN_IF_ERROR(l->Resume());
   // An actor is lost after three missed statuses (at least 5 s: a held-back write delays one).
   const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(std::max(5.0, 3.0 * c.actor().status_period_s()) * 1000));
   l->telemetry_ = std::make_unique<Telemetry>(timeout, c.replay().capacity());
   if (c.dashboard().enabled()) {
     Telemetry* t = l->telemetry_.get();
-    l->dashboard_ = std::make_unique<DashboardServer>(DashboardSources{
+    l->dashboard_ = std::make_unique<http::DashboardServer>(http::DashboardSources{
         &t->registry(), [t] { t->RefreshActorGauges(); }, [t] { return t->StatusJson(); },
         [t](int64_t since) { return t->HistoryJson(since); }});
     CFSNAV_RETURN_IF_ERROR(l->dashboard_->Start(c.dashboard()));
@@ -116,7 +115,7 @@ void Learner::PollStatuses() {
 
 void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   const auto now = std::chrono::steady_clock::now();
-  const IngestCounters in = ingest_->counters();
+  const ingest::IngestCounters in = ingest_->counters();
   const std::map<uint32_t, dds::ActorStatusMsg> actors = telemetry_->Actors();
   double success = 0, episode_return = 0, spl = 0;
   uint64_t episodes = 0;
@@ -128,42 +127,45 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   }
   uint64_t refused = 0;
   for (uint64_t r : in.refused) refused += r;
+  metrics::MetricsRecord record;
+  record.Set("update", static_cast<double>(m.update + 1));
+  record.Set("wall_time", Seconds(now - started_));
+  record.Set("env_steps", static_cast<double>(env_steps_before_resume_ + in.steps));
+  record.Set("critic_loss", m.critic_loss);
+  record.Set("actor_loss", m.actor_loss);
+  record.Set("alpha", m.alpha);
+  record.Set("entropy", m.entropy);
+  record.Set("reconstruction_loss", m.reconstruction_loss);
+  record.Set("q_mean", m.q_mean);
+  record.Set("lr_scale", m.lr_scale);
+  record.Set("policy_version", static_cast<double>(policy_version_));
+  record.Set("replay_size", static_cast<double>(replay_->size()));
+  record.Set("replay_capacity", static_cast<double>(config_.replay().capacity()));
+  record.Set("refused", static_cast<double>(refused));
+  record.Set("orphan_steps", static_cast<double>(in.orphan_steps));
+  record.Set("seq_gaps", static_cast<double>(in.seq_gaps));
+  record.Set("actors", static_cast<double>(telemetry_->LiveActors()));
+  record.Set("episodes", static_cast<double>(episodes));
+  record.Set("success_rate", success);
+  record.Set("spl", spl);
+  record.Set("episode_return", episode_return);
   // Refusals per reason; per actor what it sent and what it reports.
-  std::ostringstream details;
   for (int r = 1; r < dds::kRejectionKinds; ++r) {
-    details << ",\"refused_" << dds::RejectionName(static_cast<dds::Rejection>(r)) << "\":" << in.refused[r];
+    record.Set(std::string("refused_") + dds::RejectionName(static_cast<dds::Rejection>(r)),
+               static_cast<double>(in.refused[r]));
   }
-  details << ",\"per_actor\":{";
-  std::set<uint32_t> ids;
-  for (const auto& [id, steps] : in.steps_by_actor) ids.insert(id);
-  for (const auto& [id, s] : actors) ids.insert(id);
-  for (auto it = ids.begin(); it != ids.end(); ++it) {
-    const auto steps = in.steps_by_actor.find(*it);
-    const auto status = actors.find(*it);
-    details << (it == ids.begin() ? "" : ",") << "\"" << *it << "\":{\"ingested_steps\":"
-            << (steps == in.steps_by_actor.end() ? 0 : steps->second);
-    if (status != actors.end()) {
-      details << ",\"env_steps\":" << status->second.env_steps << ",\"policy_version\":" << status->second.policy_version
-              << ",\"policy_latency_ms\":" << status->second.policy_latency_ms
-              << ",\"steps_per_second\":" << status->second.steps_per_second;
-    }
-    details << "}";
+  for (const auto& [id, steps] : in.steps_by_actor) record.SetActor(id, "ingested_steps", static_cast<double>(steps));
+  for (const auto& [id, s] : actors) {
+    if (!in.steps_by_actor.contains(id)) record.SetActor(id, "ingested_steps", 0);
+    record.SetActor(id, "env_steps", static_cast<double>(s.env_steps));
+    record.SetActor(id, "policy_version", static_cast<double>(s.policy_version));
+    record.SetActor(id, "policy_latency_ms", s.policy_latency_ms);
+    record.SetActor(id, "steps_per_second", s.steps_per_second);
   }
-  details << "}";
-  std::ostringstream line;
-  line << "{\"update\":" << m.update + 1 << ",\"wall_time\":" << Seconds(now - started_) << ",\"env_steps\":" << env_steps_before_resume_ + in.steps
-       << ",\"critic_loss\":" << m.critic_loss << ",\"actor_loss\":" << m.actor_loss << ",\"alpha\":" << m.alpha
-       << ",\"entropy\":" << m.entropy << ",\"reconstruction_loss\":" << m.reconstruction_loss << ",\"q_mean\":" << m.q_mean
-       << ",\"lr_scale\":" << m.lr_scale << ",\"policy_version\":" << policy_version_ << ",\"replay_size\":" << replay_->size()
-       << ",\"replay_capacity\":" << config_.replay().capacity() << ",\"refused\":" << refused
-       << ",\"orphan_steps\":" << in.orphan_steps << ",\"seq_gaps\":" << in.seq_gaps
-       << ",\"actors\":" << telemetry_->LiveActors() << ",\"episodes\":" << episodes << ",\"success_rate\":" << success
-       << ",\"spl\":" << spl << ",\"episode_return\":" << episode_return << details.str();
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
-    line << ",\"cfs_zero_fraction_" << m.cfs_zero_fraction.names[i] << "\":" << m.cfs_zero_fraction.values[i];
+    record.Set(std::string("cfs_zero_fraction_") + m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
   }
-  line << "}";
-  metrics_log_ << line.str() << "\n";
+  metrics_log_ << record.ToJson() << "\n";
   metrics_log_.flush();
   ReportValues values{m.update + 1, env_steps_before_resume_ + in.steps, policy_version_, replay_->size(), m.critic_loss,
                       m.actor_loss, m.reconstruction_loss, m.alpha, m.entropy, m.q_mean, success, spl, episode_return,
@@ -171,7 +173,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
     values.cfs_zero_fraction.emplace_back(m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
   }
-  telemetry_->OnReport(line.str(), values);
+  telemetry_->OnReport(record, values);
   if (!progress_line) return;
   const double dt = Seconds(now - last_progress_);
   spdlog::info("update {} ({:.1f}/s) | env steps {} ({:.0f}/s) | replay {} | policy v{} | actors {} | episodes {} | "

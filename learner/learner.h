@@ -21,7 +21,7 @@
 
 #include "common/dds/topics.h"
 #include "config.pb.h"
-#include "learner/checkpoint/checkpoint_store.h"
+#include "common/checkpoint/checkpoint_store.h"
 #include "learner/http/dashboard_server.h"
 #include "learner/ingest/ingest.h"
 #include "learner/replay/rate_limiter.h"
@@ -59,15 +59,15 @@ class Learner {
   std::unique_ptr<dds::Subscriber<dds::TransitionBatchMsg>> transitions_;
   std::unique_ptr<dds::Publisher<dds::PolicyMsg>> policy_out_;
   std::unique_ptr<dds::Subscriber<dds::ActorStatusMsg>> statuses_;
-  std::unique_ptr<Ingest> ingest_;
-  std::unique_ptr<CheckpointStore> checkpoints_;
+  std::unique_ptr<ingest::Ingest> ingest_;
+  std::unique_ptr<checkpoint::CheckpointStore> checkpoints_;
   std::thread ingest_thread_;
   std::atomic<bool> ingest_stop_{false};
   std::vector<float> flat_;  // broadcast buffer, re-used
   uint64_t policy_version_ = 0;
   uint64_t env_steps_before_resume_ = 0;  // env_steps stays a run total across restarts
   std::unique_ptr<Telemetry> telemetry_;
-  std::unique_ptr<DashboardServer> dashboard_;  // after telemetry_: stops before it goes
+  std::unique_ptr<http::DashboardServer> dashboard_;  // after telemetry_: stops before it goes
   std::ofstream metrics_log_;
   std::chrono::steady_clock::time_point started_, last_progress_;
   int64_t updates_at_progress_ = 0;

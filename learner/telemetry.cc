@@ -21,16 +21,17 @@ Telemetry::Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_cap
 }
 
 void Telemetry::OnActorStatus(const dds::ActorStatusMsg& status) {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   actors_[status.actor_id] = {status, std::chrono::steady_clock::now()};
 }
 
 void Telemetry::OnUpdate(double seconds) { update_seconds_->Observe(seconds); }
 
-void Telemetry::OnReport(const std::string& line, const ReportValues& v) {
+void Telemetry::OnReport(const metrics::MetricsRecord& record, const ReportValues& v) {
+  std::string line = record.ToJson();
   {
-    std::lock_guard lock(mu_);
-    history_.emplace_back(v.update, line);
+    MutexLock lock(&mu_);
+    history_.emplace_back(v.update, std::move(line));
     while (history_.size() > kHistory) history_.pop_front();
     previous_ = latest_;
     latest_ = {Seconds(std::chrono::steady_clock::now() - started_), static_cast<double>(v.update),
@@ -71,7 +72,7 @@ void Telemetry::OnReport(const std::string& line, const ReportValues& v) {
 }
 
 std::map<uint32_t, dds::ActorStatusMsg> Telemetry::Actors() const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   std::map<uint32_t, dds::ActorStatusMsg> out;
   for (const auto& [id, seen] : actors_) out[id] = seen.status;
   return out;
@@ -83,7 +84,7 @@ bool Telemetry::Live(const Seen& seen, std::chrono::steady_clock::time_point now
 
 int Telemetry::LiveActors() const {
   const auto now = std::chrono::steady_clock::now();
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   int live = 0;
   for (const auto& [id, seen] : actors_) live += Live(seen, now) ? 1 : 0;
   return live;
@@ -91,7 +92,7 @@ int Telemetry::LiveActors() const {
 
 void Telemetry::RefreshActorGauges() {
   const auto now = std::chrono::steady_clock::now();
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   int live = 0;
   for (const auto& [id, seen] : actors_) {
     const double ago = Seconds(now - seen.at);
@@ -111,7 +112,7 @@ void Telemetry::RefreshActorGauges() {
 
 std::string Telemetry::StatusJson() const {
   const auto now = std::chrono::steady_clock::now();
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   std::ostringstream out;
   out << "{\"status\":" << (history_.empty() ? std::string("null") : history_.back().second);
   const double dt = latest_.seconds - previous_.seconds;
@@ -135,7 +136,7 @@ std::string Telemetry::StatusJson() const {
 }
 
 std::string Telemetry::HistoryJson(int64_t since) const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   std::string out = "[";
   bool first = true;
   for (const auto& [update, line] : history_) {

@@ -4,7 +4,7 @@
 // (learner/http/dashboard_server.h serves all three).
 //
 //   trainer thread: OnActorStatus (each status taken), OnUpdate (each update's duration),
-//                   OnReport (each metrics line and the values in it)
+//                   OnReport (each metrics record and the values in it)
 //   HTTP threads:   StatusJson, HistoryJson, RefreshActorGauges, registry()
 // Thread-safe (one mutex for the actor table and the history; the registry's own atomics).
 #pragma once
@@ -13,13 +13,14 @@
 #include <cstdint>
 #include <deque>
 #include <map>
-#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "common/dds/messages.h"
+#include "common/metrics/metrics_record.h"
 #include "common/metrics/registry.h"
+#include "common/util/mutex.h"
 #include "learner/ingest/ingest.h"
 
 namespace cfsnav::learner {
@@ -32,7 +33,7 @@ struct ReportValues {
   double critic_loss = 0, actor_loss = 0, reconstruction_loss = 0, alpha = 0, entropy = 0, q_mean = 0;
   double success_rate = 0, spl = 0, episode_return = 0;
   std::vector<std::pair<std::string, double>> cfs_zero_fraction;  // per CFS layer
-  IngestCounters ingest;
+  ingest::IngestCounters ingest;
 };
 
 class Telemetry {
@@ -41,7 +42,8 @@ class Telemetry {
 
   void OnActorStatus(const dds::ActorStatusMsg& status);
   void OnUpdate(double seconds);
-  void OnReport(const std::string& line, const ReportValues& values);
+  // `record` is kept as its JSON line (valid JSON whatever its values: common/metrics).
+  void OnReport(const metrics::MetricsRecord& record, const ReportValues& values);
 
   // The latest status of every actor heard from (live or not); how many are live.
   std::map<uint32_t, dds::ActorStatusMsg> Actors() const;
@@ -66,13 +68,13 @@ class Telemetry {
   const std::chrono::milliseconds actor_timeout_;
   metrics::Registry registry_;
   metrics::Histogram* update_seconds_;
-  mutable std::mutex mu_;
-  std::map<uint32_t, Seen> actors_;
-  std::deque<std::pair<int64_t, std::string>> history_;  // (update, line)
+  mutable Mutex mu_;
+  std::map<uint32_t, Seen> actors_ CFSNAV_GUARDED_BY(mu_);
+  std::deque<std::pair<int64_t, std::string>> history_ CFSNAV_GUARDED_BY(mu_);  // (update, line)
   struct Point {
     double seconds = 0, update = 0, env_steps = 0;
   };
-  Point previous_, latest_;  // the last two reports, for the rates
+  Point previous_ CFSNAV_GUARDED_BY(mu_), latest_ CFSNAV_GUARDED_BY(mu_);  // the last two reports, for the rates
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

@@ -6,6 +6,17 @@ cfsnav_add_test(NAME util_test LABEL unit
           unit/common/util/json_test.cc
   LIBS cfsnav_util)
 
+cfsnav_add_test(NAME mutex_test LABEL unit CONCURRENCY
+  SOURCES unit/common/util/mutex_test.cc
+  LIBS cfsnav_util)
+
+# Clang's thread-safety analysis refuses an unguarded access (clang is a test tool of setup.sh;
+# clang trees also build everything with -Wthread-safety -Werror=thread-safety).
+find_program(CFSNAV_CLANGXX clang++ REQUIRED)
+add_test(NAME ThreadSafetyAnalysisRefusesAnUnguardedAccess
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/unit/common/util/thread_safety_check.sh ${CFSNAV_CLANGXX} ${PROJECT_SOURCE_DIR})
+set_tests_properties(ThreadSafetyAnalysisRefusesAnUnguardedAccess PROPERTIES LABELS unit)
+
 cfsnav_add_test(NAME config_test LABEL unit
   SOURCES unit/common/config/config_loader_test.cc unit/common/config/config_override_test.cc
           unit/common/config/config_validate_test.cc unit/common/config/config_text_test.cc
@@ -27,7 +38,7 @@ cfsnav_add_test(NAME policy_test LABEL unit
 # they run the same sources in double precision (cfsnav_add_scalar_library); float32 rounding
 # of such a loss exceeds the differences. nn_test checks each layer in float32.
 cfsnav_add_test(NAME actor_test LABEL unit
-  SOURCES unit/common/policy/actor_test.cc
+  SOURCES unit/common/policy/gaussian_actor_test.cc
   LIBS cfsnav_policy_f64)
 
 cfsnav_add_test(NAME sac_test LABEL unit
@@ -45,32 +56,32 @@ cfsnav_add_bench(NAME cfsnav-bench-learner SOURCES bench/learner_bench.cc
 cfsnav_add_bench(NAME cfsnav-causal-check SOURCES bench/causal_check.cc
   LIBS cfsnav_sac ARGS --seeds 1 --updates 50)
 
-cfsnav_add_test(NAME sim_test LABEL unit
-  SOURCES unit/actor/sim/uav_dynamics_test.cc unit/actor/sim/bullet_world_test.cc
-          unit/actor/sim/reward_test.cc unit/actor/sim/episode_metrics_test.cc
-          unit/actor/sim/initialisation_test.cc unit/actor/sim/obstacles_test.cc
-          unit/actor/sim/scene_test.cc unit/actor/sim/ray_cast_cameras_test.cc
-          unit/actor/sim/swarm_env_test.cc unit/actor/sim/scenario_test.cc
-          unit/actor/sim/camera_model_test.cc
-  LIBS cfsnav_sim)
+cfsnav_add_test(NAME env_test LABEL unit
+  SOURCES unit/actor/env/uav_dynamics_test.cc unit/actor/env/bullet_world_test.cc
+          unit/actor/env/reward_test.cc unit/actor/env/episode_metrics_test.cc
+          unit/actor/env/init/initialisation_test.cc unit/actor/env/obstacles/obstacles_test.cc
+          unit/actor/env/scenes/scene_test.cc unit/actor/env/ray_cast_cameras_test.cc
+          unit/actor/env/swarm_env_test.cc unit/actor/env/scenario_test.cc
+          unit/actor/env/camera_model_test.cc
+  LIBS cfsnav_env)
 
 # Under ASan, Mesa's llvmpipe leaves a few blocks allocated from its JIT-compiled shaders at
 # exit: frames of no module, which no LSan suppression can name. Leak checks are off for this
 # test only (appended to what the environment sets); every other ASan check stays on.
 cfsnav_add_test(NAME render_test LABEL unit
-  SOURCES unit/actor/render/depth_renderer_test.cc
-  LIBS cfsnav_render
+  SOURCES unit/actor/env/render/depth_renderer_test.cc
+  LIBS cfsnav_env_render
   ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
 
 cfsnav_add_bench(NAME cfsnav-bench-env SOURCES bench/env_bench.cc
-  LIBS cfsnav_render benchmark::benchmark ARGS --smoke)
+  LIBS cfsnav_env_render benchmark::benchmark ARGS --smoke)
 
 cfsnav_add_test(NAME replay_test LABEL unit CONCURRENCY
   SOURCES unit/learner/replay/rate_limiter_test.cc unit/learner/replay/replay_buffer_test.cc
   LIBS cfsnav_replay)
 
 cfsnav_add_test(NAME checkpoint_test LABEL unit
-  SOURCES unit/learner/checkpoint/checkpoint_store_test.cc
+  SOURCES unit/common/checkpoint/checkpoint_store_test.cc
   LIBS cfsnav_checkpoint)
 
 cfsnav_add_test(NAME dds_test LABEL unit
@@ -92,12 +103,12 @@ cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
 
 cfsnav_add_test(NAME launch_integration_test LABEL integration
   SOURCES integration/deploy/cfsnav_launch_test.cc
-  LIBS cfsnav_checkpoint)
+  LIBS cfsnav_checkpoint cfsnav_metrics)
 add_dependencies(launch_integration_test cfsnav-launch cfsnav-eval)
 
 cfsnav_add_test(NAME learner_integration_test LABEL integration
   SOURCES integration/learner/cfsnav_learner_test.cc
-  LIBS cfsnav_dds cfsnav_config)
+  LIBS cfsnav_dds cfsnav_config cfsnav_metrics)
 add_dependencies(learner_integration_test cfsnav-learner cfsnav-actor)
 
 cfsnav_add_bench(NAME cfsnav-bench-transport SOURCES bench/transport_bench.cc
@@ -105,8 +116,12 @@ cfsnav_add_bench(NAME cfsnav-bench-transport SOURCES bench/transport_bench.cc
 add_dependencies(cfsnav-bench-transport cfsnav-actor)
 
 cfsnav_add_test(NAME plot_test LABEL unit
-  SOURCES unit/actor/plot/plot_test.cc
+  SOURCES unit/common/plot/curves_plot_test.cc
   LIBS cfsnav_plot)
+
+cfsnav_add_test(NAME scene_view_test LABEL unit
+  SOURCES unit/actor/env/scene_view_test.cc
+  LIBS cfsnav_env_view)
 
 cfsnav_add_test(NAME eval_test LABEL unit
   SOURCES unit/actor/eval/eval_test.cc
@@ -114,25 +129,33 @@ cfsnav_add_test(NAME eval_test LABEL unit
 
 cfsnav_add_test(NAME configs_test LABEL unit
   SOURCES unit/configs/configs_test.cc
-  LIBS cfsnav_config cfsnav_sim)
+  LIBS cfsnav_config cfsnav_env)
 
 cfsnav_add_test(NAME dashboard_integration_test LABEL integration
   SOURCES integration/learner/dashboard_test.cc
-  LIBS cfsnav_util PkgConfig::HTTPLIB)
+  LIBS cfsnav_metrics PkgConfig::HTTPLIB)
 target_compile_definitions(dashboard_integration_test PRIVATE CFSNAV_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/tests/output")
 add_dependencies(dashboard_integration_test cfsnav-launch cfsnav-learner cfsnav-actor)
 
 cfsnav_add_test(NAME telemetry_test LABEL unit CONCURRENCY
   SOURCES unit/learner/telemetry_test.cc
-  LIBS cfsnav_telemetry)
+  LIBS cfsnav_telemetry protobuf::libprotobuf)
 
 cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
-  SOURCES unit/common/metrics/registry_test.cc
-  LIBS cfsnav_metrics)
+  SOURCES unit/common/metrics/registry_test.cc unit/common/metrics/metrics_record_test.cc
+  LIBS cfsnav_metrics protobuf::libprotobuf)
 
 # The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).
 add_test(NAME DockerComposeTest COMMAND ${PROJECT_SOURCE_DIR}/tests/docker/compose_test.sh)
 set_tests_properties(DockerComposeTest PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77)
+
+# The rooms' dependency rules (docs/architecture.md): every include and every target's links,
+# and the checker's own test on small trees with each kind of violation.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME LayoutCheck COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/layout/check_layout.py
+         --root ${PROJECT_SOURCE_DIR} --targets ${CMAKE_BINARY_DIR}/layout/targets.tsv)
+add_test(NAME LayoutCheckSelfTest COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/layout/check_layout_test.py)
+set_tests_properties(LayoutCheck LayoutCheckSelfTest PROPERTIES LABELS unit)
 
 cfsnav_add_test_groups()
 

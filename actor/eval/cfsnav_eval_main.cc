@@ -21,12 +21,12 @@
 #include "actor/eval/checkpoint_policy.h"
 #include "actor/eval/evaluate.h"
 #include "actor/eval/report.h"
-#include "actor/plot/curves_plot.h"
-#include "actor/plot/scene_plot.h"
-#include "actor/sim/scene.h"
+#include "common/plot/curves_plot.h"
+#include "actor/env/scene_view.h"
+#include "actor/env/scenes/scene.h"
 #include "common/config/config_cli.h"
 #include "common/config/config_loader.h"
-#include "learner/checkpoint/checkpoint_store.h"
+#include "common/checkpoint/checkpoint_store.h"
 
 namespace {
 
@@ -34,9 +34,9 @@ using namespace cfsnav;
 namespace fs = std::filesystem;
 
 // "paper" is configs/paper/suite.pbtxt; anything else is a file.
-Expected<eval::EvalSuite> LoadSuite(const std::string& name) {
+Expected<actor::eval::EvalSuite> LoadSuite(const std::string& name) {
   const std::string path = name == "paper" ? "configs/paper/suite.pbtxt" : name;
-  eval::EvalSuite suite;
+  actor::eval::EvalSuite suite;
   CFSNAV_RETURN_IF_ERROR(LoadTextProtoFile(path, "suite", &suite));
   if (suite.table_size() == 0) return InvalidArgument(path + ": a suite needs at least one table");
   for (const auto& t : suite.table()) {
@@ -62,12 +62,12 @@ std::string FileSafe(std::string s) {
   return s;
 }
 
-Status WriteTrajectories(const eval::ScenarioResult& r, const fs::path& dir) {
+Status WriteTrajectories(const actor::eval::ScenarioResult& r, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return InvalidArgument(dir.string() + ": " + ec.message());
-  for (const eval::Trajectory& t : r.trajectories) {
-    plot::SceneDrawing d;
+  for (const actor::eval::Trajectory& t : r.trajectories) {
+    actor::env::SceneDrawing d;
     const auto& env = t.config.env();
     d.arena = {env.arena_x(), env.arena_y(), env.arena_z()};
     d.obstacles = t.obstacles;
@@ -79,9 +79,9 @@ Status WriteTrajectories(const eval::ScenarioResult& r, const fs::path& dir) {
     for (std::size_t i = 0; i < t.paths.size(); ++i) arrived += t.arrived[i], collided += t.collided[i];
     d.title = r.scenario + ", episode " + std::to_string(t.episode) + ": " + std::to_string(arrived) + " of " +
               std::to_string(t.paths.size()) + " arrived, " + std::to_string(collided) + " collided (x)";
-    for (plot::View view : plot::kAllViews) {
-      const fs::path png = dir / ("episode" + std::to_string(t.episode) + "-" + plot::ViewName(view) + ".png");
-      CFSNAV_RETURN_IF_ERROR(plot::WriteSceneView(d, view, png.string()));
+    for (actor::env::View view : actor::env::kAllViews) {
+      const fs::path png = dir / ("episode" + std::to_string(t.episode) + "-" + actor::env::ViewName(view) + ".png");
+      CFSNAV_RETURN_IF_ERROR(actor::env::WriteSceneView(d, view, png.string()));
     }
   }
   return Status::Ok();
@@ -90,15 +90,15 @@ Status WriteTrajectories(const eval::ScenarioResult& r, const fs::path& dir) {
 // What every evaluation of a policy shares; one checkpoint is evaluated on every scenario of
 // `suite` (scenarios that come to the same environment once).
 struct EvalSettings {
-  const eval::EvalSuite* suite;
+  const actor::eval::EvalSuite* suite;
   int jobs = 1, trajectories = 0;
   bool stochastic = false;
   fs::path out_dir;
 };
 
-Expected<eval::PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const eval::CheckpointPolicy& p,
+Expected<actor::eval::PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const actor::eval::CheckpointPolicy& p,
                                                  const config::Config& cfg, const std::string& label) {
-  eval::PolicyResults r;
+  actor::eval::PolicyResults r;
   r.checkpoint = p.source;
   r.updates = p.updates;
   r.stochastic = s.stochastic;
@@ -107,22 +107,22 @@ Expected<eval::PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const ev
   for (const auto& table : s.suite->table()) {
     for (const auto& column : table.column()) {
       if (r.by_scenario.count(column.scenario())) continue;
-      CFSNAV_ASSIGN_OR_RETURN(const config::Config scenario_cfg, eval::ScenarioConfig(cfg, column.scenario()));
+      CFSNAV_ASSIGN_OR_RETURN(const config::Config scenario_cfg, actor::eval::ScenarioConfig(cfg, column.scenario()));
       const std::string key = scenario_cfg.env().SerializeAsString();
       if (const auto same = evaluated.find(key); same != evaluated.end()) {
         r.by_scenario[column.scenario()] = r.by_scenario[same->second];
         continue;
       }
-      const eval::EvalRequest request{cfg, column.scenario(), p.policy, p.fingerprint, s.suite->episodes(),
+      const actor::eval::EvalRequest request{cfg, column.scenario(), p.policy, p.fingerprint, s.suite->episodes(),
                                       s.suite->seed(), s.jobs, s.trajectories, s.stochastic};
-      CFSNAV_ASSIGN_OR_RETURN(eval::ScenarioResult result, eval::EvaluateScenario(request, [&](int done, int total) {
+      CFSNAV_ASSIGN_OR_RETURN(actor::eval::ScenarioResult result, actor::eval::EvaluateScenario(request, [&](int done, int total) {
                                 DrawProgress(r.label + " " + column.scenario(), done, total);
                               }));
       if (s.trajectories > 0) {
         CFSNAV_RETURN_IF_ERROR(WriteTrajectories(result, s.out_dir / FileSafe(r.label) / FileSafe(column.scenario())));
       }
       std::printf("%-10s %8lld updates  %-28s %s  (%d UAV-episodes, %.0f s)\n", r.label.c_str(),
-                  static_cast<long long>(r.updates), column.scenario().c_str(), eval::PaperCells(result.summary).c_str(),
+                  static_cast<long long>(r.updates), column.scenario().c_str(), actor::eval::PaperCells(result.summary).c_str(),
                   result.summary.uavs, result.seconds);
       std::fflush(stdout);
       evaluated[key] = column.scenario();
@@ -133,12 +133,12 @@ Expected<eval::PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const ev
 }
 
 // checkpoints.png: success and SPL (%) of each run's checkpoints against their update counts.
-Status WriteCheckpointCurves(const std::vector<eval::PolicyResults>& results, const std::string& scenario,
+Status WriteCheckpointCurves(const std::vector<actor::eval::PolicyResults>& results, const std::string& scenario,
                              bool stochastic, const fs::path& path) {
   plot::MetricsColumns columns;
   std::vector<std::string> success, spl;
-  for (const eval::PolicyResults& r : results) {
-    const sim::MetricsSummary& m = r.by_scenario.at(scenario).summary;
+  for (const actor::eval::PolicyResults& r : results) {
+    const actor::env::MetricsSummary& m = r.by_scenario.at(scenario).summary;
     const std::string s = r.label + " success %", l = r.label + " SPL %";
     if (!columns.count(s)) success.push_back(s), spl.push_back(l);
     columns[s].emplace_back(static_cast<double>(r.updates), 100.0 * m.success_rate);
@@ -173,12 +173,12 @@ int main(int argc, char** argv) {
                 "every checkpoint of the run directories given, on one scenario, drawn in checkpoints.png");
   flags.AddRepeated("label", &labels, "names of the policies in the tables, in order (default: checkpoint names)");
   // The config a checkpoint is evaluated with: --config's, else the one it was trained with.
-  const auto config_of = [&](const eval::CheckpointPolicy& p) -> Expected<config::Config> {
+  const auto config_of = [&](const actor::eval::CheckpointPolicy& p) -> Expected<config::Config> {
     if (!common.config_path.empty()) return LoadConfigFile(common.config_path);
     return p.config;
   };
   const auto checkpoint_config = [&](const std::string& path) -> Expected<config::Config> {
-    CFSNAV_ASSIGN_OR_RETURN(const eval::CheckpointPolicy p, eval::LoadCheckpointPolicy(path));
+    CFSNAV_ASSIGN_OR_RETURN(const actor::eval::CheckpointPolicy p, actor::eval::LoadCheckpointPolicy(path));
     return config_of(p);
   };
   MainSpec spec{"eval", &flags, &common, nullptr, [&](const config::Config&) -> Status {
@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
                                            std::to_string(episodes) + ", " + std::to_string(jobs) + ", " +
                                            std::to_string(trajectories) + ")");
                   }
-                  eval::EvalSuite suite;
+                  actor::eval::EvalSuite suite;
                   if (!suite_name.empty()) {
                     CFSNAV_ASSIGN_OR_RETURN(suite, LoadSuite(suite_name));
                   } else {
@@ -226,27 +226,27 @@ int main(int argc, char** argv) {
                   if (ec) return InvalidArgument("--out = " + out_dir + ": " + ec.message());
                   const EvalSettings settings{&suite, static_cast<int>(jobs),
                                               every_checkpoint ? 0 : static_cast<int>(trajectories), stochastic, out_dir};
-                  std::vector<eval::PolicyResults> results;
+                  std::vector<actor::eval::PolicyResults> results;
                   for (std::size_t k = 0; k < paths.size(); ++k) {
                     std::string label = labels.empty() ? fs::path(paths[k]).filename().string() : labels[k];
                     if (label.empty()) label = paths[k];
                     std::vector<std::string> files = {paths[k]};
                     if (every_checkpoint) {
-                      files = learner::CheckpointStore(paths[k], 1).List();
+                      files = checkpoint::CheckpointStore(paths[k], 1).List();
                       if (files.empty()) return NotFound("run directory " + paths[k] + ": holds no checkpoint");
                     }
                     for (const std::string& file : files) {
-                      Expected<eval::CheckpointPolicy> loaded = eval::LoadCheckpointPolicy(file);
+                      Expected<actor::eval::CheckpointPolicy> loaded = actor::eval::LoadCheckpointPolicy(file);
                       if (!loaded.ok() && every_checkpoint) {  // as a run directory's newest: corrupt ones are skipped
                         spdlog::warn("skipped: {}", loaded.status().message());
                         continue;
                       }
                       if (!loaded.ok()) return loaded.status();
-                      const eval::CheckpointPolicy& p = *loaded;
+                      const actor::eval::CheckpointPolicy& p = *loaded;
                       CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg,
                                               ResolveConfig(common, [&] { return config_of(p); }));
                       spdlog::info("{}: {} ({} updates)", label, p.source, p.updates);
-                      CFSNAV_ASSIGN_OR_RETURN(eval::PolicyResults r, EvaluateCheckpoint(settings, p, cfg, label));
+                      CFSNAV_ASSIGN_OR_RETURN(actor::eval::PolicyResults r, EvaluateCheckpoint(settings, p, cfg, label));
                       results.push_back(std::move(r));
                     }
                   }
@@ -255,10 +255,10 @@ int main(int argc, char** argv) {
                     const std::string& name = suite.table(0).column(0).scenario();
                     CFSNAV_RETURN_IF_ERROR(WriteCheckpointCurves(results, name, stochastic, fs::path(out_dir) / "checkpoints.png"));
                   } else {
-                    std::printf("\n%s", eval::MarkdownTables(suite, results).c_str());
+                    std::printf("\n%s", actor::eval::MarkdownTables(suite, results).c_str());
                   }
-                  CFSNAV_RETURN_IF_ERROR(eval::WriteResultsJson((fs::path(out_dir) / "results.json").string(), results));
-                  CFSNAV_RETURN_IF_ERROR(eval::WriteResultsCsv((fs::path(out_dir) / "results.csv").string(), results));
+                  CFSNAV_RETURN_IF_ERROR(actor::eval::WriteResultsJson((fs::path(out_dir) / "results.json").string(), results));
+                  CFSNAV_RETURN_IF_ERROR(actor::eval::WriteResultsCsv((fs::path(out_dir) / "results.csv").string(), results));
                   spdlog::info("wrote {}/results.json, results.csv and {}", out_dir,
                                every_checkpoint ? "checkpoints.png" : "trajectory PNGs");
                   return Status::Ok();

@@ -3,9 +3,9 @@
 #include <filesystem>
 
 #include "common/config/config_loader.h"
-#include "learner/checkpoint/checkpoint_store.h"
+#include "common/checkpoint/checkpoint_store.h"
 
-namespace cfsnav::eval {
+namespace cfsnav::actor::eval {
 
 Expected<CheckpointPolicy> LoadCheckpointPolicy(const std::string& path) {
   namespace fs = std::filesystem;
@@ -14,11 +14,11 @@ Expected<CheckpointPolicy> LoadCheckpointPolicy(const std::string& path) {
   CheckpointPolicy out;
   Expected<checkpoint::Payload> payload = NotFound("");
   if (fs::is_directory(path, ec)) {
-    payload = learner::CheckpointStore(path, 1).LoadNewestValid(&out.source);
+    payload = checkpoint::CheckpointStore(path, 1).LoadNewestValid(&out.source);
     if (!payload.ok()) return NotFound("checkpoint " + path + ": " + payload.status().message());
   } else {
     out.source = path;
-    payload = learner::ReadCheckpoint(path);
+    payload = checkpoint::ReadCheckpoint(path);
     // A corrupt file the user named is bad input, not an internal failure.
     if (!payload.ok()) return InvalidArgument("checkpoint " + payload.status().message());
   }
@@ -32,4 +32,4 @@ Expected<CheckpointPolicy> LoadCheckpointPolicy(const std::string& path) {
   return out;
 }
 
-}  // namespace cfsnav::eval
+}  // namespace cfsnav::actor::eval

@@ -11,7 +11,7 @@
 #include "common/util/status.h"
 #include "config.pb.h"
 
-namespace cfsnav::eval {
+namespace cfsnav::actor::eval {
 
 struct CheckpointPolicy {
   std::string source;  // the file read
@@ -25,4 +25,4 @@ struct CheckpointPolicy {
 // for a corrupt checkpoint, one without a policy or without a loadable config.
 Expected<CheckpointPolicy> LoadCheckpointPolicy(const std::string& path);
 
-}  // namespace cfsnav::eval
+}  // namespace cfsnav::actor::eval

@@ -10,13 +10,13 @@
 #include <random>
 #include <sstream>
 
-#include "actor/render/cameras_for_config.h"
-#include "actor/sim/scenario.h"
-#include "actor/sim/swarm_env.h"
+#include "actor/env/render/cameras_for_config.h"
+#include "actor/env/scenario.h"
+#include "actor/env/swarm_env.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
 
-namespace cfsnav::eval {
+namespace cfsnav::actor::eval {
 namespace {
 
 uint64_t EpisodeSeed(uint64_t seed, int episode) { return seed * 1000003ULL + static_cast<uint64_t>(episode); }
@@ -44,7 +44,7 @@ class Pipe {
 };
 
 Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pipe* pipe) {
-  CFSNAV_ASSIGN_OR_RETURN(auto env, sim::SwarmEnv::Create(cfg, r.seed, render::CamerasForConfig(cfg)));
+  CFSNAV_ASSIGN_OR_RETURN(auto env, env::SwarmEnv::Create(cfg, r.seed, env::render::CamerasForConfig(cfg)));
   policy::Policy policy(policy::PolicySpecFromConfig(cfg));
   CFSNAV_RETURN_IF_ERROR(policy.LoadFlat(r.policy, r.fingerprint));
   const int n = env->num_uavs();
@@ -73,7 +73,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
       for (int i = 0; i < n; ++i) {
         for (int k = 0; k < 3; ++k) actions[3 * i + k] = static_cast<float>(act(i, k));
       }
-      CFSNAV_ASSIGN_OR_RETURN(const sim::StepOutcome out, env->Step(actions));
+      CFSNAV_ASSIGN_OR_RETURN(const env::StepOutcome out, env->Step(actions));
       positions();
       for (int i = 0; i < n && record; ++i) {
         if (out.collided[i]) pipe->Line("C %d %d\n", e, i);
@@ -81,7 +81,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
       over = out.episode_over;
     }
     for (int i = 0; i < n; ++i) {
-      const sim::UavEpisode& m = env->metrics()[i];
+      const env::UavEpisode& m = env->metrics()[i];
       pipe->Line("E %d %d %d %d %.6f %.6f %.6f\n", e, i, m.success ? 1 : 0, m.collided ? 1 : 0, m.path_length,
                  m.straight_line, m.flight_time);
     }
@@ -92,7 +92,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
 }
 
 struct Collected {
-  std::map<int, std::vector<sim::UavEpisode>> episodes;  // by episode
+  std::map<int, std::vector<env::UavEpisode>> episodes;  // by episode
   std::map<int, Trajectory> recorded;
   int done = 0;
   std::string error;
@@ -116,7 +116,7 @@ void Parse(const std::string& line, int uavs, Collected* c) {
   if (i < 0 || i >= uavs) return;
   if (kind == 'E') {
     int success = 0, collided = 0;
-    sim::UavEpisode m;
+    env::UavEpisode m;
     in >> success >> collided >> m.path_length >> m.straight_line >> m.flight_time;
     m.success = success != 0;
     m.collided = collided != 0;
@@ -141,7 +141,7 @@ void Parse(const std::string& line, int uavs, Collected* c) {
 
 Expected<config::Config> ScenarioConfig(const config::Config& base, const std::string& scenario) {
   config::Config cfg = base;
-  CFSNAV_RETURN_IF_ERROR(sim::ApplyScenario(scenario, cfg.mutable_env()));
+  CFSNAV_RETURN_IF_ERROR(env::ApplyScenario(scenario, cfg.mutable_env()));
   return cfg;
 }
 
@@ -223,13 +223,13 @@ Expected<ScenarioResult> EvaluateScenario(const EvalRequest& r, const std::funct
   ScenarioResult result;
   result.scenario = r.scenario;
   for (const auto& [e, uavs] : c.episodes) result.uavs.insert(result.uavs.end(), uavs.begin(), uavs.end());
-  result.summary = sim::Summarise(result.uavs);
+  result.summary = env::Summarise(result.uavs);
   // The recorded episodes' scenes, rebuilt here from the same seeds (ray-cast cameras: no EGL
   // in this process).
   if (!c.recorded.empty()) {
     config::Config scene_cfg = cfg;
     scene_cfg.mutable_camera()->set_backend(config::CameraConfig::RAYCAST);
-    CFSNAV_ASSIGN_OR_RETURN(auto env, sim::SwarmEnv::Create(scene_cfg, r.seed));
+    CFSNAV_ASSIGN_OR_RETURN(auto env, env::SwarmEnv::Create(scene_cfg, r.seed));
     for (auto& [e, t] : c.recorded) {
       CFSNAV_RETURN_IF_ERROR(env->Reset(EpisodeSeed(r.seed, e)));
       t.episode = e;
@@ -246,4 +246,4 @@ Expected<ScenarioResult> EvaluateScenario(const EvalRequest& r, const std::funct
   return result;
 }
 
-}  // namespace cfsnav::eval
+}  // namespace cfsnav::actor::eval

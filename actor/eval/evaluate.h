@@ -3,7 +3,7 @@
 // worker processes.
 //
 //   EvaluateScenario(request):
-//     config = request.config with the scenario applied (sim/scenario.h)
+//     config = request.config with the scenario applied (actor/env/scenario.h)
 //     fork `jobs` workers (each: its own SwarmEnv, depth cameras and policy copy; episode e
 //       goes to worker e % jobs, seeded seed * 1000003 + e, the world seeded by `seed`)
 //     --> per episode, over a pipe: every UAV's episode metrics (and, for the first
@@ -22,16 +22,16 @@
 
 #include <Eigen/Core>
 
-#include "actor/sim/episode_metrics.h"
-#include "actor/sim/geometry.h"
+#include "actor/env/episode_metrics.h"
+#include "actor/env/geometry.h"
 #include "common/util/status.h"
 #include "config.pb.h"
 
-namespace cfsnav::eval {
+namespace cfsnav::actor::eval {
 
 struct EvalRequest {
   config::Config config;      // the training config (network, camera, env defaults)
-  std::string scenario;       // sim/scenario.h name, e.g. "forest/cylinder:4/circle/uavs:10"
+  std::string scenario;       // actor/env/scenario.h name, e.g. "forest/cylinder:4/circle/uavs:10"
   std::vector<float> policy;  // flat, broadcast order
   uint64_t fingerprint = 0;
   int episodes = 20;
@@ -45,7 +45,7 @@ struct EvalRequest {
 struct Trajectory {
   int episode = 0;
   config::Config config;  // as the episode ran (scenario applied)
-  sim::Geometry obstacles;
+  env::Geometry obstacles;
   std::vector<Eigen::Vector3d> starts, goals;
   std::vector<std::vector<Eigen::Vector3d>> paths;  // per UAV, one point per step
   std::vector<char> collided, arrived;
@@ -53,8 +53,8 @@ struct Trajectory {
 
 struct ScenarioResult {
   std::string scenario;
-  sim::MetricsSummary summary;
-  std::vector<sim::UavEpisode> uavs;  // every UAV of every episode, episode after episode
+  env::MetricsSummary summary;
+  std::vector<env::UavEpisode> uavs;  // every UAV of every episode, episode after episode
   std::vector<Trajectory> trajectories;
   double seconds = 0;
 };
@@ -66,4 +66,4 @@ Expected<config::Config> ScenarioConfig(const config::Config& base, const std::s
 Expected<ScenarioResult> EvaluateScenario(const EvalRequest& request,
                                           const std::function<void(int, int)>& progress = nullptr);
 
-}  // namespace cfsnav::eval
+}  // namespace cfsnav::actor::eval

@@ -6,7 +6,7 @@
 
 #include "common/util/json.h"
 
-namespace cfsnav::eval {
+namespace cfsnav::actor::eval {
 namespace {
 
 std::string Format(const char* format, double a, double b = 0) {
@@ -16,13 +16,13 @@ std::string Format(const char* format, double a, double b = 0) {
 }
 
 // Extra distance and speed are over successful UAVs: none, nothing to show.
-std::string MeanStd(const sim::MetricsSummary& m, double mean, double std) {
+std::string MeanStd(const env::MetricsSummary& m, double mean, double std) {
   return m.success_rate > 0 ? Format("%.2f ± %.2f", mean, std) : "-";
 }
 
 }  // namespace
 
-std::string PaperCells(const sim::MetricsSummary& m) {
+std::string PaperCells(const env::MetricsSummary& m) {
   return "| " + Format("%.1f", 100 * m.success_rate) + " | " + Format("%.1f", 100 * m.spl) + " | " +
          MeanStd(m, m.extra_distance_mean, m.extra_distance_std) + " | " + MeanStd(m, m.speed_mean, m.speed_std) + " |";
 }
@@ -43,7 +43,7 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
       if (policies.size() == 2) {
         const auto a = policies[0].by_scenario.find(column.scenario()), b = policies[1].by_scenario.find(column.scenario());
         if (a != policies[0].by_scenario.end() && b != policies[1].by_scenario.end()) {
-          const sim::MetricsSummary &x = a->second.summary, &y = b->second.summary;
+          const env::MetricsSummary &x = a->second.summary, &y = b->second.summary;
           out << "| " << column.label() << " | delta (" << policies[1].label << " - " << policies[0].label << ") | "
               << Format("%+.1f", 100 * (y.success_rate - x.success_rate)) << " | " << Format("%+.1f", 100 * (y.spl - x.spl))
               << " | " << Format("%+.2f", y.extra_distance_mean - x.extra_distance_mean) << " | "
@@ -67,7 +67,7 @@ Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults
         << "\",\"scenarios\":[";
     bool first = true;
     for (const auto& [name, r] : p.by_scenario) {
-      const sim::MetricsSummary& m = r.summary;
+      const env::MetricsSummary& m = r.summary;
       out << (first ? "" : ",") << "{\"scenario\":" << JsonQuote(name) << ",\"uav_episodes\":" << m.uavs
           << ",\"success_rate\":" << m.success_rate << ",\"collision_rate\":" << m.collision_rate << ",\"spl\":" << m.spl
           << ",\"extra_distance_mean\":" << m.extra_distance_mean << ",\"extra_distance_std\":" << m.extra_distance_std
@@ -87,7 +87,7 @@ Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>
          "extra_distance_std,speed_mean,speed_std,seconds\n";
   for (const PolicyResults& p : policies) {
     for (const auto& [name, r] : p.by_scenario) {
-      const sim::MetricsSummary& m = r.summary;
+      const env::MetricsSummary& m = r.summary;
       out << p.label << "," << p.checkpoint << "," << p.updates << "," << (p.stochastic ? "sampled" : "mean") << "," << name << "," << m.uavs << "," << m.success_rate
           << "," << m.collision_rate << "," << m.spl << "," << m.extra_distance_mean << "," << m.extra_distance_std << ","
           << m.speed_mean << "," << m.speed_std << "," << r.seconds << "\n";
@@ -96,4 +96,4 @@ Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>
   return out ? Status::Ok() : InvalidArgument(path + ": write failed");
 }
 
-}  // namespace cfsnav::eval
+}  // namespace cfsnav::actor::eval

@@ -12,7 +12,7 @@
 #include "common/util/status.h"
 #include "eval_suite.pb.h"
 
-namespace cfsnav::eval {
+namespace cfsnav::actor::eval {
 
 // One evaluated policy: a label (e.g. "CFS", "SAC+RAE") and its results by scenario name.
 struct PolicyResults {
@@ -23,7 +23,7 @@ struct PolicyResults {
 };
 
 // "| 95.0 | 90.1 | 0.42 ± 0.31 | 1.21 ± 0.10 |" (empty extra distance / speed: "-").
-std::string PaperCells(const sim::MetricsSummary& m);
+std::string PaperCells(const env::MetricsSummary& m);
 
 // Each table of `suite`: per column (scenario), a row per policy, and with two policies a
 // "delta" row (second minus first). One markdown table per suite table.
@@ -32,4 +32,4 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
 Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults>& policies);
 Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>& policies);
 
-}  // namespace cfsnav::eval
+}  // namespace cfsnav::actor::eval

@@ -21,7 +21,7 @@
 
 namespace cfsnav::dds {
 
-// The QoS of each topic family (DESIGN.md, Topics).
+// The QoS of each topic family (docs/architecture.md, Topics).
 enum class Profile {
   kTransitions,  // reliable, keep-all within a bounded cache; writes block up to max_blocking_time
   kPolicy,       // reliable, transient-local, keep-last 1

@@ -1,4 +1,4 @@
-// The cfsnav topics over DDS (DESIGN.md, Topics): typed endpoints that take and give the plain
+// The cfsnav topics over DDS (docs/architecture.md, Topics): typed endpoints that take and give the plain
 // messages of messages.h, so that nothing outside common/dds sees Cyclone's types. Names are
 // <prefix>/transitions, <prefix>/policy, <prefix>/actor_status; QoS from the profiles of dds.h.
 // A Write() may block up to the configured max_blocking_time (transitions: backpressure) and

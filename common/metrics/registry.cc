@@ -86,7 +86,7 @@ Registry::Family* Registry::FamilyFor(const std::string& name, const std::string
 template <typename M, typename... Args>
 M* Registry::Get(const std::string& name, const std::string& help, Type type,
                  std::map<Labels, std::unique_ptr<M>> Family::*metrics, const Labels& labels, Args&&... args) {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   Family* f = FamilyFor(name, help, type);
   if (f == nullptr) return nullptr;
   auto& slot = (f->*metrics)[labels];
@@ -108,7 +108,7 @@ Histogram* Registry::GetHistogram(const std::string& name, const std::string& he
 }
 
 void Registry::Remove(const std::string& name, const Labels& labels) {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   const auto it = families_.find(name);
   if (it == families_.end()) return;
   it->second.counters.erase(labels);
@@ -117,7 +117,7 @@ void Registry::Remove(const std::string& name, const Labels& labels) {
 }
 
 std::string Registry::Text() const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   std::ostringstream out;
   for (const auto& [name, f] : families_) {
     if (f.counters.empty() && f.gauges.empty() && f.histograms.empty()) continue;

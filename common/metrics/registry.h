@@ -12,10 +12,11 @@
 #include <cstdint>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "common/util/mutex.h"
 
 namespace cfsnav::metrics {
 
@@ -77,14 +78,14 @@ class Registry {
     std::map<Labels, std::unique_ptr<Gauge>> gauges;
     std::map<Labels, std::unique_ptr<Histogram>> histograms;
   };
-  Family* FamilyFor(const std::string& name, const std::string& help, Type type);
+  Family* FamilyFor(const std::string& name, const std::string& help, Type type) CFSNAV_REQUIRES(mu_);
   // The metric of `labels` in family `name`, made with `args` the first time.
   template <typename M, typename... Args>
   M* Get(const std::string& name, const std::string& help, Type type,
          std::map<Labels, std::unique_ptr<M>> Family::*metrics, const Labels& labels, Args&&... args);
 
-  mutable std::mutex mu_;
-  std::map<std::string, Family> families_;
+  mutable Mutex mu_;
+  std::map<std::string, Family> families_ CFSNAV_GUARDED_BY(mu_);
 };
 
 }  // namespace cfsnav::metrics

@@ -2,7 +2,7 @@
 
 namespace cfsnav::policy {
 
-nn::ParameterList PolicyParameters(ConvTrunk* trunk, Actor* actor) {
+nn::ParameterList PolicyParameters(ConvTrunk* trunk, GaussianActor* actor) {
   nn::ParameterList out = trunk->Parameters();
   nn::Append(actor->Parameters(), &out);
   return out;

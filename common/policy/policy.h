@@ -9,14 +9,14 @@
 #include <random>
 #include <span>
 
-#include "common/policy/actor.h"
+#include "common/policy/gaussian_actor.h"
 #include "common/policy/conv_trunk.h"
 #include "common/util/status.h"
 
 namespace cfsnav::policy {
 
 // The broadcast list: trunk parameters, then the actor's.
-nn::ParameterList PolicyParameters(ConvTrunk* trunk, Actor* actor);
+nn::ParameterList PolicyParameters(ConvTrunk* trunk, GaussianActor* actor);
 
 class Policy {
  public:
@@ -35,7 +35,7 @@ class Policy {
  private:
   PolicySpec spec_;
   ConvTrunk trunk_;
-  Actor actor_;
+  GaussianActor actor_;
 };
 
 }  // namespace cfsnav::policy

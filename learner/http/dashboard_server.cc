@@ -9,7 +9,7 @@
 
 #include "learner/http/dashboard_page.h"
 
-namespace cfsnav::learner {
+namespace cfsnav::learner::http {
 namespace {
 
 // Debian's libjs-chart.js (a UMD build that defines window.Chart).
@@ -100,4 +100,4 @@ void DashboardServer::Stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-}  // namespace cfsnav::learner
+}  // namespace cfsnav::learner::http

@@ -24,7 +24,7 @@ namespace httplib {
 class Server;
 }
 
-namespace cfsnav::learner {
+namespace cfsnav::learner::http {
 
 struct DashboardSources {
   const metrics::Registry* registry = nullptr;
@@ -52,4 +52,4 @@ class DashboardServer {
   int port_ = 0;
 };
 
-}  // namespace cfsnav::learner
+}  // namespace cfsnav::learner::http

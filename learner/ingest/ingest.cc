@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace cfsnav::learner {
+namespace cfsnav::learner::ingest {
 
 using namespace std::chrono_literals;
 
@@ -11,7 +11,7 @@ Ingest::Ingest(dds::Subscriber<dds::TransitionBatchMsg>* input, replay::ReplayBu
     : input_(input), replay_(replay), limiter_(limiter), expect_(expect) {}
 
 IngestCounters Ingest::counters() const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   return counters_;
 }
 
@@ -34,13 +34,13 @@ Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& 
   }
   last_seq_[b.actor_id] = b.seq;
   {
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     counters_.seq_gaps += gaps;
     counters_.actor_restarts += restarts;
   }
   const dds::Rejection why = dds::CheckTransitions(b, expect_);
   if (why != dds::Rejection::kNone) {
-    std::lock_guard lock(mu_);
+    MutexLock lock(&mu_);
     ++counters_.refused[static_cast<int>(why)];
     return Status::Ok();
   }
@@ -74,7 +74,7 @@ Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& 
     CFSNAV_RETURN_IF_ERROR(
         replay_->Add(stream, step.action, step.reward, step.terminal, step.truncated, step.next_frame, step.next_vec));
   }
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   ++counters_.batches;
   counters_.steps += b.steps.size() - orphans;
   counters_.steps_by_actor[b.actor_id] += b.steps.size() - orphans;
@@ -82,4 +82,4 @@ Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& 
   return Status::Ok();
 }
 
-}  // namespace cfsnav::learner
+}  // namespace cfsnav::learner::ingest

@@ -15,15 +15,15 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
-#include <mutex>
 #include <vector>
 
 #include "common/dds/topics.h"
 #include "common/dds/wire.h"
+#include "common/util/mutex.h"
 #include "learner/replay/rate_limiter.h"
 #include "learner/replay/replay_buffer.h"
 
-namespace cfsnav::learner {
+namespace cfsnav::learner::ingest {
 
 struct IngestCounters {
   uint64_t batches = 0, steps = 0;                  // accepted
@@ -53,8 +53,8 @@ class Ingest {
   replay::RateLimiter* limiter_;
   dds::BatchExpectation expect_;
   std::map<uint32_t, uint64_t> last_seq_;  // per actor
-  mutable std::mutex mu_;                  // guards counters_
-  IngestCounters counters_;
+  mutable Mutex mu_;
+  IngestCounters counters_ CFSNAV_GUARDED_BY(mu_);
 };
 
-}  // namespace cfsnav::learner
+}  // namespace cfsnav::learner::ingest

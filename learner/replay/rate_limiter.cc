@@ -1,6 +1,6 @@
 #include "learner/replay/rate_limiter.h"
 
-namespace cfsnav::replay {
+namespace cfsnav::learner::replay {
 
 RateLimiter::RateLimiter(RateLimiterOptions o)
     : options_(o),
@@ -22,53 +22,59 @@ bool RateLimiter::CanSampleLocked(int64_t items) const {
 }
 
 bool RateLimiter::CanInsert(int64_t items) const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   return CanInsertLocked(items);
 }
 
 bool RateLimiter::CanSample(int64_t items) const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   return CanSampleLocked(items);
 }
 
 Status RateLimiter::AwaitAndInsert(int64_t items, std::chrono::milliseconds timeout) {
-  std::unique_lock lock(mu_);
-  if (!cv_.wait_for(lock, timeout, [&] { return closed_ || CanInsertLocked(items); })) {
+  MutexLock lock(&mu_);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!closed_ && !CanInsertLocked(items) && cv_.WaitUntil(&mu_, deadline)) {
+  }
+  if (!closed_ && !CanInsertLocked(items)) {
     return DeadlineExceeded("rate limiter: insert of " + std::to_string(items) + " waited " +
                             std::to_string(timeout.count()) + " ms (the learner is behind)");
   }
   if (closed_) return Cancelled("rate limiter closed");
   inserts_ += items;
-  cv_.notify_all();
+  cv_.NotifyAll();
   return Status::Ok();
 }
 
 Status RateLimiter::AwaitAndSample(int64_t items, std::chrono::milliseconds timeout) {
-  std::unique_lock lock(mu_);
-  if (!cv_.wait_for(lock, timeout, [&] { return closed_ || CanSampleLocked(items); })) {
+  MutexLock lock(&mu_);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!closed_ && !CanSampleLocked(items) && cv_.WaitUntil(&mu_, deadline)) {
+  }
+  if (!closed_ && !CanSampleLocked(items)) {
     return DeadlineExceeded("rate limiter: sample of " + std::to_string(items) + " waited " +
                             std::to_string(timeout.count()) + " ms (not enough new data)");
   }
   if (closed_) return Cancelled("rate limiter closed");
   samples_ += items;
-  cv_.notify_all();
+  cv_.NotifyAll();
   return Status::Ok();
 }
 
 void RateLimiter::Close() {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   closed_ = true;
-  cv_.notify_all();
+  cv_.NotifyAll();
 }
 
 int64_t RateLimiter::inserts() const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   return inserts_;
 }
 
 int64_t RateLimiter::samples() const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   return samples_;
 }
 
-}  // namespace cfsnav::replay
+}  // namespace cfsnav::learner::replay

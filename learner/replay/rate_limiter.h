@@ -13,13 +13,12 @@
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <mutex>
 
+#include "common/util/mutex.h"
 #include "common/util/status.h"
 
-namespace cfsnav::replay {
+namespace cfsnav::learner::replay {
 
 struct RateLimiterOptions {
   double samples_per_insert = 16;
@@ -47,15 +46,16 @@ class RateLimiter {
   int64_t samples() const;
 
  private:
-  bool CanInsertLocked(int64_t items) const;
-  bool CanSampleLocked(int64_t items) const;
+  bool CanInsertLocked(int64_t items) const CFSNAV_REQUIRES(mu_);
+  bool CanSampleLocked(int64_t items) const CFSNAV_REQUIRES(mu_);
 
   const RateLimiterOptions options_;
   const double min_diff_, max_diff_;
-  mutable std::mutex mu_;
-  std::condition_variable cv_;
-  int64_t inserts_ = 0, samples_ = 0;
-  bool closed_ = false;
+  mutable Mutex mu_;
+  CondVar cv_;
+  int64_t inserts_ CFSNAV_GUARDED_BY(mu_) = 0;
+  int64_t samples_ CFSNAV_GUARDED_BY(mu_) = 0;
+  bool closed_ CFSNAV_GUARDED_BY(mu_) = false;
 };
 
-}  // namespace cfsnav::replay
+}  // namespace cfsnav::learner::replay

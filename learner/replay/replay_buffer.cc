@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace cfsnav::replay {
+namespace cfsnav::learner::replay {
 namespace {
 
 int64_t FrameCapacity(const ReplayOptions& o) {
@@ -44,7 +44,7 @@ Status ReplayBuffer::StartEpisode(uint64_t stream, std::span<const uint8_t> fram
                            std::to_string(frame.size()) + " frame bytes and " + std::to_string(vec.size()) +
                            " vector values (need " + std::to_string(frame_bytes_) + " and 6)");
   }
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   Stream& s = streams_[stream];
   s.history.assign(options_.frame_stack, StoreFrame(frame));
   std::copy(vec.begin(), vec.end(), s.vec);
@@ -53,7 +53,7 @@ Status ReplayBuffer::StartEpisode(uint64_t stream, std::span<const uint8_t> fram
 }
 
 bool ReplayBuffer::InEpisode(uint64_t stream) const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   const auto it = streams_.find(stream);
   return it != streams_.end() && it->second.in_episode;
 }
@@ -63,7 +63,7 @@ Status ReplayBuffer::Add(uint64_t stream, std::span<const float> action, float r
   if (next_frame.size() != frame_bytes_ || next_vec.size() != 6 || action.size() != 3) {
     return InvalidArgument("replay: transition of stream " + std::to_string(stream) + " has the wrong shape");
   }
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   auto it = streams_.find(stream);
   if (it == streams_.end() || !it->second.in_episode) {
     return FailedPrecondition("replay: transition for stream " + std::to_string(stream) + " outside an episode");
@@ -92,8 +92,11 @@ Status ReplayBuffer::Add(uint64_t stream, std::span<const float> action, float r
 }
 
 bool ReplayBuffer::Valid(const Transition& t) const {
-  return std::all_of(t.frame_ids.begin(), t.frame_ids.end(),
-                     [&](uint64_t id) { return slot_id_[static_cast<std::size_t>(id % slot_id_.size())] == id; });
+  // A loop, not std::all_of: the analysis cannot see that a lambda runs under mu_.
+  for (uint64_t id : t.frame_ids) {
+    if (slot_id_[static_cast<std::size_t>(id % slot_id_.size())] != id) return false;
+  }
+  return true;
 }
 
 void ReplayBuffer::CopyStack(const Transition& t, int first, float* out) const {
@@ -111,7 +114,7 @@ void ReplayBuffer::CopyStack(const Transition& t, int first, float* out) const {
 }
 
 Expected<sac::Batch> ReplayBuffer::Sample(int n, std::mt19937_64* rng) const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   if (transitions_.empty()) return FailedPrecondition("replay: sampling an empty buffer");
   sac::Batch b;
   const int stacked = options_.frame_stack * static_cast<int>(pixels_);
@@ -144,13 +147,13 @@ Expected<sac::Batch> ReplayBuffer::Sample(int n, std::mt19937_64* rng) const {
 }
 
 int64_t ReplayBuffer::size() const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   return static_cast<int64_t>(transitions_.size());
 }
 
 int64_t ReplayBuffer::inserted() const {
-  std::lock_guard lock(mu_);
+  MutexLock lock(&mu_);
   return inserted_;
 }
 
-}  // namespace cfsnav::replay
+}  // namespace cfsnav::learner::replay

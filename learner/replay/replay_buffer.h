@@ -15,16 +15,16 @@
 #pragma once
 
 #include <cstdint>
-#include <mutex>
 #include <random>
 #include <span>
 #include <unordered_map>
 #include <vector>
 
+#include "common/util/mutex.h"
 #include "common/util/status.h"
 #include "learner/sac/batch.h"
 
-namespace cfsnav::replay {
+namespace cfsnav::learner::replay {
 
 struct ReplayOptions {
   int64_t capacity = 100000;     // transitions
@@ -65,19 +65,19 @@ class ReplayBuffer {
     float vec[6];
     bool in_episode = false;
   };
-  uint64_t StoreFrame(std::span<const uint8_t> frame);  // returns the global id
-  bool Valid(const Transition& t) const;
-  void CopyStack(const Transition& t, int first, float* out) const;
+  uint64_t StoreFrame(std::span<const uint8_t> frame) CFSNAV_REQUIRES(mu_);  // returns the global id
+  bool Valid(const Transition& t) const CFSNAV_REQUIRES(mu_);
+  void CopyStack(const Transition& t, int first, float* out) const CFSNAV_REQUIRES(mu_);
 
   ReplayOptions options_;
   std::size_t pixels_, frame_bytes_;
-  mutable std::mutex mu_;
-  std::vector<uint8_t> frames_;              // frame_capacity * frame_bytes
-  std::vector<uint64_t> slot_id_;            // global id held by each slot
-  uint64_t next_frame_id_ = 1;               // 0 marks an empty slot
-  std::vector<Transition> transitions_;      // ring of capacity
-  int64_t inserted_ = 0;
-  std::unordered_map<uint64_t, Stream> streams_;
+  mutable Mutex mu_;
+  std::vector<uint8_t> frames_ CFSNAV_GUARDED_BY(mu_);          // frame_capacity * frame_bytes
+  std::vector<uint64_t> slot_id_ CFSNAV_GUARDED_BY(mu_);        // global id held by each slot
+  uint64_t next_frame_id_ CFSNAV_GUARDED_BY(mu_) = 1;           // 0 marks an empty slot
+  std::vector<Transition> transitions_ CFSNAV_GUARDED_BY(mu_);  // ring of capacity
+  int64_t inserted_ CFSNAV_GUARDED_BY(mu_) = 0;
+  std::unordered_map<uint64_t, Stream> streams_ CFSNAV_GUARDED_BY(mu_);
 };
 
-}  // namespace cfsnav::replay
+}  // namespace cfsnav::learner::replay

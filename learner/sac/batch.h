@@ -4,7 +4,7 @@
 
 #include "common/nn/tensor.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 // Frames NCHW in [0, 1] (k stacked frames), actions in [-1, 1]; one row per transition.
 struct Batch {
@@ -12,4 +12,4 @@ struct Batch {
   int size() const { return static_cast<int>(frames.rows()); }
 };
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

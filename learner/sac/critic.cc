@@ -1,6 +1,6 @@
 #include "learner/sac/critic.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 Critic::Critic(std::string name, const policy::PolicySpec& spec, int feature_size)
     : latent_dim_(spec.latent_dim),
@@ -43,4 +43,4 @@ nn::ParameterList Critic::QParameters() {
   return out;
 }
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

@@ -10,7 +10,7 @@
 #include "common/policy/policy_spec.h"
 #include "learner/sac/q_network.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 struct CriticActivations {
   nn::Mat input;  // [z, vec, action]
@@ -41,4 +41,4 @@ class Critic {
   QNetwork q1_, q2_;
 };
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

@@ -5,7 +5,7 @@
 #include "common/nn/activations.h"
 #include "common/nn/init.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 Decoder::Decoder(const policy::PolicySpec& spec, nn::ImageShape feature_shape)
     : fc_("decoder.fc", spec.latent_dim, feature_shape.size()) {
@@ -64,4 +64,4 @@ nn::ParameterList Decoder::Parameters() {
   return out;
 }
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

@@ -11,7 +11,7 @@
 #include "common/nn/linear.h"
 #include "common/policy/policy_spec.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 struct DecoderActivations {
   nn::Mat fc;                    // post-ReLU
@@ -37,4 +37,4 @@ class Decoder {
   std::vector<nn::ImageShape> shapes_;  // input of deconv i is shapes_[i]
 };
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

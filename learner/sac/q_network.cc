@@ -3,7 +3,7 @@
 #include "common/nn/activations.h"
 #include "common/nn/init.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 QNetwork::QNetwork(std::string name, int input_dim, int hidden_dim)
     : fc1_(name + ".fc1", input_dim, hidden_dim), fc2_(name + ".fc2", hidden_dim, hidden_dim), fc3_(name + ".fc3", hidden_dim, 1) {}
@@ -37,4 +37,4 @@ nn::ParameterList QNetwork::Parameters() {
   return out;
 }
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

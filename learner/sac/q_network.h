@@ -8,7 +8,7 @@
 
 #include "common/nn/linear.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 struct QActivations {
   nn::Mat hidden1, hidden2, q;
@@ -29,4 +29,4 @@ class QNetwork {
   nn::Linear fc1_, fc2_, fc3_;
 };
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

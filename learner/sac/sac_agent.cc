@@ -5,7 +5,7 @@
 #include <sstream>
 #include <tuple>
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 using nn::Concat;
 SacOptions SacOptionsFromConfig(const config::Config& c) {
@@ -366,4 +366,4 @@ Status SacAgent::LoadState(const checkpoint::Payload& in) {
   return Status::Ok();
 }
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

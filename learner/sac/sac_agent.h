@@ -25,7 +25,7 @@
 #include <utility>
 
 #include "common/nn/adam.h"
-#include "common/policy/actor.h"
+#include "common/policy/gaussian_actor.h"
 #include "common/policy/conv_trunk.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
@@ -35,7 +35,7 @@
 #include "learner/sac/critic.h"
 #include "learner/sac/decoder.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 
 using nn::Scalar;
 
@@ -112,7 +112,7 @@ class SacAgent {
   Status LoadState(const checkpoint::Payload& in);
 
   policy::ConvTrunk& trunk() { return trunk_; }
-  policy::Actor& actor() { return actor_; }
+  policy::GaussianActor& actor() { return actor_; }
   Critic& critic() { return critic_; }
   Decoder& decoder() { return decoder_; }
   nn::Parameter& log_alpha() { return log_alpha_; }
@@ -139,7 +139,7 @@ class SacAgent {
   std::mt19937_64 rng_;
   policy::ConvTrunk trunk_, target_trunk_;
   Critic critic_, target_critic_;
-  policy::Actor actor_;
+  policy::GaussianActor actor_;
   Decoder decoder_;
   nn::Parameter log_alpha_{"log_alpha", 1, 1};
   nn::Adam critic_adam_, actor_adam_, alpha_adam_, encoder_adam_, decoder_adam_;
@@ -147,4 +147,4 @@ class SacAgent {
   policy::MaskZeroFractions last_zero_fraction_;
 };
 
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

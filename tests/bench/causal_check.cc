@@ -72,7 +72,7 @@ Episodes Draw(int n, bool test, std::mt19937_64* rng) {
   return e;
 }
 
-double GreedyReward(sac::SacAgent* agent, const Episodes& e, policy::ActorActivations* acts) {
+double GreedyReward(learner::sac::SacAgent* agent, const Episodes& e, policy::ActorActivations* acts) {
   policy::ConvTrunkActivations conv;
   agent->trunk().Forward(e.frames, &conv);
   agent->actor().Forward(conv.features(), e.vec, nullptr, acts);
@@ -82,7 +82,7 @@ double GreedyReward(sac::SacAgent* agent, const Episodes& e, policy::ActorActiva
 }
 
 Outcome Run(const Variant& v, uint64_t seed, int updates) {
-  sac::SacAgent agent(Spec(v), sac::SacOptions{.batch_size = 32}, seed);
+  learner::sac::SacAgent agent(Spec(v), learner::sac::SacOptions{.batch_size = 32}, seed);
   std::mt19937_64 rng(seed + 1000);
   std::normal_distribution<float> normal(0.0f, 1.0f);
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
@@ -117,7 +117,7 @@ Outcome Run(const Variant& v, uint64_t seed, int updates) {
     actions.push_back(a);
     rewards.push_back(1.0f - std::abs(a[0] - e.cause[0]));
     if (step < warmup) continue;
-    sac::Batch b;
+    learner::sac::Batch b;
     const int n = 32;
     b.frames.resize(n, kSize * kSize);
     b.vec.resize(n, policy::kVectorObsDim);

@@ -9,8 +9,8 @@
 #include <iostream>
 #include <random>
 
-#include "actor/render/cameras_for_config.h"
-#include "actor/sim/swarm_env.h"
+#include "actor/env/render/cameras_for_config.h"
+#include "actor/env/swarm_env.h"
 #include "common/util/flags.h"
 #include "common/util/memory.h"
 #include "tests/bench/bench_support.h"
@@ -47,7 +47,7 @@ config::Config ConfigFor(const Case& c) {
 
 void BM_Step(benchmark::State& state, Case c) {
   const config::Config cfg = ConfigFor(c);
-  auto env = sim::SwarmEnv::Create(cfg, 1, render::CamerasForConfig(cfg));
+  auto env = actor::env::SwarmEnv::Create(cfg, 1, actor::env::render::CamerasForConfig(cfg));
   if (!env.ok() || !(*env)->Reset(1).ok()) {
     state.SkipWithError(env.ok() ? "reset failed" : env.status().message().c_str());
     return;
@@ -75,17 +75,17 @@ void BM_Step(benchmark::State& state, Case c) {
 void BM_Render(benchmark::State& state, Case c) {
   const config::Config cfg = ConfigFor(c);
   // The cameras of a freshly reset swarm, rendered again and again.
-  auto env = sim::SwarmEnv::Create(cfg, 1);
+  auto env = actor::env::SwarmEnv::Create(cfg, 1);
   if (!env.ok() || !(*env)->Reset(1).ok()) {
     state.SkipWithError("set-up failed");
     return;
   }
-  std::unique_ptr<sim::DepthCameras> egl;
-  std::unique_ptr<sim::BulletWorld> world;
-  sim::Geometry statics = (*env)->spec().background;
+  std::unique_ptr<actor::env::DepthCameras> egl;
+  std::unique_ptr<actor::env::BulletWorld> world;
+  actor::env::Geometry statics = (*env)->spec().background;
   statics.insert(statics.end(), (*env)->obstacles().begin(), (*env)->obstacles().end());
   if (c.egl) {
-    auto made = render::CamerasForConfig(cfg)((*env)->spec().camera);
+    auto made = actor::env::render::CamerasForConfig(cfg)((*env)->spec().camera);
     if (!made.ok()) {
       state.SkipWithError(made.status().message().c_str());
       return;
@@ -93,11 +93,11 @@ void BM_Render(benchmark::State& state, Case c) {
     egl = std::move(*made);
     (void)egl->SetStatics(statics);
   } else {
-    world = std::make_unique<sim::BulletWorld>(statics, c.uavs, cfg.uav().collision_radius());
+    world = std::make_unique<actor::env::BulletWorld>(statics, c.uavs, cfg.uav().collision_radius());
     for (int i = 0; i < c.uavs; ++i) world->SetUavPosition(i, (*env)->uavs()[i].position);
-    egl = std::make_unique<sim::RayCastCameras>(world.get(), (*env)->spec().camera);
+    egl = std::make_unique<actor::env::RayCastCameras>(world.get(), (*env)->spec().camera);
   }
-  std::vector<sim::CameraPose> poses;
+  std::vector<actor::env::CameraPose> poses;
   std::vector<Eigen::Vector3d> positions;
   for (int i = 0; i < c.uavs; ++i) {
     poses.push_back({(*env)->uavs()[i].position, (*env)->uavs()[i].yaw, i});

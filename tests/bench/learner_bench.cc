@@ -63,8 +63,8 @@ void BM_Sgemm(benchmark::State& state) {
 
 void BM_Update(benchmark::State& state, UpdateCase c, bool smoke, bool fused) {
   const auto spec = PaperSpec(c, smoke);
-  sac::SacAgent agent(spec, sac::SacOptions{.fused_encoder_update = fused}, 1);
-  const sac::Batch batch = testing::RandomBatch(spec, smoke ? 16 : 128, 1);
+  learner::sac::SacAgent agent(spec, learner::sac::SacOptions{.fused_encoder_update = fused}, 1);
+  const learner::sac::Batch batch = testing::RandomBatch(spec, smoke ? 16 : 128, 1);
   for (int i = 0; i < 2; ++i) agent.Update(batch);  // warm-up: buffers, page faults
   const uint64_t flops0 = nn::FlopCounter::Total();
   for (auto _ : state) {
@@ -81,7 +81,7 @@ void BM_Inference(benchmark::State& state, UpdateCase c, bool smoke) {
   policy::Policy policy(spec);
   policy.Init(1);
   const int uavs = static_cast<int>(state.range(0));
-  const sac::Batch batch = testing::RandomBatch(spec, uavs, 1);
+  const learner::sac::Batch batch = testing::RandomBatch(spec, uavs, 1);
   std::mt19937_64 rng(2);
   nn::Mat actions;
   for (auto _ : state) {

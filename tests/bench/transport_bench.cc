@@ -162,13 +162,13 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
   }
   auto connection = dds::Connection::Open(c.transport(), "learner");
   auto input = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection->get());
-  replay::ReplayBuffer replay({.capacity = c.replay().capacity(), .frame_stack = c.camera().frame_stack(),
+  learner::replay::ReplayBuffer replay({.capacity = c.replay().capacity(), .frame_stack = c.camera().frame_stack(),
                                .height = c.camera().height(), .width = c.camera().width(),
                                .depth_bits = c.camera().depth_bits()});
   // Never holding inserts back: below min_size_to_sample every insert proceeds.
-  replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = int64_t{1} << 60, .error_buffer = 0});
+  learner::replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = int64_t{1} << 60, .error_buffer = 0});
   BatchBuilder shape(c, 0);
-  learner::Ingest ingest(input->get(), &replay, &limiter,
+  learner::ingest::Ingest ingest(input->get(), &replay, &limiter,
                          {static_cast<uint16_t>(c.camera().height()), static_cast<uint16_t>(c.camera().width()),
                           static_cast<uint8_t>(c.camera().depth_bits()), static_cast<uint32_t>(shape.steps.size())});
   std::atomic<bool> stop{false};
@@ -187,7 +187,7 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
   });
   const auto taken = [&] {
     if (!admit) return std::pair<uint64_t, uint64_t>(raw_batches, raw_steps);
-    const learner::IngestCounters k = ingest.counters();
+    const learner::ingest::IngestCounters k = ingest.counters();
     uint64_t n = k.batches;
     for (uint64_t r : k.refused) n += r;
     return std::pair<uint64_t, uint64_t>(n, k.steps);

@@ -14,17 +14,17 @@
 #include <string>
 
 #include "common/util/crc32.h"
-#include "learner/checkpoint/checkpoint_store.h"
+#include "common/checkpoint/checkpoint_store.h"
 #include "learner/sac/sac_agent.h"
 #include "tests/fuzz/small_config.h"
 
 namespace {
 
-using cfsnav::sac::SacAgent;
+using cfsnav::learner::sac::SacAgent;
 
 std::unique_ptr<SacAgent> MakeAgent() {
   const cfsnav::config::Config config = cfsnav::fuzz::SmallConfig();
-  return std::make_unique<SacAgent>(cfsnav::policy::PolicySpecFromConfig(config), cfsnav::sac::SacOptionsFromConfig(config), 1);
+  return std::make_unique<SacAgent>(cfsnav::policy::PolicySpecFromConfig(config), cfsnav::learner::sac::SacOptionsFromConfig(config), 1);
 }
 
 std::string Framed(const std::string& payload) {
@@ -61,7 +61,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
       file = Framed(p.SerializeAsString());
     }
   }
-  const auto payload = cfsnav::learner::ParseCheckpoint(file, "<fuzz>");
+  const auto payload = cfsnav::checkpoint::ParseCheckpoint(file, "<fuzz>");
   if (!payload.ok()) return 0;
   const std::string before = StateOf(fixture->agent.get());
   if (!fixture->agent->LoadState(*payload).ok()) {

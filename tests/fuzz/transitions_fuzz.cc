@@ -40,13 +40,13 @@ class OneSample : public dds::Subscriber<dds::TransitionBatchMsg> {
 };
 
 struct Fixture {
-  replay::ReplayBuffer replay{replay::ReplayOptions{.capacity = 64, .frame_capacity = 0, .frame_stack = kStack,
+  learner::replay::ReplayBuffer replay{learner::replay::ReplayOptions{.capacity = 64, .frame_capacity = 0, .frame_stack = kStack,
                                                     .height = kSide, .width = kSide, .depth_bits = 8}};
   // Never holds ingest back: no trainer samples here.
-  replay::RateLimiter limiter{replay::RateLimiterOptions{.samples_per_insert = 1, .min_size_to_sample = 1,
+  learner::replay::RateLimiter limiter{learner::replay::RateLimiterOptions{.samples_per_insert = 1, .min_size_to_sample = 1,
                                                          .error_buffer = 1e15}};
   OneSample input;
-  learner::Ingest ingest{&input, &replay, &limiter, dds::BatchExpectation{kSide, kSide, 8, kUavs * kStepsPerBatch}};
+  learner::ingest::Ingest ingest{&input, &replay, &limiter, dds::BatchExpectation{kSide, kSide, 8, kUavs * kStepsPerBatch}};
   std::mt19937_64 rng{1};
   std::atomic<bool> stop{false};
 };

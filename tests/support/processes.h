@@ -1,7 +1,8 @@
 // What the multi-process integration tests and benchmarks share: a temporary directory and a
 // DDS domain per test process, starting a project binary or another command as a child with
 // its output in a file, waiting for a condition or a child with a time limit, and reading the
-// learner's metrics log (one JSON object per line). Header-only; for tests only.
+// learner's metrics log (through its record, common/metrics). Header-only; for tests only (they
+// link cfsnav_metrics).
 #pragma once
 
 #include <fcntl.h>
@@ -21,6 +22,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "common/metrics/metrics_record.h"
 
 namespace cfsnav::testing {
 
@@ -121,18 +124,17 @@ inline double NumberAfter(const std::string& line, const std::string& pattern) {
   return std::regex_search(line, m, std::regex(pattern + "([-0-9.eE+]+)")) ? std::stod(m[1]) : -1;
 }
 
-// A top-level field of a metrics line.
+// A top-level value of a metrics line (common/metrics/metrics_record.h), -1 when the line does
+// not parse or has none.
 inline double Field(const std::string& line, const std::string& key) {
-  std::string pattern = "\"";  // appended, not "lit" + string&&: GCC 12 -Wrestrict false positive
-  pattern.append(key).append("\":");
-  return NumberAfter(line, pattern);
+  const auto record = metrics::MetricsRecord::Parse(line);
+  return record.ok() ? record->Get(key).value_or(-1) : -1;
 }
 
-// A field of actor `id`'s entry in a metrics line's per_actor object.
+// A value of actor `id`'s entry in a metrics line's per_actor object, -1 when there is none.
 inline double ActorField(const std::string& line, int id, const std::string& key) {
-  std::string pattern = "\"";
-  pattern.append(std::to_string(id)).append("\":\\{[^}]*\"").append(key).append("\":");
-  return NumberAfter(line, pattern);
+  const auto record = metrics::MetricsRecord::Parse(line);
+  return record.ok() ? record->GetActor(static_cast<uint32_t>(id), key).value_or(-1) : -1;
 }
 
 }  // namespace cfsnav::testing

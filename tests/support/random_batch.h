@@ -10,7 +10,7 @@
 
 namespace cfsnav::testing {
 
-inline sac::Batch RandomBatch(const policy::PolicySpec& s, int n, uint64_t seed) {
+inline learner::sac::Batch RandomBatch(const policy::PolicySpec& s, int n, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f), symmetric(-1.0f, 1.0f);
   const auto fill = [&](int rows, int cols, auto& dist, bool bytes) {
@@ -21,7 +21,7 @@ inline sac::Batch RandomBatch(const policy::PolicySpec& s, int n, uint64_t seed)
     }
     return m;
   };
-  sac::Batch b;
+  learner::sac::Batch b;
   const int pixels = s.frames * s.height * s.width;
   b.frames = fill(n, pixels, unit, true);
   b.next_frames = fill(n, pixels, unit, true);

@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "learner/checkpoint/checkpoint_store.h"
+#include "common/checkpoint/checkpoint_store.h"
 #include "tests/support/processes.h"
 
 namespace cfsnav::testing {
@@ -151,9 +151,9 @@ TEST(CfsnavLaunchTest, AKilledLauncherTakesItsProcessesAlong) {
   ASSERT_TRUE(stopped) << left << " processes left running after the launcher died";
   // The learner stopped cleanly: its newest checkpoint reads back and is at or past the update
   // it had logged (the periodic ones, every 100, are before it).
-  const std::vector<std::string> checkpoints = learner::CheckpointStore(run.string(), 1).List();
+  const std::vector<std::string> checkpoints = checkpoint::CheckpointStore(run.string(), 1).List();
   ASSERT_FALSE(checkpoints.empty());
-  const auto newest = learner::ReadCheckpoint(checkpoints.back());
+  const auto newest = checkpoint::ReadCheckpoint(checkpoints.back());
   ASSERT_TRUE(newest.ok()) << newest.status().message();
   EXPECT_GE(static_cast<double>(newest->updates()), update_at_kill) << "no shutdown checkpoint";
   fs::remove_all(dir);

@@ -5,7 +5,7 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
-#include "actor/sim/scenario.h"
+#include "actor/env/scenario.h"
 #include "common/config/config_loader.h"
 #include "common/config/config_validate.h"
 #include "eval_suite.pb.h"
@@ -30,13 +30,13 @@ TEST(ConfigsTest, EveryShippedConfigLoadsAndValidates) {
 }
 
 TEST(ConfigsTest, ThePaperSuiteNamesOnlyScenariosThatExist) {
-  eval::EvalSuite suite;
+  actor::eval::EvalSuite suite;
   ASSERT_TRUE(LoadTextProtoFile("configs/paper/suite.pbtxt", "suite", &suite).ok());
   EXPECT_EQ(suite.table_size(), 5);
   for (const auto& table : suite.table()) {
     for (const auto& column : table.column()) {
       config::EnvConfig env;
-      EXPECT_TRUE(sim::ApplyScenario(column.scenario(), &env).ok()) << column.scenario();
+      EXPECT_TRUE(actor::env::ApplyScenario(column.scenario(), &env).ok()) << column.scenario();
     }
   }
 }

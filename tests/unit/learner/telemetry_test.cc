@@ -1,9 +1,12 @@
 #include "learner/telemetry.h"
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 #include <vector>
 
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
 namespace cfsnav::learner {
@@ -26,6 +29,12 @@ ReportValues Values(int64_t update) {
   return v;
 }
 
+metrics::MetricsRecord Record(int64_t update) {
+  metrics::MetricsRecord r;
+  r.Set("update", static_cast<double>(update));
+  return r;
+}
+
 std::string Line(int64_t update) { return "{\"update\":" + std::to_string(update) + "}"; }
 
 TEST(TelemetryTest, ActorsAreLiveUntilTheyGoSilentForTheTimeout) {
@@ -45,13 +54,33 @@ TEST(TelemetryTest, ActorsAreLiveUntilTheyGoSilentForTheTimeout) {
 
 TEST(TelemetryTest, HistoryKeepsTheLast2000LinesAndFiltersBySince) {
   Telemetry t(1s, 1000);
-  for (int64_t u = 1; u <= 2500; ++u) t.OnReport(Line(u), Values(u));
+  for (int64_t u = 1; u <= 2500; ++u) t.OnReport(Record(u), Values(u));
   const std::string all = t.HistoryJson(0);
   EXPECT_EQ(all.find(Line(500)), std::string::npos);  // dropped
   EXPECT_NE(all.find(Line(501)), std::string::npos);
   std::string expected = "[";  // appended, not "[" + string&&: GCC 12 -Wrestrict false positive
   expected.append(Line(2499)).append(",").append(Line(2500)).append("]");
   EXPECT_EQ(t.HistoryJson(2498), expected);
+}
+
+// A NaN loss is a null in the history and the status, which stay valid JSON for the dashboard
+// (protobuf's strict JSON parser reads them).
+TEST(TelemetryTest, ANaNLossLeavesTheHistoryAndTheStatusValidJson) {
+  Telemetry t(1s, 1000);
+  metrics::MetricsRecord diverged = Record(1);
+  diverged.Set("critic_loss", std::nan(""));
+  t.OnReport(diverged, Values(1));
+  t.OnReport(Record(2), Values(2));
+  const std::string history = t.HistoryJson(0);
+  google::protobuf::ListValue lines;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(history, &lines).ok()) << history;
+  ASSERT_EQ(lines.values_size(), 2) << history;
+  const auto& first = lines.values(0).struct_value().fields();
+  ASSERT_TRUE(first.contains("critic_loss")) << history;
+  EXPECT_EQ(first.at("critic_loss").kind_case(), google::protobuf::Value::kNullValue) << history;
+  google::protobuf::Struct status;
+  t.OnReport(diverged, Values(3));
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(t.StatusJson(), &status).ok()) << t.StatusJson();
 }
 
 // The trainer thread reports while HTTP threads read: every reader sees whole lines, counts only
@@ -64,7 +93,7 @@ TEST(TelemetryTest, ReportsAndReadsFromSeveralThreadsAtOnce) {
     for (int64_t u = 1; u <= kReports; ++u) {
       t.OnActorStatus(Status(static_cast<uint32_t>(u % 4), static_cast<uint64_t>(u)));
       t.OnUpdate(0.001);
-      t.OnReport(Line(u), Values(u));
+      t.OnReport(Record(u), Values(u));
     }
     done = true;
   });

@@ -9,9 +9,9 @@
 #include "common/config/config_text.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
-#include "learner/checkpoint/checkpoint_store.h"
+#include "common/checkpoint/checkpoint_store.h"
 
-namespace cfsnav::eval {
+namespace cfsnav::actor::eval {
 namespace {
 
 namespace fs = std::filesystem;
@@ -134,7 +134,7 @@ class CheckpointPolicyTest : public ::testing::Test {
 TEST_F(CheckpointPolicyTest, ARunDirectoryGivesItsNewestValidCheckpointsPolicyAndConfig) {
   const config::Config c = Small();
   const EvalRequest r = Request(c, 1);
-  learner::CheckpointStore store(dir_.string(), 3);
+  checkpoint::CheckpointStore store(dir_.string(), 3);
   checkpoint::Payload p;
   p.set_updates(40);
   p.set_config_text(EffectiveConfigText(c));
@@ -160,7 +160,7 @@ TEST_F(CheckpointPolicyTest, ARunDirectoryGivesItsNewestValidCheckpointsPolicyAn
 
 TEST_F(CheckpointPolicyTest, MissingPathsAndCheckpointsWithoutAPolicyAreRefused) {
   EXPECT_EQ(LoadCheckpointPolicy((dir_ / "nothing").string()).status().code(), StatusCode::kNotFound);
-  learner::CheckpointStore store(dir_.string(), 3);
+  checkpoint::CheckpointStore store(dir_.string(), 3);
   checkpoint::Payload p;
   p.set_updates(1);
   ASSERT_TRUE(store.Write(p).ok());
@@ -170,7 +170,7 @@ TEST_F(CheckpointPolicyTest, MissingPathsAndCheckpointsWithoutAPolicyAreRefused)
 }
 
 TEST(ReportTest, PaperCellsTablesAndFiles) {
-  sim::MetricsSummary m;
+  env::MetricsSummary m;
   m.uavs = 10;
   m.success_rate = 0.95;
   m.spl = 0.901;
@@ -179,7 +179,7 @@ TEST(ReportTest, PaperCellsTablesAndFiles) {
   m.speed_mean = 1.21;
   m.speed_std = 0.1;
   EXPECT_EQ(PaperCells(m), "| 95.0 | 90.1 | 0.42 ± 0.31 | 1.21 ± 0.10 |");
-  sim::MetricsSummary none;
+  env::MetricsSummary none;
   EXPECT_EQ(PaperCells(none), "| 0.0 | 0.0 | - | - |");
   EvalSuite suite;
   auto* table = suite.add_table();
@@ -210,4 +210,4 @@ TEST(ReportTest, PaperCellsTablesAndFiles) {
 }
 
 }  // namespace
-}  // namespace cfsnav::eval
+}  // namespace cfsnav::actor::eval

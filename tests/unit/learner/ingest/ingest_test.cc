@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace cfsnav::learner {
+namespace cfsnav::learner::ingest {
 namespace {
 
 using namespace std::chrono_literals;
@@ -131,4 +131,4 @@ TEST_F(IngestTest, HeldBackByTheRateLimiterItTakesNothingMoreAndStopsOnRequest) 
 }
 
 }  // namespace
-}  // namespace cfsnav::learner
+}  // namespace cfsnav::learner::ingest

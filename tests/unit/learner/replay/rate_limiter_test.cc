@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace cfsnav::replay {
+namespace cfsnav::learner::replay {
 namespace {
 
 using namespace std::chrono_literals;
@@ -108,4 +108,4 @@ TEST(RateLimiterTest, ManyThreadsKeepTheRatioAndTheCounts) {
 }
 
 }  // namespace
-}  // namespace cfsnav::replay
+}  // namespace cfsnav::learner::replay

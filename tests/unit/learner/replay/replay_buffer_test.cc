@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace cfsnav::replay {
+namespace cfsnav::learner::replay {
 namespace {
 
 constexpr int kSide = 4;
@@ -162,4 +162,4 @@ TEST(ReplayBufferTest, ConcurrentAddsAndSamplesKeepEveryTransition) {
 }
 
 }  // namespace
-}  // namespace cfsnav::replay
+}  // namespace cfsnav::learner::replay

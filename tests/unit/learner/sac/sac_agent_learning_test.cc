@@ -10,7 +10,7 @@
 
 #include "learner/sac/sac_agent.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 namespace {
 
 constexpr int kSize = 24;
@@ -127,4 +127,4 @@ INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentLearningTest, ::testing::Bool(),
                          [](const ::testing::TestParamInfo<bool>& info) { return std::string(info.param ? "Fused" : "Exact"); });
 
 }  // namespace
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

@@ -5,7 +5,7 @@
 #include "learner/sac/sac_agent.h"
 #include "tests/support/random_batch.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 namespace {
 
 policy::PolicySpec Spec() {
@@ -70,4 +70,4 @@ TEST(SacAgentStateTest, AnotherArchitecturesStateIsRefusedAndNothingChanges) {
 }
 
 }  // namespace
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

@@ -5,7 +5,7 @@
 #include "common/nn/gradcheck.h"
 #include "tests/support/random_batch.h"
 
-namespace cfsnav::sac {
+namespace cfsnav::learner::sac {
 namespace {
 
 policy::PolicySpec SmallSpec() {
@@ -213,4 +213,4 @@ INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentUpdateTest, ::testing::Bool(),
                          [](const ::testing::TestParamInfo<bool>& info) { return std::string(info.param ? "Fused" : "Exact"); });
 
 }  // namespace
-}  // namespace cfsnav::sac
+}  // namespace cfsnav::learner::sac

@@ -1,0 +1,47 @@
+# actor/env/: the simulator the actors act in (Bullet world, scenes, obstacles, initialisation,
+# reward, episode metrics), the EGL depth renderer, the scene views and cfsnav-scene.
+# Depends on common/ only (never common/dds or common/policy).
+find_package(Bullet REQUIRED MODULE)
+
+# The only target that includes Bullet.
+add_library(cfsnav_env STATIC
+  geometry.cc
+  scenes/scene.cc
+  scenes/playground.cc
+  scenes/grassland.cc
+  scenes/snow_mountain.cc
+  scenes/forest.cc
+  obstacles/obstacles.cc
+  obstacles/cube.cc
+  obstacles/sphere.cc
+  obstacles/triangle.cc
+  obstacles/cylinder.cc
+  init/random_initialisation.cc
+  init/circle_initialisation.cc
+  uav_dynamics.cc
+  camera_model.cc
+  bullet_world.cc
+  ray_cast_cameras.cc
+  reward.cc
+  episode_metrics.cc
+  swarm_env.cc
+  scenario.cc)
+target_include_directories(cfsnav_env SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+target_link_libraries(cfsnav_env PUBLIC cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE ${BULLET_LIBRARIES})
+
+# The only target that includes EGL/GL.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+add_library(cfsnav_env_render STATIC
+  render/egl_context.cc
+  render/meshes.cc
+  render/depth_renderer.cc
+  render/cameras_for_config.cc)
+target_link_libraries(cfsnav_env_render PUBLIC cfsnav_env PRIVATE OpenGL::OpenGL OpenGL::EGL)
+
+# Scene and trajectory views and depth grids (OpenCV, found in common/).
+add_library(cfsnav_env_view STATIC scene_view.cc)
+target_include_directories(cfsnav_env_view SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})
+target_link_libraries(cfsnav_env_view PUBLIC cfsnav_env ${OPENCV_LIBRARIES})
+
+add_executable(cfsnav-scene cfsnav_scene_main.cc)
+target_link_libraries(cfsnav-scene PRIVATE cfsnav_env_view cfsnav_env_render cfsnav_config)

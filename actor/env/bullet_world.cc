@@ -1,0 +1,182 @@
+#include "actor/env/bullet_world.h"
+
+#include <btBulletCollisionCommon.h>
+
+#include <cmath>
+
+namespace cfsnav::actor::env {
+namespace {
+
+// Collision filter groups: rays see UAVs and solids, never the invisible boundary.
+constexpr int kUavGroup = 1, kSolidGroup = 2, kBoundaryGroup = 4, kRayGroup = 8;
+// userIndex tags; a UAV's userIndex2 is its index.
+constexpr int kSolidTag = 0, kGroundTag = 1, kBoundaryTag = 2, kUavTag = 3;
+
+btVector3 Bt(const Eigen::Vector3d& v) { return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())}; }
+
+std::unique_ptr<btCollisionShape> MakeShape(const Primitive& p) {
+  const auto half = Bt(0.5 * p.size);
+  switch (p.kind) {
+    case PrimitiveKind::kBox: return std::make_unique<btBoxShape>(half);
+    case PrimitiveKind::kSphere: return std::make_unique<btSphereShape>(half.x());
+    case PrimitiveKind::kCylinder: return std::make_unique<btCylinderShapeZ>(btVector3(half.x(), half.x(), half.z()));
+    case PrimitiveKind::kCone: {
+      auto cone = std::make_unique<btConeShapeZ>(half.x(), static_cast<btScalar>(p.size.z()));
+      cone->setMargin(0.001f);  // cones and hulls grow by their margin: keep them true to size
+      return cone;
+    }
+    case PrimitiveKind::kTriangularPrism: {
+      auto hull = std::make_unique<btConvexHullShape>();
+      const double r = p.size.x() / std::sqrt(3.0);  // circumradius
+      for (int k = 0; k < 3; ++k) {
+        const double a = M_PI / 2 + k * 2 * M_PI / 3;
+        for (const double z : {-half.z(), half.z()}) {
+          hull->addPoint(btVector3(static_cast<btScalar>(r * std::cos(a)), static_cast<btScalar>(r * std::sin(a)),
+                                   static_cast<btScalar>(z)));
+        }
+      }
+      hull->setMargin(0.001f);
+      return hull;
+    }
+  }
+  return std::make_unique<btBoxShape>(half);
+}
+
+struct IgnoreSelfRay : btCollisionWorld::ClosestRayResultCallback {
+  IgnoreSelfRay(const btVector3& from, const btVector3& to, int self_uav) : ClosestRayResultCallback(from, to), self(self_uav) {
+    m_collisionFilterGroup = kRayGroup;
+    m_collisionFilterMask = kUavGroup | kSolidGroup;
+  }
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    if (!ClosestRayResultCallback::needsCollision(proxy)) return false;
+    const auto* obj = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+    return !(obj->getUserIndex() == kUavTag && obj->getUserIndex2() == self);
+  }
+  int self;
+};
+
+}  // namespace
+
+struct BulletWorld::Object {
+  std::unique_ptr<btCollisionShape> own_shape;  // null for UAVs (they share one sphere)
+  btCollisionObject object;
+  int group = 0, mask = 0;
+};
+
+BulletWorld::BulletWorld(const Geometry& statics, int num_uavs, double uav_radius)
+    : config_(std::make_unique<btDefaultCollisionConfiguration>()),
+      dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
+      broadphase_(std::make_unique<btDbvtBroadphase>()),
+      world_(std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(), config_.get())),
+      uav_shape_(std::make_unique<btSphereShape>(static_cast<btScalar>(uav_radius))),
+      uav_enabled_(num_uavs, true),
+      uav_active_(num_uavs, true) {
+  // Statics never move and UAVs refresh their own boxes when moved (SetUavPosition): the
+  // collision pass need not recompute every box (~200 in the forest) at each sub-step.
+  world_->setForceUpdateAllAabbs(false);
+  for (int i = 0; i < num_uavs; ++i) {
+    auto o = std::make_unique<Object>();
+    o->object.setCollisionShape(uav_shape_.get());
+    o->object.setUserIndex(kUavTag);
+    o->object.setUserIndex2(i);
+    o->object.setCollisionFlags(btCollisionObject::CF_KINEMATIC_OBJECT);
+    o->group = kUavGroup;
+    o->mask = kUavGroup | kSolidGroup | kBoundaryGroup | kRayGroup;
+    world_->addCollisionObject(&o->object, o->group, o->mask);
+    uavs_.push_back(std::move(o));
+  }
+  SetStatics(statics);
+}
+
+BulletWorld::~BulletWorld() {
+  ClearStatics();
+  for (int i = 0; i < num_uavs(); ++i) {
+    if (uav_enabled_[i]) world_->removeCollisionObject(&uavs_[i]->object);
+  }
+}
+
+void BulletWorld::ClearStatics() {
+  for (auto& o : statics_) world_->removeCollisionObject(&o->object);
+  statics_.clear();
+}
+
+void BulletWorld::SetStatics(const Geometry& statics) {
+  ClearStatics();
+  for (const Primitive& p : statics) {
+    auto o = std::make_unique<Object>();
+    o->own_shape = MakeShape(p);
+    o->object.setCollisionShape(o->own_shape.get());
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(Bt(p.center));
+    t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(p.yaw)));
+    o->object.setWorldTransform(t);
+    o->object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
+    o->object.setActivationState(ISLAND_SLEEPING);  // its box is computed once, when added
+    const bool boundary = p.role == PrimitiveRole::kBoundary;
+    o->object.setUserIndex(boundary ? kBoundaryTag : (p.role == PrimitiveRole::kGround ? kGroundTag : kSolidTag));
+    o->group = boundary ? kBoundaryGroup : kSolidGroup;
+    o->mask = boundary ? kUavGroup : (kUavGroup | kRayGroup);
+    world_->addCollisionObject(&o->object, o->group, o->mask);
+    statics_.push_back(std::move(o));
+  }
+}
+
+void BulletWorld::SetUavPosition(int uav, const Eigen::Vector3d& position) {
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(Bt(position));
+  uavs_[uav]->object.setWorldTransform(t);
+  // Rays query the broadphase: a moved object needs its box there now, not at the next
+  // collision pass.
+  if (uav_enabled_[uav]) world_->updateSingleAabb(&uavs_[uav]->object);
+}
+
+void BulletWorld::SetUavEnabled(int uav, bool enabled) {
+  if (uav_enabled_[uav] == enabled) return;
+  uav_enabled_[uav] = enabled;
+  Object& o = *uavs_[uav];
+  if (enabled) {
+    world_->addCollisionObject(&o.object, o.group, o.mask);
+  } else {
+    world_->removeCollisionObject(&o.object);
+  }
+}
+
+void BulletWorld::SetUavActive(int uav, bool active) { uav_active_[uav] = active; }
+
+std::vector<Contact> BulletWorld::DetectContacts() {
+  world_->performDiscreteCollisionDetection();
+  std::vector<Contact> contacts;
+  const int manifolds = dispatcher_->getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    bool touching = false;
+    for (int c = 0; c < manifold->getNumContacts() && !touching; ++c) touching = manifold->getContactPoint(c).getDistance() < 0;
+    if (!touching) continue;
+    const btCollisionObject* a = manifold->getBody0();
+    const btCollisionObject* b = manifold->getBody1();
+    if (a->getUserIndex() != kUavTag) std::swap(a, b);
+    if (a->getUserIndex() != kUavTag) continue;
+    const int ua = a->getUserIndex2();
+    if (b->getUserIndex() == kUavTag) {
+      const int ub = b->getUserIndex2();
+      if (uav_active_[ua]) contacts.push_back({ua, ContactKind::kUav, ub});
+      if (uav_active_[ub]) contacts.push_back({ub, ContactKind::kUav, ua});
+      continue;
+    }
+    if (!uav_active_[ua]) continue;
+    const int tag = b->getUserIndex();
+    contacts.push_back({ua, tag == kBoundaryTag ? ContactKind::kBoundary : tag == kGroundTag ? ContactKind::kGround : ContactKind::kObstacle, -1});
+  }
+  return contacts;
+}
+
+double BulletWorld::RayFraction(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int self) const {
+  const btVector3 f = Bt(from), t = Bt(to);
+  IgnoreSelfRay callback(f, t, self);
+  world_->rayTest(f, t, callback);
+  return callback.hasHit() ? callback.m_closestHitFraction : 1.0;
+}
+
+}  // namespace cfsnav::actor::env

@@ -1,0 +1,72 @@
+// The Bullet collision world of one swarm (the only place cfsnav includes Bullet): static
+// primitives (ground, scenery, obstacles, the arena's invisible boundary) and one sphere per
+// UAV, moved kinematically by the simulator. Collisions are Bullet's penetrating contacts;
+// ray casts serve the reference depth camera.
+// Owns every Bullet object (RAII, removed from the world before deletion). Not thread-safe:
+// Bullet here is single-threaded; one world per thread.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "actor/env/geometry.h"
+
+class btCollisionWorld;
+class btCollisionObject;
+class btCollisionShape;
+class btCollisionConfiguration;
+class btCollisionDispatcher;
+class btBroadphaseInterface;
+
+namespace cfsnav::actor::env {
+
+enum class ContactKind { kUav, kObstacle, kGround, kBoundary };
+
+struct Contact {
+  int uav = -1;        // the UAV in contact
+  ContactKind kind = ContactKind::kObstacle;
+  int other_uav = -1;  // for kUav
+};
+
+class BulletWorld {
+ public:
+  BulletWorld(const Geometry& statics, int num_uavs, double uav_radius);
+  ~BulletWorld();
+  BulletWorld(const BulletWorld&) = delete;
+  BulletWorld& operator=(const BulletWorld&) = delete;
+
+  // Replaces the static geometry (a new episode's obstacles); UAVs stay.
+  void SetStatics(const Geometry& statics);
+  void SetUavPosition(int uav, const Eigen::Vector3d& position);
+  // A removed UAV neither collides nor is seen until re-enabled.
+  void SetUavEnabled(int uav, bool enabled);
+  // Whether it still moves: contacts between two UAVs that are both frozen are not reported.
+  void SetUavActive(int uav, bool active);
+
+  // Every penetrating contact of an active UAV (a UAV-UAV contact is reported for each side
+  // that is active).
+  std::vector<Contact> DetectContacts();
+
+  // Fraction t in (0, 1] of the closest hit on from -> to against solids, ground and enabled
+  // UAVs other than `self`; 1 when nothing is hit. Boundaries are invisible to rays.
+  double RayFraction(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int self) const;
+
+  int num_uavs() const { return static_cast<int>(uavs_.size()); }
+
+ private:
+  struct Object;
+  void ClearStatics();
+
+  std::unique_ptr<btCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btCollisionWorld> world_;
+  std::unique_ptr<btCollisionShape> uav_shape_;
+  std::vector<std::unique_ptr<Object>> statics_;
+  std::vector<std::unique_ptr<Object>> uavs_;
+  std::vector<bool> uav_enabled_, uav_active_;
+};
+
+}  // namespace cfsnav::actor::env

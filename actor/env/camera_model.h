@@ -1,0 +1,41 @@
+// The front depth camera: a pinhole at the UAV's centre looking along its heading (x forward,
+// y left, z up; no pitch), square pixels, horizontal field of view from the config. Depth is
+// z-depth (distance along the optical axis), what depth cameras report, clipped to
+// [min_range, max_range]. Shared by the ray-cast camera (actor/env) and the EGL renderer
+// (actor/env/render), so that both produce the same image. A value type.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "config.pb.h"
+
+namespace cfsnav::actor::env {
+
+struct CameraModel {
+  int width = 84, height = 84;
+  double horizontal_fov = 1.5707963267948966;  // radians
+  double min_range = 0.2, max_range = 20;      // metres
+  double noise_stddev = 0;                     // metres
+  int depth_bits = 8;
+
+  static CameraModel FromConfig(const config::CameraConfig& camera);
+  double focal_px() const;  // fx = fy
+  double vertical_fov() const;
+  // Direction of pixel (u, v) (u right, v down, through pixel centres) in the camera frame,
+  // with forward component 1: a hit at parameter t along it has z-depth t.
+  Eigen::Vector3d PixelDirection(int u, int v) const;
+  // (metric z-depth - min_range) / (max_range - min_range), clipped to [0, 1].
+  float Normalise(double depth) const;
+  // Normalised depth back to metres.
+  double Metric(float normalised) const;
+};
+
+// Normalised [0, 1] depth -> integers of depth_bits (round to nearest).
+void QuantiseDepth(std::span<const float> normalised, int bits, std::span<uint16_t> out);
+void QuantiseDepth8(std::span<const float> normalised, std::span<uint8_t> out);
+
+}  // namespace cfsnav::actor::env

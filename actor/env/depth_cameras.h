@@ -1,0 +1,58 @@
+// Where depth images come from: an interface with two implementations, the EGL renderer
+// (actor/env/render, the fast one) and RayCastCameras (here: Bullet rays per pixel, the
+// renderer's reference and baseline). Both follow CameraModel exactly.
+// Implementations are not thread-safe; one per swarm.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "actor/env/camera_model.h"
+#include "actor/env/geometry.h"
+#include "common/util/status.h"
+
+namespace cfsnav::actor::env {
+
+class BulletWorld;
+
+struct CameraPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw = 0;
+  int uav = -1;  // the UAV carrying it: its own body is not seen
+};
+
+// The moving part of the world at the instant of rendering.
+struct SwarmView {
+  std::span<const CameraPose> cameras;
+  std::span<const Eigen::Vector3d> uav_positions;
+  std::span<const char> uav_visible;  // removed UAVs are not seen
+  double uav_radius = 0.25;
+};
+
+class DepthCameras {
+ public:
+  virtual ~DepthCameras() = default;
+  // The static geometry changed (a new episode's obstacles).
+  virtual Status SetStatics(const Geometry& statics) = 0;
+  // Metric z-depth clipped to [min_range, max_range], camera after camera, row-major:
+  // out[(i * H + v) * W + u]. out has cameras.size() * H * W entries.
+  virtual Status Render(const SwarmView& view, std::span<float> out) = 0;
+};
+
+// One Bullet ray per pixel against the swarm's own world (which already holds the statics and
+// the UAV positions; SetStatics has nothing to do).
+class RayCastCameras : public DepthCameras {
+ public:
+  RayCastCameras(const BulletWorld* world, CameraModel model);
+  Status SetStatics(const Geometry&) override { return Status::Ok(); }
+  Status Render(const SwarmView& view, std::span<float> out) override;
+
+ private:
+  const BulletWorld* world_;
+  CameraModel model_;
+  std::vector<Eigen::Vector3d> directions_;  // per pixel, camera frame, forward component 1
+};
+
+}  // namespace cfsnav::actor::env

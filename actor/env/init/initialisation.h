@@ -1,0 +1,48 @@
+// Where the UAVs start and where their goals are: one Initialisation per pattern (random,
+// circle; a file each). Pure functions of their seed; thread-safe.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "actor/env/scenes/scene.h"
+#include "common/util/status.h"
+#include "config.pb.h"
+
+namespace cfsnav::actor::env {
+
+struct StartsAndGoals {
+  std::vector<Eigen::Vector3d> starts, goals;
+  std::vector<double> yaws;  // initial heading of each UAV, radians
+};
+
+class Initialisation {
+ public:
+  virtual ~Initialisation() = default;
+  virtual Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, double uav_radius,
+                                        std::mt19937_64* rng) const = 0;
+};
+
+std::unique_ptr<Initialisation> MakeInitialisation(config::EnvConfig::Initialisation pattern);
+
+// random: starts and goals uniform in the volume (kept uav_radius + 0.25 m from walls, floor and
+// ceiling), starts at least min_separation apart, goals too, each goal at least
+// min_start_goal_distance from its start; random headings.
+class RandomInitialisation : public Initialisation {
+ public:
+  Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, double uav_radius,
+                                std::mt19937_64* rng) const override;
+};
+
+// circle: starts evenly on a circle of circle_radius at circle_height (at a seeded random
+// rotation), each goal diametrically opposite; every UAV faces its goal.
+class CircleInitialisation : public Initialisation {
+ public:
+  Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, double uav_radius,
+                                std::mt19937_64* rng) const override;
+};
+
+}  // namespace cfsnav::actor::env

@@ -1,0 +1,46 @@
+#include <algorithm>
+#include <numbers>
+
+#include "actor/env/init/initialisation.h"
+
+namespace cfsnav::actor::env {
+namespace {
+
+bool FarFromAll(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& others, double min_distance) {
+  return std::all_of(others.begin(), others.end(), [&](const Eigen::Vector3d& q) { return (p - q).norm() >= min_distance; });
+}
+
+}  // namespace
+
+Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env, const ArenaSize& arena,
+                                                    double uav_radius, std::mt19937_64* rng) const {
+  const double margin = uav_radius + 0.25;
+  std::uniform_real_distribution<double> ux(-0.5 * arena.x + margin, 0.5 * arena.x - margin);
+  std::uniform_real_distribution<double> uy(-0.5 * arena.y + margin, 0.5 * arena.y - margin);
+  std::uniform_real_distribution<double> uz(margin, std::max(margin, arena.z - margin));
+  std::uniform_real_distribution<double> yaw(-std::numbers::pi, std::numbers::pi);
+  const double separation = std::max<double>(env.min_separation(), 2.0 * uav_radius + 0.05);
+  constexpr int kTries = 10000;
+  StartsAndGoals out;
+  for (int i = 0; i < env.num_uavs(); ++i) {
+    bool ok = false;
+    for (int attempt = 0; attempt < kTries && !ok; ++attempt) {
+      const Eigen::Vector3d s(ux(*rng), uy(*rng), uz(*rng)), g(ux(*rng), uy(*rng), uz(*rng));
+      ok = (s - g).norm() >= env.min_start_goal_distance() && FarFromAll(s, out.starts, separation) &&
+           FarFromAll(g, out.goals, separation);
+      if (ok) {
+        out.starts.push_back(s);
+        out.goals.push_back(g);
+        out.yaws.push_back(yaw(*rng));
+      }
+    }
+    if (!ok) {
+      return InvalidArgument("env.num_uavs = " + std::to_string(env.num_uavs()) +
+                             ": cannot place that many starts and goals with env.min_separation = " +
+                             std::to_string(env.min_separation()) + " in the arena");
+    }
+  }
+  return out;
+}
+
+}  // namespace cfsnav::actor::env

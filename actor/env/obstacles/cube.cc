@@ -1,0 +1,12 @@
+// cube: equal edges, floating at a random height inside the volume, yawed at random.
+#include "actor/env/obstacles/shapes.h"
+
+namespace cfsnav::actor::env {
+
+Primitive CubeObstacle::Make(const config::ObstacleSpec& spec, double x, double y, const ArenaSize& arena,
+                             std::mt19937_64* rng) const {
+  const double e = DrawSize(spec, rng);
+  return {PrimitiveKind::kBox, PrimitiveRole::kSolid, {x, y, DrawFloatingCentre(e, arena, rng)}, {e, e, e}, DrawYaw(rng)};
+}
+
+}  // namespace cfsnav::actor::env

@@ -1,0 +1,100 @@
+#include "actor/env/render/meshes.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace cfsnav::actor::env::render {
+namespace {
+
+int Segments(Detail d) { return d == Detail::kFine ? 24 : 12; }  // around curved shapes
+int Rings(Detail d) { return d == Detail::kFine ? 12 : 8; }        // sphere latitude bands
+
+void Triangle(std::vector<float>* v, const float* a, const float* b, const float* c) {
+  v->insert(v->end(), a, a + 3);
+  v->insert(v->end(), b, b + 3);
+  v->insert(v->end(), c, c + 3);
+}
+
+// A vertical prism of `sides` sides (circumradius r at angle offset a0), z in [-0.5, 0.5], or a
+// cone when apex is set.
+std::vector<float> Extrusion(int sides, double r, double a0, bool apex) {
+  std::vector<float> v;
+  for (int i = 0; i < sides; ++i) {
+    const double a = a0 + 2 * std::numbers::pi * i / sides, b = a0 + 2 * std::numbers::pi * (i + 1) / sides;
+    const float p0[3] = {static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), -0.5f};
+    const float p1[3] = {static_cast<float>(r * std::cos(b)), static_cast<float>(r * std::sin(b)), -0.5f};
+    const float bottom[3] = {0, 0, -0.5f}, top[3] = {0, 0, 0.5f};
+    Triangle(&v, bottom, p1, p0);
+    if (apex) {
+      Triangle(&v, p0, p1, top);
+      continue;
+    }
+    const float q0[3] = {p0[0], p0[1], 0.5f}, q1[3] = {p1[0], p1[1], 0.5f};
+    Triangle(&v, top, q0, q1);
+    Triangle(&v, p0, p1, q1);
+    Triangle(&v, p0, q1, q0);
+  }
+  return v;
+}
+
+std::vector<float> Sphere(Detail detail) {
+  std::vector<float> v;
+  const int rings = Rings(detail), segments = Segments(detail);
+  const auto point = [&](int ring, int seg, float* out) {
+    const double theta = std::numbers::pi * ring / rings, phi = 2 * std::numbers::pi * seg / segments;
+    out[0] = static_cast<float>(0.5 * std::sin(theta) * std::cos(phi));
+    out[1] = static_cast<float>(0.5 * std::sin(theta) * std::sin(phi));
+    out[2] = static_cast<float>(0.5 * std::cos(theta));
+  };
+  for (int r = 0; r < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      float a[3], b[3], c[3], d[3];
+      point(r, s, a);
+      point(r + 1, s, b);
+      point(r + 1, s + 1, c);
+      point(r, s + 1, d);
+      if (r > 0) Triangle(&v, a, b, d);
+      if (r + 1 < rings) Triangle(&v, b, c, d);
+    }
+  }
+  return v;
+}
+
+std::vector<float> Box() {
+  std::vector<float> v;
+  // Two triangles per face: for each axis and sign, the face's four corners.
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const float sign : {-0.5f, 0.5f}) {
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      float c[4][3];
+      const float du[4] = {-0.5f, 0.5f, 0.5f, -0.5f}, dw[4] = {-0.5f, -0.5f, 0.5f, 0.5f};
+      for (int k = 0; k < 4; ++k) {
+        c[k][axis] = sign;
+        c[k][u] = du[k];
+        c[k][w] = dw[k];
+      }
+      Triangle(&v, c[0], c[1], c[2]);
+      Triangle(&v, c[0], c[2], c[3]);
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+Detail DetailFor(const env::Primitive& p) {
+  return p.FootprintRadius() <= kCoarseMaxRadius ? Detail::kCoarse : Detail::kFine;
+}
+
+std::vector<float> UnitMesh(env::PrimitiveKind kind, Detail detail) {
+  switch (kind) {
+    case env::PrimitiveKind::kBox: return Box();
+    case env::PrimitiveKind::kSphere: return Sphere(detail);
+    case env::PrimitiveKind::kCylinder: return Extrusion(Segments(detail), 0.5, 0, false);
+    case env::PrimitiveKind::kCone: return Extrusion(Segments(detail), 0.5, 0, true);
+    case env::PrimitiveKind::kTriangularPrism: return Extrusion(3, 1.0 / std::sqrt(3.0), std::numbers::pi / 2, false);
+  }
+  return Box();
+}
+
+}  // namespace cfsnav::actor::env::render

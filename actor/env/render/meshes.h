@@ -1,0 +1,25 @@
+// Low-poly unit meshes of the primitive kinds (triangle lists of positions), matching Bullet's
+// shapes of the same kind when scaled by a primitive's size and placed at its centre: box
+// [-0.5, 0.5]^3; sphere of diameter 1; cylinder and cone of diameter 1 and height 1 centred
+// (cone apex at +0.5); triangular prism of side 1 and height 1. Curved ones are inscribed
+// polygons fine enough to agree with Bullet's exact shapes well within 1 % of a 20 m range.
+// Pure functions; thread-safe.
+#pragma once
+
+#include <vector>
+
+#include "actor/env/geometry.h"
+
+namespace cfsnav::actor::env::render {
+
+// Levels of detail of curved shapes: kFine (24 segments) for large ones, kCoarse (12) for those
+// whose footprint radius is at most kCoarseMaxRadius, where a 12-sided polygon stays within
+// 0.034 r (5 cm) of the true surface. Boxes and prisms are exact at both levels.
+enum class Detail { kFine = 0, kCoarse = 1 };
+inline constexpr double kCoarseMaxRadius = 1.5;
+Detail DetailFor(const env::Primitive& p);
+
+// x, y, z per vertex, three vertices per triangle.
+std::vector<float> UnitMesh(env::PrimitiveKind kind, Detail detail = Detail::kFine);
+
+}  // namespace cfsnav::actor::env::render

@@ -1,0 +1,19 @@
+// Scenario names: a compact way to say "this scene, these obstacles, this initialisation, this
+// many UAVs" on a command line (cfsnav-scene, cfsnav-eval), applied on top of a config's env:
+//   forest                         the forest background, the config's obstacles and the rest
+//   forest/cylinder:4              ... with 4 cylinders (replacing the config's obstacles)
+//   snow_mountain/cube:2/sphere:3/circle/uavs:10
+// Parts after the scene, in any order: SHAPE:COUNT (cube, sphere, triangle, cylinder; repeat
+// to mix), random or circle, uavs:N. Errors name the part. Pure; thread-safe.
+#pragma once
+
+#include <string>
+
+#include "common/util/status.h"
+#include "config.pb.h"
+
+namespace cfsnav::actor::env {
+
+Status ApplyScenario(const std::string& name, config::EnvConfig* env);
+
+}  // namespace cfsnav::actor::env

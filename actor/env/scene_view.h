@@ -1,0 +1,38 @@
+// Pictures of a swarm world with OpenCV: orthographic views (top x-y, front y-z, side x-z) and
+// a perspective view of the arena, its obstacles, starts (green discs) and goals (red rings),
+// and, when given, each UAV's flown path in a colour of its own with a cross where it collided
+// (without paths, a line joins each start to its goal); and a grid of every UAV's depth image.
+// Written as PNG. Pure functions of their inputs; thread-safe.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "actor/env/camera_model.h"
+#include "actor/env/geometry.h"
+#include "actor/env/scenes/scene.h"
+#include "common/util/status.h"
+
+namespace cfsnav::actor::env {
+
+enum class View { kTop, kFront, kSide, kPerspective };
+inline constexpr View kAllViews[] = {View::kTop, View::kFront, View::kSide, View::kPerspective};
+const char* ViewName(View view);  // "top", "front", "side", "perspective"
+
+struct SceneDrawing {
+  ArenaSize arena;
+  Geometry obstacles;
+  std::vector<Eigen::Vector3d> starts, goals;
+  std::vector<std::vector<Eigen::Vector3d>> paths;  // per UAV; empty: no trajectories
+  std::vector<char> collided;                       // per UAV, with paths
+  std::string title;                                // drawn under the view's name
+};
+
+Status WriteSceneView(const SceneDrawing& scene, View view, const std::string& path);
+
+// depth: normalised [0, 1], UAV after UAV, each H x W (near is bright).
+Status WriteDepthGrid(const std::vector<float>& depth, int uavs, const CameraModel& camera, const std::string& path);
+
+}  // namespace cfsnav::actor::env

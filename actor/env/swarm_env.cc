@@ -1,0 +1,200 @@
+#include "actor/env/swarm_env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "actor/env/init/initialisation.h"
+#include "actor/env/obstacles/obstacles.h"
+#include "actor/env/reward.h"
+
+namespace cfsnav::actor::env {
+
+SwarmSpec SwarmSpec::FromConfig(const config::Config& c, uint64_t world_seed) {
+  SwarmSpec s;
+  s.env = c.env();
+  s.reward = c.reward();
+  s.arena = {c.env().arena_x(), c.env().arena_y(), c.env().arena_z()};
+  s.limits = UavLimits::FromConfig(c.uav());
+  s.uav_radius = c.uav().collision_radius();
+  s.camera = CameraModel::FromConfig(c.camera());
+  s.frame_stack = c.camera().frame_stack();
+  s.substeps = static_cast<int>(std::lround(c.env().action_period_s() * c.env().physics_rate_hz()));
+  s.dt = 1.0 / c.env().physics_rate_hz();
+  s.background = MakeScene(c.env().scene())->Background(s.arena, world_seed);
+  return s;
+}
+
+SwarmEnv::SwarmEnv(SwarmSpec spec) : spec_(std::move(spec)) {}
+
+Expected<std::unique_ptr<SwarmEnv>> SwarmEnv::Create(const config::Config& config, uint64_t world_seed,
+                                                     const CameraFactory& cameras) {
+  std::unique_ptr<SwarmEnv> env(new SwarmEnv(SwarmSpec::FromConfig(config, world_seed)));
+  const int n = env->num_uavs();
+  env->world_ = std::make_unique<BulletWorld>(env->spec_.background, n, env->spec_.uav_radius);
+  if (cameras) {
+    CFSNAV_ASSIGN_OR_RETURN(env->cameras_, cameras(env->spec_.camera));
+  } else {
+    env->cameras_ = std::make_unique<RayCastCameras>(env->world_.get(), env->spec_.camera);
+  }
+  const std::size_t pixels = static_cast<std::size_t>(env->spec_.camera.width) * env->spec_.camera.height;
+  env->depth_.assign(n * pixels, 0.0f);
+  env->frames_.assign(n * pixels * env->spec_.frame_stack, 0.0f);
+  env->vector_obs_.assign(static_cast<std::size_t>(n) * 6, 0.0f);
+  return env;
+}
+
+Status SwarmEnv::Reset(uint64_t episode_seed) {
+  std::mt19937_64 rng(episode_seed);
+  CFSNAV_ASSIGN_OR_RETURN(const StartsAndGoals sg,
+                          MakeInitialisation(spec_.env.initialisation())->Draw(spec_.env, spec_.arena, spec_.uav_radius, &rng));
+  std::vector<Eigen::Vector3d> keep_clear = sg.starts;
+  keep_clear.insert(keep_clear.end(), sg.goals.begin(), sg.goals.end());
+  CFSNAV_ASSIGN_OR_RETURN(obstacles_, PlaceObstacles(spec_.env, spec_.arena, spec_.uav_radius, keep_clear, &rng));
+  Geometry statics = spec_.background;
+  statics.insert(statics.end(), obstacles_.begin(), obstacles_.end());
+  CFSNAV_RETURN_IF_ERROR(cameras_->SetStatics(statics));
+  const Geometry boundary = ArenaBoundary(spec_.arena);
+  statics.insert(statics.end(), boundary.begin(), boundary.end());
+  world_->SetStatics(statics);
+
+  const int n = num_uavs();
+  starts_ = sg.starts;
+  goals_ = sg.goals;
+  uavs_.assign(n, UavState{});
+  active_.assign(n, 1);
+  visible_.assign(n, 1);
+  metrics_.assign(n, UavEpisode{});
+  for (int i = 0; i < n; ++i) {
+    uavs_[i].position = starts_[i];
+    uavs_[i].yaw = sg.yaws[i];
+    metrics_[i].straight_line = (goals_[i] - starts_[i]).norm();
+    world_->SetUavEnabled(i, true);
+    world_->SetUavActive(i, true);
+    world_->SetUavPosition(i, starts_[i]);
+  }
+  steps_ = 0;
+  noise_rng_.seed(episode_seed ^ 0x9e3779b97f4a7c15ull);
+  return RenderAndObserve(true);
+}
+
+Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
+  const int n = num_uavs();
+  const std::size_t pixels = static_cast<std::size_t>(spec_.camera.width) * spec_.camera.height;
+  // Cameras of the UAVs that need an observation: all at reset, else those that acted this step.
+  poses_.clear();
+  positions_.clear();
+  for (int i = 0; i < n; ++i) positions_.push_back(uavs_[i].position);
+  for (int i = 0; i < n; ++i) {
+    if (reset_stacks || active_[i]) {  // Step() renders before it retires finished UAVs
+      poses_.push_back({uavs_[i].position, uavs_[i].yaw, i});
+    }
+  }
+  // Render into the front of depth_, then move each image to its UAV's slot (back to front,
+  // so that nothing is overwritten before it moves).
+  const SwarmView view{poses_, positions_, visible_, spec_.uav_radius};
+  CFSNAV_RETURN_IF_ERROR(cameras_->Render(view, std::span<float>(depth_.data(), poses_.size() * pixels)));
+  for (std::size_t k = poses_.size(); k-- > 0;) {
+    const int i = poses_[k].uav;
+    if (static_cast<std::size_t>(i) != k) std::memmove(&depth_[i * pixels], &depth_[k * pixels], pixels * sizeof(float));
+  }
+  std::normal_distribution<float> noise(0.0f, static_cast<float>(spec_.camera.noise_stddev));
+  const int k = spec_.frame_stack;
+  for (const CameraPose& pose : poses_) {
+    const int i = pose.uav;
+    float* img = &depth_[i * pixels];
+    if (spec_.camera.noise_stddev > 0) {
+      for (std::size_t p = 0; p < pixels; ++p) {
+        img[p] = static_cast<float>(std::clamp<double>(img[p] + noise(noise_rng_), spec_.camera.min_range, spec_.camera.max_range));
+      }
+    }
+    float* stack = &frames_[i * pixels * k];
+    if (!reset_stacks) std::memmove(stack, stack + pixels, (k - 1) * pixels * sizeof(float));
+    float* newest = stack + (k - 1) * pixels;
+    for (std::size_t p = 0; p < pixels; ++p) newest[p] = spec_.camera.Normalise(img[p]);
+    if (reset_stacks) {
+      for (int f = 0; f + 1 < k; ++f) std::memcpy(stack + f * pixels, newest, pixels * sizeof(float));
+    }
+    const Eigen::Vector3d g = GoalInBodyFrame(uavs_[i], goals_[i]);
+    for (int d = 0; d < 3; ++d) {
+      vector_obs_[i * 6 + d] = static_cast<float>(g[d]);
+      vector_obs_[i * 6 + 3 + d] = static_cast<float>(uavs_[i].velocity[d]);
+    }
+  }
+  return Status::Ok();
+}
+
+Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
+  const int n = num_uavs();
+  if (actions.size() != static_cast<std::size_t>(n) * 3) {
+    return InvalidArgument("SwarmEnv::Step: " + std::to_string(actions.size()) + " action values for " +
+                           std::to_string(n) + " UAVs (need 3 each)");
+  }
+  StepOutcome out;
+  out.reward.assign(n, 0.0f);
+  out.was_active = active_;
+  out.arrived.assign(n, 0);
+  out.collided.assign(n, 0);
+  out.truncated.assign(n, 0);
+  out.collision_kind.assign(n, ContactKind::kObstacle);
+  if (std::none_of(active_.begin(), active_.end(), [](char a) { return a != 0; })) {
+    return FailedPrecondition("SwarmEnv::Step: the episode is over; call Reset()");
+  }
+  std::vector<Eigen::Vector3d> commands(n, Eigen::Vector3d::Zero());
+  std::vector<double> previous_distance(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    if (!active_[i]) continue;
+    const Eigen::Vector3d a(actions[3 * i], actions[3 * i + 1], actions[3 * i + 2]);
+    if (!a.allFinite()) return InvalidArgument("SwarmEnv::Step: action of UAV " + std::to_string(i) + " is not finite");
+    commands[i] = CommandFromAction(spec_.limits, a);
+    previous_distance[i] = (uavs_[i].position - goals_[i]).norm();
+  }
+  for (int sub = 0; sub < spec_.substeps; ++sub) {
+    for (int i = 0; i < n; ++i) {
+      if (!active_[i] || out.collided[i]) continue;
+      const Eigen::Vector3d before = uavs_[i].position;
+      StepUav(spec_.limits, commands[i], spec_.dt, &uavs_[i]);
+      metrics_[i].path_length += (uavs_[i].position - before).norm();
+      metrics_[i].flight_time += spec_.dt;
+      world_->SetUavPosition(i, uavs_[i].position);
+    }
+    for (const Contact& c : world_->DetectContacts()) {
+      if (out.collided[c.uav] || !active_[c.uav]) continue;
+      out.collided[c.uav] = 1;
+      out.collision_kind[c.uav] = c.kind;
+      world_->SetUavActive(c.uav, false);  // it stops here; later contacts are not its own
+    }
+  }
+  ++steps_;
+  const std::size_t pixels = static_cast<std::size_t>(spec_.camera.width) * spec_.camera.height;
+  CFSNAV_RETURN_IF_ERROR(RenderAndObserve(false));
+  for (int i = 0; i < n; ++i) {
+    if (!active_[i]) continue;
+    const double distance = (uavs_[i].position - goals_[i]).norm();
+    const float* img = &depth_[i * pixels];
+    const double min_depth = *std::min_element(img, img + pixels);
+    const RewardTerms r = ComputeReward(spec_.reward, spec_.env.goal_radius(),
+                                        {previous_distance[i], distance, out.collided[i] != 0, min_depth});
+    out.reward[i] = static_cast<float>(r.total());
+    out.arrived[i] = r.arrived && !out.collided[i];
+    if (out.collided[i] || out.arrived[i]) {
+      active_[i] = 0;
+      metrics_[i].success = out.arrived[i];
+      metrics_[i].collided = out.collided[i];
+      if (spec_.env.after_terminal() == config::EnvConfig::REMOVE) {
+        world_->SetUavEnabled(i, false);
+        visible_[i] = 0;
+      } else {
+        world_->SetUavActive(i, false);
+      }
+    } else if (steps_ >= spec_.env.max_episode_steps()) {
+      out.truncated[i] = 1;
+      active_[i] = 0;
+      world_->SetUavActive(i, false);
+    }
+  }
+  out.episode_over = std::none_of(active_.begin(), active_.end(), [](char a) { return a != 0; });
+  return out;
+}
+
+}  // namespace cfsnav::actor::env

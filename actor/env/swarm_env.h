@@ -1,0 +1,109 @@
+// One swarm of N UAVs in one world: what every actor process and every evaluation episode
+// runs.
+//
+//   config --> SwarmSpec (immutable: scene background, limits, camera, reward, sub-steps)
+//   Reset(seed): obstacles, starts/goals (seeded) --> BulletWorld statics, UAV states
+//   Step(actions [N,3] in [-1,1]):
+//     per sub-step (physics_rate_hz): first-order velocity response, move, Bullet contacts
+//     --> collisions (UAV, obstacle, ground, boundary = leaving the arena) end a UAV
+//     then arrival (goal_radius), depth cameras (EGL or ray cast), reward, frame stacks,
+//     truncation at max_episode_steps; a finished UAV is frozen in place or removed
+//     (env.after_terminal)
+//
+// Same seeds, same episode, bit for bit. Not thread-safe: one SwarmEnv per thread.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "actor/env/bullet_world.h"
+#include "actor/env/camera_model.h"
+#include "actor/env/depth_cameras.h"
+#include "actor/env/episode_metrics.h"
+#include "actor/env/geometry.h"
+#include "actor/env/scenes/scene.h"
+#include "actor/env/uav_dynamics.h"
+#include "common/util/status.h"
+#include "config.pb.h"
+
+namespace cfsnav::actor::env {
+
+// Built once from the config and a world seed (the scenery); shared by every episode.
+struct SwarmSpec {
+  config::EnvConfig env;
+  config::RewardConfig reward;
+  ArenaSize arena;
+  UavLimits limits;
+  double uav_radius = 0.25;
+  CameraModel camera;
+  int frame_stack = 4;
+  int substeps = 20;  // physics steps per action
+  double dt = 0.01;   // seconds per physics step
+  Geometry background;
+
+  static SwarmSpec FromConfig(const config::Config& config, uint64_t world_seed);
+};
+
+struct StepOutcome {
+  std::vector<float> reward;             // per UAV (0 for UAVs already finished)
+  std::vector<char> was_active;          // the UAV acted this step (a transition exists)
+  std::vector<char> arrived, collided;   // terminal causes, this step
+  std::vector<char> truncated;           // hit the step limit this step, not terminal
+  std::vector<ContactKind> collision_kind;
+  bool episode_over = false;
+};
+
+// Makes the swarm's depth cameras; null means Bullet ray casting (the reference).
+using CameraFactory = std::function<Expected<std::unique_ptr<DepthCameras>>(const CameraModel&)>;
+
+class SwarmEnv {
+ public:
+  static Expected<std::unique_ptr<SwarmEnv>> Create(const config::Config& config, uint64_t world_seed,
+                                                    const CameraFactory& cameras = nullptr);
+
+  Status Reset(uint64_t episode_seed);
+  // actions: N * 3 values, UAV after UAV; entries of finished UAVs are ignored.
+  Expected<StepOutcome> Step(std::span<const float> actions);
+
+  int num_uavs() const { return spec_.env.num_uavs(); }
+  const SwarmSpec& spec() const { return spec_; }
+  // Stacked normalised depth, [N, k*H*W] (oldest frame first), and [goal in body frame,
+  // velocity] [N, 6]: the observation after Reset() or the latest Step().
+  const std::vector<float>& frames() const { return frames_; }
+  const std::vector<float>& vector_obs() const { return vector_obs_; }
+  // The latest image of each UAV in metres (for rewards, plots and tests).
+  const std::vector<float>& metric_depth() const { return depth_; }
+  const std::vector<UavState>& uavs() const { return uavs_; }
+  const std::vector<Eigen::Vector3d>& goals() const { return goals_; }
+  const std::vector<Eigen::Vector3d>& starts() const { return starts_; }
+  const Geometry& obstacles() const { return obstacles_; }
+  const std::vector<UavEpisode>& metrics() const { return metrics_; }
+  const std::vector<char>& active() const { return active_; }
+  int steps() const { return steps_; }
+
+ private:
+  explicit SwarmEnv(SwarmSpec spec);
+  Status RenderAndObserve(bool reset_stacks);
+
+  SwarmSpec spec_;
+  std::unique_ptr<BulletWorld> world_;
+  std::unique_ptr<DepthCameras> cameras_;
+  // Per episode.
+  std::mt19937_64 noise_rng_;
+  Geometry obstacles_;
+  std::vector<Eigen::Vector3d> starts_, goals_;
+  std::vector<UavState> uavs_;
+  std::vector<char> active_, visible_;
+  std::vector<UavEpisode> metrics_;
+  int steps_ = 0;
+  // Observation buffers, re-used across steps.
+  std::vector<float> depth_, frames_, vector_obs_;
+  std::vector<CameraPose> poses_;
+  std::vector<Eigen::Vector3d> positions_;
+};
+
+}  // namespace cfsnav::actor::env

@@ -1,0 +1,42 @@
+// Checkpoints of one run directory: <run_dir>/checkpoints/ckpt-<updates, 12 digits>.pb.
+// Write() serialises, adds a CRC32 of the payload, writes a temporary file, fsyncs it, renames
+// it into place and fsyncs the directory, so that a crash leaves either the old or the new file
+// whole; then it deletes all but the newest keep_last. A failed write (a full disk) leaves every
+// earlier checkpoint as it was. LoadNewestValid() returns the newest file that parses and whose
+// CRC matches, skipping corrupt ones with a warning naming each.
+// Thread-compatible: one checkpointer thread per run directory.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "checkpoint.pb.h"
+#include "common/util/status.h"
+
+namespace cfsnav::checkpoint {
+
+class CheckpointStore {
+ public:
+  CheckpointStore(std::string run_dir, int keep_last);
+
+  Status Write(const Payload& payload);
+  // The newest checkpoint that reads and verifies (corrupt ones are skipped with a warning);
+  // `loaded_path`, when given, receives its file name.
+  Expected<Payload> LoadNewestValid(std::string* loaded_path = nullptr) const;
+  // Checkpoint files present, oldest first.
+  std::vector<std::string> List() const;
+  const std::string& directory() const { return dir_; }
+
+ private:
+  std::string dir_;
+  int keep_last_;
+};
+
+// Reads and verifies one checkpoint file (CRC, parse); the error names the file.
+Expected<Payload> ReadCheckpoint(const std::string& path);
+// The same on a file's bytes (what ReadCheckpoint does after reading; the fuzzer's entry):
+// `name` names them in the error.
+Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& name);
+
+}  // namespace cfsnav::checkpoint

@@ -1,0 +1,62 @@
+#include "actor/env/init/initialisation.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace cfsnav::actor::env {
+namespace {
+
+TEST(CircleInitialisationTest, StartsEvenlyOnTheCircleWithGoalsOpposite) {
+  config::EnvConfig env;
+  env.set_num_uavs(10);
+  env.set_circle_radius(6);
+  env.set_circle_height(2);
+  std::mt19937_64 rng(1);
+  const auto sg = CircleInitialisation().Draw(env, {}, 0.25, &rng);
+  ASSERT_TRUE(sg.ok());
+  for (int i = 0; i < 10; ++i) {
+    const Eigen::Vector3d s = sg->starts[i], g = sg->goals[i];
+    EXPECT_NEAR(std::hypot(s.x(), s.y()), 6.0, 1e-9);
+    EXPECT_DOUBLE_EQ(s.z(), 2.0);
+    EXPECT_TRUE((s.head<2>() + g.head<2>()).isZero(1e-9));  // diametrically opposite
+    EXPECT_DOUBLE_EQ(g.z(), 2.0);
+    // Facing the goal.
+    EXPECT_NEAR(std::remainder(sg->yaws[i] - std::atan2(g.y() - s.y(), g.x() - s.x()), 2 * M_PI), 0.0, 1e-9);
+    // Even spacing: neighbours 2 r sin(pi / n) apart.
+    EXPECT_NEAR((sg->starts[(i + 1) % 10] - s).norm(), 12.0 * std::sin(M_PI / 10), 1e-9);
+  }
+}
+
+TEST(CircleInitialisationTest, TooSmallACircleIsRefused) {
+  config::EnvConfig env;
+  env.set_num_uavs(64);
+  env.set_circle_radius(1);
+  std::mt19937_64 rng(1);
+  EXPECT_EQ(CircleInitialisation().Draw(env, {}, 0.25, &rng).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(RandomInitialisationTest, RespectsSeparationVolumeAndSeed) {
+  config::EnvConfig env;
+  env.set_num_uavs(14);
+  const ArenaSize arena;
+  std::mt19937_64 rng(5), rng2(5);
+  const auto sg = RandomInitialisation().Draw(env, arena, 0.25, &rng);
+  const auto again = RandomInitialisation().Draw(env, arena, 0.25, &rng2);
+  ASSERT_TRUE(sg.ok() && again.ok());
+  for (int i = 0; i < 14; ++i) {
+    EXPECT_EQ(sg->starts[i], again->starts[i]);
+    for (const auto* set : {&sg->starts, &sg->goals}) {
+      const Eigen::Vector3d p = (*set)[i];
+      EXPECT_LE(std::abs(p.x()), 8.0 - 0.5);
+      EXPECT_LE(std::abs(p.y()), 8.0 - 0.5);
+      EXPECT_GE(p.z(), 0.5);
+      EXPECT_LE(p.z(), 3.5);
+      for (int j = 0; j < i; ++j) EXPECT_GE((p - (*set)[j]).norm(), env.min_separation());
+    }
+    EXPECT_GE((sg->starts[i] - sg->goals[i]).norm(), env.min_start_goal_distance());
+  }
+}
+
+}  // namespace
+}  // namespace cfsnav::actor::env

@@ -1,0 +1,47 @@
+#include "actor/env/scenario.h"
+
+#include <gtest/gtest.h>
+
+namespace cfsnav::actor::env {
+namespace {
+
+TEST(ScenarioTest, SceneObstaclesInitialisationAndSwarmSize) {
+  config::EnvConfig env;
+  env.add_obstacles()->set_count(9);  // replaced once the scenario names obstacles
+  ASSERT_TRUE(ApplyScenario("snow_mountain/cube:2/sphere:3/circle/uavs:10", &env).ok());
+  EXPECT_EQ(env.scene(), config::EnvConfig::SNOW_MOUNTAIN);
+  ASSERT_EQ(env.obstacles_size(), 2);
+  EXPECT_EQ(env.obstacles(0).shape(), config::ObstacleSpec::CUBE);
+  EXPECT_EQ(env.obstacles(0).count(), 2);
+  EXPECT_EQ(env.obstacles(1).shape(), config::ObstacleSpec::SPHERE);
+  EXPECT_EQ(env.initialisation(), config::EnvConfig::CIRCLE);
+  EXPECT_EQ(env.num_uavs(), 10);
+}
+
+TEST(ScenarioTest, ASceneAloneKeepsTheConfigsObstacles) {
+  config::EnvConfig env;
+  env.add_obstacles()->set_count(3);
+  ASSERT_TRUE(ApplyScenario("forest", &env).ok());
+  EXPECT_EQ(env.scene(), config::EnvConfig::FOREST);
+  EXPECT_EQ(env.obstacles_size(), 1);
+}
+
+TEST(ScenarioTest, BadNamesAreRefusedNamingThePartAndChangeNothing) {
+  config::EnvConfig env;
+  const std::pair<const char*, const char*> cases[] = {
+      {"mars", "unknown scene \"mars\""},
+      {"forest/pyramid:3", "unknown obstacle shape \"pyramid\""},
+      {"forest/cylinder:x", "\"cylinder:x\" needs a count"},
+      {"forest/spiral", "unknown part \"spiral\""},
+      {"", "empty"},
+  };
+  for (const auto& [name, expected] : cases) {
+    const Status s = ApplyScenario(name, &env);
+    EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << name;
+    EXPECT_NE(s.message().find(expected), std::string::npos) << s.message();
+  }
+  EXPECT_EQ(env.scene(), config::EnvConfig::PLAYGROUND);
+}
+
+}  // namespace
+}  // namespace cfsnav::actor::env

@@ -1,0 +1,159 @@
+#include "actor/env/swarm_env.h"
+
+#include <gtest/gtest.h>
+
+namespace cfsnav::actor::env {
+namespace {
+
+config::Config SmallConfig(int uavs) {
+  config::Config c;
+  c.mutable_env()->set_num_uavs(uavs);
+  c.mutable_camera()->set_width(16);
+  c.mutable_camera()->set_height(16);
+  c.mutable_camera()->set_frame_stack(2);
+  return c;
+}
+
+config::Config CircleConfig(int uavs, double radius) {
+  config::Config c = SmallConfig(uavs);
+  c.mutable_env()->set_initialisation(config::EnvConfig::CIRCLE);
+  c.mutable_env()->set_circle_radius(radius);
+  c.mutable_uav()->set_velocity_time_constant_s(0.01);
+  return c;
+}
+
+std::vector<float> Full(int uavs, float forward, float climb = 0, float yaw = 0) {
+  std::vector<float> a(3 * static_cast<std::size_t>(uavs));
+  for (int i = 0; i < uavs; ++i) {
+    a[3 * i] = forward;
+    a[3 * i + 1] = climb;
+    a[3 * i + 2] = yaw;
+  }
+  return a;
+}
+
+TEST(SwarmEnvTest, SameSeedGivesBitIdenticalTrajectoriesAndImages) {
+  config::Config c = SmallConfig(4);
+  c.mutable_env()->set_scene(config::EnvConfig::FOREST);
+  auto* o = c.mutable_env()->add_obstacles();
+  o->set_shape(config::ObstacleSpec::CYLINDER);
+  o->set_count(3);
+  c.mutable_camera()->set_noise_stddev(0.05f);
+  auto a = SwarmEnv::Create(c, 11), b = SwarmEnv::Create(c, 11);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_TRUE((*a)->Reset(5).ok());
+  ASSERT_TRUE((*b)->Reset(5).ok());
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (int step = 0; step < 15; ++step) {
+    std::vector<float> act(12);
+    for (float& x : act) x = u(rng);
+    const auto ra = (*a)->Step(act), rb = (*b)->Step(act);
+    ASSERT_TRUE(ra.ok() && rb.ok());
+    EXPECT_EQ(ra->reward, rb->reward);
+    EXPECT_EQ((*a)->frames(), (*b)->frames()) << "step " << step;
+    for (int i = 0; i < 4; ++i) EXPECT_EQ((*a)->uavs()[i].position, (*b)->uavs()[i].position);
+    if (ra->episode_over) break;
+  }
+  // A different episode seed is a different episode.
+  ASSERT_TRUE((*b)->Reset(6).ok());
+  ASSERT_TRUE((*a)->Reset(5).ok());
+  EXPECT_NE((*a)->starts()[0], (*b)->starts()[0]);
+}
+
+TEST(SwarmEnvTest, TwoUavsFlownHeadOnCollideWithEachOther) {
+  auto env = SwarmEnv::Create(CircleConfig(2, 3.0), 1);
+  ASSERT_TRUE(env.ok());
+  ASSERT_TRUE((*env)->Reset(2).ok());
+  StepOutcome out;
+  for (int step = 0; step < 30; ++step) {
+    auto r = (*env)->Step(Full(2, 1.0f));
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    out = *r;
+    if (out.collided[0]) break;
+  }
+  ASSERT_TRUE(out.collided[0] && out.collided[1]);
+  EXPECT_EQ(out.collision_kind[0], ContactKind::kUav);
+  // Collision penalty plus the progress made in the last step (3 x up to 0.3 m).
+  EXPECT_LT(out.reward[0], -10.0f + 3.0f * 0.31f);
+  EXPECT_GT(out.reward[0], -10.0f);
+  EXPECT_TRUE(out.episode_over);
+  EXPECT_FALSE((*env)->metrics()[0].success);
+  EXPECT_TRUE((*env)->metrics()[0].collided);
+  // They met half-way: about one diameter apart around the centre.
+  EXPECT_NEAR(((*env)->uavs()[0].position - (*env)->uavs()[1].position).norm(), 0.5, 0.05);
+}
+
+TEST(SwarmEnvTest, ArrivalEndsTheUavWithTheBonusAndASuccess) {
+  auto env = SwarmEnv::Create(CircleConfig(1, 2.0), 1);
+  ASSERT_TRUE(env.ok());
+  ASSERT_TRUE((*env)->Reset(3).ok());
+  StepOutcome out;
+  int steps = 0;
+  do {
+    auto r = (*env)->Step(Full(1, 1.0f));
+    ASSERT_TRUE(r.ok());
+    out = *r;
+    ++steps;
+  } while (!out.episode_over && steps < 100);
+  EXPECT_TRUE(out.arrived[0]);
+  EXPECT_FALSE(out.truncated[0]);
+  EXPECT_GT(out.reward[0], 49.0f);
+  const UavEpisode& m = (*env)->metrics()[0];
+  EXPECT_TRUE(m.success);
+  EXPECT_NEAR(m.straight_line, 4.0, 1e-9);
+  EXPECT_NEAR(m.path_length, 3.5, 0.2);  // flew straight until within 0.5 m
+  EXPECT_GT(m.Spl(), 0.99);
+}
+
+TEST(SwarmEnvTest, StepLimitTruncatesInsteadOfTerminating) {
+  config::Config c = CircleConfig(2, 5.0);
+  c.mutable_env()->set_max_episode_steps(3);
+  auto env = SwarmEnv::Create(c, 1);
+  ASSERT_TRUE(env.ok());
+  ASSERT_TRUE((*env)->Reset(1).ok());
+  for (int step = 1; step <= 3; ++step) {
+    auto r = (*env)->Step(Full(2, -1.0f));  // hover: forward speed 0
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->truncated[0] != 0, step == 3);
+    EXPECT_FALSE(r->arrived[0] || r->collided[0]);
+    EXPECT_EQ(r->episode_over, step == 3);
+  }
+  EXPECT_EQ((*env)->Step(Full(2, 0.0f)).status().code(), StatusCode::kFailedPrecondition);
+}
+
+TEST(SwarmEnvTest, ObservationsHaveTheirShapesAndRanges) {
+  auto env = SwarmEnv::Create(SmallConfig(3), 1);
+  ASSERT_TRUE(env.ok());
+  ASSERT_TRUE((*env)->Reset(4).ok());
+  EXPECT_EQ((*env)->frames().size(), 3u * 2 * 16 * 16);
+  EXPECT_EQ((*env)->vector_obs().size(), 3u * 6);
+  for (float v : (*env)->frames()) {
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, 1.0f);
+  }
+  // Goal in the body frame has the start-goal distance.
+  const auto& vo = (*env)->vector_obs();
+  EXPECT_NEAR(Eigen::Vector3d(vo[0], vo[1], vo[2]).norm(), ((*env)->goals()[0] - (*env)->starts()[0]).norm(), 1e-5);
+  EXPECT_EQ((*env)->Step(std::vector<float>(5, 0.0f)).status().code(), StatusCode::kInvalidArgument);
+  std::vector<float> bad = Full(3, 0.0f);
+  bad[4] = std::nanf("");
+  EXPECT_EQ((*env)->Step(bad).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(SwarmEnvTest, RemovedUavsLeaveTheWorldFrozenOnesStay) {
+  for (const auto policy : {config::EnvConfig::FREEZE, config::EnvConfig::REMOVE}) {
+    config::Config c = CircleConfig(1, 2.0);
+    c.mutable_env()->set_after_terminal(policy);
+    auto env = SwarmEnv::Create(c, 1);
+    ASSERT_TRUE(env.ok());
+    ASSERT_TRUE((*env)->Reset(3).ok());
+    bool over = false;
+    for (int s = 0; s < 100 && !over; ++s) over = (*env)->Step(Full(1, 1.0f))->episode_over;
+    ASSERT_TRUE(over);
+    EXPECT_FALSE((*env)->active()[0]);
+  }
+}
+
+}  // namespace
+}  // namespace cfsnav::actor::env

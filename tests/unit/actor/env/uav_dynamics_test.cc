@@ -1,0 +1,50 @@
+#include "actor/env/uav_dynamics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace cfsnav::actor::env {
+namespace {
+
+TEST(UavDynamicsTest, ActionsMapOntoTheConfiguredRanges) {
+  const UavLimits l{0.0, 1.5, 0.5, 0.5, 0.1};
+  EXPECT_TRUE(CommandFromAction(l, {-1, -1, -1}).isApprox(Eigen::Vector3d(0, -0.5, -0.5)));
+  EXPECT_TRUE(CommandFromAction(l, {1, 1, 1}).isApprox(Eigen::Vector3d(1.5, 0.5, 0.5)));
+  EXPECT_TRUE(CommandFromAction(l, {0, 0, 0}).isApprox(Eigen::Vector3d(0.75, 0, 0)));
+  EXPECT_TRUE(CommandFromAction(l, {5, -7, 2}).isApprox(Eigen::Vector3d(1.5, -0.5, 0.5)));  // clamped
+}
+
+TEST(UavDynamicsTest, VelocityFollowsTheCommandWithTheTimeConstant) {
+  const UavLimits l{0.0, 1.5, 0.5, 0.5, 0.1};
+  UavState s;
+  const Eigen::Vector3d cmd(1.0, 0.0, 0.0);
+  for (int i = 0; i < 10; ++i) StepUav(l, cmd, 0.01, &s);  // one time constant
+  EXPECT_NEAR(s.velocity.x(), 1.0 - std::exp(-1.0), 1e-9);
+  for (int i = 0; i < 200; ++i) StepUav(l, cmd, 0.01, &s);
+  EXPECT_NEAR(s.velocity.x(), 1.0, 1e-6);
+}
+
+TEST(UavDynamicsTest, FliesAlongItsHeadingAndClimbs) {
+  const UavLimits l{0.0, 1.5, 0.5, 0.5, 1e-6};  // instant response
+  UavState s;
+  s.yaw = M_PI / 2;  // facing +y
+  for (int i = 0; i < 100; ++i) StepUav(l, {1.0, 0.2, 0.0}, 0.01, &s);
+  EXPECT_NEAR(s.position.x(), 0.0, 1e-9);
+  EXPECT_NEAR(s.position.y(), 1.0, 1e-6);
+  EXPECT_NEAR(s.position.z(), 0.2, 1e-6);
+}
+
+TEST(UavDynamicsTest, GoalIsExpressedInTheBodyFrame) {
+  UavState s;
+  s.position = {1, 1, 1};
+  s.yaw = M_PI / 2;
+  const Eigen::Vector3d g = GoalInBodyFrame(s, {1, 3, 2});  // 2 m ahead, 1 m up
+  EXPECT_NEAR(g.x(), 2.0, 1e-12);
+  EXPECT_NEAR(g.y(), 0.0, 1e-12);
+  EXPECT_NEAR(g.z(), 1.0, 1e-12);
+  EXPECT_NEAR(GoalInBodyFrame(s, {0, 1, 1}).y(), 1.0, 1e-12);  // -x is to the left when facing +y
+}
+
+}  // namespace
+}  // namespace cfsnav::actor::env

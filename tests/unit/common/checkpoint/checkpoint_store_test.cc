@@ -1,0 +1,128 @@
+#include "common/checkpoint/checkpoint_store.h"
+
+#include <signal.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace cfsnav::checkpoint {
+namespace {
+
+namespace fs = std::filesystem;
+
+class CheckpointStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cfsnav_ckpt_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static checkpoint::Payload Payload(int64_t updates) {
+    checkpoint::Payload p;
+    p.set_updates(updates);
+    p.set_policy_version(updates / 10);
+    auto* t = p.add_parameters();
+    t->set_name("w");
+    t->set_rows(1);
+    t->set_cols(3);
+    for (float v : {1.0f, 2.0f, static_cast<float>(updates)}) t->add_values(v);
+    return p;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(CheckpointStoreTest, WritesAtomicallyAndKeepsTheNewestThree) {
+  CheckpointStore store(dir_.string(), 3);
+  for (int u = 100; u <= 500; u += 100) ASSERT_TRUE(store.Write(Payload(u)).ok());
+  const auto files = store.List();
+  ASSERT_EQ(files.size(), 3u);
+  EXPECT_NE(files.front().find("ckpt-000000000300.pb"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(store.directory())) {
+    EXPECT_EQ(e.path().extension(), ".pb") << "left behind: " << e.path();
+  }
+  const auto newest = store.LoadNewestValid();
+  ASSERT_TRUE(newest.ok());
+  EXPECT_EQ(newest->updates(), 500);
+  EXPECT_EQ(newest->parameters(0).values(2), 500.0f);
+}
+
+TEST_F(CheckpointStoreTest, ACorruptNewestIsSkippedForThePreviousOne) {
+  CheckpointStore store(dir_.string(), 3);
+  ASSERT_TRUE(store.Write(Payload(10)).ok());
+  ASSERT_TRUE(store.Write(Payload(20)).ok());
+  const std::string newest = store.List().back();
+  {  // flip a byte in the middle: the CRC no longer matches
+    std::fstream f(newest, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const auto size = f.tellg();
+    f.seekp(size / 2);
+    f.put('\x5a');
+  }
+  auto loaded = store.LoadNewestValid();
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->updates(), 10);
+  EXPECT_EQ(ReadCheckpoint(newest).status().code(), StatusCode::kDataLoss);
+  fs::resize_file(store.List().front(), 7);  // and the other truncated
+  EXPECT_EQ(store.LoadNewestValid().status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(CheckpointStoreTest, AnEmptyRunDirectoryHasNoCheckpoint) {
+  CheckpointStore store(dir_.string(), 3);
+  EXPECT_EQ(store.LoadNewestValid().status().code(), StatusCode::kNotFound);
+  EXPECT_TRUE(store.List().empty());
+}
+
+TEST_F(CheckpointStoreTest, AFailedWriteLeavesEarlierCheckpointsIntact) {
+  CheckpointStore store(dir_.string(), 3);
+  ASSERT_TRUE(store.Write(Payload(1)).ok());
+  // A directory where checkpoint 2 would land: its rename fails (as root too).
+  fs::create_directories(fs::path(store.directory()) / "ckpt-000000000002.pb" / "x");
+  const Status s = store.Write(Payload(2));
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("ckpt-000000000002.pb"), std::string::npos) << s.message();
+  EXPECT_FALSE(fs::exists(fs::path(store.directory()) / "ckpt-000000000002.pb.tmp"));
+  const auto loaded = store.LoadNewestValid();
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->updates(), 1);
+}
+
+// The disk fills up while a checkpoint is written: RLIMIT_FSIZE makes write() fail part-way
+// (EFBIG) as ENOSPC would. The error names the file, nothing partial is left, the earlier
+// checkpoints load, and the next write, with room again, succeeds.
+TEST_F(CheckpointStoreTest, ADiskFillingUpMidWriteLeavesEarlierCheckpointsIntact) {
+  CheckpointStore store(dir_.string(), 3);
+  ASSERT_TRUE(store.Write(Payload(1)).ok());
+  checkpoint::Payload big = Payload(2);
+  big.set_config_text(std::string(1 << 20, 'x'));  // 1 MB: the write outgrows the limit below
+  rlimit before{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &before), 0);
+  const auto previous_handler = ::signal(SIGXFSZ, SIG_IGN);  // the write fails instead of killing us
+  rlimit limited = before;
+  limited.rlim_cur = 64 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
+  const Status s = store.Write(big);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &before), 0);
+  ::signal(SIGXFSZ, previous_handler);
+  EXPECT_EQ(s.code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(s.message().find("cannot write " + store.directory() + "/ckpt-000000000002.pb.tmp"), std::string::npos)
+      << s.message();
+  EXPECT_EQ(store.List().size(), 1u);
+  EXPECT_FALSE(fs::exists(fs::path(store.directory()) / "ckpt-000000000002.pb.tmp"));
+  auto loaded = store.LoadNewestValid();
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->updates(), 1);
+  ASSERT_TRUE(store.Write(big).ok());
+  loaded = store.LoadNewestValid();
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->updates(), 2);
+}
+
+}  // namespace
+}  // namespace cfsnav::checkpoint
