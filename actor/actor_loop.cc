@@ -2,10 +2,10 @@
 
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <spdlog/spdlog.h>
 
 #include "actor/env/render/cameras_for_config.h"
 
@@ -28,7 +28,8 @@ Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& con
   a->policy_->Init(config.seed() + static_cast<uint64_t>(actor_id));
   a->fingerprint_ = a->policy_->fingerprint();
   a->policy_size_ = static_cast<std::size_t>(nn::ParameterCount(a->policy_->Parameters()));
-  CFSNAV_ASSIGN_OR_RETURN(a->connection_, dds::Connection::Open(config.transport(), "actor-" + std::to_string(actor_id)));
+  CFSNAV_ASSIGN_OR_RETURN(a->connection_,
+                          dds::Connection::Open(config.transport(), "actor-" + std::to_string(actor_id)));
   CFSNAV_ASSIGN_OR_RETURN(a->transitions_, dds::Publisher<dds::TransitionBatchMsg>::Create(a->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(a->policy_in_, dds::Subscriber<dds::PolicyMsg>::Create(a->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(a->status_, dds::Publisher<dds::ActorStatusMsg>::Create(a->connection_.get()));
@@ -55,7 +56,8 @@ Status ActorLoop::PollPolicy() {
   auto taken = policy_in_->Take(0ms, 4, [&](const dds::PolicyMsg& msg) {
     const Status ok = dds::CheckPolicy(msg, fingerprint_, policy_size_, policy_version_);
     if (!ok.ok()) {
-      if (ok.code() != StatusCode::kFailedPrecondition) spdlog::warn("refused {}; keeping version {}", ok.message(), policy_version_);
+      if (ok.code() != StatusCode::kFailedPrecondition)
+        spdlog::warn("refused {}; keeping version {}", ok.message(), policy_version_);
       return;
     }
     const Status loaded = policy_->LoadFlat(msg.data, msg.fingerprint);
@@ -66,8 +68,9 @@ Status ActorLoop::PollPolicy() {
     if (policy_version_ == 0) spdlog::info("first policy: version {} (learner step {})", msg.version, msg.learner_step);
     policy_version_ = msg.version;
     const auto now = std::chrono::system_clock::now().time_since_epoch();
-    policy_latency_ms_ = static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() -
-                                             msg.published_unix_ns) / 1e6;
+    policy_latency_ms_ =
+        static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() - msg.published_unix_ns) /
+        1e6;
   });
   if (!taken.ok() && taken.status().code() != StatusCode::kDeadlineExceeded) return taken.status();
   return Status::Ok();
@@ -83,9 +86,11 @@ void ActorLoop::ChooseActions(std::vector<float>* actions) {
   }
   const auto& frames = env_->frames();
   const nn::Mat obs = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                          frames.data(), n, static_cast<Eigen::Index>(frames.size() / n)).cast<nn::Scalar>();
+                          frames.data(), n, static_cast<Eigen::Index>(frames.size() / n))
+                          .cast<nn::Scalar>();
   const nn::Mat vec = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                          env_->vector_obs().data(), n, 6).cast<nn::Scalar>();
+                          env_->vector_obs().data(), n, 6)
+                          .cast<nn::Scalar>();
   nn::Mat act;
   policy_->Act(obs, vec, false, &rng_, &act);
   for (int i = 0; i < n; ++i) {
@@ -197,7 +202,8 @@ Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
     episode_start_.assign(n, 1);
     first_vec_ = env_->vector_obs();
     first_frame_.resize(n);
-    for (int i = 0; i < n; ++i) Quantise(&env_->frames()[(static_cast<std::size_t>(i) * k + k - 1) * pixels], &first_frame_[i]);
+    for (int i = 0; i < n; ++i)
+      Quantise(&env_->frames()[(static_cast<std::size_t>(i) * k + k - 1) * pixels], &first_frame_[i]);
     returns_.assign(n, 0.0);
     return Status::Ok();
   };

@@ -68,14 +68,14 @@ class ActorLoop {
   std::vector<PendingStep> pending_;
   std::vector<dds::UavStepMsg> wire_steps_;
   std::vector<char> episode_start_;  // per UAV: its next step opens an episode
-  std::vector<float> first_vec_;      // per UAV, 6 values
+  std::vector<float> first_vec_;     // per UAV, 6 values
   std::vector<std::vector<uint8_t>> first_frame_;
   double policy_latency_ms_ = 0;  // publish to applied, of policy_version_
   uint64_t seq_ = 0, policy_version_ = 0, episode_ = 0, episodes_done_ = 0, uav_steps_ = 0;
   int64_t swarm_steps_ = 0, steps_in_batch_ = 0;
   std::vector<env::UavEpisode> recent_;  // last episodes' metrics, for the status
   std::vector<double> recent_returns_;
-  std::vector<double> returns_;          // per UAV, this episode
+  std::vector<double> returns_;  // per UAV, this episode
   std::chrono::steady_clock::time_point last_status_;
   uint64_t uav_steps_at_status_ = 0;
 };

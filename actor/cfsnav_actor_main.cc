@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
     ::gethostname(host, sizeof(host) - 1);
     actor_id = static_cast<int64_t>(std::hash<std::string>{}(host) % 65536);
   };
-  MainSpec spec{"actor", &flags, &common, [&]() -> std::optional<int> {
+  MainSpec spec{"actor", &flags, &common,
+                [&]() -> std::optional<int> {
                   resolve_id();
                   return static_cast<int>(actor_id);
                 },

@@ -2,9 +2,9 @@
 // prefixes their output lines with the process name, restarts a crashed actor or learner
 // (which resumes from its checkpoint) with exponential backoff, prints a progress line every
 // few seconds (from the learner's metrics log), and on SIGINT/SIGTERM stops everything
-// cleanly (SIGTERM to the actors, then to the learner, then SIGKILL after --stop-timeout). --duration and --max-updates end the
-// run by themselves. Exit code: 0 when every process ended well, 1 when one failed for good
-// (more than --max-restarts crashes), 2 for bad input.
+// cleanly (SIGTERM to the actors, then to the learner, then SIGKILL after --stop-timeout). --duration and --max-updates
+// end the run by themselves. Exit code: 0 when every process ended well, 1 when one failed for good (more than
+// --max-restarts crashes), 2 for bad input.
 //   build/bin/cfsnav-launch --config configs/quickstart.pbtxt [--actors N] [--run-dir DIR]
 //
 //   launch --fork/exec--> cfsnav-learner --config C --run-dir D
@@ -123,122 +123,131 @@ int main(int argc, char** argv) {
   flags.AddInt("max-updates", &max_updates, "stop when the learner reaches this many updates");
   flags.AddInt("max-restarts", &max_restarts, "crashes after which a process is given up (default 5)");
   flags.AddDouble("stop-timeout", &stop_timeout, "seconds to wait after SIGTERM before SIGKILL (default 20)");
-  MainSpec spec{"launch", &flags, &common, nullptr, [&](const config::Config& cfg) -> Status {
-    const int n = static_cast<int>(actors >= 0 ? actors : cfg.actor().num_actors());
-    if (n < 1 || n > 256) return InvalidArgument("--actors = " + std::to_string(n) + ": must be in [1, 256]");
-    const std::string dir = run_dir.empty() ? cfg.learner().run_dir() : run_dir;
-    const std::string bin = std::filesystem::canonical("/proc/self/exe").parent_path().string();
-    std::vector<std::string> shared = {"--config", common.config_path};
-    for (const auto& s : common.overrides) shared.insert(shared.end(), {"--set", s});
-    if (!common.log_level.empty()) shared.insert(shared.end(), {"--log-level", common.log_level});
-    std::vector<Child> children;
-    Child learner = MakeChild("learner", {bin + "/cfsnav-learner", "--run-dir", dir});
-    learner.args.insert(learner.args.end(), shared.begin(), shared.end());
-    if (max_updates >= 0) learner.args.insert(learner.args.end(), {"--set", "learner.max_updates=" + std::to_string(max_updates)});
-    children.push_back(learner);
-    for (int k = 0; k < n; ++k) {
-      Child a = MakeChild("actor-" + std::to_string(k), {bin + "/cfsnav-actor", "--actor-id", std::to_string(k)});
-      a.args.insert(a.args.end(), shared.begin(), shared.end());
-      children.push_back(a);
-    }
-    const std::atomic<bool>& signalled = InstallStopSignal();
-    std::signal(SIGPIPE, SIG_IGN);
-    for (auto& c : children) {
-      if (!Start(&c)) return Internal("cannot start " + c.name + ": " + std::strerror(errno));
-    }
-    std::cout << "cfsnav-launch: learner + " << n << " actors, run directory " << dir << "\n";
-    const auto started = Clock::now();
-    auto last_progress = started;
-    bool stopping = false, learner_signalled = false;
-    Clock::time_point stop_deadline{};
-    while (true) {
-      std::vector<pollfd> fds;
-      for (auto& c : children) {
-        if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
-      }
-      ::poll(fds.data(), fds.size(), 200);
-      for (auto& c : children) Drain(&c, false);
-      const auto now = Clock::now();
-      // Reap exits; restart crashes with backoff.
-      for (auto& c : children) {
-        if (c.pid <= 0) continue;
-        int status = 0;
-        if (::waitpid(c.pid, &status, WNOHANG) != c.pid) continue;
-        Drain(&c, true);
-        ::close(c.out_fd);
-        c.out_fd = -1;
-        c.pid = -1;
-        const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-        if (clean || stopping) {
-          c.done = true;
-          c.failed = !clean && !(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
-          continue;
+  MainSpec spec{
+      "launch", &flags, &common, nullptr, [&](const config::Config& cfg) -> Status {
+        const int n = static_cast<int>(actors >= 0 ? actors : cfg.actor().num_actors());
+        if (n < 1 || n > 256) return InvalidArgument("--actors = " + std::to_string(n) + ": must be in [1, 256]");
+        const std::string dir = run_dir.empty() ? cfg.learner().run_dir() : run_dir;
+        const std::string bin = std::filesystem::canonical("/proc/self/exe").parent_path().string();
+        std::vector<std::string> shared = {"--config", common.config_path};
+        for (const auto& s : common.overrides) shared.insert(shared.end(), {"--set", s});
+        if (!common.log_level.empty()) shared.insert(shared.end(), {"--log-level", common.log_level});
+        std::vector<Child> children;
+        Child learner = MakeChild("learner", {bin + "/cfsnav-learner", "--run-dir", dir});
+        learner.args.insert(learner.args.end(), shared.begin(), shared.end());
+        if (max_updates >= 0)
+          learner.args.insert(learner.args.end(), {"--set", "learner.max_updates=" + std::to_string(max_updates)});
+        children.push_back(learner);
+        for (int k = 0; k < n; ++k) {
+          Child a = MakeChild("actor-" + std::to_string(k), {bin + "/cfsnav-actor", "--actor-id", std::to_string(k)});
+          a.args.insert(a.args.end(), shared.begin(), shared.end());
+          children.push_back(a);
         }
-        if (WIFEXITED(status) && WEXITSTATUS(status) == kExitBadInput) {
-          std::cout << "cfsnav-launch: " << c.name << " refused its input (exit 2): not restarting\n";
-          c.done = c.failed = true;
-          continue;
-        }
-        if (++c.crashes > max_restarts) {
-          std::cout << "cfsnav-launch: " << c.name << " crashed " << c.crashes << " times: giving up\n";
-          c.done = c.failed = true;
-          continue;
-        }
-        const auto backoff = std::chrono::milliseconds(500 << std::min(c.crashes - 1, 5));
-        std::cout << "cfsnav-launch: " << c.name << " ended (" << (WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
-                                                                                 : "exit " + std::to_string(WEXITSTATUS(status)))
-                  << "); restarting in " << backoff.count() << " ms\n";
-        c.restart_at = now + backoff;
-      }
-      for (auto& c : children) {
-        if (!stopping && !c.done && c.pid < 0 && now >= c.restart_at) Start(&c);
-      }
-      // The learner finished (max updates): the run is over.
-      const bool learner_finished = children[0].done;
-      const bool timed_out = duration > 0 && std::chrono::duration<double>(now - started).count() >= duration;
-      if (!stopping && (signalled || learner_finished || timed_out)) {
-        stopping = true;
-        stop_deadline = now + std::chrono::milliseconds(static_cast<int64_t>(stop_timeout * 1000));
-        std::cout << "cfsnav-launch: stopping (" << (signalled ? "signal" : learner_finished ? "learner finished" : "duration")
-                  << ")\n";
-        // Actors first: their final batches still reach the learner, which stops once they are gone.
-        for (std::size_t i = 1; i < children.size(); ++i) {
-          if (children[i].pid > 0) ::kill(children[i].pid, SIGTERM);
-        }
-      }
-      if (stopping && !learner_signalled && children[0].pid > 0 &&
-          std::all_of(children.begin() + 1, children.end(), [](const Child& c) { return c.pid < 0; })) {
-        learner_signalled = true;
-        ::kill(children[0].pid, SIGTERM);
-      }
-      if (stopping && now >= stop_deadline) {
+        const std::atomic<bool>& signalled = InstallStopSignal();
+        std::signal(SIGPIPE, SIG_IGN);
         for (auto& c : children) {
-          if (c.pid > 0) {
-            std::cout << "cfsnav-launch: " << c.name << " did not stop in time: SIGKILL\n";
-            ::kill(c.pid, SIGKILL);
-            c.failed = true;
+          if (!Start(&c)) return Internal("cannot start " + c.name + ": " + std::strerror(errno));
+        }
+        std::cout << "cfsnav-launch: learner + " << n << " actors, run directory " << dir << "\n";
+        const auto started = Clock::now();
+        auto last_progress = started;
+        bool stopping = false, learner_signalled = false;
+        Clock::time_point stop_deadline{};
+        while (true) {
+          std::vector<pollfd> fds;
+          for (auto& c : children) {
+            if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
+          }
+          ::poll(fds.data(), fds.size(), 200);
+          for (auto& c : children) Drain(&c, false);
+          const auto now = Clock::now();
+          // Reap exits; restart crashes with backoff.
+          for (auto& c : children) {
+            if (c.pid <= 0) continue;
+            int status = 0;
+            if (::waitpid(c.pid, &status, WNOHANG) != c.pid) continue;
+            Drain(&c, true);
+            ::close(c.out_fd);
+            c.out_fd = -1;
+            c.pid = -1;
+            const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+            if (clean || stopping) {
+              c.done = true;
+              c.failed = !clean && !(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
+              continue;
+            }
+            if (WIFEXITED(status) && WEXITSTATUS(status) == kExitBadInput) {
+              std::cout << "cfsnav-launch: " << c.name << " refused its input (exit 2): not restarting\n";
+              c.done = c.failed = true;
+              continue;
+            }
+            if (++c.crashes > max_restarts) {
+              std::cout << "cfsnav-launch: " << c.name << " crashed " << c.crashes << " times: giving up\n";
+              c.done = c.failed = true;
+              continue;
+            }
+            const auto backoff = std::chrono::milliseconds(500 << std::min(c.crashes - 1, 5));
+            std::cout << "cfsnav-launch: " << c.name << " ended ("
+                      << (WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
+                                              : "exit " + std::to_string(WEXITSTATUS(status)))
+                      << "); restarting in " << backoff.count() << " ms\n";
+            c.restart_at = now + backoff;
+          }
+          for (auto& c : children) {
+            if (!stopping && !c.done && c.pid < 0 && now >= c.restart_at) Start(&c);
+          }
+          // The learner finished (max updates): the run is over.
+          const bool learner_finished = children[0].done;
+          const bool timed_out = duration > 0 && std::chrono::duration<double>(now - started).count() >= duration;
+          if (!stopping && (signalled || learner_finished || timed_out)) {
+            stopping = true;
+            stop_deadline = now + std::chrono::milliseconds(static_cast<int64_t>(stop_timeout * 1000));
+            std::cout << "cfsnav-launch: stopping ("
+                      << (signalled          ? "signal"
+                          : learner_finished ? "learner finished"
+                                             : "duration")
+                      << ")\n";
+            // Actors first: their final batches still reach the learner, which stops once they are gone.
+            for (std::size_t i = 1; i < children.size(); ++i) {
+              if (children[i].pid > 0) ::kill(children[i].pid, SIGTERM);
+            }
+          }
+          if (stopping && !learner_signalled && children[0].pid > 0 &&
+              std::all_of(children.begin() + 1, children.end(), [](const Child& c) { return c.pid < 0; })) {
+            learner_signalled = true;
+            ::kill(children[0].pid, SIGTERM);
+          }
+          if (stopping && now >= stop_deadline) {
+            for (auto& c : children) {
+              if (c.pid > 0) {
+                std::cout << "cfsnav-launch: " << c.name << " did not stop in time: SIGKILL\n";
+                ::kill(c.pid, SIGKILL);
+                c.failed = true;
+              }
+            }
+          }
+          // Stopping restarts nothing: once every process has exited, the run is over.
+          if (stopping && std::all_of(children.begin(), children.end(), [](const Child& c) { return c.pid < 0; }))
+            break;
+          if (std::chrono::duration<double>(now - last_progress).count() >= 5.0) {
+            last_progress = now;
+            if (const auto m = metrics::ReadLastMetricsRecord(dir + "/metrics.jsonl"); m.ok()) {
+              const auto field = [&m](const char* name) { return m->Get(name).value_or(0.0); };
+              std::printf(
+                  "cfsnav-launch: %.0fs | updates %.0f | env steps %.0f | replay %.0f | policy v%.0f | episodes %.0f | "
+                  "success %.2f | alive %d/%d\n",
+                  std::chrono::duration<double>(now - started).count(), field("update"), field("env_steps"),
+                  field("replay_size"), field("policy_version"), field("episodes"), field("success_rate"),
+                  static_cast<int>(
+                      std::count_if(children.begin(), children.end(), [](const Child& c) { return c.pid > 0; })),
+                  static_cast<int>(children.size()));
+              std::fflush(stdout);
+            }
           }
         }
-      }
-      // Stopping restarts nothing: once every process has exited, the run is over.
-      if (stopping && std::all_of(children.begin(), children.end(), [](const Child& c) { return c.pid < 0; })) break;
-      if (std::chrono::duration<double>(now - last_progress).count() >= 5.0) {
-        last_progress = now;
-        if (const auto m = metrics::ReadLastMetricsRecord(dir + "/metrics.jsonl"); m.ok()) {
-          const auto field = [&m](const char* name) { return m->Get(name).value_or(0.0); };
-          std::printf("cfsnav-launch: %.0fs | updates %.0f | env steps %.0f | replay %.0f | policy v%.0f | episodes %.0f | "
-                      "success %.2f | alive %d/%d\n",
-                      std::chrono::duration<double>(now - started).count(), field("update"), field("env_steps"),
-                      field("replay_size"), field("policy_version"), field("episodes"), field("success_rate"),
-                      static_cast<int>(std::count_if(children.begin(), children.end(), [](const Child& c) { return c.pid > 0; })),
-                      static_cast<int>(children.size()));
-          std::fflush(stdout);
-        }
-      }
-    }
-    const bool failed = std::any_of(children.begin(), children.end(), [](const Child& c) { return c.failed; });
-    std::cout << "cfsnav-launch: done" << (failed ? " (a process failed)" : "") << "\n";
-    return failed ? Internal("a process failed for good") : Status::Ok();
-  }};
+        const bool failed = std::any_of(children.begin(), children.end(), [](const Child& c) { return c.failed; });
+        std::cout << "cfsnav-launch: done" << (failed ? " (a process failed)" : "") << "\n";
+        return failed ? Internal("a process failed for good") : Status::Ok();
+      }};
   return RunMain(spec, argc, argv);
 }

@@ -9,10 +9,10 @@
 #include <spdlog/spdlog.h>
 
 #include "common/config/config_cli.h"
-#include "common/util/run_dir_lock.h"
-#include "common/util/stop_signal.h"
 #include "common/config/config_text.h"
 #include "common/nn/tensor.h"
+#include "common/util/run_dir_lock.h"
+#include "common/util/stop_signal.h"
 #include "learner/learner.h"
 
 int main(int argc, char** argv) {
@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
                   if (!run_dir.empty()) cfg.mutable_learner()->set_run_dir(run_dir);
                   std::error_code ec;
                   std::filesystem::create_directories(cfg.learner().run_dir(), ec);
-                  if (ec) return InvalidArgument("learner.run_dir = \"" + cfg.learner().run_dir() + "\": " + ec.message());
+                  if (ec)
+                    return InvalidArgument("learner.run_dir = \"" + cfg.learner().run_dir() + "\": " + ec.message());
                   // Before anything in the run directory is touched.
                   CFSNAV_ASSIGN_OR_RETURN(const auto lock, RunDirLock::Acquire(cfg.learner().run_dir(), "learner"));
                   const std::string text = EffectiveConfigText(cfg);

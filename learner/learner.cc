@@ -32,16 +32,19 @@ Learner::~Learner() {
 Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, const std::string& config_text) {
   std::unique_ptr<Learner> l(new Learner(c));
   l->config_text_ = config_text;
-  const replay::ReplayOptions replay_options{.capacity = c.replay().capacity(), .frame_stack = c.camera().frame_stack(),
-                                             .height = c.camera().height(), .width = c.camera().width(),
+  const replay::ReplayOptions replay_options{.capacity = c.replay().capacity(),
+                                             .frame_stack = c.camera().frame_stack(),
+                                             .height = c.camera().height(),
+                                             .width = c.camera().width(),
                                              .depth_bits = c.camera().depth_bits()};
   // A clear error now rather than an OOM kill hours in, when replay fills.
   const int64_t need = replay::ReplayBuffer::BytesAtCapacity(replay_options), available = AvailableMemoryBytes();
   if (available > 0 && need > available) {
     const auto gib = [](int64_t b) { return std::to_string(static_cast<double>(b) / (1 << 30)).substr(0, 5) + " GiB"; };
-    return InvalidArgument("replay.capacity = " + std::to_string(c.replay().capacity()) + ": replay needs " + gib(need) +
-                           " at capacity (" + std::to_string(c.camera().width()) + "x" + std::to_string(c.camera().height()) +
-                           " frames of " + std::to_string(c.camera().depth_bits()) + " bits), only " + gib(available) +
+    return InvalidArgument("replay.capacity = " + std::to_string(c.replay().capacity()) + ": replay needs " +
+                           gib(need) + " at capacity (" + std::to_string(c.camera().width()) + "x" +
+                           std::to_string(c.camera().height()) + " frames of " +
+                           std::to_string(c.camera().depth_bits()) + " bits), only " + gib(available) +
                            " of memory is available; lower replay.capacity or the image size");
   }
   l->agent_ = std::make_unique<sac::SacAgent>(policy::PolicySpecFromConfig(c), sac::SacOptionsFromConfig(c), c.seed());
@@ -52,22 +55,25 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   CFSNAV_ASSIGN_OR_RETURN(l->transitions_, dds::Subscriber<dds::TransitionBatchMsg>::Create(l->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(l->policy_out_, dds::Publisher<dds::PolicyMsg>::Create(l->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(l->statuses_, dds::Subscriber<dds::ActorStatusMsg>::Create(l->connection_.get()));
-  const dds::BatchExpectation expect{static_cast<uint16_t>(c.camera().height()), static_cast<uint16_t>(c.camera().width()),
+  const dds::BatchExpectation expect{static_cast<uint16_t>(c.camera().height()),
+                                     static_cast<uint16_t>(c.camera().width()),
                                      static_cast<uint8_t>(c.camera().depth_bits()),
                                      static_cast<uint32_t>(c.env().num_uavs() * c.actor().steps_per_batch())};
   l->ingest_ = std::make_unique<ingest::Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
   l->checkpoints_ = std::make_unique<checkpoint::CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());
   CFSNAV_RETURN_IF_ERROR(l->Resume());
   // An actor is lost after three missed statuses (at least 5 s: a held-back write delays one).
-  const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(std::max(5.0, 3.0 * c.actor().status_period_s()) * 1000));
+  const auto timeout =
+      std::chrono::milliseconds(static_cast<int64_t>(std::max(5.0, 3.0 * c.actor().status_period_s()) * 1000));
   l->telemetry_ = std::make_unique<Telemetry>(timeout, c.replay().capacity());
   if (c.dashboard().enabled()) {
     Telemetry* t = l->telemetry_.get();
-    l->dashboard_ = std::make_unique<http::DashboardServer>(http::DashboardSources{
-        &t->registry(), [t] { t->RefreshActorGauges(); }, [t] { return t->StatusJson(); },
-        [t](int64_t since) { return t->HistoryJson(since); }});
+    l->dashboard_ = std::make_unique<http::DashboardServer>(
+        http::DashboardSources{&t->registry(), [t] { t->RefreshActorGauges(); }, [t] { return t->StatusJson(); },
+                               [t](int64_t since) { return t->HistoryJson(since); }});
     CFSNAV_RETURN_IF_ERROR(l->dashboard_->Start(c.dashboard()));
-    spdlog::info("dashboard at http://{}:{}/ (metrics at /metrics)", c.dashboard().bind_address(), l->dashboard_->port());
+    spdlog::info("dashboard at http://{}:{}/ (metrics at /metrics)", c.dashboard().bind_address(),
+                 l->dashboard_->port());
   }
   const std::string metrics = (fs::path(c.learner().run_dir()) / "metrics.jsonl").string();
   l->metrics_log_.open(metrics, std::ios::app);
@@ -167,20 +173,33 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   }
   metrics_log_ << record.ToJson() << "\n";
   metrics_log_.flush();
-  ReportValues values{m.update + 1, env_steps_before_resume_ + in.steps, policy_version_, replay_->size(), m.critic_loss,
-                      m.actor_loss, m.reconstruction_loss, m.alpha, m.entropy, m.q_mean, success, spl, episode_return,
-                      {}, in};
+  ReportValues values{m.update + 1,
+                      env_steps_before_resume_ + in.steps,
+                      policy_version_,
+                      replay_->size(),
+                      m.critic_loss,
+                      m.actor_loss,
+                      m.reconstruction_loss,
+                      m.alpha,
+                      m.entropy,
+                      m.q_mean,
+                      success,
+                      spl,
+                      episode_return,
+                      {},
+                      in};
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
     values.cfs_zero_fraction.emplace_back(m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
   }
   telemetry_->OnReport(record, values);
   if (!progress_line) return;
   const double dt = Seconds(now - last_progress_);
-  spdlog::info("update {} ({:.1f}/s) | env steps {} ({:.0f}/s) | replay {} | policy v{} | actors {} | episodes {} | "
-               "success {:.2f} | refused {}",
-               m.update + 1, (agent_->updates() - updates_at_progress_) / dt, env_steps_before_resume_ + in.steps,
-               static_cast<double>(in.steps - steps_at_progress_) / dt, replay_->size(), policy_version_, telemetry_->LiveActors(),
-               episodes, success, refused);
+  spdlog::info(
+      "update {} ({:.1f}/s) | env steps {} ({:.0f}/s) | replay {} | policy v{} | actors {} | episodes {} | "
+      "success {:.2f} | refused {}",
+      m.update + 1, (agent_->updates() - updates_at_progress_) / dt, env_steps_before_resume_ + in.steps,
+      static_cast<double>(in.steps - steps_at_progress_) / dt, replay_->size(), policy_version_,
+      telemetry_->LiveActors(), episodes, success, refused);
   last_progress_ = now;
   updates_at_progress_ = agent_->updates();
   steps_at_progress_ = in.steps;
@@ -189,7 +208,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
 Status Learner::Run(const std::atomic<bool>& stop) {
   started_ = last_progress_ = std::chrono::steady_clock::now();
   updates_at_progress_ = agent_->updates();  // resumed runs count from where they resumed
-  CFSNAV_RETURN_IF_ERROR(Broadcast());  // actors act with the current policy after their warm-up
+  CFSNAV_RETURN_IF_ERROR(Broadcast());       // actors act with the current policy after their warm-up
   ingest_thread_ = std::thread([this] {
     while (!ingest_stop_) {
       const Status s = ingest_->PollOnce(100ms, ingest_stop_);

@@ -19,9 +19,9 @@
 #include <memory>
 #include <thread>
 
+#include "common/checkpoint/checkpoint_store.h"
 #include "common/dds/topics.h"
 #include "config.pb.h"
-#include "common/checkpoint/checkpoint_store.h"
 #include "learner/http/dashboard_server.h"
 #include "learner/ingest/ingest.h"
 #include "learner/replay/rate_limiter.h"

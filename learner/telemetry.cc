@@ -17,7 +17,8 @@ metrics::Labels Actor(uint32_t id) { return {{"actor", std::to_string(id)}}; }
 Telemetry::Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity) : actor_timeout_(actor_timeout) {
   update_seconds_ = registry_.GetHistogram("cfsnav_update_seconds", "Duration of one SAC+RAE(+CFS) update.",
                                            {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5});
-  registry_.GetGauge("cfsnav_replay_capacity", "Replay capacity, in transitions.")->Set(static_cast<double>(replay_capacity));
+  registry_.GetGauge("cfsnav_replay_capacity", "Replay capacity, in transitions.")
+      ->Set(static_cast<double>(replay_capacity));
 }
 
 void Telemetry::OnActorStatus(const dds::ActorStatusMsg& status) {
@@ -62,9 +63,11 @@ void Telemetry::OnReport(const metrics::MetricsRecord& record, const ReportValue
   r.GetGauge("cfsnav_temperature", "SAC temperature alpha.")->Set(v.alpha);
   r.GetGauge("cfsnav_policy_entropy", "Policy entropy estimate of the latest actor update.")->Set(v.entropy);
   r.GetGauge("cfsnav_q_mean", "Mean Q of the latest critic update.")->Set(v.q_mean);
-  r.GetGauge("cfsnav_success_rate", "Success rate of the actors' recent episodes (mean over actors).")->Set(v.success_rate);
+  r.GetGauge("cfsnav_success_rate", "Success rate of the actors' recent episodes (mean over actors).")
+      ->Set(v.success_rate);
   r.GetGauge("cfsnav_spl", "SPL of the actors' recent episodes (mean over actors).")->Set(v.spl);
-  r.GetGauge("cfsnav_episode_return", "Return of the actors' recent episodes (mean over actors).")->Set(v.episode_return);
+  r.GetGauge("cfsnav_episode_return", "Return of the actors' recent episodes (mean over actors).")
+      ->Set(v.episode_return);
   for (const auto& [layer, fraction] : v.cfs_zero_fraction) {
     r.GetGauge("cfsnav_cfs_zero_fraction", "Fraction of a CFS mask's features switched off.", {{"layer", layer}})
         ->Set(fraction);
@@ -98,7 +101,8 @@ void Telemetry::RefreshActorGauges() {
     const double ago = Seconds(now - seen.at);
     const bool is_live = Live(seen, now);
     live += is_live ? 1 : 0;
-    registry_.GetGauge("cfsnav_actor_live", "1 while the actor's status keeps arriving.", Actor(id))->Set(is_live ? 1 : 0);
+    registry_.GetGauge("cfsnav_actor_live", "1 while the actor's status keeps arriving.", Actor(id))
+        ->Set(is_live ? 1 : 0);
     registry_.GetGauge("cfsnav_actor_last_seen_seconds", "Seconds since the actor's last status.", Actor(id))->Set(ago);
     registry_.GetGauge("cfsnav_actor_steps_per_second", "The actor's UAV steps per second.", Actor(id))
         ->Set(seen.status.steps_per_second);
@@ -124,11 +128,11 @@ std::string Telemetry::StatusJson() const {
     const dds::ActorStatusMsg& s = seen.status;
     const double ago = Seconds(now - seen.at);
     out << (first ? "" : ",") << "{\"id\":" << id << ",\"host\":" << JsonQuote(s.host) << ",\"state\":\""
-        << (Live(seen, now) ? "live" : "lost") << "\",\"last_seen_s\":" << ago
-        << ",\"env_steps\":" << s.env_steps << ",\"episodes\":" << s.episodes
-        << ",\"steps_per_second\":" << s.steps_per_second << ",\"policy_version\":" << s.policy_version
-        << ",\"policy_latency_ms\":" << s.policy_latency_ms << ",\"success_rate\":" << s.success_rate
-        << ",\"spl\":" << s.spl << ",\"episode_return\":" << s.episode_return << "}";
+        << (Live(seen, now) ? "live" : "lost") << "\",\"last_seen_s\":" << ago << ",\"env_steps\":" << s.env_steps
+        << ",\"episodes\":" << s.episodes << ",\"steps_per_second\":" << s.steps_per_second
+        << ",\"policy_version\":" << s.policy_version << ",\"policy_latency_ms\":" << s.policy_latency_ms
+        << ",\"success_rate\":" << s.success_rate << ",\"spl\":" << s.spl << ",\"episode_return\":" << s.episode_return
+        << "}";
     first = false;
   }
   out << "]}";

@@ -12,14 +12,19 @@ constexpr int kUavGroup = 1, kSolidGroup = 2, kBoundaryGroup = 4, kRayGroup = 8;
 // userIndex tags; a UAV's userIndex2 is its index.
 constexpr int kSolidTag = 0, kGroundTag = 1, kBoundaryTag = 2, kUavTag = 3;
 
-btVector3 Bt(const Eigen::Vector3d& v) { return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())}; }
+btVector3 Bt(const Eigen::Vector3d& v) {
+  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
+}
 
 std::unique_ptr<btCollisionShape> MakeShape(const Primitive& p) {
   const auto half = Bt(0.5 * p.size);
   switch (p.kind) {
-    case PrimitiveKind::kBox: return std::make_unique<btBoxShape>(half);
-    case PrimitiveKind::kSphere: return std::make_unique<btSphereShape>(half.x());
-    case PrimitiveKind::kCylinder: return std::make_unique<btCylinderShapeZ>(btVector3(half.x(), half.x(), half.z()));
+    case PrimitiveKind::kBox:
+      return std::make_unique<btBoxShape>(half);
+    case PrimitiveKind::kSphere:
+      return std::make_unique<btSphereShape>(half.x());
+    case PrimitiveKind::kCylinder:
+      return std::make_unique<btCylinderShapeZ>(btVector3(half.x(), half.x(), half.z()));
     case PrimitiveKind::kCone: {
       auto cone = std::make_unique<btConeShapeZ>(half.x(), static_cast<btScalar>(p.size.z()));
       cone->setMargin(0.001f);  // cones and hulls grow by their margin: keep them true to size
@@ -43,7 +48,8 @@ std::unique_ptr<btCollisionShape> MakeShape(const Primitive& p) {
 }
 
 struct IgnoreSelfRay : btCollisionWorld::ClosestRayResultCallback {
-  IgnoreSelfRay(const btVector3& from, const btVector3& to, int self_uav) : ClosestRayResultCallback(from, to), self(self_uav) {
+  IgnoreSelfRay(const btVector3& from, const btVector3& to, int self_uav)
+      : ClosestRayResultCallback(from, to), self(self_uav) {
     m_collisionFilterGroup = kRayGroup;
     m_collisionFilterMask = kUavGroup | kSolidGroup;
   }
@@ -152,7 +158,8 @@ std::vector<Contact> BulletWorld::DetectContacts() {
   for (int m = 0; m < manifolds; ++m) {
     const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
     bool touching = false;
-    for (int c = 0; c < manifold->getNumContacts() && !touching; ++c) touching = manifold->getContactPoint(c).getDistance() < 0;
+    for (int c = 0; c < manifold->getNumContacts() && !touching; ++c)
+      touching = manifold->getContactPoint(c).getDistance() < 0;
     if (!touching) continue;
     const btCollisionObject* a = manifold->getBody0();
     const btCollisionObject* b = manifold->getBody1();
@@ -167,7 +174,11 @@ std::vector<Contact> BulletWorld::DetectContacts() {
     }
     if (!uav_active_[ua]) continue;
     const int tag = b->getUserIndex();
-    contacts.push_back({ua, tag == kBoundaryTag ? ContactKind::kBoundary : tag == kGroundTag ? ContactKind::kGround : ContactKind::kObstacle, -1});
+    contacts.push_back({ua,
+                        tag == kBoundaryTag ? ContactKind::kBoundary
+                        : tag == kGroundTag ? ContactKind::kGround
+                                            : ContactKind::kObstacle,
+                        -1});
   }
   return contacts;
 }

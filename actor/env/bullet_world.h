@@ -25,7 +25,7 @@ namespace cfsnav::actor::env {
 enum class ContactKind { kUav, kObstacle, kGround, kBoundary };
 
 struct Contact {
-  int uav = -1;        // the UAV in contact
+  int uav = -1;  // the UAV in contact
   ContactKind kind = ContactKind::kObstacle;
   int other_uav = -1;  // for kUav
 };

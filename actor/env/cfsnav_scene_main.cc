@@ -6,9 +6,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "actor/env/scene_view.h"
 #include "actor/env/render/cameras_for_config.h"
 #include "actor/env/scenario.h"
+#include "actor/env/scene_view.h"
 #include "actor/env/swarm_env.h"
 #include "common/config/config_cli.h"
 #include "common/config/config_validate.h"
@@ -23,40 +23,42 @@ int main(int argc, char** argv) {
   flags.AddString("scenario", &scenario, "scene[/shape:count...][/random|circle][/uavs:N] (default: the config's env)");
   flags.AddString("out", &out_dir, "output directory (created)");
   flags.AddInt("episode-seed", &episode_seed, "episode seed (default: the config's seed)");
-  MainSpec spec{"scene", &flags, &common, nullptr, [&](const config::Config& loaded) -> Status {
-                  if (out_dir.empty()) return InvalidArgument("--out is required");
-                  config::Config cfg = loaded;
-                  if (!scenario.empty()) {
-                    CFSNAV_RETURN_IF_ERROR(actor::env::ApplyScenario(scenario, cfg.mutable_env()));
-                    CFSNAV_RETURN_IF_ERROR(Validate(cfg).WithContext("--scenario " + scenario));
-                  }
-                  std::error_code ec;
-                  std::filesystem::create_directories(out_dir, ec);
-                  if (ec) return InvalidArgument("--out = \"" + out_dir + "\": " + ec.message());
-                  CFSNAV_ASSIGN_OR_RETURN(auto env, actor::env::SwarmEnv::Create(cfg, cfg.seed(), actor::env::render::CamerasForConfig(cfg)));
-                  CFSNAV_RETURN_IF_ERROR(env->Reset(episode_seed >= 0 ? static_cast<uint64_t>(episode_seed) : cfg.seed()));
-                  actor::env::SceneDrawing drawing;
-                  drawing.arena = env->spec().arena;
-                  drawing.obstacles = env->obstacles();
-                  drawing.starts = env->starts();
-                  drawing.goals = env->goals();
-                  for (actor::env::View view : actor::env::kAllViews) {
-                    CFSNAV_RETURN_IF_ERROR(
-                        actor::env::WriteSceneView(drawing, view, out_dir + "/" + actor::env::ViewName(view) + ".png"));
-                  }
-                  // The newest frame of each UAV's stack.
-                  const auto& cam = env->spec().camera;
-                  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
-                  const int k = env->spec().frame_stack;
-                  std::vector<float> newest;
-                  for (int i = 0; i < env->num_uavs(); ++i) {
-                    const float* f = &env->frames()[(i * k + k - 1) * pixels];
-                    newest.insert(newest.end(), f, f + pixels);
-                  }
-                  CFSNAV_RETURN_IF_ERROR(actor::env::WriteDepthGrid(newest, env->num_uavs(), cam, out_dir + "/depth.png"));
-                  spdlog::info("wrote top.png, front.png, side.png, depth.png to {} ({} UAVs, {} obstacles)", out_dir,
-                               env->num_uavs(), env->obstacles().size());
-                  return Status::Ok();
-                }};
+  MainSpec spec{
+      "scene", &flags, &common, nullptr, [&](const config::Config& loaded) -> Status {
+        if (out_dir.empty()) return InvalidArgument("--out is required");
+        config::Config cfg = loaded;
+        if (!scenario.empty()) {
+          CFSNAV_RETURN_IF_ERROR(actor::env::ApplyScenario(scenario, cfg.mutable_env()));
+          CFSNAV_RETURN_IF_ERROR(Validate(cfg).WithContext("--scenario " + scenario));
+        }
+        std::error_code ec;
+        std::filesystem::create_directories(out_dir, ec);
+        if (ec) return InvalidArgument("--out = \"" + out_dir + "\": " + ec.message());
+        CFSNAV_ASSIGN_OR_RETURN(
+            auto env, actor::env::SwarmEnv::Create(cfg, cfg.seed(), actor::env::render::CamerasForConfig(cfg)));
+        CFSNAV_RETURN_IF_ERROR(env->Reset(episode_seed >= 0 ? static_cast<uint64_t>(episode_seed) : cfg.seed()));
+        actor::env::SceneDrawing drawing;
+        drawing.arena = env->spec().arena;
+        drawing.obstacles = env->obstacles();
+        drawing.starts = env->starts();
+        drawing.goals = env->goals();
+        for (actor::env::View view : actor::env::kAllViews) {
+          CFSNAV_RETURN_IF_ERROR(
+              actor::env::WriteSceneView(drawing, view, out_dir + "/" + actor::env::ViewName(view) + ".png"));
+        }
+        // The newest frame of each UAV's stack.
+        const auto& cam = env->spec().camera;
+        const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
+        const int k = env->spec().frame_stack;
+        std::vector<float> newest;
+        for (int i = 0; i < env->num_uavs(); ++i) {
+          const float* f = &env->frames()[(i * k + k - 1) * pixels];
+          newest.insert(newest.end(), f, f + pixels);
+        }
+        CFSNAV_RETURN_IF_ERROR(actor::env::WriteDepthGrid(newest, env->num_uavs(), cam, out_dir + "/depth.png"));
+        spdlog::info("wrote top.png, front.png, side.png, depth.png to {} ({} UAVs, {} obstacles)", out_dir,
+                     env->num_uavs(), env->obstacles().size());
+        return Status::Ok();
+      }};
   return RunMain(spec, argc, argv);
 }

@@ -7,11 +7,14 @@ namespace cfsnav::actor::env {
 
 double Primitive::FootprintRadius() const {
   switch (kind) {
-    case PrimitiveKind::kBox: return 0.5 * std::hypot(size.x(), size.y());
-    case PrimitiveKind::kTriangularPrism: return size.x() / std::sqrt(3.0);  // circumradius
+    case PrimitiveKind::kBox:
+      return 0.5 * std::hypot(size.x(), size.y());
+    case PrimitiveKind::kTriangularPrism:
+      return size.x() / std::sqrt(3.0);  // circumradius
     case PrimitiveKind::kSphere:
     case PrimitiveKind::kCylinder:
-    case PrimitiveKind::kCone: return 0.5 * size.x();
+    case PrimitiveKind::kCone:
+      return 0.5 * size.x();
   }
   return 0.5 * size.x();
 }

@@ -14,7 +14,7 @@ struct RewardInputs {
   double previous_distance = 0;  // to the goal at the start of the step, metres
   double distance = 0;           // at its end
   bool collided = false;
-  double min_depth = 0;          // metres
+  double min_depth = 0;  // metres
 };
 
 struct RewardTerms {

@@ -22,10 +22,14 @@ struct Axes {
 
 Axes AxesFor(View view, const ArenaSize& a) {
   switch (view) {
-    case View::kTop: return {0, 1, -0.5 * a.x - kMargin, 0.5 * a.x + kMargin, -0.5 * a.y - kMargin, 0.5 * a.y + kMargin};
-    case View::kFront: return {1, 2, -0.5 * a.y - kMargin, 0.5 * a.y + kMargin, -kMargin, a.z + kMargin};
-    case View::kSide: return {0, 2, -0.5 * a.x - kMargin, 0.5 * a.x + kMargin, -kMargin, a.z + kMargin};
-    case View::kPerspective: break;  // not orthographic: see Perspective
+    case View::kTop:
+      return {0, 1, -0.5 * a.x - kMargin, 0.5 * a.x + kMargin, -0.5 * a.y - kMargin, 0.5 * a.y + kMargin};
+    case View::kFront:
+      return {1, 2, -0.5 * a.y - kMargin, 0.5 * a.y + kMargin, -kMargin, a.z + kMargin};
+    case View::kSide:
+      return {0, 2, -0.5 * a.x - kMargin, 0.5 * a.x + kMargin, -kMargin, a.z + kMargin};
+    case View::kPerspective:
+      break;  // not orthographic: see Perspective
   }
   return {0, 1, 0, 1, 0, 1};
 }
@@ -37,8 +41,8 @@ cv::Point ToPixel(const Axes& ax, double h, double v) {
 
 void DrawPrimitive(cv::Mat* img, const Axes& ax, View view, const Primitive& p) {
   const cv::Scalar fill(150, 150, 150), edge(60, 60, 60);
-  const bool round_top = p.kind == PrimitiveKind::kSphere || p.kind == PrimitiveKind::kCylinder ||
-                         p.kind == PrimitiveKind::kCone;
+  const bool round_top =
+      p.kind == PrimitiveKind::kSphere || p.kind == PrimitiveKind::kCylinder || p.kind == PrimitiveKind::kCone;
   std::vector<cv::Point> outline;
   if (view == View::kTop && (p.kind == PrimitiveKind::kBox || p.kind == PrimitiveKind::kTriangularPrism)) {
     const bool box = p.kind == PrimitiveKind::kBox;
@@ -75,7 +79,8 @@ void DrawPrimitive(cv::Mat* img, const Axes& ax, View view, const Primitive& p) 
     if (p.kind == PrimitiveKind::kCone) {
       outline = {ToPixel(ax, c - half, lo), ToPixel(ax, c + half, lo), ToPixel(ax, c, hi)};
     } else {
-      outline = {ToPixel(ax, c - half, lo), ToPixel(ax, c + half, lo), ToPixel(ax, c + half, hi), ToPixel(ax, c - half, hi)};
+      outline = {ToPixel(ax, c - half, lo), ToPixel(ax, c + half, lo), ToPixel(ax, c + half, hi),
+                 ToPixel(ax, c - half, hi)};
     }
   }
   cv::fillConvexPoly(*img, outline, fill, cv::LINE_AA);
@@ -97,7 +102,8 @@ class Perspective {
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector3d c((k & 1 ? 0.5 : -0.5) * a.x, (k & 2 ? 0.5 : -0.5) * a.y, k & 4 ? a.z : 0.0);
       const Eigen::Vector2d p = Project(c);
-      lo_u = std::min(lo_u, p.x()), hi_u = std::max(hi_u, p.x()), lo_v = std::min(lo_v, p.y()), hi_v = std::max(hi_v, p.y());
+      lo_u = std::min(lo_u, p.x()), hi_u = std::max(hi_u, p.x()), lo_v = std::min(lo_v, p.y()),
+      hi_v = std::max(hi_v, p.y());
     }
     scale_ = 0.85 * std::min(width / (hi_u - lo_u), height / (hi_v - lo_v));
     offset_ = Eigen::Vector2d(0.5 * (lo_u + hi_u), 0.5 * (lo_v + hi_v));
@@ -126,14 +132,16 @@ void DrawWireframe(cv::Mat* img, const Perspective& cam, const Primitive& p) {
   const double lo = p.center.z() - 0.5 * p.size.z(), hi = p.center.z() + 0.5 * p.size.z();
   std::vector<Eigen::Vector2d> footprint;  // x-y offsets around the centre
   if (p.kind == PrimitiveKind::kBox) {
-    for (int k = 0; k < 4; ++k) footprint.emplace_back((k == 1 || k == 2 ? 0.5 : -0.5) * p.size.x(), (k >= 2 ? 0.5 : -0.5) * p.size.y());
+    for (int k = 0; k < 4; ++k)
+      footprint.emplace_back((k == 1 || k == 2 ? 0.5 : -0.5) * p.size.x(), (k >= 2 ? 0.5 : -0.5) * p.size.y());
   } else if (p.kind == PrimitiveKind::kTriangularPrism) {
     for (int k = 0; k < 3; ++k) {
       const double a = M_PI / 2 + k * 2 * M_PI / 3, r = p.size.x() / std::sqrt(3.0);
       footprint.emplace_back(r * std::cos(a), r * std::sin(a));
     }
   } else {
-    for (int k = 0; k < 16; ++k) footprint.emplace_back(0.5 * p.size.x() * std::cos(k * M_PI / 8), 0.5 * p.size.x() * std::sin(k * M_PI / 8));
+    for (int k = 0; k < 16; ++k)
+      footprint.emplace_back(0.5 * p.size.x() * std::cos(k * M_PI / 8), 0.5 * p.size.x() * std::sin(k * M_PI / 8));
   }
   const auto at = [&](const Eigen::Vector2d& f, double z) {
     const double c = std::cos(p.yaw), s = std::sin(p.yaw);
@@ -145,7 +153,9 @@ void DrawWireframe(cv::Mat* img, const Perspective& cam, const Primitive& p) {
       std::vector<cv::Point> ring;
       for (int k = 0; k < 24; ++k) {
         const double a = k * M_PI / 12, u = r * std::cos(a), v = r * std::sin(a);
-        const Eigen::Vector3d d = plane == 0 ? Eigen::Vector3d(u, v, 0) : plane == 1 ? Eigen::Vector3d(u, 0, v) : Eigen::Vector3d(0, u, v);
+        const Eigen::Vector3d d = plane == 0   ? Eigen::Vector3d(u, v, 0)
+                                  : plane == 1 ? Eigen::Vector3d(u, 0, v)
+                                               : Eigen::Vector3d(0, u, v);
         ring.push_back(cam(p.center + d));
       }
       cv::polylines(*img, ring, true, edge, 1, cv::LINE_AA);
@@ -174,10 +184,14 @@ cv::Scalar UavColour(std::size_t i, std::size_t n) {
 
 const char* ViewName(View view) {
   switch (view) {
-    case View::kTop: return "top";
-    case View::kFront: return "front";
-    case View::kSide: return "side";
-    case View::kPerspective: return "perspective";
+    case View::kTop:
+      return "top";
+    case View::kFront:
+      return "front";
+    case View::kSide:
+      return "side";
+    case View::kPerspective:
+      return "perspective";
   }
   return "view";
 }
@@ -203,10 +217,11 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
     for (const auto& p : s.obstacles) DrawWireframe(&img, cam, p);
   } else {
     const Axes ax = AxesFor(view, s.arena);
-    img = cv::Mat(static_cast<int>((ax.v_hi - ax.v_lo) * kPixelsPerMetre), static_cast<int>((ax.h_hi - ax.h_lo) * kPixelsPerMetre),
-                  CV_8UC3, cv::Scalar(255, 255, 255));
+    img = cv::Mat(static_cast<int>((ax.v_hi - ax.v_lo) * kPixelsPerMetre),
+                  static_cast<int>((ax.h_hi - ax.h_lo) * kPixelsPerMetre), CV_8UC3, cv::Scalar(255, 255, 255));
     to_pixel = [ax](const Eigen::Vector3d& w) { return ToPixel(ax, w[ax.h], w[ax.v]); };
-    const double lo[3] = {-0.5 * s.arena.x, -0.5 * s.arena.y, 0.0}, hi[3] = {0.5 * s.arena.x, 0.5 * s.arena.y, s.arena.z};
+    const double lo[3] = {-0.5 * s.arena.x, -0.5 * s.arena.y, 0.0},
+                 hi[3] = {0.5 * s.arena.x, 0.5 * s.arena.y, s.arena.z};
     cv::rectangle(img, ToPixel(ax, lo[ax.h], hi[ax.v]), ToPixel(ax, hi[ax.h], lo[ax.v]), cv::Scalar(200, 160, 0), 2);
     for (const auto& p : s.obstacles) DrawPrimitive(&img, ax, view, p);
   }
@@ -227,10 +242,12 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
     }
     cv::circle(img, a, 6, cv::Scalar(40, 170, 40), cv::FILLED, cv::LINE_AA);
     cv::circle(img, b, 7, cv::Scalar(30, 30, 220), 2, cv::LINE_AA);
-    cv::putText(img, std::to_string(i), a + cv::Point(8, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, std::to_string(i), a + cv::Point(8, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
   }
   const char* names[] = {"top (x right, y up)", "front (y right, z up)", "side (x right, z up)", "perspective"};
-  cv::putText(img, names[static_cast<int>(view)], {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, names[static_cast<int>(view)], {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
   if (!s.title.empty()) {
     cv::putText(img, s.title, {8, 42}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
@@ -253,7 +270,8 @@ Status WriteDepthGrid(const std::vector<float>& depth, int uavs, const CameraMod
     cv::resize(img, big, {w, h}, 0, 0, cv::INTER_NEAREST);
     const int x = kGap + (i % kColumns) * (w + kGap), y = kGap + (i / kColumns) * (h + kGap);
     big.copyTo(grid(cv::Rect(x, y, w, h)));
-    cv::putText(grid, std::to_string(i), {x + 4, y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255), 1, cv::LINE_AA);
+    cv::putText(grid, std::to_string(i), {x + 4, y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255), 1,
+                cv::LINE_AA);
   }
   if (!cv::imwrite(path, grid)) return InvalidArgument(path + ": cannot write PNG");
   return Status::Ok();

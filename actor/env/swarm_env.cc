@@ -46,8 +46,9 @@ Expected<std::unique_ptr<SwarmEnv>> SwarmEnv::Create(const config::Config& confi
 
 Status SwarmEnv::Reset(uint64_t episode_seed) {
   std::mt19937_64 rng(episode_seed);
-  CFSNAV_ASSIGN_OR_RETURN(const StartsAndGoals sg,
-                          MakeInitialisation(spec_.env.initialisation())->Draw(spec_.env, spec_.arena, spec_.uav_radius, &rng));
+  CFSNAV_ASSIGN_OR_RETURN(
+      const StartsAndGoals sg,
+      MakeInitialisation(spec_.env.initialisation())->Draw(spec_.env, spec_.arena, spec_.uav_radius, &rng));
   std::vector<Eigen::Vector3d> keep_clear = sg.starts;
   keep_clear.insert(keep_clear.end(), sg.goals.begin(), sg.goals.end());
   CFSNAV_ASSIGN_OR_RETURN(obstacles_, PlaceObstacles(spec_.env, spec_.arena, spec_.uav_radius, keep_clear, &rng));
@@ -96,7 +97,8 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
   CFSNAV_RETURN_IF_ERROR(cameras_->Render(view, std::span<float>(depth_.data(), poses_.size() * pixels)));
   for (std::size_t k = poses_.size(); k-- > 0;) {
     const int i = poses_[k].uav;
-    if (static_cast<std::size_t>(i) != k) std::memmove(&depth_[i * pixels], &depth_[k * pixels], pixels * sizeof(float));
+    if (static_cast<std::size_t>(i) != k)
+      std::memmove(&depth_[i * pixels], &depth_[k * pixels], pixels * sizeof(float));
   }
   std::normal_distribution<float> noise(0.0f, static_cast<float>(spec_.camera.noise_stddev));
   const int k = spec_.frame_stack;
@@ -105,7 +107,8 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
     float* img = &depth_[i * pixels];
     if (spec_.camera.noise_stddev > 0) {
       for (std::size_t p = 0; p < pixels; ++p) {
-        img[p] = static_cast<float>(std::clamp<double>(img[p] + noise(noise_rng_), spec_.camera.min_range, spec_.camera.max_range));
+        img[p] = static_cast<float>(
+            std::clamp<double>(img[p] + noise(noise_rng_), spec_.camera.min_range, spec_.camera.max_range));
       }
     }
     float* stack = &frames_[i * pixels * k];

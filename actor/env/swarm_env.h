@@ -49,10 +49,10 @@ struct SwarmSpec {
 };
 
 struct StepOutcome {
-  std::vector<float> reward;             // per UAV (0 for UAVs already finished)
-  std::vector<char> was_active;          // the UAV acted this step (a transition exists)
-  std::vector<char> arrived, collided;   // terminal causes, this step
-  std::vector<char> truncated;           // hit the step limit this step, not terminal
+  std::vector<float> reward;            // per UAV (0 for UAVs already finished)
+  std::vector<char> was_active;         // the UAV acted this step (a transition exists)
+  std::vector<char> arrived, collided;  // terminal causes, this step
+  std::vector<char> truncated;          // hit the step limit this step, not terminal
   std::vector<ContactKind> collision_kind;
   bool episode_over = false;
 };

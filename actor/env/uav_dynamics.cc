@@ -6,7 +6,8 @@
 namespace cfsnav::actor::env {
 
 UavLimits UavLimits::FromConfig(const config::UavConfig& u) {
-  return {u.min_forward_speed(), u.max_forward_speed(), u.max_climb_speed(), u.max_yaw_rate(), u.velocity_time_constant_s()};
+  return {u.min_forward_speed(), u.max_forward_speed(), u.max_climb_speed(), u.max_yaw_rate(),
+          u.velocity_time_constant_s()};
 }
 
 Eigen::Vector3d CommandFromAction(const UavLimits& l, const Eigen::Vector3d& action) {
@@ -17,7 +18,8 @@ Eigen::Vector3d CommandFromAction(const UavLimits& l, const Eigen::Vector3d& act
 
 void StepUav(const UavLimits& l, const Eigen::Vector3d& command, double dt, UavState* s) {
   s->velocity += (command - s->velocity) * (1.0 - std::exp(-dt / l.time_constant));
-  s->position += dt * Eigen::Vector3d(s->velocity.x() * std::cos(s->yaw), s->velocity.x() * std::sin(s->yaw), s->velocity.y());
+  s->position +=
+      dt * Eigen::Vector3d(s->velocity.x() * std::cos(s->yaw), s->velocity.x() * std::sin(s->yaw), s->velocity.y());
   s->yaw = std::remainder(s->yaw + dt * s->velocity.z(), 2.0 * M_PI);
 }
 

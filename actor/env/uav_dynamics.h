@@ -10,7 +10,7 @@ namespace cfsnav::actor::env {
 
 struct UavLimits {
   double min_forward = 0, max_forward = 1.5, max_climb = 0.5, max_yaw_rate = 0.5;  // m/s, rad/s
-  double time_constant = 0.1;                                                       // s
+  double time_constant = 0.1;                                                      // s
   static UavLimits FromConfig(const config::UavConfig& uav);
 };
 

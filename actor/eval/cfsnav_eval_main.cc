@@ -18,15 +18,15 @@
 
 #include <spdlog/spdlog.h>
 
+#include "actor/env/scene_view.h"
+#include "actor/env/scenes/scene.h"
 #include "actor/eval/checkpoint_policy.h"
 #include "actor/eval/evaluate.h"
 #include "actor/eval/report.h"
-#include "common/plot/curves_plot.h"
-#include "actor/env/scene_view.h"
-#include "actor/env/scenes/scene.h"
+#include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_cli.h"
 #include "common/config/config_loader.h"
-#include "common/checkpoint/checkpoint_store.h"
+#include "common/plot/curves_plot.h"
 
 namespace {
 
@@ -41,7 +41,8 @@ Expected<actor::eval::EvalSuite> LoadSuite(const std::string& name) {
   if (suite.table_size() == 0) return InvalidArgument(path + ": a suite needs at least one table");
   for (const auto& t : suite.table()) {
     for (const auto& c : t.column()) {
-      if (c.scenario().empty()) return InvalidArgument(path + ": table \"" + t.title() + "\" has a column without a scenario");
+      if (c.scenario().empty())
+        return InvalidArgument(path + ": table \"" + t.title() + "\" has a column without a scenario");
     }
   }
   return suite;
@@ -97,7 +98,7 @@ struct EvalSettings {
 };
 
 Expected<actor::eval::PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const actor::eval::CheckpointPolicy& p,
-                                                 const config::Config& cfg, const std::string& label) {
+                                                        const config::Config& cfg, const std::string& label) {
   actor::eval::PolicyResults r;
   r.checkpoint = p.source;
   r.updates = p.updates;
@@ -113,17 +114,19 @@ Expected<actor::eval::PolicyResults> EvaluateCheckpoint(const EvalSettings& s, c
         r.by_scenario[column.scenario()] = r.by_scenario[same->second];
         continue;
       }
-      const actor::eval::EvalRequest request{cfg, column.scenario(), p.policy, p.fingerprint, s.suite->episodes(),
-                                      s.suite->seed(), s.jobs, s.trajectories, s.stochastic};
-      CFSNAV_ASSIGN_OR_RETURN(actor::eval::ScenarioResult result, actor::eval::EvaluateScenario(request, [&](int done, int total) {
+      const actor::eval::EvalRequest request{cfg,           column.scenario(),   p.policy,
+                                             p.fingerprint, s.suite->episodes(), s.suite->seed(),
+                                             s.jobs,        s.trajectories,      s.stochastic};
+      CFSNAV_ASSIGN_OR_RETURN(actor::eval::ScenarioResult result,
+                              actor::eval::EvaluateScenario(request, [&](int done, int total) {
                                 DrawProgress(r.label + " " + column.scenario(), done, total);
                               }));
       if (s.trajectories > 0) {
         CFSNAV_RETURN_IF_ERROR(WriteTrajectories(result, s.out_dir / FileSafe(r.label) / FileSafe(column.scenario())));
       }
       std::printf("%-10s %8lld updates  %-28s %s  (%d UAV-episodes, %.0f s)\n", r.label.c_str(),
-                  static_cast<long long>(r.updates), column.scenario().c_str(), actor::eval::PaperCells(result.summary).c_str(),
-                  result.summary.uavs, result.seconds);
+                  static_cast<long long>(r.updates), column.scenario().c_str(),
+                  actor::eval::PaperCells(result.summary).c_str(), result.summary.uavs, result.seconds);
       std::fflush(stdout);
       evaluated[key] = column.scenario();
       r.by_scenario[column.scenario()] = std::move(result);
@@ -181,88 +184,88 @@ int main(int argc, char** argv) {
     CFSNAV_ASSIGN_OR_RETURN(const actor::eval::CheckpointPolicy p, actor::eval::LoadCheckpointPolicy(path));
     return config_of(p);
   };
-  MainSpec spec{"eval", &flags, &common, nullptr, [&](const config::Config&) -> Status {
-                  if (!scenario.empty() && !suite_name.empty()) return InvalidArgument("--scenario and --suite: give one");
-                  if (every_checkpoint && !suite_name.empty()) {
-                    return InvalidArgument("--every-checkpoint and --suite: give --scenario (one scenario per checkpoint)");
-                  }
-                  if (episodes < 0 || jobs < 1 || trajectories < 0) {
-                    return InvalidArgument("--episodes, --jobs, --trajectories: must be positive (got " +
-                                           std::to_string(episodes) + ", " + std::to_string(jobs) + ", " +
-                                           std::to_string(trajectories) + ")");
-                  }
-                  actor::eval::EvalSuite suite;
-                  if (!suite_name.empty()) {
-                    CFSNAV_ASSIGN_OR_RETURN(suite, LoadSuite(suite_name));
-                  } else {
-                    auto* table = suite.add_table();
-                    table->set_title("Evaluation");
-                    auto* column = table->add_column();
-                    column->set_label(scenario.empty() ? "playground" : scenario);
-                    column->set_scenario(column->label());
-                  }
-                  if (episodes > 0) suite.set_episodes(static_cast<int>(episodes));
-                  if (seed >= 0) suite.set_seed(static_cast<uint64_t>(seed));
-                  for (auto& table : *suite.mutable_table()) {
-                    table.set_caption((table.caption().empty() ? "" : table.caption() + "; ") +
-                                      std::to_string(suite.episodes()) + " episodes per scenario, seed " +
-                                      std::to_string(suite.seed()) +
-                                      (stochastic ? ", stochastic policy" : ", deterministic policy"));
-                  }
-                  std::vector<std::string> paths = {checkpoint};
-                  if (!compare.empty()) paths.push_back(compare);
-                  if (!labels.empty() && labels.size() != paths.size()) {
-                    return InvalidArgument("--label given " + std::to_string(labels.size()) + " times for " +
-                                           std::to_string(paths.size()) + " checkpoint(s)");
-                  }
-                  for (std::size_t k = 0; k < paths.size() && every_checkpoint; ++k) {
-                    if (!fs::is_directory(paths[k])) {
-                      return InvalidArgument((k == 0 ? "--checkpoint = " : "--compare = ") + paths[k] +
-                                             ": --every-checkpoint takes run directories");
-                    }
-                  }
-                  std::error_code ec;
-                  fs::create_directories(out_dir, ec);
-                  if (ec) return InvalidArgument("--out = " + out_dir + ": " + ec.message());
-                  const EvalSettings settings{&suite, static_cast<int>(jobs),
-                                              every_checkpoint ? 0 : static_cast<int>(trajectories), stochastic, out_dir};
-                  std::vector<actor::eval::PolicyResults> results;
-                  for (std::size_t k = 0; k < paths.size(); ++k) {
-                    std::string label = labels.empty() ? fs::path(paths[k]).filename().string() : labels[k];
-                    if (label.empty()) label = paths[k];
-                    std::vector<std::string> files = {paths[k]};
-                    if (every_checkpoint) {
-                      files = checkpoint::CheckpointStore(paths[k], 1).List();
-                      if (files.empty()) return NotFound("run directory " + paths[k] + ": holds no checkpoint");
-                    }
-                    for (const std::string& file : files) {
-                      Expected<actor::eval::CheckpointPolicy> loaded = actor::eval::LoadCheckpointPolicy(file);
-                      if (!loaded.ok() && every_checkpoint) {  // as a run directory's newest: corrupt ones are skipped
-                        spdlog::warn("skipped: {}", loaded.status().message());
-                        continue;
-                      }
-                      if (!loaded.ok()) return loaded.status();
-                      const actor::eval::CheckpointPolicy& p = *loaded;
-                      CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg,
-                                              ResolveConfig(common, [&] { return config_of(p); }));
-                      spdlog::info("{}: {} ({} updates)", label, p.source, p.updates);
-                      CFSNAV_ASSIGN_OR_RETURN(actor::eval::PolicyResults r, EvaluateCheckpoint(settings, p, cfg, label));
-                      results.push_back(std::move(r));
-                    }
-                  }
-                  if (results.empty()) return NotFound("--checkpoint = " + checkpoint + ": no valid checkpoint to evaluate");
-                  if (every_checkpoint) {
-                    const std::string& name = suite.table(0).column(0).scenario();
-                    CFSNAV_RETURN_IF_ERROR(WriteCheckpointCurves(results, name, stochastic, fs::path(out_dir) / "checkpoints.png"));
-                  } else {
-                    std::printf("\n%s", actor::eval::MarkdownTables(suite, results).c_str());
-                  }
-                  CFSNAV_RETURN_IF_ERROR(actor::eval::WriteResultsJson((fs::path(out_dir) / "results.json").string(), results));
-                  CFSNAV_RETURN_IF_ERROR(actor::eval::WriteResultsCsv((fs::path(out_dir) / "results.csv").string(), results));
-                  spdlog::info("wrote {}/results.json, results.csv and {}", out_dir,
-                               every_checkpoint ? "checkpoints.png" : "trajectory PNGs");
-                  return Status::Ok();
-                }};
+  MainSpec spec{
+      "eval", &flags, &common, nullptr, [&](const config::Config&) -> Status {
+        if (!scenario.empty() && !suite_name.empty()) return InvalidArgument("--scenario and --suite: give one");
+        if (every_checkpoint && !suite_name.empty()) {
+          return InvalidArgument("--every-checkpoint and --suite: give --scenario (one scenario per checkpoint)");
+        }
+        if (episodes < 0 || jobs < 1 || trajectories < 0) {
+          return InvalidArgument("--episodes, --jobs, --trajectories: must be positive (got " +
+                                 std::to_string(episodes) + ", " + std::to_string(jobs) + ", " +
+                                 std::to_string(trajectories) + ")");
+        }
+        actor::eval::EvalSuite suite;
+        if (!suite_name.empty()) {
+          CFSNAV_ASSIGN_OR_RETURN(suite, LoadSuite(suite_name));
+        } else {
+          auto* table = suite.add_table();
+          table->set_title("Evaluation");
+          auto* column = table->add_column();
+          column->set_label(scenario.empty() ? "playground" : scenario);
+          column->set_scenario(column->label());
+        }
+        if (episodes > 0) suite.set_episodes(static_cast<int>(episodes));
+        if (seed >= 0) suite.set_seed(static_cast<uint64_t>(seed));
+        for (auto& table : *suite.mutable_table()) {
+          table.set_caption((table.caption().empty() ? "" : table.caption() + "; ") + std::to_string(suite.episodes()) +
+                            " episodes per scenario, seed " + std::to_string(suite.seed()) +
+                            (stochastic ? ", stochastic policy" : ", deterministic policy"));
+        }
+        std::vector<std::string> paths = {checkpoint};
+        if (!compare.empty()) paths.push_back(compare);
+        if (!labels.empty() && labels.size() != paths.size()) {
+          return InvalidArgument("--label given " + std::to_string(labels.size()) + " times for " +
+                                 std::to_string(paths.size()) + " checkpoint(s)");
+        }
+        for (std::size_t k = 0; k < paths.size() && every_checkpoint; ++k) {
+          if (!fs::is_directory(paths[k])) {
+            return InvalidArgument((k == 0 ? "--checkpoint = " : "--compare = ") + paths[k] +
+                                   ": --every-checkpoint takes run directories");
+          }
+        }
+        std::error_code ec;
+        fs::create_directories(out_dir, ec);
+        if (ec) return InvalidArgument("--out = " + out_dir + ": " + ec.message());
+        const EvalSettings settings{&suite, static_cast<int>(jobs),
+                                    every_checkpoint ? 0 : static_cast<int>(trajectories), stochastic, out_dir};
+        std::vector<actor::eval::PolicyResults> results;
+        for (std::size_t k = 0; k < paths.size(); ++k) {
+          std::string label = labels.empty() ? fs::path(paths[k]).filename().string() : labels[k];
+          if (label.empty()) label = paths[k];
+          std::vector<std::string> files = {paths[k]};
+          if (every_checkpoint) {
+            files = checkpoint::CheckpointStore(paths[k], 1).List();
+            if (files.empty()) return NotFound("run directory " + paths[k] + ": holds no checkpoint");
+          }
+          for (const std::string& file : files) {
+            Expected<actor::eval::CheckpointPolicy> loaded = actor::eval::LoadCheckpointPolicy(file);
+            if (!loaded.ok() && every_checkpoint) {  // as a run directory's newest: corrupt ones are skipped
+              spdlog::warn("skipped: {}", loaded.status().message());
+              continue;
+            }
+            if (!loaded.ok()) return loaded.status();
+            const actor::eval::CheckpointPolicy& p = *loaded;
+            CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg, ResolveConfig(common, [&] { return config_of(p); }));
+            spdlog::info("{}: {} ({} updates)", label, p.source, p.updates);
+            CFSNAV_ASSIGN_OR_RETURN(actor::eval::PolicyResults r, EvaluateCheckpoint(settings, p, cfg, label));
+            results.push_back(std::move(r));
+          }
+        }
+        if (results.empty()) return NotFound("--checkpoint = " + checkpoint + ": no valid checkpoint to evaluate");
+        if (every_checkpoint) {
+          const std::string& name = suite.table(0).column(0).scenario();
+          CFSNAV_RETURN_IF_ERROR(
+              WriteCheckpointCurves(results, name, stochastic, fs::path(out_dir) / "checkpoints.png"));
+        } else {
+          std::printf("\n%s", actor::eval::MarkdownTables(suite, results).c_str());
+        }
+        CFSNAV_RETURN_IF_ERROR(actor::eval::WriteResultsJson((fs::path(out_dir) / "results.json").string(), results));
+        CFSNAV_RETURN_IF_ERROR(actor::eval::WriteResultsCsv((fs::path(out_dir) / "results.csv").string(), results));
+        spdlog::info("wrote {}/results.json, results.csv and {}", out_dir,
+                     every_checkpoint ? "checkpoints.png" : "trajectory PNGs");
+        return Status::Ok();
+      }};
   spec.source = [&]() -> Expected<config::Config> {
     if (checkpoint.empty()) return InvalidArgument("--checkpoint is required (see --help)");
     return checkpoint_config(checkpoint);

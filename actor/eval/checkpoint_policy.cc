@@ -2,8 +2,8 @@
 
 #include <filesystem>
 
-#include "common/config/config_loader.h"
 #include "common/checkpoint/checkpoint_store.h"
+#include "common/config/config_loader.h"
 
 namespace cfsnav::actor::eval {
 

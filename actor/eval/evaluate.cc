@@ -66,9 +66,11 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
     while (!over) {
       const auto& frames = env->frames();
       const nn::Mat obs = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                              frames.data(), n, static_cast<Eigen::Index>(frames.size() / n)).cast<nn::Scalar>();
+                              frames.data(), n, static_cast<Eigen::Index>(frames.size() / n))
+                              .cast<nn::Scalar>();
       const nn::Mat vec = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                              env->vector_obs().data(), n, 6).cast<nn::Scalar>();
+                              env->vector_obs().data(), n, 6)
+                              .cast<nn::Scalar>();
       policy.Act(obs, vec, !r.stochastic, &action_rng, &act);
       for (int i = 0; i < n; ++i) {
         for (int k = 0; k < 3; ++k) actions[3 * i + k] = static_cast<float>(act(i, k));

@@ -37,8 +37,8 @@ struct EvalRequest {
   int episodes = 20;
   uint64_t seed = 1;
   int jobs = 1;
-  int record_episodes = 0;    // episodes whose trajectories are kept (the first ones)
-  bool stochastic = false;    // sample actions (seeded per episode) instead of the mean action
+  int record_episodes = 0;  // episodes whose trajectories are kept (the first ones)
+  bool stochastic = false;  // sample actions (seeded per episode) instead of the mean action
 };
 
 // One recorded episode: the scene and each UAV's path.

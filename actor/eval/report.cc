@@ -41,12 +41,14 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
         out << "| " << column.label() << " | " << p.label << " " << PaperCells(it->second.summary) << "\n";
       }
       if (policies.size() == 2) {
-        const auto a = policies[0].by_scenario.find(column.scenario()), b = policies[1].by_scenario.find(column.scenario());
+        const auto a = policies[0].by_scenario.find(column.scenario()),
+                   b = policies[1].by_scenario.find(column.scenario());
         if (a != policies[0].by_scenario.end() && b != policies[1].by_scenario.end()) {
           const env::MetricsSummary &x = a->second.summary, &y = b->second.summary;
           out << "| " << column.label() << " | delta (" << policies[1].label << " - " << policies[0].label << ") | "
-              << Format("%+.1f", 100 * (y.success_rate - x.success_rate)) << " | " << Format("%+.1f", 100 * (y.spl - x.spl))
-              << " | " << Format("%+.2f", y.extra_distance_mean - x.extra_distance_mean) << " | "
+              << Format("%+.1f", 100 * (y.success_rate - x.success_rate)) << " | "
+              << Format("%+.1f", 100 * (y.spl - x.spl)) << " | "
+              << Format("%+.2f", y.extra_distance_mean - x.extra_distance_mean) << " | "
               << Format("%+.2f", y.speed_mean - x.speed_mean) << " |\n";
         }
       }
@@ -69,9 +71,10 @@ Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults
     for (const auto& [name, r] : p.by_scenario) {
       const env::MetricsSummary& m = r.summary;
       out << (first ? "" : ",") << "{\"scenario\":" << JsonQuote(name) << ",\"uav_episodes\":" << m.uavs
-          << ",\"success_rate\":" << m.success_rate << ",\"collision_rate\":" << m.collision_rate << ",\"spl\":" << m.spl
-          << ",\"extra_distance_mean\":" << m.extra_distance_mean << ",\"extra_distance_std\":" << m.extra_distance_std
-          << ",\"speed_mean\":" << m.speed_mean << ",\"speed_std\":" << m.speed_std << ",\"seconds\":" << r.seconds << "}";
+          << ",\"success_rate\":" << m.success_rate << ",\"collision_rate\":" << m.collision_rate
+          << ",\"spl\":" << m.spl << ",\"extra_distance_mean\":" << m.extra_distance_mean
+          << ",\"extra_distance_std\":" << m.extra_distance_std << ",\"speed_mean\":" << m.speed_mean
+          << ",\"speed_std\":" << m.speed_std << ",\"seconds\":" << r.seconds << "}";
       first = false;
     }
     out << "]}";
@@ -88,9 +91,10 @@ Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>
   for (const PolicyResults& p : policies) {
     for (const auto& [name, r] : p.by_scenario) {
       const env::MetricsSummary& m = r.summary;
-      out << p.label << "," << p.checkpoint << "," << p.updates << "," << (p.stochastic ? "sampled" : "mean") << "," << name << "," << m.uavs << "," << m.success_rate
-          << "," << m.collision_rate << "," << m.spl << "," << m.extra_distance_mean << "," << m.extra_distance_std << ","
-          << m.speed_mean << "," << m.speed_std << "," << r.seconds << "\n";
+      out << p.label << "," << p.checkpoint << "," << p.updates << "," << (p.stochastic ? "sampled" : "mean") << ","
+          << name << "," << m.uavs << "," << m.success_rate << "," << m.collision_rate << "," << m.spl << ","
+          << m.extra_distance_mean << "," << m.extra_distance_std << "," << m.speed_mean << "," << m.speed_std << ","
+          << r.seconds << "\n";
     }
   }
   return out ? Status::Ok() : InvalidArgument(path + ": write failed");

@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
     std::cout << parser.Usage();
     return 0;
   }
-  if (positional.empty() || (positional[0] != "check" && positional[0] != "print") ||
-      positional.size() > 2 || (positional.size() == 2 && !common.config_path.empty())) {
+  if (positional.empty() || (positional[0] != "check" && positional[0] != "print") || positional.size() > 2 ||
+      (positional.size() == 2 && !common.config_path.empty())) {
     std::cerr << "usage: cfsnav-config check|print FILE [--set path=value ...] (see --help)\n";
     return kExitBadInput;
   }

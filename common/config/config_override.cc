@@ -56,15 +56,14 @@ Expected<std::vector<PathSegment>> SplitPath(const std::string& path) {
   return segments;
 }
 
-Status SetValue(pb::Message* msg, const pb::FieldDescriptor* field, int index,
-                const std::string& value) {
+Status SetValue(pb::Message* msg, const pb::FieldDescriptor* field, int index, const std::string& value) {
   const pb::Reflection* refl = msg->GetReflection();
   MessageCollector errors;
   pb::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
   if (field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
-    pb::Message* target = field->is_repeated() ? refl->MutableRepeatedMessage(msg, field, index)
-                                               : refl->MutableMessage(msg, field);
+    pb::Message* target =
+        field->is_repeated() ? refl->MutableRepeatedMessage(msg, field, index) : refl->MutableMessage(msg, field);
     std::string body = value;
     if (body.size() >= 2 && body.front() == '{' && body.back() == '}') body = body.substr(1, body.size() - 2);
     if (!parser.ParseFromString(body, target)) return InvalidArgument(errors.message());
@@ -97,8 +96,8 @@ Status ApplyOne(const std::string& path, const std::string& value, config::Confi
       if (seg.index < 0) return InvalidArgument("\"" + seg.name + "\" is repeated: give an index, " + seg.name + "[i]");
       const int size = refl->FieldSize(*msg, field);
       if (seg.index > size) {
-        return InvalidArgument("index " + std::to_string(seg.index) + " of \"" + seg.name +
-                               "\" past the end (it has " + std::to_string(size) + ")");
+        return InvalidArgument("index " + std::to_string(seg.index) + " of \"" + seg.name + "\" past the end (it has " +
+                               std::to_string(size) + ")");
       }
       if (seg.index == size) {
         if (field->cpp_type() != pb::FieldDescriptor::CPPTYPE_MESSAGE) {
@@ -114,8 +113,7 @@ Status ApplyOne(const std::string& path, const std::string& value, config::Confi
     if (field->cpp_type() != pb::FieldDescriptor::CPPTYPE_MESSAGE) {
       return InvalidArgument("\"" + seg.name + "\" in " + type->name() + " has no fields");
     }
-    msg = field->is_repeated() ? refl->MutableRepeatedMessage(msg, field, seg.index)
-                               : refl->MutableMessage(msg, field);
+    msg = field->is_repeated() ? refl->MutableRepeatedMessage(msg, field, seg.index) : refl->MutableMessage(msg, field);
   }
   return Status::Ok();
 }
@@ -127,8 +125,7 @@ Status ApplyOverride(const std::string& assignment, config::Config* config) {
   if (eq == std::string::npos || eq == 0) {
     return InvalidArgument("--set " + assignment + ": expected path.to.field=value");
   }
-  return ApplyOne(assignment.substr(0, eq), assignment.substr(eq + 1), config)
-      .WithContext("--set " + assignment);
+  return ApplyOne(assignment.substr(0, eq), assignment.substr(eq + 1), config).WithContext("--set " + assignment);
 }
 
 Status ApplyOverrides(const std::vector<std::string>& assignments, config::Config* config) {

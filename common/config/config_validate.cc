@@ -29,13 +29,20 @@ std::string ValueText(const pb::Message& msg, const pb::FieldDescriptor* field) 
 std::optional<double> NumericValue(const pb::Message& msg, const pb::FieldDescriptor* field) {
   const pb::Reflection* r = msg.GetReflection();
   switch (field->cpp_type()) {
-    case pb::FieldDescriptor::CPPTYPE_INT32: return r->GetInt32(msg, field);
-    case pb::FieldDescriptor::CPPTYPE_INT64: return static_cast<double>(r->GetInt64(msg, field));
-    case pb::FieldDescriptor::CPPTYPE_UINT32: return r->GetUInt32(msg, field);
-    case pb::FieldDescriptor::CPPTYPE_UINT64: return static_cast<double>(r->GetUInt64(msg, field));
-    case pb::FieldDescriptor::CPPTYPE_FLOAT: return r->GetFloat(msg, field);
-    case pb::FieldDescriptor::CPPTYPE_DOUBLE: return r->GetDouble(msg, field);
-    default: return std::nullopt;
+    case pb::FieldDescriptor::CPPTYPE_INT32:
+      return r->GetInt32(msg, field);
+    case pb::FieldDescriptor::CPPTYPE_INT64:
+      return static_cast<double>(r->GetInt64(msg, field));
+    case pb::FieldDescriptor::CPPTYPE_UINT32:
+      return r->GetUInt32(msg, field);
+    case pb::FieldDescriptor::CPPTYPE_UINT64:
+      return static_cast<double>(r->GetUInt64(msg, field));
+    case pb::FieldDescriptor::CPPTYPE_FLOAT:
+      return r->GetFloat(msg, field);
+    case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+      return r->GetDouble(msg, field);
+    default:
+      return std::nullopt;
   }
 }
 
@@ -48,8 +55,7 @@ std::string RangeText(const pb::FieldOptions& o) {
   const double lo_v = lo_open ? o.GetExtension(config::gt) : o.GetExtension(config::min);
   const double hi_v = hi_open ? o.GetExtension(config::lt) : o.GetExtension(config::max);
   if (lo && hi) {
-    return std::string("must be in ") + (lo_open ? "(" : "[") + Num(lo_v) + ", " + Num(hi_v) +
-           (hi_open ? ")" : "]");
+    return std::string("must be in ") + (lo_open ? "(" : "[") + Num(lo_v) + ", " + Num(hi_v) + (hi_open ? ")" : "]");
   }
   if (lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + Num(lo_v);
   return std::string("must be ") + (hi_open ? "< " : "<= ") + Num(hi_v);
@@ -80,8 +86,8 @@ Status CheckRanges(const pb::Message& msg, const std::string& prefix) {
     if (field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
       if (field->is_repeated()) {
         for (int k = 0; k < refl->FieldSize(msg, field); ++k) {
-          CFSNAV_RETURN_IF_ERROR(CheckRanges(refl->GetRepeatedMessage(msg, field, k),
-                                             path + "[" + std::to_string(k) + "]"));
+          CFSNAV_RETURN_IF_ERROR(
+              CheckRanges(refl->GetRepeatedMessage(msg, field, k), path + "[" + std::to_string(k) + "]"));
         }
       } else {
         CFSNAV_RETURN_IF_ERROR(CheckRanges(refl->GetMessage(msg, field), path));
@@ -104,12 +110,12 @@ Status CheckEnv(const config::Config& c) {
     const auto& o = env.obstacles(k);
     const std::string p = "env.obstacles[" + std::to_string(k) + "].";
     if (o.min_size() > o.max_size()) {
-      return InvalidArgument(p + "min_size = " + Num(o.min_size()) + ": must be <= " + p +
-                             "max_size (" + Num(o.max_size()) + ")");
+      return InvalidArgument(p + "min_size = " + Num(o.min_size()) + ": must be <= " + p + "max_size (" +
+                             Num(o.max_size()) + ")");
     }
     if (o.min_height() > o.max_height()) {
-      return InvalidArgument(p + "min_height = " + Num(o.min_height()) + ": must be <= " + p +
-                             "max_height (" + Num(o.max_height()) + ")");
+      return InvalidArgument(p + "min_height = " + Num(o.min_height()) + ": must be <= " + p + "max_height (" +
+                             Num(o.max_height()) + ")");
     }
   }
   const double half_span = 0.5 * std::min(env.arena_x(), env.arena_y());
@@ -132,10 +138,10 @@ Status CheckNetwork(const config::Config& c) {
   const auto& net = c.network();
   CFSNAV_RETURN_IF_ERROR(Below("network.log_std_min", net.log_std_min(), "network.log_std_max", net.log_std_max()));
   const auto& cfs = net.cfs();
-  if (cfs.enabled() && !cfs.on_visual_latent() && !cfs.on_actor_input() && !cfs.on_hidden1() &&
-      !cfs.on_hidden2()) {
-    return InvalidArgument("network.cfs.enabled = true: at least one of on_visual_latent, "
-                           "on_actor_input, on_hidden1, on_hidden2 must be true");
+  if (cfs.enabled() && !cfs.on_visual_latent() && !cfs.on_actor_input() && !cfs.on_hidden1() && !cfs.on_hidden2()) {
+    return InvalidArgument(
+        "network.cfs.enabled = true: at least one of on_visual_latent, "
+        "on_actor_input, on_hidden1, on_hidden2 must be true");
   }
   // The decoder's last transposed conv restores both sides with one output padding.
   if (c.camera().width() % 2 != c.camera().height() % 2) {
@@ -143,12 +149,11 @@ Status CheckNetwork(const config::Config& c) {
                            ": must have the parity of camera.height (" + std::to_string(c.camera().height()) +
                            ") for the RAE decoder");
   }
-  for (const auto& [name, size] : {std::pair<const char*, int>{"camera.width", c.camera().width()},
-                                   {"camera.height", c.camera().height()}}) {
+  for (const auto& [name, size] :
+       {std::pair<const char*, int>{"camera.width", c.camera().width()}, {"camera.height", c.camera().height()}}) {
     if (EncoderOutputSize(size, net.num_conv_layers()) < 1) {
       return InvalidArgument(std::string(name) + " = " + std::to_string(size) +
-                             ": too small for network.num_conv_layers = " +
-                             std::to_string(net.num_conv_layers()));
+                             ": too small for network.num_conv_layers = " + std::to_string(net.num_conv_layers()));
     }
   }
   return Status::Ok();
@@ -159,13 +164,11 @@ bool IsLoopback(const std::string& address) {
 }
 
 Status CheckRest(const config::Config& c) {
-  CFSNAV_RETURN_IF_ERROR(Below("uav.min_forward_speed", c.uav().min_forward_speed(),
-                               "uav.max_forward_speed", c.uav().max_forward_speed()));
-  CFSNAV_RETURN_IF_ERROR(Below("camera.min_range", c.camera().min_range(), "camera.max_range",
-                               c.camera().max_range()));
+  CFSNAV_RETURN_IF_ERROR(Below("uav.min_forward_speed", c.uav().min_forward_speed(), "uav.max_forward_speed",
+                               c.uav().max_forward_speed()));
+  CFSNAV_RETURN_IF_ERROR(Below("camera.min_range", c.camera().min_range(), "camera.max_range", c.camera().max_range()));
   if (c.camera().depth_bits() != 8 && c.camera().depth_bits() != 16) {
-    return InvalidArgument("camera.depth_bits = " + std::to_string(c.camera().depth_bits()) +
-                           ": must be 8 or 16");
+    return InvalidArgument("camera.depth_bits = " + std::to_string(c.camera().depth_bits()) + ": must be 8 or 16");
   }
   const auto& r = c.replay();
   if (r.min_size_to_sample() > r.capacity()) {

@@ -96,11 +96,12 @@ namespace {
 Expected<Entity> MakeEndpoint(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic_name,
                               Profile profile, int queue_depth, std::chrono::milliseconds max_blocking, bool writer) {
   CFSNAV_ASSIGN_OR_RETURN(const dds_entity_t topic, domain->Topic(desc, topic_name));
-  CFSNAV_ASSIGN_OR_RETURN(dds_qos_t* qos, MakeQos(profile, queue_depth, max_blocking));
+  CFSNAV_ASSIGN_OR_RETURN(dds_qos_t * qos, MakeQos(profile, queue_depth, max_blocking));
   const dds_entity_t e = writer ? dds_create_writer(domain->participant(), topic, qos, nullptr)
                                 : dds_create_reader(domain->participant(), topic, qos, nullptr);
   dds_delete_qos(qos);
-  if (e < 0) return FromRetcode(e, std::string(writer ? "dds_create_writer(" : "dds_create_reader(") + topic_name + ")");
+  if (e < 0)
+    return FromRetcode(e, std::string(writer ? "dds_create_writer(" : "dds_create_reader(") + topic_name + ")");
   return Entity(e);
 }
 

@@ -22,7 +22,7 @@ struct UavStepMsg {
   float reward = 0;
   bool terminal = false, truncated = false;
   std::array<float, 6> next_vec{};
-  std::span<const uint8_t> next_frame;   // height * width values of depth_bits (16: little endian)
+  std::span<const uint8_t> next_frame;  // height * width values of depth_bits (16: little endian)
 };
 
 struct TransitionBatchMsg {

@@ -9,7 +9,8 @@ namespace fs = std::filesystem;
 
 std::string Replace(std::string path, const std::string& identity) {
   static const std::string kPlaceholder = "{identity}";
-  for (std::size_t at; (at = path.find(kPlaceholder)) != std::string::npos;) path.replace(at, kPlaceholder.size(), identity);
+  for (std::size_t at; (at = path.find(kPlaceholder)) != std::string::npos;)
+    path.replace(at, kPlaceholder.size(), identity);
   return path;
 }
 
@@ -19,8 +20,9 @@ Expected<std::string> File(const std::string& field, const std::string& given, c
   const std::string path = given.empty() ? layout.string() : Replace(given, identity);
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    return InvalidArgument("transport.security." + field + " = \"" + path + "\": no such file" +
-                           (given.empty() ? " (the default of security.certs_dir; make one with deploy/make-certs.sh)" : ""));
+    return InvalidArgument(
+        "transport.security." + field + " = \"" + path + "\": no such file" +
+        (given.empty() ? " (the default of security.certs_dir; make one with deploy/make-certs.sh)" : ""));
   }
   return "file:" + fs::absolute(path).string();
 }
@@ -32,7 +34,8 @@ const char* DefaultSecurityPluginDir() { return CFSNAV_DDS_SECURITY_PLUGIN_DIR; 
 Expected<Properties> SecurityProperties(const config::SecurityConfig& s, const std::string& role_identity) {
   if (!s.enabled()) return Properties{};
   const std::string identity = s.identity().empty() ? role_identity : s.identity();
-  if (identity.empty()) return InvalidArgument("transport.security.identity is empty and this process has no role identity");
+  if (identity.empty())
+    return InvalidArgument("transport.security.identity is empty and this process has no role identity");
   const fs::path dir = s.certs_dir(), own = dir / identity;
   Properties p;
   const auto add_file = [&](const std::string& property, const std::string& field, const std::string& given,
@@ -45,9 +48,11 @@ Expected<Properties> SecurityProperties(const config::SecurityConfig& s, const s
   CFSNAV_RETURN_IF_ERROR(add_file("dds.sec.auth.identity_certificate", "identity_certificate", s.identity_certificate(),
                                   own / "cert.pem"));
   CFSNAV_RETURN_IF_ERROR(add_file("dds.sec.auth.private_key", "private_key", s.private_key(), own / "key.pem"));
-  CFSNAV_RETURN_IF_ERROR(add_file("dds.sec.access.permissions_ca", "permissions_ca", s.permissions_ca(), dir / "ca.pem"));
+  CFSNAV_RETURN_IF_ERROR(
+      add_file("dds.sec.access.permissions_ca", "permissions_ca", s.permissions_ca(), dir / "ca.pem"));
   CFSNAV_RETURN_IF_ERROR(add_file("dds.sec.access.governance", "governance", s.governance(), dir / "governance.p7s"));
-  CFSNAV_RETURN_IF_ERROR(add_file("dds.sec.access.permissions", "permissions", s.permissions(), own / "permissions.p7s"));
+  CFSNAV_RETURN_IF_ERROR(
+      add_file("dds.sec.access.permissions", "permissions", s.permissions(), own / "permissions.p7s"));
 
   const fs::path plugins = s.plugin_dir().empty() ? fs::path(DefaultSecurityPluginDir()) : fs::path(s.plugin_dir());
   // Cyclone's plugin names, and the entry points each exports.
@@ -63,7 +68,8 @@ Expected<Properties> SecurityProperties(const config::SecurityConfig& s, const s
     const fs::path library = plugins / ("lib" + std::string(plugin.library) + ".so");
     std::error_code ec;
     if (!fs::is_regular_file(library, ec)) {
-      return InvalidArgument("transport.security.plugin_dir = \"" + plugins.string() + "\": no " + library.filename().string() +
+      return InvalidArgument("transport.security.plugin_dir = \"" + plugins.string() + "\": no " +
+                             library.filename().string() +
                              " there (Debian's libddsc0debian ships Cyclone's security plugins)");
     }
     const std::string prefix = std::string("dds.sec.") + plugin.kind + ".library.";

@@ -121,7 +121,7 @@ struct PolicyTopic {
     w->published_unix_ns = m.published_unix_ns;
   }
   Msg FromWire(const Wire& w) {
-    return {w.schema_version, w.version, w.learner_step, w.fingerprint, w.crc32, View(w.data._buffer, w.data._length),
+    return {w.schema_version,   w.version, w.learner_step, w.fingerprint, w.crc32, View(w.data._buffer, w.data._length),
             w.published_unix_ns};
   }
 };
@@ -149,9 +149,11 @@ struct StatusTopic {
     w->policy_latency_ms = m.policy_latency_ms;
   }
   Msg FromWire(const Wire& w) {
-    return {w.schema_version, w.actor_id, w.host == nullptr ? std::string() : std::string(w.host), w.env_steps, w.episodes,
-            w.policy_version, w.steps_per_second, w.success_rate, w.spl, w.extra_distance, w.average_speed,
-            w.episode_return, w.policy_latency_ms};
+    return {w.schema_version,   w.actor_id,      w.host == nullptr ? std::string() : std::string(w.host),
+            w.env_steps,        w.episodes,      w.policy_version,
+            w.steps_per_second, w.success_rate,  w.spl,
+            w.extra_distance,   w.average_speed, w.episode_return,
+            w.policy_latency_ms};
   }
 };
 

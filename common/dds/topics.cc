@@ -39,21 +39,24 @@ class TopicSubscriber : public Subscriber<typename Topic::Msg> {
 
 template <typename Topic>
 Expected<std::unique_ptr<Publisher<typename Topic::Msg>>> MakePublisher(Connection* c) {
-  CFSNAV_ASSIGN_OR_RETURN(auto w, Writer<typename Topic::Wire>::Create(c->domain(), Topic::Desc(), c->prefix() + Topic::kName,
-                                                                        Topic::kProfile, c->queue_depth(), c->max_blocking()));
+  CFSNAV_ASSIGN_OR_RETURN(auto w,
+                          Writer<typename Topic::Wire>::Create(c->domain(), Topic::Desc(), c->prefix() + Topic::kName,
+                                                               Topic::kProfile, c->queue_depth(), c->max_blocking()));
   return std::unique_ptr<Publisher<typename Topic::Msg>>(new TopicPublisher<Topic>(std::move(w)));
 }
 
 template <typename Topic>
 Expected<std::unique_ptr<Subscriber<typename Topic::Msg>>> MakeSubscriber(Connection* c) {
-  CFSNAV_ASSIGN_OR_RETURN(auto r, Reader<typename Topic::Wire>::Create(c->domain(), Topic::Desc(), c->prefix() + Topic::kName,
-                                                                        Topic::kProfile, c->queue_depth()));
+  CFSNAV_ASSIGN_OR_RETURN(auto r,
+                          Reader<typename Topic::Wire>::Create(c->domain(), Topic::Desc(), c->prefix() + Topic::kName,
+                                                               Topic::kProfile, c->queue_depth()));
   return std::unique_ptr<Subscriber<typename Topic::Msg>>(new TopicSubscriber<Topic>(std::move(r)));
 }
 
 }  // namespace
 
-Expected<std::unique_ptr<Connection>> Connection::Open(const config::TransportConfig& t, const std::string& role_identity) {
+Expected<std::unique_ptr<Connection>> Connection::Open(const config::TransportConfig& t,
+                                                       const std::string& role_identity) {
   CFSNAV_ASSIGN_OR_RETURN(const Properties security, SecurityProperties(t.security(), role_identity));
   std::unique_ptr<Connection> c(new Connection());
   CFSNAV_ASSIGN_OR_RETURN(c->domain_, Domain::Create(t.domain_id(), TransportXml(t), security));

@@ -31,7 +31,8 @@ std::string TransportXml(const config::TransportConfig& transport);
 // endpoint gets an error from Publisher/Subscriber::Create naming the topic.
 class Connection {
  public:
-  static Expected<std::unique_ptr<Connection>> Open(const config::TransportConfig& transport, const std::string& role_identity);
+  static Expected<std::unique_ptr<Connection>> Open(const config::TransportConfig& transport,
+                                                    const std::string& role_identity);
   ~Connection();
   Domain* domain() { return domain_.get(); }
   const std::string& prefix() const { return prefix_; }
@@ -61,7 +62,8 @@ class Subscriber {
   static Expected<std::unique_ptr<Subscriber>> Create(Connection* connection);
   virtual ~Subscriber() = default;
   // Visits every valid sample taken (up to max); returns how many.
-  virtual Expected<int> Take(std::chrono::milliseconds timeout, int max, const std::function<void(const Msg&)>& visit) = 0;
+  virtual Expected<int> Take(std::chrono::milliseconds timeout, int max,
+                             const std::function<void(const Msg&)>& visit) = 0;
 };
 
 // The topics there are (defined in topics.cc).

@@ -21,7 +21,12 @@ bool Finite(const std::array<float, N>& v) {
 PolicyMsg PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data) {
   const uint32_t crc = Crc32Of<float>(data);
   const auto now = std::chrono::system_clock::now().time_since_epoch();
-  return {kSchemaVersion, version, learner_step, fingerprint, crc, data,
+  return {kSchemaVersion,
+          version,
+          learner_step,
+          fingerprint,
+          crc,
+          data,
           std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()};
 }
 
@@ -32,11 +37,13 @@ Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size,
                            std::to_string(kSchemaVersion));
   }
   if (msg.fingerprint != fingerprint) {
-    return InvalidArgument(v + ": architecture fingerprint " + std::to_string(msg.fingerprint) + " is not this network's " +
-                           std::to_string(fingerprint) + " (learner and actor configs differ)");
+    return InvalidArgument(v + ": architecture fingerprint " + std::to_string(msg.fingerprint) +
+                           " is not this network's " + std::to_string(fingerprint) +
+                           " (learner and actor configs differ)");
   }
   if (msg.data.size() != size) {
-    return InvalidArgument(v + ": " + std::to_string(msg.data.size()) + " parameters, expected " + std::to_string(size));
+    return InvalidArgument(v + ": " + std::to_string(msg.data.size()) + " parameters, expected " +
+                           std::to_string(size));
   }
   if (Crc32Of<float>(msg.data) != msg.crc32) return DataLoss(v + ": CRC mismatch");
   // A diverged learner (or a hostile sender) must not make actors act on NaN weights.
@@ -51,12 +58,18 @@ Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size,
 
 const char* RejectionName(Rejection r) {
   switch (r) {
-    case Rejection::kNone: return "none";
-    case Rejection::kSchemaVersion: return "schema_version";
-    case Rejection::kShape: return "shape";
-    case Rejection::kNonFinite: return "non_finite";
-    case Rejection::kActionBounds: return "action_bounds";
-    case Rejection::kOversized: return "oversized";
+    case Rejection::kNone:
+      return "none";
+    case Rejection::kSchemaVersion:
+      return "schema_version";
+    case Rejection::kShape:
+      return "shape";
+    case Rejection::kNonFinite:
+      return "non_finite";
+    case Rejection::kActionBounds:
+      return "action_bounds";
+    case Rejection::kOversized:
+      return "oversized";
   }
   return "unknown";
 }
@@ -69,7 +82,8 @@ Rejection CheckTransitions(const TransitionBatchMsg& b, const BatchExpectation& 
   for (const UavStepMsg& s : b.steps) {
     if (s.next_frame.size() != frame_bytes) return Rejection::kShape;
     if (s.episode_start && s.first_frame.size() != frame_bytes) return Rejection::kShape;
-    if (!Finite(s.action) || !Finite(s.next_vec) || !std::isfinite(s.reward) || (s.episode_start && !Finite(s.first_vec))) {
+    if (!Finite(s.action) || !Finite(s.next_vec) || !std::isfinite(s.reward) ||
+        (s.episode_start && !Finite(s.first_vec))) {
       return Rejection::kNonFinite;
     }
     for (float a : s.action) {
@@ -78,6 +92,5 @@ Rejection CheckTransitions(const TransitionBatchMsg& b, const BatchExpectation& 
   }
   return Rejection::kNone;
 }
-
 
 }  // namespace cfsnav::dds

@@ -8,7 +8,9 @@ namespace cfsnav::nn {
 
 inline void ReluInPlace(Mat* x) { *x = x->cwiseMax(Scalar(0.0)); }
 // dy *= (y > 0), with y the ReLU's output.
-inline void ReluBackwardInPlace(const Mat& y, Mat* dy) { *dy = (y.array() > Scalar(0.0)).select(dy->array(), Scalar(0.0)); }
+inline void ReluBackwardInPlace(const Mat& y, Mat* dy) {
+  *dy = (y.array() > Scalar(0.0)).select(dy->array(), Scalar(0.0));
+}
 
 inline void TanhInPlace(Mat* x) { *x = x->array().tanh(); }
 // dy *= 1 - y^2, with y the tanh's output.

@@ -7,8 +7,7 @@
 
 namespace cfsnav::nn {
 
-ConvTranspose2d::ConvTranspose2d(std::string name, int in_channels, int out_channels, int stride,
-                                 int output_padding)
+ConvTranspose2d::ConvTranspose2d(std::string name, int in_channels, int out_channels, int stride, int output_padding)
     : in_c_(in_channels),
       out_c_(out_channels),
       stride_(stride),

@@ -5,8 +5,8 @@
 
 namespace cfsnav::nn {
 
-GradCheckResult CheckGradient(Mat* values, const Mat& analytic, const std::function<double()>& loss,
-                              double step, int max_entries, std::mt19937_64* rng, double abs_floor) {
+GradCheckResult CheckGradient(Mat* values, const Mat& analytic, const std::function<double()>& loss, double step,
+                              int max_entries, std::mt19937_64* rng, double abs_floor) {
   GradCheckResult result;
   const auto n = values->size();
   std::uniform_int_distribution<Eigen::Index> pick(0, n - 1);

@@ -10,8 +10,8 @@
 namespace cfsnav::nn {
 
 struct LayerNormCache {
-  Mat normalized;            // (x - mean) / sqrt(var + eps)
-  ColVec inv_std;   // per row
+  Mat normalized;  // (x - mean) / sqrt(var + eps)
+  ColVec inv_std;  // per row
 };
 
 class LayerNorm {

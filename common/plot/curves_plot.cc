@@ -17,7 +17,8 @@ namespace {
 constexpr int kPanelWidth = 420, kPanelHeight = 260, kColumns = 3;
 
 std::vector<std::string> Matching(const MetricsColumns& columns, const std::string& series) {
-  if (series.empty() || series.back() != '*') return columns.count(series) ? std::vector<std::string>{series} : std::vector<std::string>{};
+  if (series.empty() || series.back() != '*')
+    return columns.count(series) ? std::vector<std::string>{series} : std::vector<std::string>{};
   std::vector<std::string> out;
   const std::string prefix = series.substr(0, series.size() - 1);
   for (const auto& [name, values] : columns) {
@@ -60,7 +61,8 @@ void DrawPanel(cv::Mat* img, cv::Rect area, const Panel& panel, const MetricsCol
     }
   }
   if (names.empty() || x_lo > x_hi) {
-    cv::putText(*img, "(not in this log)", plot.tl() + cv::Point(10, 30), cv::FONT_HERSHEY_SIMPLEX, 0.45, grey, 1, cv::LINE_AA);
+    cv::putText(*img, "(not in this log)", plot.tl() + cv::Point(10, 30), cv::FONT_HERSHEY_SIMPLEX, 0.45, grey, 1,
+                cv::LINE_AA);
     return;
   }
   if (y_hi - y_lo < 1e-12) y_hi = y_lo + 1, y_lo -= 1;
@@ -70,8 +72,10 @@ void DrawPanel(cv::Mat* img, cv::Rect area, const Panel& panel, const MetricsCol
                      plot.y + plot.height - static_cast<int>(std::lround((y - y_lo) / (y_hi - y_lo) * plot.height)));
   };
   cv::putText(*img, Short(y_hi), {area.x + 4, plot.y + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
-  cv::putText(*img, Short(y_lo), {area.x + 4, plot.y + plot.height}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
-  cv::putText(*img, Updates(x_lo), {plot.x, plot.y + plot.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
+  cv::putText(*img, Short(y_lo), {area.x + 4, plot.y + plot.height}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1,
+              cv::LINE_AA);
+  cv::putText(*img, Updates(x_lo), {plot.x, plot.y + plot.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1,
+              cv::LINE_AA);
   const std::string right = Updates(x_hi) + " updates";
   cv::putText(*img, right, {plot.x + plot.width - 8 * static_cast<int>(right.size()), plot.y + plot.height + 16},
               cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
@@ -83,8 +87,8 @@ void DrawPanel(cv::Mat* img, cv::Rect area, const Panel& panel, const MetricsCol
     }
     cv::polylines(*img, line, false, c, 1, cv::LINE_AA);
     if (names.size() > 1) {
-      cv::putText(*img, names[k], plot.tl() + cv::Point(6, 14 + 14 * static_cast<int>(k)), cv::FONT_HERSHEY_SIMPLEX, 0.38,
-                  c, 1, cv::LINE_AA);
+      cv::putText(*img, names[k], plot.tl() + cv::Point(6, 14 + 14 * static_cast<int>(k)), cv::FONT_HERSHEY_SIMPLEX,
+                  0.38, c, 1, cv::LINE_AA);
     }
   }
 }

@@ -17,10 +17,10 @@ namespace cfsnav::policy {
 using nn::Scalar;
 
 struct CfsMaskCache {
-  nn::Mat w;        // [1, C], the trainable weight as a batch of one
-  nn::Mat hidden;   // post-ReLU MLP hidden layer
-  nn::Mat w_hat;    // ReLU(MLP(w))
-  nn::Mat mask;     // [1, C]
+  nn::Mat w;       // [1, C], the trainable weight as a batch of one
+  nn::Mat hidden;  // post-ReLU MLP hidden layer
+  nn::Mat w_hat;   // ReLU(MLP(w))
+  nn::Mat mask;    // [1, C]
 };
 
 class CfsMask {

@@ -13,8 +13,8 @@ ConvTrunk::ConvTrunk(std::string name, int frames, int height, int width, int nu
   shapes_.push_back({height, width, frames});
   for (int i = 0; i < num_layers; ++i) {
     const bool first = i == 0;
-    convs_.emplace_back(name + ".conv" + std::to_string(i), first ? frames : num_filters, num_filters,
-                        first ? 2 : 1, first ? nn::Layout::kNCHW : nn::Layout::kNHWC);
+    convs_.emplace_back(name + ".conv" + std::to_string(i), first ? frames : num_filters, num_filters, first ? 2 : 1,
+                        first ? nn::Layout::kNCHW : nn::Layout::kNHWC);
     shapes_.push_back(convs_.back().OutputShape(shapes_.back()));
     assert(shapes_.back().h >= 1 && shapes_.back().w >= 1);
   }

@@ -45,7 +45,8 @@ GaussianActor::GaussianActor(const PolicySpec& spec, int feature_size)
       fc2_("actor.fc2", spec.hidden_dim, spec.hidden_dim),
       fc3_("actor.fc3", spec.hidden_dim, 2 * kActionDim) {}
 
-void GaussianActor::Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise, ActorActivations* a) const {
+void GaussianActor::Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise,
+                            ActorActivations* a) const {
   head_.Forward(features, &a->head);
   ForwardMask(latent_mask_, a->head.latent, &a->latent_mask, &a->latent_out);
   a->input.resize(features.rows(), spec_.latent_dim + kVectorObsDim);
@@ -78,14 +79,15 @@ void GaussianActor::Forward(const nn::Mat& features, const nn::Mat& vec, const n
   a->log_pi = (-Scalar(0.5) * noise->array().square() - a->log_std.array() - squash).rowwise().sum() - log_norm;
 }
 
-void GaussianActor::Backward(const nn::Mat& features, const nn::Mat& vec, const ActorActivations& a, const nn::Mat& d_pi_tanh,
-                     const nn::Mat& d_log_pi) {
+void GaussianActor::Backward(const nn::Mat& features, const nn::Mat& vec, const ActorActivations& a,
+                             const nn::Mat& d_pi_tanh, const nn::Mat& d_log_pi) {
   (void)vec;  // the vector observation is data: no gradient leaves through it
   const auto t = a.pi_tanh.array();
   const auto one_minus = Scalar(1.0) - t.square();
   const auto d_logpi = d_log_pi.replicate(1, kActionDim).array();
   // pi reaches the loss through tanh(pi) and through the log-prob's tanh correction.
-  const nn::Mat d_pi = d_pi_tanh.array() * one_minus + d_logpi * (Scalar(2.0) * t * one_minus / (one_minus.cwiseMax(Scalar(0.0)) + Scalar(1e-6)));
+  const nn::Mat d_pi = d_pi_tanh.array() * one_minus +
+                       d_logpi * (Scalar(2.0) * t * one_minus / (one_minus.cwiseMax(Scalar(0.0)) + Scalar(1e-6)));
   const Scalar half_range = Scalar(0.5) * (spec_.log_std_max - spec_.log_std_min);
   const auto tanh_raw = (a.log_std.array() - spec_.log_std_min) / half_range - Scalar(1.0);
   const auto d_log_std = d_pi.array() * a.noise.array() * a.log_std.array().exp() - d_logpi;

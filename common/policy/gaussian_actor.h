@@ -23,10 +23,10 @@ struct ActorActivations {
   nn::Mat input, input_out;      // [z', goal, velocity], and after its mask
   nn::Mat hidden1, hidden1_out;  // post-ReLU, and after its mask
   nn::Mat hidden2, hidden2_out;
-  nn::Mat head_out;              // [N, 2A]: mean | raw log-std
-  nn::Mat log_std, noise, pi;    // pi = mean + noise * exp(log_std), before tanh
-  nn::Mat mean_tanh, pi_tanh;    // the squashed mean and sample, in [-1, 1]
-  nn::Mat log_pi;                // [N, 1], log-prob of pi_tanh
+  nn::Mat head_out;            // [N, 2A]: mean | raw log-std
+  nn::Mat log_std, noise, pi;  // pi = mean + noise * exp(log_std), before tanh
+  nn::Mat mean_tanh, pi_tanh;  // the squashed mean and sample, in [-1, 1]
+  nn::Mat log_pi;              // [N, 1], log-prob of pi_tanh
 };
 
 // Per-module zero fractions of the CFS masks, in the order latent, input, hidden1, hidden2

@@ -9,8 +9,8 @@
 #include <random>
 #include <span>
 
-#include "common/policy/gaussian_actor.h"
 #include "common/policy/conv_trunk.h"
+#include "common/policy/gaussian_actor.h"
 #include "common/util/status.h"
 
 namespace cfsnav::policy {

@@ -73,8 +73,7 @@ void FlagParser::AddBool(const std::string& name, bool* out, std::string help) {
        }});
 }
 
-void FlagParser::AddRepeated(const std::string& name, std::vector<std::string>* out,
-                             std::string help) {
+void FlagParser::AddRepeated(const std::string& name, std::vector<std::string>* out, std::string help) {
   Add({name, std::move(help), true, false, true, [out](const std::string& v) {
          out->push_back(v);
          return Status::Ok();
@@ -131,8 +130,8 @@ Status FlagParser::Parse(const std::vector<std::string>& args) {
 
 std::string FlagParser::Usage() const {
   std::ostringstream out;
-  out << "usage: " << program_ << (positional_ ? " " + positional_usage_ : std::string())
-      << " [flags]\n" << summary_ << "\n\nflags:\n";
+  out << "usage: " << program_ << (positional_ ? " " + positional_usage_ : std::string()) << " [flags]\n"
+      << summary_ << "\n\nflags:\n";
   for (const auto& f : flags_) {
     std::string left = "  --" + f.name + (f.takes_value ? " VALUE" : "");
     if (left.size() < 28) left.resize(28, ' ');

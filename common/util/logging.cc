@@ -30,7 +30,8 @@ Status InitLogging(const LogOptions& options) {
     }
   }
   std::string name = options.role;
-  if (options.actor_id) name.append("-").append(std::to_string(*options.actor_id));  // not "-" + string&&: GCC -Wrestrict
+  if (options.actor_id)
+    name.append("-").append(std::to_string(*options.actor_id));  // not "-" + string&&: GCC -Wrestrict
   auto logger = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
   logger->set_pattern("%Y-%m-%d %H:%M:%S.%e [%n] [%l] %v");
   logger->set_level(level);

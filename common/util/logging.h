@@ -15,10 +15,10 @@
 namespace cfsnav {
 
 struct LogOptions {
-  std::string role;                // "learner", "actor", "launch", "eval", ...
-  std::optional<int> actor_id;     // appended to the role as "actor-3"
-  std::string level = "info";      // trace | debug | info | warn | error | critical | off
-  std::string file;                // also write to this file when not empty (appended)
+  std::string role;             // "learner", "actor", "launch", "eval", ...
+  std::optional<int> actor_id;  // appended to the role as "actor-3"
+  std::string level = "info";   // trace | debug | info | warn | error | critical | off
+  std::string file;             // also write to this file when not empty (appended)
 };
 
 // Parses a --log-level value; the error names the flag and the bad value.

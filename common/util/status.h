@@ -72,7 +72,7 @@ inline Status Internal(std::string m) { return {StatusCode::kInternal, std::move
 template <typename T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : state_(std::in_place_index<0>, std::move(value)) {}  // NOLINT: implicit
+  Expected(T value) : state_(std::in_place_index<0>, std::move(value)) {}        // NOLINT: implicit
   Expected(Status status) : state_(std::in_place_index<1>, std::move(status)) {  // NOLINT
     assert(!std::get<1>(state_).ok() && "Expected<T> built from an OK status");
   }
@@ -85,9 +85,18 @@ class [[nodiscard]] Expected {
     return ok() ? kOk : std::get<1>(state_);
   }
 
-  T& value() & { assert(ok()); return std::get<0>(state_); }
-  const T& value() const& { assert(ok()); return std::get<0>(state_); }
-  T&& value() && { assert(ok()); return std::get<0>(std::move(state_)); }
+  T& value() & {
+    assert(ok());
+    return std::get<0>(state_);
+  }
+  const T& value() const& {
+    assert(ok());
+    return std::get<0>(state_);
+  }
+  T&& value() && {
+    assert(ok());
+    return std::get<0>(std::move(state_));
+  }
 
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
@@ -105,10 +114,10 @@ class [[nodiscard]] Expected {
 #define CFSNAV_CONCAT_(a, b) CFSNAV_CONCAT_INNER_(a, b)
 
 // Returns the Status of `expr` from the enclosing function when it is not OK.
-#define CFSNAV_RETURN_IF_ERROR(expr)                        \
-  do {                                                      \
-    ::cfsnav::Status cfsnav_status_ = (expr);               \
-    if (!cfsnav_status_.ok()) return cfsnav_status_;        \
+#define CFSNAV_RETURN_IF_ERROR(expr)                 \
+  do {                                               \
+    ::cfsnav::Status cfsnav_status_ = (expr);        \
+    if (!cfsnav_status_.ok()) return cfsnav_status_; \
   } while (false)
 
 // `lhs = value of expr` or return its Status. `lhs` may be a declaration (`auto x`).

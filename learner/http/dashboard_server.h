@@ -28,9 +28,9 @@ namespace cfsnav::learner::http {
 
 struct DashboardSources {
   const metrics::Registry* registry = nullptr;
-  std::function<void()> refresh_metrics;            // before each /metrics scrape
-  std::function<std::string()> status_json;         // the /api/status body
-  std::function<std::string(int64_t)> history_json; // the /api/history body for `since`
+  std::function<void()> refresh_metrics;             // before each /metrics scrape
+  std::function<std::string()> status_json;          // the /api/status body
+  std::function<std::string(int64_t)> history_json;  // the /api/history body for `since`
 };
 
 class DashboardServer {

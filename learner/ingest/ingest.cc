@@ -6,8 +6,8 @@ namespace cfsnav::learner::ingest {
 
 using namespace std::chrono_literals;
 
-Ingest::Ingest(dds::Subscriber<dds::TransitionBatchMsg>* input, replay::ReplayBuffer* replay, replay::RateLimiter* limiter,
-               dds::BatchExpectation expect)
+Ingest::Ingest(dds::Subscriber<dds::TransitionBatchMsg>* input, replay::ReplayBuffer* replay,
+               replay::RateLimiter* limiter, dds::BatchExpectation expect)
     : input_(input), replay_(replay), limiter_(limiter), expect_(expect) {}
 
 IngestCounters Ingest::counters() const {

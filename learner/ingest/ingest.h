@@ -26,12 +26,12 @@
 namespace cfsnav::learner::ingest {
 
 struct IngestCounters {
-  uint64_t batches = 0, steps = 0;                  // accepted
+  uint64_t batches = 0, steps = 0;                       // accepted
   std::array<uint64_t, dds::kRejectionKinds> refused{};  // batches, by dds::Rejection
-  uint64_t seq_gaps = 0;      // batches missing between an actor's consecutive seq numbers
-  uint64_t actor_restarts = 0;  // an actor's seq went back (it restarted)
-  uint64_t orphan_steps = 0;  // steps of an episode whose start this learner never saw
-  std::map<uint32_t, uint64_t> steps_by_actor;  // accepted, per actor id
+  uint64_t seq_gaps = 0;                                 // batches missing between an actor's consecutive seq numbers
+  uint64_t actor_restarts = 0;                           // an actor's seq went back (it restarted)
+  uint64_t orphan_steps = 0;                             // steps of an episode whose start this learner never saw
+  std::map<uint32_t, uint64_t> steps_by_actor;           // accepted, per actor id
 };
 
 class Ingest {

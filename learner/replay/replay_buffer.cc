@@ -132,7 +132,8 @@ Expected<sac::Batch> ReplayBuffer::Sample(int n, std::mt19937_64* rng) const {
       const Transition& candidate = transitions_[pick(*rng)];
       if (Valid(candidate)) t = &candidate;
     }
-    if (t == nullptr) return Internal("replay: no transition with intact frames in 64 draws (frame_capacity too small)");
+    if (t == nullptr)
+      return Internal("replay: no transition with intact frames in 64 draws (frame_capacity too small)");
     CopyStack(*t, 0, b.frames.row(i).data());
     CopyStack(*t, 1, b.next_frames.row(i).data());
     for (int d = 0; d < 6; ++d) {

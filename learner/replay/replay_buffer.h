@@ -1,7 +1,8 @@
 // The learner's replay buffer. Transitions arrive per stream (one stream per actor UAV) in
 // order; each depth frame is stored once, in the bytes it came in over the wire (8 bits: one
-// byte a pixel, 16: two, little endian; decoded only when sampled), and a transition keeps the ids of the k + 1 frames its observation and next observation
-// stack are made of (an episode's first frame repeated before it, as the actor stacks).
+// byte a pixel, 16: two, little endian; decoded only when sampled), and a transition keeps the ids of the k + 1 frames
+// its observation and next observation stack are made of (an episode's first frame repeated before it, as the actor
+// stacks).
 //
 //   StartEpisode(stream, first frame, vector obs)
 //   Add(stream, action, reward, terminal, truncated, next frame, next vector obs) -> one
@@ -27,11 +28,11 @@
 namespace cfsnav::learner::replay {
 
 struct ReplayOptions {
-  int64_t capacity = 100000;     // transitions
-  int64_t frame_capacity = 0;    // frames; 0: capacity * 5 / 4 + 1024
+  int64_t capacity = 100000;   // transitions
+  int64_t frame_capacity = 0;  // frames; 0: capacity * 5 / 4 + 1024
   int frame_stack = 4;
   int height = 84, width = 84;
-  int depth_bits = 8;            // 8 or 16
+  int depth_bits = 8;  // 8 or 16
 };
 
 class ReplayBuffer {

@@ -25,7 +25,8 @@ class Decoder {
   Decoder(const policy::PolicySpec& spec, nn::ImageShape feature_shape);
 
   void Forward(const nn::Mat& latent, DecoderActivations* acts) const;
-  void Backward(const nn::Mat& latent, const DecoderActivations& acts, const nn::Mat& d_reconstruction, nn::Mat* d_latent);
+  void Backward(const nn::Mat& latent, const DecoderActivations& acts, const nn::Mat& d_reconstruction,
+                nn::Mat* d_latent);
 
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();

@@ -6,7 +6,9 @@
 namespace cfsnav::learner::sac {
 
 QNetwork::QNetwork(std::string name, int input_dim, int hidden_dim)
-    : fc1_(name + ".fc1", input_dim, hidden_dim), fc2_(name + ".fc2", hidden_dim, hidden_dim), fc3_(name + ".fc3", hidden_dim, 1) {}
+    : fc1_(name + ".fc1", input_dim, hidden_dim),
+      fc2_(name + ".fc2", hidden_dim, hidden_dim),
+      fc3_(name + ".fc3", hidden_dim, 1) {}
 
 void QNetwork::Forward(const nn::Mat& input, QActivations* a) const {
   fc1_.Forward(input, &a->hidden1);

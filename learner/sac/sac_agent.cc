@@ -133,8 +133,8 @@ void SacAgent::Encode(const nn::Mat& frames, SharedEncoding* enc) const {
   critic_.head().Forward(enc->conv.features(), &enc->head);
 }
 
-double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, const nn::Mat& noise,
-                                  double* log_pi_mean, policy::MaskZeroFractions* zero_fraction) {
+double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, const nn::Mat& noise, double* log_pi_mean,
+                                  policy::MaskZeroFractions* zero_fraction) {
   nn::ZeroGrad(actor_adam_.parameters());
   policy::ActorActivations act;
   actor_.Forward(enc.conv.features(), b.vec, &noise, &act);
@@ -149,8 +149,10 @@ double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, con
   // d(-min Q)/dQ_i goes to whichever Q is smaller, row by row. Only the action's gradient is
   // used: the critic's own gradients from this pass are discarded (zeroed before its next
   // loss), as SAC-AE's critic is not trained by the actor loss.
-  const nn::Mat dq1 = (q.q1().array() <= q.q2().array()).select(nn::Mat::Constant(b.size(), 1, -Scalar(1.0) / n), Scalar(0.0));
-  const nn::Mat dq2 = (q.q1().array() > q.q2().array()).select(nn::Mat::Constant(b.size(), 1, -Scalar(1.0) / n), Scalar(0.0));
+  const nn::Mat dq1 =
+      (q.q1().array() <= q.q2().array()).select(nn::Mat::Constant(b.size(), 1, -Scalar(1.0) / n), Scalar(0.0));
+  const nn::Mat dq2 =
+      (q.q1().array() > q.q2().array()).select(nn::Mat::Constant(b.size(), 1, -Scalar(1.0) / n), Scalar(0.0));
   nn::Mat d_action;
   critic_.BackwardQ(q, dq1, dq2, nullptr, &d_action);
   const nn::Mat d_log_pi = nn::Mat::Constant(b.size(), 1, static_cast<Scalar>(alpha / n));
@@ -257,7 +259,8 @@ UpdateMetrics SacAgent::Update(const Batch& b) {
 
 nn::ParameterList SacAgent::AllParameters() {
   nn::ParameterList all = Concat(trunk_.Parameters(), target_trunk_.Parameters());
-  for (const auto& list : {critic_.Parameters(), target_critic_.Parameters(), actor_.Parameters(), decoder_.Parameters()}) {
+  for (const auto& list :
+       {critic_.Parameters(), target_critic_.Parameters(), actor_.Parameters(), decoder_.Parameters()}) {
     all = Concat(all, list);
   }
   all.push_back(&log_alpha_);
@@ -265,8 +268,11 @@ nn::ParameterList SacAgent::AllParameters() {
 }
 
 std::vector<std::pair<const char*, nn::Adam*>> SacAgent::Optimizers() {
-  return {{"critic", &critic_adam_}, {"actor", &actor_adam_}, {"alpha", &alpha_adam_},
-          {"encoder", &encoder_adam_}, {"decoder", &decoder_adam_}};
+  return {{"critic", &critic_adam_},
+          {"actor", &actor_adam_},
+          {"alpha", &alpha_adam_},
+          {"encoder", &encoder_adam_},
+          {"decoder", &decoder_adam_}};
 }
 
 namespace {
@@ -322,14 +328,16 @@ void SacAgent::SaveState(checkpoint::Payload* out) {
 Status SacAgent::LoadState(const checkpoint::Payload& in) {
   const nn::ParameterList params = AllParameters();
   const auto optimizers = Optimizers();
-  if (in.parameters_size() != static_cast<int>(params.size()) || in.optimizers_size() != static_cast<int>(optimizers.size())) {
+  if (in.parameters_size() != static_cast<int>(params.size()) ||
+      in.optimizers_size() != static_cast<int>(optimizers.size())) {
     return InvalidArgument("checkpoint holds " + std::to_string(in.parameters_size()) + " tensors and " +
                            std::to_string(in.optimizers_size()) + " optimisers, this learner " +
                            std::to_string(params.size()) + " and " + std::to_string(optimizers.size()) +
                            " (a different architecture: check the network config)");
   }
   for (std::size_t i = 0; i < params.size(); ++i) {
-    CFSNAV_RETURN_IF_ERROR(CheckTensor(in.parameters(static_cast<int>(i)), params[i]->name, params[i]->value, "parameters"));
+    CFSNAV_RETURN_IF_ERROR(
+        CheckTensor(in.parameters(static_cast<int>(i)), params[i]->name, params[i]->value, "parameters"));
   }
   for (std::size_t k = 0; k < optimizers.size(); ++k) {
     const auto& o = in.optimizers(static_cast<int>(k));
@@ -337,8 +345,9 @@ Status SacAgent::LoadState(const checkpoint::Payload& in) {
     const std::string where = std::string("optimiser ") + optimizers[k].first;
     if (o.name() != optimizers[k].first || o.first_moments_size() != static_cast<int>(adam->parameters().size()) ||
         o.second_moments_size() != o.first_moments_size()) {
-      return InvalidArgument(where + ": checkpoint has \"" + o.name() + "\" with " + std::to_string(o.first_moments_size()) +
-                             " moments, this learner needs " + std::to_string(adam->parameters().size()));
+      return InvalidArgument(where + ": checkpoint has \"" + o.name() + "\" with " +
+                             std::to_string(o.first_moments_size()) + " moments, this learner needs " +
+                             std::to_string(adam->parameters().size()));
     }
     for (std::size_t i = 0; i < adam->parameters().size(); ++i) {
       const nn::Parameter* p = adam->parameters()[i];

@@ -24,12 +24,12 @@
 #include <random>
 #include <utility>
 
+#include "checkpoint.pb.h"
 #include "common/nn/adam.h"
-#include "common/policy/gaussian_actor.h"
 #include "common/policy/conv_trunk.h"
+#include "common/policy/gaussian_actor.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
-#include "checkpoint.pb.h"
 #include "config.pb.h"
 #include "learner/sac/batch.h"
 #include "learner/sac/critic.h"
@@ -95,8 +95,8 @@ class SacAgent {
   std::pair<double, double> CriticAndReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& batch,
                                                                const nn::Mat& target_q, double* q_mean);
   // Returns the actor loss; *log_pi_mean gets mean log pi (for the temperature loss).
-  double ActorLossAndGrad(const SharedEncoding& enc, const Batch& batch, const nn::Mat& noise,
-                          double* log_pi_mean, policy::MaskZeroFractions* zero_fraction);
+  double ActorLossAndGrad(const SharedEncoding& enc, const Batch& batch, const nn::Mat& noise, double* log_pi_mean,
+                          policy::MaskZeroFractions* zero_fraction);
   // Temperature loss mean(alpha * (-log pi - target_entropy)); its gradient in log_alpha.grad.
   double TemperatureLossAndGrad(double log_pi_mean);
   double ReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& batch);

@@ -5,9 +5,8 @@
 // and s is a spurious correlate: s = c + N(0, 0.05) in training, independent of c at test.
 // A CFS module sits on the actor input (channels 50 = c, 51 = s), another after the first
 // hidden layer. For CFS off, on with the paper's eps = 1e-8, and on with eps = 1e-2, over
-// several seeds, it prints: the input mask on c and on s (before and after training), the zero fraction of the input mask
-// over the latent and the empty channels, and the greedy reward in training conditions and at
-// test (s randomised).
+// several seeds, it prints: the input mask on c and on s (before and after training), the zero fraction of the input
+// mask over the latent and the empty channels, and the greedy reward in training conditions and at test (s randomised).
 //
 //   build/bin/cfsnav-causal-check [--seeds N] [--updates N]
 #include <cstdio>
@@ -32,7 +31,8 @@ struct Variant {
 };
 
 struct Outcome {
-  double init_c = 0, init_s = 0, mask_c = 0, mask_s = 0, latent_zero = 0, empty_zero = 0, train_reward = 0, test_reward = 0;
+  double init_c = 0, init_s = 0, mask_c = 0, mask_s = 0, latent_zero = 0, empty_zero = 0, train_reward = 0,
+         test_reward = 0;
 };
 
 policy::PolicySpec Spec(const Variant& v) {
@@ -165,15 +165,19 @@ int main(int argc, char** argv) {
     std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
     return s.ok() ? 0 : 2;
   }
-  const Variant variants[] = {{"CFS off (SAC+RAE)", false, 1e-8f}, {"CFS on, eps 1e-8", true, 1e-8f}, {"CFS on, eps 1e-2", true, 1e-2f}};
-  std::printf("| variant | seed | mask on c (init -> end) | mask on s (init -> end) | zero frac. latent | zero frac. empty | reward train | reward test |\n");
+  const Variant variants[] = {
+      {"CFS off (SAC+RAE)", false, 1e-8f}, {"CFS on, eps 1e-8", true, 1e-8f}, {"CFS on, eps 1e-2", true, 1e-2f}};
+  std::printf(
+      "| variant | seed | mask on c (init -> end) | mask on s (init -> end) | zero frac. latent | zero frac. empty | "
+      "reward train | reward test |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const Variant& v : variants) {
     Outcome mean;
     for (int64_t k = 0; k < seeds; ++k) {
       const Outcome o = Run(v, static_cast<uint64_t>(k + 1), static_cast<int>(updates));
-      std::printf("| %s | %ld | %.3g -> %.3g | %.3g -> %.3g | %.2f | %.2f | %.3f | %.3f |\n", v.name, static_cast<long>(k + 1),
-                  o.init_c, o.mask_c, o.init_s, o.mask_s, o.latent_zero, o.empty_zero, o.train_reward, o.test_reward);
+      std::printf("| %s | %ld | %.3g -> %.3g | %.3g -> %.3g | %.2f | %.2f | %.3f | %.3f |\n", v.name,
+                  static_cast<long>(k + 1), o.init_c, o.mask_c, o.init_s, o.mask_s, o.latent_zero, o.empty_zero,
+                  o.train_reward, o.test_reward);
       std::fflush(stdout);
       mean.mask_c += o.mask_c / seeds;
       mean.mask_s += o.mask_s / seeds;

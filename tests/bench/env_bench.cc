@@ -112,7 +112,8 @@ void BM_Render(benchmark::State& state, Case c) {
     }
     benchmark::DoNotOptimize(out.data());
   }
-  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * c.uavs, benchmark::Counter::kIsRate);
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * c.uavs, benchmark::Counter::kIsRate);
 }
 
 }  // namespace
@@ -138,8 +139,14 @@ int main(int argc, char** argv) {
   }
   const double min_time = smoke ? 0.05 : 0.5;
   for (const Case& c : cases) {
-    benchmark::RegisterBenchmark(c.Name("step").c_str(), BM_Step, c)->MinTime(min_time)->UseRealTime()->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(c.Name("render").c_str(), BM_Render, c)->MinTime(min_time)->UseRealTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(c.Name("step").c_str(), BM_Step, c)
+        ->MinTime(min_time)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(c.Name("render").c_str(), BM_Render, c)
+        ->MinTime(min_time)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
   }
   int bench_argc = static_cast<int>(args.theirs.size());
   benchmark::Initialize(&bench_argc, args.theirs.data());
@@ -147,16 +154,21 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&reporter);
 
   std::printf("\n== summary (one thread; LP_NUM_THREADS=0)\n");
-  std::printf("| scene | UAVs | px | UAV-steps/s EGL | ray cast | ratio | camera frames/s EGL | ray cast | ratio |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| scene | UAVs | px | UAV-steps/s EGL | ray cast | ratio | camera frames/s EGL | ray cast | ratio "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Case& c : cases) {
     if (!c.egl) continue;
     Case rc = c;
     rc.egl = false;
-    const double se = reporter.Counter(c.Name("step") + "/", "UAV-steps/s"), sr = reporter.Counter(rc.Name("step") + "/", "UAV-steps/s");
-    const double fe = reporter.Counter(c.Name("render") + "/", "frames/s"), fr = reporter.Counter(rc.Name("render") + "/", "frames/s");
+    const double se = reporter.Counter(c.Name("step") + "/", "UAV-steps/s"),
+                 sr = reporter.Counter(rc.Name("step") + "/", "UAV-steps/s");
+    const double fe = reporter.Counter(c.Name("render") + "/", "frames/s"),
+                 fr = reporter.Counter(rc.Name("render") + "/", "frames/s");
     if (se == 0 && fe == 0) continue;  // filtered out
-    std::printf("| %s | %d | %d | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", c.forest ? "forest, 4 obstacles" : "playground",
-                c.uavs, c.size, se, sr, sr > 0 ? se / sr : 0.0, fe, fr, fr > 0 ? fe / fr : 0.0);
+    std::printf("| %s | %d | %d | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n",
+                c.forest ? "forest, 4 obstacles" : "playground", c.uavs, c.size, se, sr, sr > 0 ? se / sr : 0.0, fe, fr,
+                fr > 0 ? fe / fr : 0.0);
   }
   return 0;
 }

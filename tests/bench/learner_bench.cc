@@ -8,8 +8,8 @@
 // and target step (actor_update_every = target_update_every = 2), so time per iteration / 2 is
 // the amortised update, the figure sac_rae_torch.py reports as amortized_ms. FLOPs are counted
 // by the layers themselves (nn::FlopCounter), of what the update really computes.
-#include <Eigen/Core>
 #include <benchmark/benchmark.h>
+#include <Eigen/Core>
 
 #include <array>
 #include <cstdio>
@@ -73,7 +73,8 @@ void BM_Update(benchmark::State& state, UpdateCase c, bool smoke, bool fused) {
   }
   const double flops_per_update = static_cast<double>(nn::FlopCounter::Total() - flops0) / (2.0 * state.iterations());
   state.counters["GFLOP/update"] = flops_per_update * 1e-9;
-  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * flops_per_update * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * flops_per_update * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_Inference(benchmark::State& state, UpdateCase c, bool smoke) {
@@ -147,15 +148,25 @@ int main(int argc, char** argv) {
   const std::vector<UpdateCase> cases = {{64, 3}, {84, 4}};
   const int iterations = std::max<int64_t>(1, steps / 2);
 
-  benchmark::RegisterBenchmark("sgemm_1024", BM_Sgemm)->Arg(smoke ? 128 : 1024)->Repetitions(3)->ReportAggregatesOnly(false);
+  benchmark::RegisterBenchmark("sgemm_1024", BM_Sgemm)
+      ->Arg(smoke ? 128 : 1024)
+      ->Repetitions(3)
+      ->ReportAggregatesOnly(false);
   for (const auto& c : cases) {
-    const std::string tag = std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
+    const std::string tag =
+        std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
     for (const bool fused : {false, true}) {
       benchmark::RegisterBenchmark(((fused ? "update_fused_" : "update_") + tag).c_str(), BM_Update, c, smoke, fused)
-          ->Iterations(iterations)->Unit(benchmark::kMillisecond)->UseRealTime();
+          ->Iterations(iterations)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
     }
     benchmark::RegisterBenchmark(("inference_" + tag).c_str(), BM_Inference, c, smoke)
-        ->Arg(8)->Arg(14)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(smoke ? 0.01 : 0.5);
+        ->Arg(8)
+        ->Arg(14)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->MinTime(smoke ? 0.01 : 0.5);
   }
   int bench_argc = static_cast<int>(args.theirs.size());
   benchmark::Initialize(&bench_argc, args.theirs.data());
@@ -163,7 +174,8 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&reporter);
 
   for (const auto& c : cases) {
-    const std::string tag = std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
+    const std::string tag =
+        std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
     if (reporter.Find("update_" + tag + "/") == nullptr || reporter.Find("update_fused_" + tag + "/") == nullptr ||
         reporter.Find("inference_" + tag + "/") == nullptr) {
       return 0;  // filtered: no summary
@@ -173,23 +185,24 @@ int main(int argc, char** argv) {
   std::printf("\n== summary (Eigen threads %d; best single-thread SGEMM this run: %.1f GFLOP/s)\n",
               static_cast<int>(threads), sgemm);
   for (const auto& c : cases) {
-    const std::string tag = std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
+    const std::string tag =
+        std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
     double update_ms[2] = {0, 0};
     for (const bool fused : {false, true}) {
       const std::string name = (fused ? "update_fused_" : "update_") + tag + "/";
       update_ms[fused] = reporter.Find(name)->time / 2.0;
       const double rate = reporter.Counter(name, "GFLOP/s");
-      std::printf("update %s (%s): %.1f ms (amortised), %.1f GFLOP/update, %.1f GFLOP/s = %.0f%% of SGEMM\n", tag.c_str(),
-                  fused ? "fused encoder update" : "exact SAC-AE", update_ms[fused], reporter.Counter(name, "GFLOP/update"),
-                  rate, 100.0 * rate / sgemm);
+      std::printf("update %s (%s): %.1f ms (amortised), %.1f GFLOP/update, %.1f GFLOP/s = %.0f%% of SGEMM\n",
+                  tag.c_str(), fused ? "fused encoder update" : "exact SAC-AE", update_ms[fused],
+                  reporter.Counter(name, "GFLOP/update"), rate, 100.0 * rate / sgemm);
     }
     for (int uavs : {8, 14}) {
-      std::printf("  inference %d UAVs: %.2f ms\n", uavs, reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/")->time);
+      std::printf("  inference %d UAVs: %.2f ms\n", uavs,
+                  reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/")->time);
     }
     if (!torch_ref) continue;
     const std::pair<const char*, const char*> envs[] = {
-        {"as installed", ""},
-        {"malloc tuned", "MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776"}};
+        {"as installed", ""}, {"malloc tuned", "MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776"}};
     for (const auto& [label, env] : envs) {
       const TorchFigures t = RunTorch(script, c, std::max<int64_t>(4, steps), env);
       if (t.update_ms < 0) continue;
@@ -202,8 +215,9 @@ int main(int argc, char** argv) {
       std::printf("\n");
     }
   }
-  std::printf("(exact: the encoding of s after the critic step is computed once for the actor and RAE losses,\n"
-              " the reference computes it for each: same results, less work. fused: sac.fused_encoder_update,\n"
-              " one encoder pass for the critic and RAE losses and one Adam step on their summed gradient)\n");
+  std::printf(
+      "(exact: the encoding of s after the critic step is computed once for the actor and RAE losses,\n"
+      " the reference computes it for each: same results, less work. fused: sac.fused_encoder_update,\n"
+      " one encoder pass for the critic and RAE losses and one Adam step on their summed gradient)\n");
   return 0;
 }

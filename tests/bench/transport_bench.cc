@@ -62,8 +62,8 @@ double Median(std::vector<double> v) {
 struct BatchBuilder {
   explicit BatchBuilder(const config::Config& c, uint32_t actor_id) : uavs(c.env().num_uavs()) {
     const int n = c.env().num_uavs() * c.actor().steps_per_batch();
-    const std::size_t frame_bytes = static_cast<std::size_t>(c.camera().width() * c.camera().height()) *
-                                    (c.camera().depth_bits() == 8 ? 1 : 2);
+    const std::size_t frame_bytes =
+        static_cast<std::size_t>(c.camera().width() * c.camera().height()) * (c.camera().depth_bits() == 8 ? 1 : 2);
     std::mt19937 rng(actor_id);
     frame.resize(frame_bytes);
     for (uint8_t& b : frame) b = static_cast<uint8_t>(rng());
@@ -153,24 +153,27 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
   Secure(certs, &c);
   std::vector<pid_t> children;
   for (int k = 0; k < publishers; ++k) {
-    children.push_back(testing::Spawn(
-        "cfsnav-bench-transport",
-        {"--config", config_path.string(), "--publish-as", std::to_string(k), "--domain", std::to_string(domain),
-         "--seconds", std::to_string(seconds), "--result", (tmp / ("sent." + std::to_string(k))).string(),
-         "--security-certs", certs},
-        tmp / ("publisher." + std::to_string(k) + ".log")));
+    children.push_back(testing::Spawn("cfsnav-bench-transport",
+                                      {"--config", config_path.string(), "--publish-as", std::to_string(k), "--domain",
+                                       std::to_string(domain), "--seconds", std::to_string(seconds), "--result",
+                                       (tmp / ("sent." + std::to_string(k))).string(), "--security-certs", certs},
+                                      tmp / ("publisher." + std::to_string(k) + ".log")));
   }
   auto connection = dds::Connection::Open(c.transport(), "learner");
   auto input = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection->get());
-  learner::replay::ReplayBuffer replay({.capacity = c.replay().capacity(), .frame_stack = c.camera().frame_stack(),
-                               .height = c.camera().height(), .width = c.camera().width(),
-                               .depth_bits = c.camera().depth_bits()});
+  learner::replay::ReplayBuffer replay({.capacity = c.replay().capacity(),
+                                        .frame_stack = c.camera().frame_stack(),
+                                        .height = c.camera().height(),
+                                        .width = c.camera().width(),
+                                        .depth_bits = c.camera().depth_bits()});
   // Never holding inserts back: below min_size_to_sample every insert proceeds.
-  learner::replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = int64_t{1} << 60, .error_buffer = 0});
+  learner::replay::RateLimiter limiter(
+      {.samples_per_insert = 1, .min_size_to_sample = int64_t{1} << 60, .error_buffer = 0});
   BatchBuilder shape(c, 0);
-  learner::ingest::Ingest ingest(input->get(), &replay, &limiter,
-                         {static_cast<uint16_t>(c.camera().height()), static_cast<uint16_t>(c.camera().width()),
-                          static_cast<uint8_t>(c.camera().depth_bits()), static_cast<uint32_t>(shape.steps.size())});
+  learner::ingest::Ingest ingest(
+      input->get(), &replay, &limiter,
+      {static_cast<uint16_t>(c.camera().height()), static_cast<uint16_t>(c.camera().width()),
+       static_cast<uint8_t>(c.camera().depth_bits()), static_cast<uint32_t>(shape.steps.size())});
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> raw_batches{0}, raw_steps{0};
   std::thread taker([&] {
@@ -205,7 +208,7 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
   p.steps_per_s = static_cast<double>(b.second - a.second) / dt;
   p.mb_per_s = static_cast<double>(b.first - a.first) * static_cast<double>(shape.WireBytes()) / dt / 1e6;
   for (pid_t child : children) testing::WaitExit(child, kChildLimit);
-  for (auto last = taken(); ; ) {  // drain
+  for (auto last = taken();;) {  // drain
     std::this_thread::sleep_for(500ms);
     const auto now = taken();
     if (now == last) break;
@@ -232,7 +235,8 @@ struct DdsperfPoint {
   bool ran = false;
 };
 
-DdsperfPoint MeasureDdsperf(const std::string& xml, int publishers, std::size_t bytes, double seconds, const fs::path& tmp) {
+DdsperfPoint MeasureDdsperf(const std::string& xml, int publishers, std::size_t bytes, double seconds,
+                            const fs::path& tmp) {
   const fs::path xml_file = tmp / "cyclonedds.xml";
   std::ofstream(xml_file) << xml;
   const std::map<std::string, std::string> env{{"CYCLONEDDS_URI", "file://" + xml_file.string()}};
@@ -273,24 +277,25 @@ DdsperfPoint MeasureDdsperf(const std::string& xml, int publishers, std::size_t 
 constexpr int kWarmUpVersions = 2;
 
 struct LatencyPoint {
-  std::map<uint32_t, std::vector<double>> ms;  // per actor, one per version applied
+  std::map<uint32_t, std::vector<double>> ms;    // per actor, one per version applied
   std::map<uint32_t, double> swarm_steps_per_s;  // per actor, at the end
   int versions = 0;
   std::size_t floats = 0;
 };
 
-LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_count, int versions, const fs::path& tmp) {
+LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_count, int versions,
+                            const fs::path& tmp) {
   LatencyPoint out;
   auto cfg = LoadConfigFile(config_path.string());
   if (!cfg.ok()) return out;
   cfg->mutable_transport()->set_domain_id(domain);
   std::vector<pid_t> actors;
   for (int k = 0; k < actor_count; ++k) {
-    actors.push_back(testing::Spawn("cfsnav-actor",
-                                    {"--config", config_path.string(), "--actor-id", std::to_string(k), "--set",
-                                     "transport.domain_id=" + std::to_string(domain), "--set",
-                                     "actor.status_period_s=0.05", "--log-level", "warn"},
-                                    tmp / ("actor." + std::to_string(k) + ".log")));
+    actors.push_back(testing::Spawn(
+        "cfsnav-actor",
+        {"--config", config_path.string(), "--actor-id", std::to_string(k), "--set",
+         "transport.domain_id=" + std::to_string(domain), "--set", "actor.status_period_s=0.05", "--log-level", "warn"},
+        tmp / ("actor." + std::to_string(k) + ".log")));
   }
   auto connection = dds::Connection::Open(cfg->transport(), "learner");
   auto writer = dds::Publisher<dds::PolicyMsg>::Create(connection->get());
@@ -301,7 +306,9 @@ LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_c
   nn::FlattenValues(policy.Parameters(), &flat);
   out.floats = flat.size();
   std::map<uint32_t, dds::ActorStatusMsg> last;
-  const auto poll = [&] { (void)(*statuses)->Take(20ms, 16, [&](const dds::ActorStatusMsg& s) { last[s.actor_id] = s; }); };
+  const auto poll = [&] {
+    (void)(*statuses)->Take(20ms, 16, [&](const dds::ActorStatusMsg& s) { last[s.actor_id] = s; });
+  };
   const auto until = [&](const std::function<bool()>& ok, std::chrono::seconds limit) {
     const auto end = Clock::now() + limit;
     while (!ok() && Clock::now() < end) poll();
@@ -310,9 +317,12 @@ LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_c
   if (until([&] { return static_cast<int>(last.size()) == actor_count; }, 60s)) {
     for (int v = 1; v <= versions; ++v) {
       if (!(*writer)->Write(dds::PackPolicy(static_cast<uint64_t>(v), 0, policy.fingerprint(), flat)).ok()) break;
-      const bool applied = until([&] {
-        return std::all_of(last.begin(), last.end(), [&](const auto& kv) { return kv.second.policy_version == static_cast<uint64_t>(v); });
-      }, 10s);
+      const bool applied = until(
+          [&] {
+            return std::all_of(last.begin(), last.end(),
+                               [&](const auto& kv) { return kv.second.policy_version == static_cast<uint64_t>(v); });
+          },
+          10s);
       if (!applied) break;
       if (v > kWarmUpVersions) {
         for (const auto& [id, s] : last) out.ms[id].push_back(s.policy_latency_ms);
@@ -354,7 +364,9 @@ int main(int argc, char** argv) {
     return s.ok() ? 0 : 2;
   }
   if (versions <= kWarmUpVersions) {
-    return std::fprintf(stderr, "--versions = %lld: must be more than %d\n", static_cast<long long>(versions), kWarmUpVersions), 2;
+    return std::fprintf(stderr, "--versions = %lld: must be more than %d\n", static_cast<long long>(versions),
+                        kWarmUpVersions),
+           2;
   }
   if (seconds < 3) return std::fprintf(stderr, "--seconds = %g: must be at least 3\n", seconds), 2;
   auto cfg = LoadConfigFile(config_path);
@@ -370,7 +382,8 @@ int main(int argc, char** argv) {
     std::stringstream list(smoke ? "1" : publishers_list);
     for (std::string item; std::getline(list, item, ',');) {
       const int n = std::atoi(item.c_str());
-      if (n < 1 || n > 16) return std::fprintf(stderr, "--publishers: \"%s\" is not a count in [1, 16]\n", item.c_str()), 2;
+      if (n < 1 || n > 16)
+        return std::fprintf(stderr, "--publishers: \"%s\" is not a count in [1, 16]\n", item.c_str()), 2;
       counts.push_back(n);
     }
   }
@@ -394,10 +407,11 @@ int main(int argc, char** argv) {
     const uint64_t lost = p.sent - std::min(p.sent, p.taken);
     const double ratio = d.mb_per_s > 0 ? p.mb_per_s / d.mb_per_s : 0;
     std::printf("%-11d %13.0f %9.1f %12llu %7llu | %12.1f | %12.1f %6llu | %5.2fx%s\n", n, p.steps_per_s, p.mb_per_s,
-                static_cast<unsigned long long>(p.sent), static_cast<unsigned long long>(lost), raw.mb_per_s, d.mb_per_s,
-                static_cast<unsigned long long>(d.lost), ratio, d.ran ? "" : "  (ddsperf did not run)");
-    if (p.failed_writes > 0) std::printf("            %llu writes timed out (held back past max_blocking_time)\n",
-                                         static_cast<unsigned long long>(p.failed_writes));
+                static_cast<unsigned long long>(p.sent), static_cast<unsigned long long>(lost), raw.mb_per_s,
+                d.mb_per_s, static_cast<unsigned long long>(d.lost), ratio, d.ran ? "" : "  (ddsperf did not run)");
+    if (p.failed_writes > 0)
+      std::printf("            %llu writes timed out (held back past max_blocking_time)\n",
+                  static_cast<unsigned long long>(p.failed_writes));
     met = met && lost == 0 && ratio >= 0.8;
   }
   std::printf("target (ingest >= 0.80 x ddsperf MB/s, zero loss): %s\n\n", met ? "met" : "NOT met");
@@ -405,9 +419,12 @@ int main(int argc, char** argv) {
     // The cost of DDS Security as deploy/make-certs.sh's governance sets it up: every sample
     // encrypted (AES-GCM), submessages signed, discovery and liveliness encrypted.
     const fs::path certs = tmp / "certs";
-    const std::string make = "deploy/make-certs.sh --out " + certs.string() + " --actors 16 > " + (tmp / "certs.log").string() + " 2>&1";
-    if (std::system(make.c_str()) != 0) return std::fprintf(stderr, "deploy/make-certs.sh failed: %s\n", (tmp / "certs.log").c_str()), 1;
-    std::printf("%-11s %13s %9s %7s | %12s | %6s\n", "publishers", "transitions/s", "MB/s", "lost", "no security", "ratio");
+    const std::string make =
+        "deploy/make-certs.sh --out " + certs.string() + " --actors 16 > " + (tmp / "certs.log").string() + " 2>&1";
+    if (std::system(make.c_str()) != 0)
+      return std::fprintf(stderr, "deploy/make-certs.sh failed: %s\n", (tmp / "certs.log").c_str()), 1;
+    std::printf("%-11s %13s %9s %7s | %12s | %6s\n", "publishers", "transitions/s", "MB/s", "lost", "no security",
+                "ratio");
     for (std::size_t i = 0; i < counts.size(); ++i) {
       const IngestPoint p = MeasureIngest(*cfg, config_path, counts[i], seconds, true, certs.string(), tmp);
       std::printf("%-11d %13.0f %9.1f %7llu | %12.1f | %5.2fx  (DDS Security)\n", counts[i], p.steps_per_s, p.mb_per_s,
@@ -421,7 +438,8 @@ int main(int argc, char** argv) {
   bool within = true;
   int domain_for = 180;
   for (const std::string& path : {config_path, paper_path}) {
-    const LatencyPoint l = MeasureLatency(path, domain_for++, static_cast<int>(latency_actors), static_cast<int>(versions), tmp);
+    const LatencyPoint l =
+        MeasureLatency(path, domain_for++, static_cast<int>(latency_actors), static_cast<int>(versions), tmp);
     if (l.versions < versions) {
       std::printf("%-34s only %d of %lld versions applied by every actor (logs in %s)\n", path.c_str(), l.versions,
                   static_cast<long long>(versions), tmp.c_str());

@@ -13,8 +13,8 @@
 #include <span>
 #include <string>
 
-#include "common/util/crc32.h"
 #include "common/checkpoint/checkpoint_store.h"
+#include "common/util/crc32.h"
 #include "learner/sac/sac_agent.h"
 #include "tests/fuzz/small_config.h"
 
@@ -24,7 +24,8 @@ using cfsnav::learner::sac::SacAgent;
 
 std::unique_ptr<SacAgent> MakeAgent() {
   const cfsnav::config::Config config = cfsnav::fuzz::SmallConfig();
-  return std::make_unique<SacAgent>(cfsnav::policy::PolicySpecFromConfig(config), cfsnav::learner::sac::SacOptionsFromConfig(config), 1);
+  return std::make_unique<SacAgent>(cfsnav::policy::PolicySpecFromConfig(config),
+                                    cfsnav::learner::sac::SacOptionsFromConfig(config), 1);
 }
 
 std::string Framed(const std::string& payload) {
@@ -53,8 +54,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   const std::string rest(reinterpret_cast<const char*>(data) + 1, size - 1);
   std::string file;
   switch (data[0] % 3) {
-    case 0: file = rest; break;
-    case 1: file = Framed(rest); break;
+    case 0:
+      file = rest;
+      break;
+    case 1:
+      file = Framed(rest);
+      break;
     default: {
       cfsnav::checkpoint::Payload p;
       if (!p.ParseFromString(fixture->valid_payload) || !p.MergeFromString(rest)) return 0;

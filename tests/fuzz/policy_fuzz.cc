@@ -25,7 +25,8 @@ namespace {
 
 struct Fixture {
   Fixture() {
-    policy = std::make_unique<cfsnav::policy::Policy>(cfsnav::policy::PolicySpecFromConfig(cfsnav::fuzz::SmallConfig()));
+    policy =
+        std::make_unique<cfsnav::policy::Policy>(cfsnav::policy::PolicySpecFromConfig(cfsnav::fuzz::SmallConfig()));
     cfsnav::nn::ParameterList params = policy->Parameters();
     fingerprint = cfsnav::nn::Fingerprint(params);
     cfsnav::nn::FlattenValues(params, &good);
@@ -47,7 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   wire.fingerprint = in.ConsumeBool() ? fixture->fingerprint : in.ConsumeIntegral<uint64_t>();
   const bool right_size = in.ConsumeBool(), right_crc = in.ConsumeBool();
   wire.published_unix_ns = in.ConsumeIntegral<int64_t>();
-  const std::size_t n = right_size ? fixture->good.size() : in.ConsumeIntegralInRange<std::size_t>(0, 2 * fixture->good.size());
+  const std::size_t n =
+      right_size ? fixture->good.size() : in.ConsumeIntegralInRange<std::size_t>(0, 2 * fixture->good.size());
   // Parameters: the good ones with some replaced by the input's floats (any bit pattern).
   std::vector<float> values(fixture->good.begin(), fixture->good.begin() + std::min(n, fixture->good.size()));
   values.resize(n, 0.0f);

@@ -11,9 +11,10 @@
 namespace cfsnav::fuzz {
 
 inline config::Config SmallConfig() {
-  auto config = ParseConfigText("camera { width: 16 height: 16 frame_stack: 2 }\n"
-                                "network { num_filters: 2 latent_dim: 4 hidden_dim: 8 cfs { mlp_hidden: 2 } }\n",
-                                "<fuzz small config>");
+  auto config = ParseConfigText(
+      "camera { width: 16 height: 16 frame_stack: 2 }\n"
+      "network { num_filters: 2 latent_dim: 4 hidden_dim: 8 cfs { mlp_hidden: 2 } }\n",
+      "<fuzz small config>");
   if (!config.ok() || !Validate(*config).ok()) std::abort();
   return *config;
 }

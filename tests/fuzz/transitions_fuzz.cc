@@ -32,7 +32,8 @@ constexpr int kUavs = 3, kStepsPerBatch = 4, kStack = 2, kBatch = 8;
 class OneSample : public dds::Subscriber<dds::TransitionBatchMsg> {
  public:
   const dds::TransitionBatchMsg* msg = nullptr;
-  Expected<int> Take(std::chrono::milliseconds, int max, const std::function<void(const dds::TransitionBatchMsg&)>& visit) override {
+  Expected<int> Take(std::chrono::milliseconds, int max,
+                     const std::function<void(const dds::TransitionBatchMsg&)>& visit) override {
     if (msg == nullptr || max < 1) return DeadlineExceeded("no sample");
     visit(*std::exchange(msg, nullptr));
     return 1;
@@ -40,13 +41,14 @@ class OneSample : public dds::Subscriber<dds::TransitionBatchMsg> {
 };
 
 struct Fixture {
-  learner::replay::ReplayBuffer replay{learner::replay::ReplayOptions{.capacity = 64, .frame_capacity = 0, .frame_stack = kStack,
-                                                    .height = kSide, .width = kSide, .depth_bits = 8}};
+  learner::replay::ReplayBuffer replay{learner::replay::ReplayOptions{
+      .capacity = 64, .frame_capacity = 0, .frame_stack = kStack, .height = kSide, .width = kSide, .depth_bits = 8}};
   // Never holds ingest back: no trainer samples here.
-  learner::replay::RateLimiter limiter{learner::replay::RateLimiterOptions{.samples_per_insert = 1, .min_size_to_sample = 1,
-                                                         .error_buffer = 1e15}};
+  learner::replay::RateLimiter limiter{
+      learner::replay::RateLimiterOptions{.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e15}};
   OneSample input;
-  learner::ingest::Ingest ingest{&input, &replay, &limiter, dds::BatchExpectation{kSide, kSide, 8, kUavs * kStepsPerBatch}};
+  learner::ingest::Ingest ingest{&input, &replay, &limiter,
+                                 dds::BatchExpectation{kSide, kSide, 8, kUavs* kStepsPerBatch}};
   std::mt19937_64 rng{1};
   std::atomic<bool> stop{false};
 };
@@ -88,10 +90,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
     s.terminal = in.ConsumeBool();
     s.truncated = in.ConsumeBool();
     for (float& v : s.next_vec) v = AnyFloat(in);
-    frames_needed += (s.episode_start ? 2 : 1) * std::size_t{wire.height} * wire.width * (wire.depth_bits == 16 ? 2 : 1);
+    frames_needed +=
+        (s.episode_start ? 2 : 1) * std::size_t{wire.height} * wire.width * (wire.depth_bits == 16 ? 2 : 1);
   }
-  const std::size_t frames_length =
-      in.ConsumeBool() ? std::min<std::size_t>(frames_needed, 1 << 20) : in.ConsumeIntegralInRange<std::size_t>(0, 4096);
+  const std::size_t frames_length = in.ConsumeBool() ? std::min<std::size_t>(frames_needed, 1 << 20)
+                                                     : in.ConsumeIntegralInRange<std::size_t>(0, 4096);
   std::vector<uint8_t> frames = in.ConsumeBytes<uint8_t>(frames_length);
   frames.resize(frames_length, 0);
   wire.steps._buffer = steps.empty() ? nullptr : steps.data();

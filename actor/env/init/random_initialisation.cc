@@ -7,7 +7,8 @@ namespace cfsnav::actor::env {
 namespace {
 
 bool FarFromAll(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& others, double min_distance) {
-  return std::all_of(others.begin(), others.end(), [&](const Eigen::Vector3d& q) { return (p - q).norm() >= min_distance; });
+  return std::all_of(others.begin(), others.end(),
+                     [&](const Eigen::Vector3d& q) { return (p - q).norm() >= min_distance; });
 }
 
 }  // namespace

@@ -6,7 +6,8 @@ namespace cfsnav::actor::env {
 Primitive CubeObstacle::Make(const config::ObstacleSpec& spec, double x, double y, const ArenaSize& arena,
                              std::mt19937_64* rng) const {
   const double e = DrawSize(spec, rng);
-  return {PrimitiveKind::kBox, PrimitiveRole::kSolid, {x, y, DrawFloatingCentre(e, arena, rng)}, {e, e, e}, DrawYaw(rng)};
+  return {
+      PrimitiveKind::kBox, PrimitiveRole::kSolid, {x, y, DrawFloatingCentre(e, arena, rng)}, {e, e, e}, DrawYaw(rng)};
 }
 
 }  // namespace cfsnav::actor::env

@@ -28,10 +28,14 @@ double DrawYaw(std::mt19937_64* rng) {
 
 std::unique_ptr<ObstacleShape> MakeObstacleShape(config::ObstacleSpec::Shape shape) {
   switch (shape) {
-    case config::ObstacleSpec::CUBE: return std::make_unique<CubeObstacle>();
-    case config::ObstacleSpec::SPHERE: return std::make_unique<SphereObstacle>();
-    case config::ObstacleSpec::TRIANGLE: return std::make_unique<TriangleObstacle>();
-    case config::ObstacleSpec::CYLINDER: return std::make_unique<CylinderObstacle>();
+    case config::ObstacleSpec::CUBE:
+      return std::make_unique<CubeObstacle>();
+    case config::ObstacleSpec::SPHERE:
+      return std::make_unique<SphereObstacle>();
+    case config::ObstacleSpec::TRIANGLE:
+      return std::make_unique<TriangleObstacle>();
+    case config::ObstacleSpec::CYLINDER:
+      return std::make_unique<CylinderObstacle>();
   }
   return std::make_unique<CubeObstacle>();
 }
@@ -54,15 +58,16 @@ Expected<Geometry> PlaceObstacles(const config::EnvConfig& env, const ArenaSize&
           return p.ClearanceTo(q) >= env.obstacle_clearance() + uav_radius;
         });
         ok = ok && std::all_of(placed.begin(), placed.end(), [&](const Primitive& o) {
-          return std::hypot(o.center.x() - p.center.x(), o.center.y() - p.center.y()) >
-                 o.FootprintRadius() + p.FootprintRadius();
-        });
+               return std::hypot(o.center.x() - p.center.x(), o.center.y() - p.center.y()) >
+                      o.FootprintRadius() + p.FootprintRadius();
+             });
         if (ok) placed.push_back(p);
       }
       if (!ok) {
-        return InvalidArgument("env.obstacles[" + std::to_string(k) + "]: cannot place obstacle " + std::to_string(n + 1) +
-                               " of " + std::to_string(spec.count()) + " clear of the starts, goals and other obstacles (" +
-                               std::to_string(kTries) + " draws); fewer or smaller obstacles, or a smaller obstacle_clearance");
+        return InvalidArgument("env.obstacles[" + std::to_string(k) + "]: cannot place obstacle " +
+                               std::to_string(n + 1) + " of " + std::to_string(spec.count()) +
+                               " clear of the starts, goals and other obstacles (" + std::to_string(kTries) +
+                               " draws); fewer or smaller obstacles, or a smaller obstacle_clearance");
       }
     }
   }

@@ -54,9 +54,7 @@ Expected<GLuint> Compile(GLenum type, const char* source) {
   return shader;
 }
 
-int MeshIndex(const env::Primitive& p) {
-  return static_cast<int>(p.kind) + 5 * static_cast<int>(DetailFor(p));
-}
+int MeshIndex(const env::Primitive& p) { return static_cast<int>(p.kind) + 5 * static_cast<int>(DetailFor(p)); }
 
 Eigen::Matrix4f ModelMatrix(const env::Primitive& p) {
   Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
@@ -128,7 +126,8 @@ Status EglDepthCameras::Init() {
   glGenBuffers(kMeshes, mesh_vbo_.data());
   glGenBuffers(kMeshes, instance_vbo_.data());
   for (int k = 0; k < kMeshes; ++k) {
-    const std::vector<float> mesh = UnitMesh(static_cast<env::PrimitiveKind>(k % kKinds), static_cast<Detail>(k / kKinds));
+    const std::vector<float> mesh =
+        UnitMesh(static_cast<env::PrimitiveKind>(k % kKinds), static_cast<Detail>(k / kKinds));
     mesh_vertices_[k] = static_cast<int>(mesh.size() / 3);
     glBindVertexArray(vao_[k]);
     glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_[k]);
@@ -181,8 +180,7 @@ Status EglDepthCameras::SetStatics(const env::Geometry& statics) {
   for (auto& list : statics_) list.clear();
   for (const env::Primitive& p : statics) {
     if (p.role == env::PrimitiveRole::kBoundary) continue;  // invisible
-    statics_[MeshIndex(p)].push_back(
-        {ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
+    statics_[MeshIndex(p)].push_back({ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
   }
   return Status::Ok();
 }
@@ -191,7 +189,8 @@ bool EglDepthCameras::InFrustum(const Instance& inst, const Eigen::Matrix4f& vie
   const Eigen::Vector3f e = view.topLeftCorner<3, 3>() * inst.centre + view.topRightCorner<3, 1>();
   const float forward = -e.z(), r = inst.radius;
   if (forward + r < 0.0f || forward - r > static_cast<float>(model_.max_range)) return false;
-  const float th = static_cast<float>(0.5 * model_.horizontal_fov), tv = static_cast<float>(0.5 * model_.vertical_fov());
+  const float th = static_cast<float>(0.5 * model_.horizontal_fov),
+              tv = static_cast<float>(0.5 * model_.vertical_fov());
   const auto outside = [&](float lateral, float half_angle) {
     return std::abs(lateral) * std::cos(half_angle) - forward * std::sin(half_angle) > r;
   };

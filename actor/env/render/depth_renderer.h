@@ -13,8 +13,8 @@
 
 #include <Eigen/Core>
 
-#include "actor/env/render/egl_context.h"
 #include "actor/env/depth_cameras.h"
+#include "actor/env/render/egl_context.h"
 
 namespace cfsnav::actor::env::render {
 

@@ -7,7 +7,7 @@ namespace cfsnav::actor::env::render {
 namespace {
 
 int Segments(Detail d) { return d == Detail::kFine ? 24 : 12; }  // around curved shapes
-int Rings(Detail d) { return d == Detail::kFine ? 12 : 8; }        // sphere latitude bands
+int Rings(Detail d) { return d == Detail::kFine ? 12 : 8; }      // sphere latitude bands
 
 void Triangle(std::vector<float>* v, const float* a, const float* b, const float* c) {
   v->insert(v->end(), a, a + 3);
@@ -88,11 +88,16 @@ Detail DetailFor(const env::Primitive& p) {
 
 std::vector<float> UnitMesh(env::PrimitiveKind kind, Detail detail) {
   switch (kind) {
-    case env::PrimitiveKind::kBox: return Box();
-    case env::PrimitiveKind::kSphere: return Sphere(detail);
-    case env::PrimitiveKind::kCylinder: return Extrusion(Segments(detail), 0.5, 0, false);
-    case env::PrimitiveKind::kCone: return Extrusion(Segments(detail), 0.5, 0, true);
-    case env::PrimitiveKind::kTriangularPrism: return Extrusion(3, 1.0 / std::sqrt(3.0), std::numbers::pi / 2, false);
+    case env::PrimitiveKind::kBox:
+      return Box();
+    case env::PrimitiveKind::kSphere:
+      return Sphere(detail);
+    case env::PrimitiveKind::kCylinder:
+      return Extrusion(Segments(detail), 0.5, 0, false);
+    case env::PrimitiveKind::kCone:
+      return Extrusion(Segments(detail), 0.5, 0, true);
+    case env::PrimitiveKind::kTriangularPrism:
+      return Extrusion(3, 1.0 / std::sqrt(3.0), std::numbers::pi / 2, false);
   }
   return Box();
 }

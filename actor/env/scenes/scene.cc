@@ -6,10 +6,14 @@ namespace cfsnav::actor::env {
 
 std::unique_ptr<Scene> MakeScene(config::EnvConfig::Scene scene) {
   switch (scene) {
-    case config::EnvConfig::PLAYGROUND: return std::make_unique<PlaygroundScene>();
-    case config::EnvConfig::GRASSLAND: return std::make_unique<GrasslandScene>();
-    case config::EnvConfig::SNOW_MOUNTAIN: return std::make_unique<SnowMountainScene>();
-    case config::EnvConfig::FOREST: return std::make_unique<ForestScene>();
+    case config::EnvConfig::PLAYGROUND:
+      return std::make_unique<PlaygroundScene>();
+    case config::EnvConfig::GRASSLAND:
+      return std::make_unique<GrasslandScene>();
+    case config::EnvConfig::SNOW_MOUNTAIN:
+      return std::make_unique<SnowMountainScene>();
+    case config::EnvConfig::FOREST:
+      return std::make_unique<ForestScene>();
   }
   return std::make_unique<PlaygroundScene>();
 }

@@ -16,7 +16,11 @@ Geometry SnowMountainScene::Background(const ArenaSize& arena, uint64_t seed) co
   for (int i = 0; i < 28; ++i) {
     const double d = base(rng), h = height(rng), a = angle(rng);
     const double r = half_diagonal + 0.5 * d + gap(rng);
-    g.push_back({PrimitiveKind::kCone, PrimitiveRole::kSolid, {r * std::cos(a), r * std::sin(a), 0.5 * h}, {d, d, h}, yaw(rng)});
+    g.push_back({PrimitiveKind::kCone,
+                 PrimitiveRole::kSolid,
+                 {r * std::cos(a), r * std::sin(a), 0.5 * h},
+                 {d, d, h},
+                 yaw(rng)});
   }
   return g;
 }

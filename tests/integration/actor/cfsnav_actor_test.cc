@@ -25,7 +25,9 @@ std::string ConfigText(int domain) {
          "camera { width: 32 height: 32 frame_stack: 2 }\n"
          "network { hidden_dim: 32 num_filters: 8 cfs { mlp_hidden: 8 } }\n"
          "actor { steps_per_batch: 5 random_steps: 0 status_period_s: 0.2 }\n"
-         "transport { domain_id: " + std::to_string(domain) + " topic_prefix: \"itest\" }\n"
+         "transport { domain_id: " +
+         std::to_string(domain) +
+         " topic_prefix: \"itest\" }\n"
          "replay { min_size_to_sample: 128 }\n";
 }
 
@@ -34,7 +36,8 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   const std::filesystem::path dir = testing::FreshTempDir("cfsnav_actor_test_"), path = dir / "actor.pbtxt";
   std::ofstream(path) << ConfigText(domain);
   const std::filesystem::path log = dir / "actor.log";
-  const pid_t child = testing::Spawn("cfsnav-actor", {"--config", path.string(), "--actor-id", "2", "--log-level", "warn"}, log);
+  const pid_t child =
+      testing::Spawn("cfsnav-actor", {"--config", path.string(), "--actor-id", "2", "--log-level", "warn"}, log);
   ASSERT_GT(child, 0);
   auto cfg = LoadConfigFile(path.string());
   ASSERT_TRUE(cfg.ok()) << cfg.status().message();
@@ -50,7 +53,9 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   learner_policy.Init(123);
   std::vector<float> flat;
   nn::FlattenValues(learner_policy.Parameters(), &flat);
-  ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(4, 40, learner_policy.fingerprint() ^ 1, flat)).ok());  // another architecture
+  ASSERT_TRUE((*policy_writer)
+                  ->Write(dds::PackPolicy(4, 40, learner_policy.fingerprint() ^ 1, flat))
+                  .ok());  // another architecture
   ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(5, 50, learner_policy.fingerprint(), flat)).ok());
 
   const dds::BatchExpectation expect{32, 32, 8, 1000};

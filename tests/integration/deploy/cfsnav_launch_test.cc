@@ -23,16 +23,18 @@ using namespace std::chrono_literals;
 // A small cluster's config: it trains in seconds, checkpoints every 100 updates, on a DDS
 // domain of this test process's own.
 void WriteClusterConfig(const fs::path& config) {
-  std::ofstream(config) << "env { num_uavs: 4 max_episode_steps: 60 }\n"
-                           "camera { width: 32 height: 32 frame_stack: 2 }\n"
-                           "network { hidden_dim: 64 num_filters: 8 cfs { mlp_hidden: 16 } }\n"
-                           "sac { batch_size: 32 }\n"
-                           "replay { capacity: 20000 min_size_to_sample: 200 samples_per_insert: 8 error_buffer: 1024 }\n"
-                           "actor { steps_per_batch: 5 random_steps: 50 status_period_s: 0.5 }\n"
-                           "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
-                           "checkpoint { every_updates: 100 }\n"
-                           "dashboard { port: 0 }\n"
-                           "transport { domain_id: " << TestDomainId(29) << " }\n";
+  std::ofstream(config)
+      << "env { num_uavs: 4 max_episode_steps: 60 }\n"
+         "camera { width: 32 height: 32 frame_stack: 2 }\n"
+         "network { hidden_dim: 64 num_filters: 8 cfs { mlp_hidden: 16 } }\n"
+         "sac { batch_size: 32 }\n"
+         "replay { capacity: 20000 min_size_to_sample: 200 samples_per_insert: 8 error_buffer: 1024 }\n"
+         "actor { steps_per_batch: 5 random_steps: 50 status_period_s: 0.5 }\n"
+         "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
+         "checkpoint { every_updates: 100 }\n"
+         "dashboard { port: 0 }\n"
+         "transport { domain_id: "
+      << TestDomainId(29) << " }\n";
 }
 
 // A fresh temporary directory <prefix><pid> holding that config; the run directory and the
@@ -50,8 +52,9 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   const Cluster cluster = MakeCluster("cfsnav_launch_");
   // Plain references, not a structured binding: the lambdas below capture them (clang < 16).
   const fs::path &dir = cluster.dir, &config = cluster.config, &run = cluster.run, &out = cluster.out;
-  const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2",
-                                                 "--max-updates", "1200", "--log-level", "info"}, out);
+  const pid_t launcher = Spawn(
+      "cfsnav-launch",
+      {"--config", config, "--run-dir", run, "--actors", "2", "--max-updates", "1200", "--log-level", "info"}, out);
   ASSERT_GE(launcher, 0);
   const fs::path metrics = run / "metrics.jsonl";
   const auto updates = [&] { return Field(LastLine(metrics), "update"); };
@@ -81,7 +84,8 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   EXPECT_EQ(log.find("actor-1 ended"), log.rfind("actor-1 ended")) << log;
   // It resumed from a checkpoint at least 100 updates in, at most what it had reached.
   std::smatch m;
-  const std::regex resume_line("resumed from checkpoint at update (\\d+) \\(policy version (\\d+), env steps (\\d+)\\)");
+  const std::regex resume_line(
+      "resumed from checkpoint at update (\\d+) \\(policy version (\\d+), env steps (\\d+)\\)");
   ASSERT_TRUE(std::regex_search(log, m, resume_line)) << log;
   const double resumed = std::stod(m[1]), version_at_resume = std::stod(m[2]), steps_at_resume = std::stod(m[3]);
   EXPECT_GE(version_at_resume, resumed / 10);  // broadcast every 10 updates, and it continued
@@ -108,12 +112,15 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
     return pid < 0 ? -3 : WaitExit(pid, 180s);
   };
   // The run directory: its newest checkpoint.
-  ASSERT_EQ(eval({"--checkpoint", run, "--out", dir / "newest"}, dir / "newest.log"), 0) << ReadFile(dir / "newest.log");
+  ASSERT_EQ(eval({"--checkpoint", run, "--out", dir / "newest"}, dir / "newest.log"), 0)
+      << ReadFile(dir / "newest.log");
   EXPECT_NE(ReadFile(dir / "newest" / "results.json").find("\"updates\":1200,\"actions\":\"mean\""), std::string::npos)
       << ReadFile(dir / "newest" / "results.json");
   // Every checkpoint kept (the newest 3), oldest first, sampled actions, and the curves.
   ASSERT_EQ(eval({"--checkpoint", run, "--every-checkpoint", "--stochastic", "--label", "run", "--out", dir / "every"},
-                 dir / "every.log"), 0) << ReadFile(dir / "every.log");
+                 dir / "every.log"),
+            0)
+      << ReadFile(dir / "every.log");
   std::ifstream csv(dir / "every" / "results.csv");
   std::string line;
   std::vector<std::string> rows;
@@ -126,7 +133,8 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   }
   EXPECT_GT(fs::file_size(dir / "every" / "checkpoints.png"), 1000u);
   // --every-checkpoint on a file is one clear error line, exit code 2.
-  EXPECT_EQ(eval({"--checkpoint", run / "checkpoints" / "ckpt-000000001200.pb", "--every-checkpoint"}, dir / "bad.log"), 2);
+  EXPECT_EQ(eval({"--checkpoint", run / "checkpoints" / "ckpt-000000001200.pb", "--every-checkpoint"}, dir / "bad.log"),
+            2);
   EXPECT_NE(ReadFile(dir / "bad.log").find("--every-checkpoint takes run directories"), std::string::npos)
       << ReadFile(dir / "bad.log");
   fs::remove_all(dir);

@@ -52,8 +52,8 @@ class CfsnavLearnerTest : public ::testing::Test {
   }
 
   pid_t StartLearner(int max_updates, const std::string& log) {
-    std::vector<std::string> args = {"--config", config_, "--run-dir", run_, "--set",
-                                     "learner.max_updates=" + std::to_string(max_updates)};
+    std::vector<std::string> args = {"--config", config_, "--run-dir",
+                                     run_,       "--set", "learner.max_updates=" + std::to_string(max_updates)};
     args.insert(args.end(), overrides_.begin(), overrides_.end());
     return Spawn("cfsnav-learner", args, dir_ / log);
   }
@@ -68,7 +68,8 @@ class CfsnavLearnerTest : public ::testing::Test {
 };
 
 // A child process's connection: the test's config with `overrides`, as `identity`.
-Expected<std::unique_ptr<dds::Connection>> ConnectAs(const fs::path& config_path, const std::vector<std::string>& overrides,
+Expected<std::unique_ptr<dds::Connection>> ConnectAs(const fs::path& config_path,
+                                                     const std::vector<std::string>& overrides,
                                                      const std::string& identity) {
   CFSNAV_ASSIGN_OR_RETURN(config::Config cfg, LoadConfigFile(config_path.string()));
   CFSNAV_RETURN_IF_ERROR(ApplyOverrides(overrides, &cfg));
@@ -84,7 +85,13 @@ int PublishRogueBatches(const fs::path& config_path) {
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
   auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
   if (!out.ok()) return 12;
-  if (!WaitFor([&] { auto m = (*out)->Matched(); return m.ok() && *m > 0; }, 60s)) return 13;
+  if (!WaitFor(
+          [&] {
+            auto m = (*out)->Matched();
+            return m.ok() && *m > 0;
+          },
+          60s))
+    return 13;
   const std::vector<uint8_t> frame(kSide * kSide, 100), short_frame(kSide * kSide - 1, 100);
   dds::UavStepMsg good;
   good.next_frame = frame;
@@ -92,7 +99,8 @@ int PublishRogueBatches(const fs::path& config_path) {
   std::vector<std::vector<dds::UavStepMsg>> storage;  // what the batches' step spans point to
   storage.reserve(6);
   std::vector<dds::TransitionBatchMsg> rogue;
-  const auto add = [&](int steps, const std::function<void(dds::TransitionBatchMsg&, std::vector<dds::UavStepMsg>&)>& spoil) {
+  const auto add = [&](int steps,
+                       const std::function<void(dds::TransitionBatchMsg&, std::vector<dds::UavStepMsg>&)>& spoil) {
     std::vector<dds::UavStepMsg>& s = storage.emplace_back(steps, good);
     dds::TransitionBatchMsg b;
     b.actor_id = 77;
@@ -125,7 +133,9 @@ TEST_F(CfsnavLearnerTest, RefusesEveryRogueBatchByReasonAndTrainsOn) {
   ASSERT_TRUE(learner > 0 && actor > 0 && rogue >= 0);
   if (rogue == 0) ::_exit(PublishRogueBatches(config_));
   const fs::path metrics = run_ / "metrics.jsonl";
-  const auto refused = [&](const std::string& line, const char* reason) { return Field(line, std::string("refused_") + reason); };
+  const auto refused = [&](const std::string& line, const char* reason) {
+    return Field(line, std::string("refused_") + reason);
+  };
   const bool all_counted = WaitFor([&] { return refused(LastLine(metrics), "oversized") >= kRogueRounds; }, 90s);
   ::kill(rogue, SIGTERM);
   EXPECT_EQ(WaitExit(rogue, 30s), 0);
@@ -192,11 +202,13 @@ TEST_F(CfsnavLearnerTest, ASecondLearnerOnItsRunDirectoryAndAnOversizedReplayAre
   const pid_t second = StartLearner(1000, "second.log");
   EXPECT_EQ(WaitExit(second, 60s), 2);
   const std::string refused = ReadFile(dir_ / "second.log");
-  EXPECT_NE(refused.find("is in use by another learner (pid " + std::to_string(first) + ")"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("is in use by another learner (pid " + std::to_string(first) + ")"), std::string::npos)
+      << refused;
   ::kill(first, SIGTERM);
   EXPECT_EQ(WaitExit(first, 60s), 0) << ReadFile(dir_ / "first.log");
-  const pid_t huge = Spawn("cfsnav-learner", {"--config", config_, "--run-dir", run_, "--set", "replay.capacity=100000000",
-                                              "--set", "camera.width=84", "--set", "camera.height=84"},
+  const pid_t huge = Spawn("cfsnav-learner",
+                           {"--config", config_, "--run-dir", run_, "--set", "replay.capacity=100000000", "--set",
+                            "camera.width=84", "--set", "camera.height=84"},
                            dir_ / "huge.log");
   EXPECT_EQ(WaitExit(huge, 60s), 2);
   const std::string log = ReadFile(dir_ / "huge.log");
@@ -272,7 +284,8 @@ int Intrude(const fs::path& config_path, const std::vector<std::string>& overrid
 }
 
 // An authorised actor's identity trying to publish policies: writes the error to `result`.
-int PublishPolicyAsActor(const fs::path& config_path, const std::vector<std::string>& overrides, const fs::path& result) {
+int PublishPolicyAsActor(const fs::path& config_path, const std::vector<std::string>& overrides,
+                         const fs::path& result) {
   auto connection = ConnectAs(config_path, overrides, "actor-0");
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
   auto writer = dds::Publisher<dds::PolicyMsg>::Create(connection->get());
@@ -283,7 +296,8 @@ int PublishPolicyAsActor(const fs::path& config_path, const std::vector<std::str
 TEST_F(CfsnavLearnerTest, WithDdsSecurityOnlyTheRunsIdentitiesTakePart) {
   const fs::path certs = dir_ / "certs", foreign = dir_ / "foreign";
   for (const fs::path& pki : {certs, foreign}) {
-    const std::string make = "deploy/make-certs.sh --out " + pki.string() + " --actors 1 > " + pki.string() + ".log 2>&1";
+    const std::string make =
+        "deploy/make-certs.sh --out " + pki.string() + " --actors 1 > " + pki.string() + ".log 2>&1";
     ASSERT_EQ(std::system(make.c_str()), 0) << ReadFile(pki.string() + ".log");
   }
   overrides_ = {"--set", "transport.security.enabled=true", "--set", "transport.security.certs_dir=" + certs.string()};
@@ -291,24 +305,28 @@ TEST_F(CfsnavLearnerTest, WithDdsSecurityOnlyTheRunsIdentitiesTakePart) {
   const pid_t actor = StartActor();
   ASSERT_TRUE(learner > 0 && actor > 0);
   const fs::path metrics = run_ / "metrics.jsonl";
-  const bool trains = WaitFor([&] {
-    const std::string l = LastLine(metrics);
-    return Field(l, "update") >= 50 && ActorField(l, 0, "policy_version") > 0;
-  }, 120s);
+  const bool trains = WaitFor(
+      [&] {
+        const std::string l = LastLine(metrics);
+        return Field(l, "update") >= 50 && ActorField(l, 0, "policy_version") > 0;
+      },
+      120s);
   EXPECT_TRUE(trains) << LastLine(metrics) << ReadFile(dir_ / "learner.log") << ReadFile(dir_ / "actor.log");
 
   // Children (this process never opened DDS): another CA's "actor-0", one without security, and
   // the run's own actor-0 asking for a policy writer.
-  const std::vector<std::string> other_ca = {"transport.security.enabled=true", "transport.security.certs_dir=" + foreign.string()};
+  const std::vector<std::string> other_ca = {"transport.security.enabled=true",
+                                             "transport.security.certs_dir=" + foreign.string()};
   const std::vector<std::string> no_security = {"transport.security.enabled=false"};
-  const std::vector<std::string> own = {"transport.security.enabled=true", "transport.security.certs_dir=" + certs.string()};
+  const std::vector<std::string> own = {"transport.security.enabled=true",
+                                        "transport.security.certs_dir=" + certs.string()};
   const fs::path foreign_result = dir_ / "foreign.result", plain_result = dir_ / "plain.result",
                  writer_result = dir_ / "writer.result";
   std::vector<pid_t> children;
-  for (const auto& run : std::vector<std::function<int()>>{
-           [&] { return Intrude(config_, other_ca, foreign_result); },
-           [&] { return Intrude(config_, no_security, plain_result); },
-           [&] { return PublishPolicyAsActor(config_, own, writer_result); }}) {
+  for (const auto& run :
+       std::vector<std::function<int()>>{[&] { return Intrude(config_, other_ca, foreign_result); },
+                                         [&] { return Intrude(config_, no_security, plain_result); },
+                                         [&] { return PublishPolicyAsActor(config_, own, writer_result); }}) {
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
     if (child == 0) {

@@ -20,7 +20,9 @@ using namespace std::chrono_literals;
 
 constexpr const char* kToken = "s3cret-token";
 
-bool Have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
+bool Have(const char* tool) {
+  return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0;
+}
 
 // Runs `command` with its output in `out`; its exit code.
 int Shell(const std::string& command, const fs::path& out) {
@@ -45,12 +47,15 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   ASSERT_GT(launcher, 0);
   std::smatch m;
   int port = 0;
-  ASSERT_TRUE(WaitFor([&] {
-    const std::string text = ReadFile(log);
-    if (!std::regex_search(text, m, std::regex(R"(dashboard at http://127\.0\.0\.1:(\d+)/)"))) return false;
-    port = std::stoi(m[1]);
-    return true;
-  }, 60s)) << ReadFile(log);
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        const std::string text = ReadFile(log);
+        if (!std::regex_search(text, m, std::regex(R"(dashboard at http://127\.0\.0\.1:(\d+)/)"))) return false;
+        port = std::stoi(m[1]);
+        return true;
+      },
+      60s))
+      << ReadFile(log);
   httplib::Client client("127.0.0.1", port);
   client.set_read_timeout(10, 0);
   const httplib::Headers auth = {{"Authorization", std::string("Bearer ") + kToken}};
@@ -76,15 +81,22 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
     return n;
   };
   std::string first;
-  ASSERT_TRUE(WaitFor([&] {
-    first = status();
-    return live_actors(first) == 2 && Field(first, "update") >= 50;
-  }, 120s)) << first << "\n" << ReadFile(log);
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        first = status();
+        return live_actors(first) == 2 && Field(first, "update") >= 50;
+      },
+      120s))
+      << first << "\n"
+      << ReadFile(log);
   std::string later;
-  ASSERT_TRUE(WaitFor([&] {
-    later = status();
-    return Field(later, "update") > Field(first, "update") + 20;
-  }, 60s)) << later;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        later = status();
+        return Field(later, "update") > Field(first, "update") + 20;
+      },
+      60s))
+      << later;
   EXPECT_NE(later.find("\"host\":"), std::string::npos);
 
   // The Prometheus exposition, checked by Prometheus's own linter.
@@ -107,9 +119,10 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   // table has both actors, live; and a screenshot for people.
   ASSERT_TRUE(Have("chromium")) << "chromium is not installed: deploy/setup.sh installs it";
   const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/?token=" + kToken;
-  const std::string chromium = "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run "
-                               "--disable-background-networking --user-data-dir='" + (dir / "chromium").string() +
-                               "' --virtual-time-budget=6000 --window-size=1400,1300 ";
+  const std::string chromium =
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run "
+      "--disable-background-networking --user-data-dir='" +
+      (dir / "chromium").string() + "' --virtual-time-budget=6000 --window-size=1400,1300 ";
   const fs::path dom = dir / "dom.html";
   ASSERT_EQ(Shell(chromium + "--dump-dom '" + url + "'", dom), 0) << ReadFile(dom);
   const std::string page = ReadFile(dom);

@@ -45,7 +45,8 @@ TEST(ConfigsTest, EachBaselineIsItsCfsConfigWithCfsOff) {
   int compared = 0;
   for (const auto& entry : fs::directory_iterator("configs/baseline")) {
     const fs::path name = entry.path().filename();
-    const fs::path cfs_path = fs::exists(fs::path("configs") / name) ? fs::path("configs") / name : fs::path("configs/paper") / name;
+    const fs::path cfs_path =
+        fs::exists(fs::path("configs") / name) ? fs::path("configs") / name : fs::path("configs/paper") / name;
     auto baseline = LoadConfigFile(entry.path().string());
     auto cfs = LoadConfigFile(cfs_path.string());
     ASSERT_TRUE(baseline.ok() && cfs.ok()) << entry.path() << " / " << cfs_path;

@@ -82,7 +82,7 @@ TEST(BulletWorldTest, GroundAndBoundaryContactsAreTold) {
 TEST(BulletWorldTest, FrozenUavsStillStopOthersButNotEachOther) {
   BulletWorld world({}, 3, 0.25);
   world.SetUavPosition(0, {0, 0, 2});
-  world.SetUavPosition(1, {0.3, 0, 2});   // touching 0
+  world.SetUavPosition(1, {0.3, 0, 2});  // touching 0
   world.SetUavPosition(2, {10, 0, 2});
   world.SetUavActive(0, false);
   world.SetUavActive(1, false);

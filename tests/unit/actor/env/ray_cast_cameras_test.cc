@@ -45,7 +45,7 @@ TEST(RayCastCamerasTest, HeadingAndImageAxesFollowTheCameraModel) {
   std::vector<float> d(m.width * m.height);
   ASSERT_TRUE(cams.Render({poses, positions, visible, 0.25}, d).ok());
   const auto at = [&](int u, int v) { return d[v * m.width + u]; };
-  EXPECT_NEAR(at(m.width / 2, m.height / 2), 4.7f, 0.05f);    // the post's near face
+  EXPECT_NEAR(at(m.width / 2, m.height / 2), 4.7f, 0.05f);     // the post's near face
   EXPECT_FLOAT_EQ(at(1, 1), static_cast<float>(m.max_range));  // sky, top left
   // Bottom row: the ground, 2 m below, at z-depth 2 / tan(angle below the axis).
   const Eigen::Vector3d dir = m.PixelDirection(0, m.height - 1);

@@ -6,10 +6,10 @@
 #include "actor/eval/checkpoint_policy.h"
 #include "actor/eval/evaluate.h"
 #include "actor/eval/report.h"
+#include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_text.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
-#include "common/checkpoint/checkpoint_store.h"
 
 namespace cfsnav::actor::eval {
 namespace {
@@ -85,7 +85,8 @@ TEST(EvaluateTest, AStochasticEvaluationSamplesActions) {
   ASSERT_TRUE(mean.ok()) << mean.status().message();
   ASSERT_TRUE(sampled.ok()) << sampled.status().message();
   int differ = 0;
-  for (std::size_t i = 0; i < mean->uavs.size(); ++i) differ += mean->uavs[i].path_length != sampled->uavs[i].path_length;
+  for (std::size_t i = 0; i < mean->uavs.size(); ++i)
+    differ += mean->uavs[i].path_length != sampled->uavs[i].path_length;
   EXPECT_GT(differ, 6) << "of 12 UAV-episodes, sampled actions took as many paths as the mean action";
 }
 

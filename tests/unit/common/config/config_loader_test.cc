@@ -20,8 +20,7 @@ TEST(ConfigLoaderTest, EmptyTextGivesThePaperDefaults) {
 
 TEST(ConfigLoaderTest, ReadsNestedAndRepeatedFields) {
   const auto cfg = ParseConfigText(
-      "env { scene: FOREST obstacles { shape: CYLINDER count: 4 } obstacles { shape: SPHERE } }",
-      "inline");
+      "env { scene: FOREST obstacles { shape: CYLINDER count: 4 } obstacles { shape: SPHERE } }", "inline");
   ASSERT_TRUE(cfg.ok()) << cfg.status().message();
   EXPECT_EQ(cfg->env().scene(), config::EnvConfig::FOREST);
   ASSERT_EQ(cfg->env().obstacles_size(), 2);

@@ -7,9 +7,10 @@ namespace {
 
 TEST(ConfigOverrideTest, SetsScalarsOfEveryKind) {
   config::Config cfg;
-  ASSERT_TRUE(ApplyOverrides({"env.num_uavs=12", "sac.critic_lr=3e-4", "env.scene=FOREST",
-                              "network.cfs.enabled=false", "learner.run_dir=runs/a b", "seed=99"},
-                             &cfg).ok());
+  ASSERT_TRUE(ApplyOverrides({"env.num_uavs=12", "sac.critic_lr=3e-4", "env.scene=FOREST", "network.cfs.enabled=false",
+                              "learner.run_dir=runs/a b", "seed=99"},
+                             &cfg)
+                  .ok());
   EXPECT_EQ(cfg.env().num_uavs(), 12);
   EXPECT_FLOAT_EQ(cfg.sac().critic_lr(), 3e-4f);
   EXPECT_EQ(cfg.env().scene(), config::EnvConfig::FOREST);
@@ -27,7 +28,9 @@ TEST(ConfigOverrideTest, LaterOverridesWin) {
 TEST(ConfigOverrideTest, IndexesAndAppendsRepeatedMessages) {
   config::Config cfg;
   ASSERT_TRUE(ApplyOverrides({"env.obstacles[0]={shape: CYLINDER count: 4}", "env.obstacles[1].shape=SPHERE",
-                              "env.obstacles[0].count=5"}, &cfg).ok());
+                              "env.obstacles[0].count=5"},
+                             &cfg)
+                  .ok());
   ASSERT_EQ(cfg.env().obstacles_size(), 2);
   EXPECT_EQ(cfg.env().obstacles(0).shape(), config::ObstacleSpec::CYLINDER);
   EXPECT_EQ(cfg.env().obstacles(0).count(), 5);
@@ -52,8 +55,7 @@ TEST(ConfigOverrideTest, WrongTypeIsRefusedAndLeavesTheFieldAlone) {
 
 TEST(ConfigOverrideTest, MalformedAssignmentsAreRefused) {
   config::Config cfg;
-  EXPECT_EQ(ApplyOverride("env.num_uavs", &cfg).message(),
-            "--set env.num_uavs: expected path.to.field=value");
+  EXPECT_EQ(ApplyOverride("env.num_uavs", &cfg).message(), "--set env.num_uavs: expected path.to.field=value");
   EXPECT_FALSE(ApplyOverride("=3", &cfg).ok());
   EXPECT_FALSE(ApplyOverride("env..num_uavs=3", &cfg).ok());
   EXPECT_FALSE(ApplyOverride("env.num_uavs.x=3", &cfg).ok());

@@ -13,8 +13,8 @@ using google::protobuf::util::MessageDifferencer;
 
 TEST(ConfigTextTest, EffectiveTextSpellsOutDefaults) {
   const std::string text = EffectiveConfigText(config::Config());
-  for (const char* expected : {"num_uavs: 8", "width: 84", "frame_stack: 4", "scene: PLAYGROUND",
-                               "enabled: true", "run_dir: \"runs/default\"", "target_entropy: -3"}) {
+  for (const char* expected : {"num_uavs: 8", "width: 84", "frame_stack: 4", "scene: PLAYGROUND", "enabled: true",
+                               "run_dir: \"runs/default\"", "target_entropy: -3"}) {
     EXPECT_NE(text.find(expected), std::string::npos) << expected;
   }
 }
@@ -23,8 +23,10 @@ TEST(ConfigTextTest, PrintedConfigLoadsBackToTheSameConfig) {
   for (const char* path : {"configs/quickstart.pbtxt", "configs/paper/train_playground.pbtxt"}) {
     auto cfg = LoadConfigFile(path);
     ASSERT_TRUE(cfg.ok()) << cfg.status().message();
-    ASSERT_TRUE(ApplyOverrides({"env.obstacles[0]={shape: TRIANGLE count: 3 min_size: 0.75}",
-                                "sac.decoder_latent_lambda=1.5e-6"}, &*cfg).ok());
+    ASSERT_TRUE(
+        ApplyOverrides(
+            {"env.obstacles[0]={shape: TRIANGLE count: 3 min_size: 0.75}", "sac.decoder_latent_lambda=1.5e-6"}, &*cfg)
+            .ok());
     const std::string text = EffectiveConfigText(*cfg);
     const auto reloaded = ParseConfigText(text, "printed");
     ASSERT_TRUE(reloaded.ok()) << reloaded.status().message();

@@ -27,8 +27,7 @@ TEST(ConfigValidateTest, ClosedRangesNameFieldValueAndBounds) {
 TEST(ConfigValidateTest, OpenAndOneSidedBounds) {
   EXPECT_EQ(ErrorWith({"uav.collision_radius=0"}), "uav.collision_radius = 0: must be in (0, 5]");
   EXPECT_EQ(ErrorWith({"sac.critic_lr=0"}), "sac.critic_lr = 0: must be > 0");
-  EXPECT_EQ(ErrorWith({"camera.horizontal_fov_deg=180"}),
-            "camera.horizontal_fov_deg = 180: must be in (0, 180)");
+  EXPECT_EQ(ErrorWith({"camera.horizontal_fov_deg=180"}), "camera.horizontal_fov_deg = 180: must be in (0, 180)");
   EXPECT_EQ(ErrorWith({"reward.collision_reward=1"}), "reward.collision_reward = 1: must be <= 0");
 }
 
@@ -45,19 +44,16 @@ TEST(ConfigValidateTest, RepeatedMessagesAreCheckedWithTheirIndex) {
 }
 
 TEST(ConfigValidateTest, CrossFieldRules) {
-  EXPECT_EQ(ErrorWith({"uav.min_forward_speed=2"}),
-            "uav.min_forward_speed = 2: must be < uav.max_forward_speed (1.5)");
+  EXPECT_EQ(ErrorWith({"uav.min_forward_speed=2"}), "uav.min_forward_speed = 2: must be < uav.max_forward_speed (1.5)");
   EXPECT_EQ(ErrorWith({"camera.min_range=30"}), "camera.min_range = 30: must be < camera.max_range (20)");
-  EXPECT_EQ(ErrorWith({"network.log_std_min=3"}),
-            "network.log_std_min = 3: must be < network.log_std_max (2)");
+  EXPECT_EQ(ErrorWith({"network.log_std_min=3"}), "network.log_std_min = 3: must be < network.log_std_max (2)");
   EXPECT_EQ(ErrorWith({"env.circle_radius=7.9"}),
             "env.circle_radius = 7.9: the circle (plus uav.collision_radius) must fit in the arena (half-width 8)");
   EXPECT_EQ(ErrorWith({"env.action_period_s=0.205"}),
             "env.action_period_s = 0.205: must be a whole number of physics steps (env.physics_rate_hz = 100)");
   EXPECT_EQ(ErrorWith({"replay.min_size_to_sample=64"}),
             "replay.min_size_to_sample = 64: must be >= sac.batch_size (128)");
-  EXPECT_EQ(ErrorWith({"replay.capacity=500"}),
-            "replay.min_size_to_sample = 1000: must be <= replay.capacity (500)");
+  EXPECT_EQ(ErrorWith({"replay.capacity=500"}), "replay.min_size_to_sample = 1000: must be <= replay.capacity (500)");
   EXPECT_EQ(ErrorWith({"camera.depth_bits=12"}), "camera.depth_bits = 12: must be 8 or 16");
   EXPECT_EQ(ErrorWith({"camera.width=16"}), "OK");
   EXPECT_EQ(ErrorWith({"camera.width=85"}),
@@ -68,8 +64,9 @@ TEST(ConfigValidateTest, CrossFieldRules) {
   EXPECT_EQ(ErrorWith({"network.cfs.on_visual_latent=false", "network.cfs.on_hidden1=false"}),
             "network.cfs.enabled = true: at least one of on_visual_latent, on_actor_input, on_hidden1, "
             "on_hidden2 must be true");
-  EXPECT_EQ(ErrorWith({"network.cfs.enabled=false", "network.cfs.on_visual_latent=false",
-                       "network.cfs.on_hidden1=false"}), "OK");
+  EXPECT_EQ(
+      ErrorWith({"network.cfs.enabled=false", "network.cfs.on_visual_latent=false", "network.cfs.on_hidden1=false"}),
+      "OK");
   EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0"}),
             "dashboard.bind_address = \"0.0.0.0\": a non-loopback address needs dashboard.access_token");
   EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0", "dashboard.access_token=s3cret"}), "OK");

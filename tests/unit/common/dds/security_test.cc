@@ -15,7 +15,8 @@ class SecurityPropertiesTest : public ::testing::Test {
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("cfsnav_security_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
-    for (const char* f : {"ca.pem", "governance.p7s", "learner/cert.pem", "learner/key.pem", "learner/permissions.p7s"}) {
+    for (const char* f :
+         {"ca.pem", "governance.p7s", "learner/cert.pem", "learner/key.pem", "learner/permissions.p7s"}) {
       fs::create_directories((dir_ / f).parent_path());
       std::ofstream(dir_ / f) << "x";
     }
@@ -47,15 +48,16 @@ TEST_F(SecurityPropertiesTest, TheRoleIdentityPicksItsFilesFromTheCertsDirectory
   EXPECT_EQ(Value(*p, "dds.sec.auth.identity_certificate"), "file:" + (dir_ / "learner/cert.pem").string());
   EXPECT_EQ(Value(*p, "dds.sec.access.permissions"), "file:" + (dir_ / "learner/permissions.p7s").string());
   EXPECT_EQ(Value(*p, "dds.sec.crypto.library.init"), "init_crypto");
-  EXPECT_EQ(Value(*p, "dds.sec.auth.library.path"), std::string(DefaultSecurityPluginDir()) + "/libdds_security_auth.so");
+  EXPECT_EQ(Value(*p, "dds.sec.auth.library.path"),
+            std::string(DefaultSecurityPluginDir()) + "/libdds_security_auth.so");
 }
 
 TEST_F(SecurityPropertiesTest, AMissingFileIsAnErrorNamingTheFieldAndThePath) {
   auto p = SecurityProperties(security_, "actor-3");
   ASSERT_FALSE(p.ok());
   EXPECT_EQ(p.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(p.status().message().find("transport.security.identity_certificate = \"" + (dir_ / "actor-3/cert.pem").string() +
-                                      "\": no such file"),
+  EXPECT_NE(p.status().message().find("transport.security.identity_certificate = \"" +
+                                      (dir_ / "actor-3/cert.pem").string() + "\": no such file"),
             std::string::npos)
       << p.status().message();
 }
@@ -72,7 +74,8 @@ TEST_F(SecurityPropertiesTest, APluginDirectoryWithoutThePluginsIsRefused) {
   security_.set_plugin_dir(dir_.string());
   auto p = SecurityProperties(security_, "learner");
   ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.status().message().find("transport.security.plugin_dir = \"" + dir_.string() + "\": no libdds_security_auth.so"),
+  EXPECT_NE(p.status().message().find("transport.security.plugin_dir = \"" + dir_.string() +
+                                      "\": no libdds_security_auth.so"),
             std::string::npos)
       << p.status().message();
 }

@@ -18,7 +18,7 @@ TEST(PolicyWireTest, EachDefectIsRefusedWithItsReason) {
   EXPECT_NE(CheckPolicy(msg, 0xdef, 3, 6).message().find("fingerprint"), std::string::npos);
   EXPECT_NE(CheckPolicy(msg, 0xabc, 4, 6).message().find("3 parameters, expected 4"), std::string::npos);
   EXPECT_EQ(CheckPolicy(msg, 0xabc, 3, 7).code(), StatusCode::kFailedPrecondition);  // not newer
-  data[1] = 9.0f;  // corrupted after packing
+  data[1] = 9.0f;                                                                    // corrupted after packing
   EXPECT_EQ(CheckPolicy(msg, 0xabc, 3, 6).code(), StatusCode::kDataLoss);
   data[1] = -1.25f;
   msg.schema_version = kSchemaVersion + 1;

@@ -53,7 +53,8 @@ TEST(MetricsRecordTest, NonFiniteValuesAreWrittenAsNullAndReadBackAsNaN) {
   r.Set("q_mean", std::numeric_limits<double>::infinity());
   r.SetActor(1, "steps_per_second", -std::numeric_limits<double>::infinity());
   const std::string line = r.ToJson();
-  EXPECT_EQ(line, "{\"update\":10,\"critic_loss\":null,\"q_mean\":null,\"per_actor\":{\"1\":{\"steps_per_second\":null}}}");
+  EXPECT_EQ(line,
+            "{\"update\":10,\"critic_loss\":null,\"q_mean\":null,\"per_actor\":{\"1\":{\"steps_per_second\":null}}}");
   EXPECT_TRUE(IsJson(line)) << line;
   const auto back = MetricsRecord::Parse(line);
   ASSERT_TRUE(back.ok()) << back.status().message();

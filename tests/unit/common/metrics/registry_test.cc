@@ -17,8 +17,10 @@ TEST(RegistryTest, TextFormatWithLabelsAndHistograms) {
   h->Observe(0.5);
   h->Observe(5);
   const std::string text = r.Text();
-  EXPECT_NE(text.find("# HELP cfsnav_things_total Things.\n# TYPE cfsnav_things_total counter\ncfsnav_things_total 3\n"),
-            std::string::npos) << text;
+  EXPECT_NE(
+      text.find("# HELP cfsnav_things_total Things.\n# TYPE cfsnav_things_total counter\ncfsnav_things_total 3\n"),
+      std::string::npos)
+      << text;
   EXPECT_NE(text.find("cfsnav_level{actor=\"2\",host=\"a\\\"b\"} 1.5\n"), std::string::npos) << text;
   EXPECT_NE(text.find("cfsnav_seconds_bucket{le=\"0.10000000000000001\"} 1\n"), std::string::npos) << text;
   EXPECT_NE(text.find("cfsnav_seconds_bucket{le=\"1\"} 2\n"), std::string::npos) << text;

@@ -24,8 +24,8 @@ Mat NaiveConv(const Mat& x, ImageShape in, Layout layout, const Mat& w, const Ma
             for (int kw = 0; kw < 3; ++kw) {
               for (int c = 0; c < in.c; ++c) {
                 const int yy = oy * stride + kh, xx = ox * stride + kw;
-                const float v = layout == Layout::kNHWC ? x(n, (yy * in.w + xx) * in.c + c)
-                                                        : x(n, (c * in.h + yy) * in.w + xx);
+                const float v =
+                    layout == Layout::kNHWC ? x(n, (yy * in.w + xx) * in.c + c) : x(n, (c * in.h + yy) * in.w + xx);
                 acc += static_cast<double>(v) * w((kh * 3 + kw) * in.c + c, o);
               }
             }
@@ -88,19 +88,17 @@ TEST_P(Conv2dTest, GradientsMatchFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, Conv2dTest,
-                         ::testing::Values(ConvCase{7, 6, 5, 4, 1, Layout::kNHWC},
-                                           ConvCase{9, 9, 3, 8, 2, Layout::kNHWC},
-                                           ConvCase{10, 8, 2, 3, 2, Layout::kNHWC},
-                                           ConvCase{9, 11, 3, 4, 2, Layout::kNCHW},
-                                           ConvCase{6, 7, 2, 3, 1, Layout::kNCHW},
-                                           ConvCase{8, 8, 4, 4, 3, Layout::kNHWC}),
-                         [](const ::testing::TestParamInfo<ConvCase>& info) {
-                           const ConvCase& c = info.param;
-                           return std::to_string(c.h) + "x" + std::to_string(c.w) + "_" + std::to_string(c.cin) + "to" +
-                                  std::to_string(c.cout) + "_stride" + std::to_string(c.stride) +
-                                  (c.layout == Layout::kNHWC ? "_NHWC" : "_NCHW");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, Conv2dTest,
+    ::testing::Values(ConvCase{7, 6, 5, 4, 1, Layout::kNHWC}, ConvCase{9, 9, 3, 8, 2, Layout::kNHWC},
+                      ConvCase{10, 8, 2, 3, 2, Layout::kNHWC}, ConvCase{9, 11, 3, 4, 2, Layout::kNCHW},
+                      ConvCase{6, 7, 2, 3, 1, Layout::kNCHW}, ConvCase{8, 8, 4, 4, 3, Layout::kNHWC}),
+    [](const ::testing::TestParamInfo<ConvCase>& info) {
+      const ConvCase& c = info.param;
+      return std::to_string(c.h) + "x" + std::to_string(c.w) + "_" + std::to_string(c.cin) + "to" +
+             std::to_string(c.cout) + "_stride" + std::to_string(c.stride) +
+             (c.layout == Layout::kNHWC ? "_NHWC" : "_NCHW");
+    });
 
 TEST(Conv2dInitTest, DeltaOrthogonalHasOnlyAnOrthogonalCentreTap) {
   std::mt19937_64 rng(3);

@@ -71,7 +71,10 @@ TEST(ActivationsTest, ReluAndTanhGradientsMatchFiniteDifferences) {
     } else {
       TanhBackwardInPlace(y, &dx);
     }
-    EXPECT_LT(CheckGradient(&x, dx, [&] { return Probe(f(x), r); }, 1e-3, 100, &rng).max_rel_error, 1e-2)
+    EXPECT_LT(CheckGradient(
+                  &x, dx, [&] { return Probe(f(x), r); }, 1e-3, 100, &rng)
+                  .max_rel_error,
+              1e-2)
         << (relu ? "relu" : "tanh");
   }
 }

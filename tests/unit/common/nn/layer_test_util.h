@@ -16,8 +16,6 @@ inline Mat RandomMat(int rows, int cols, std::mt19937_64* rng, float scale = 1.0
   return m;
 }
 
-inline double Probe(const Mat& y, const Mat& r) {
-  return (y.cast<double>().array() * r.cast<double>().array()).sum();
-}
+inline double Probe(const Mat& y, const Mat& r) { return (y.cast<double>().array() * r.cast<double>().array()).sum(); }
 
 }  // namespace cfsnav::nn::testing

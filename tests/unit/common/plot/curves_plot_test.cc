@@ -17,9 +17,11 @@ fs::path Temp(const std::string& name) {
 
 TEST(CurvesPlotTest, ReadsTopLevelNumbersSkipsBrokenLinesAndDraws) {
   const fs::path log = Temp("metrics.jsonl");
-  std::ofstream(log) << "{\"update\":10,\"critic_loss\":1.5,\"per_actor\":{\"0\":{\"env_steps\":7}},\"cfs_zero_fraction_latent\":0.2}\n"
-                     << "{\"update\":20,\"critic_loss\":0.5,\"cfs_zero_fraction_latent\":0.4,\"cfs_zero_fraction_hidden1\":0.1}\n"
-                     << "{\"update\":30,\"critic_lo\n";  // cut by a crash
+  std::ofstream(log)
+      << "{\"update\":10,\"critic_loss\":1.5,\"per_actor\":{\"0\":{\"env_steps\":7}},\"cfs_zero_fraction_latent\":0.2}"
+         "\n"
+      << "{\"update\":20,\"critic_loss\":0.5,\"cfs_zero_fraction_latent\":0.4,\"cfs_zero_fraction_hidden1\":0.1}\n"
+      << "{\"update\":30,\"critic_lo\n";  // cut by a crash
   int skipped = 0;
   auto columns = ReadMetricsLog(log.string(), &skipped);
   ASSERT_TRUE(columns.ok()) << columns.status().message();

@@ -20,8 +20,8 @@ TEST(LoggingTest, ParsesEveryLevelName) {
 }
 
 TEST(LoggingTest, EveryLineCarriesRoleAndActorId) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("cfsnav_logging_test_" + std::to_string(::getpid()) + ".log");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("cfsnav_logging_test_" + std::to_string(::getpid()) + ".log");
   std::filesystem::remove(path);
   ASSERT_TRUE(InitLogging({"actor", 3, "debug", path.string()}).ok());
   spdlog::debug("hello {}", 42);

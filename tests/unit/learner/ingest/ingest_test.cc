@@ -74,24 +74,24 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   Ingest ingest(subscriber_.get(), &replay, &limiter, {kH, kW, 8, 100});
   const std::atomic<bool> stop{false};
 
-  Send(Batch(1, 0, 3, true));                       // valid
+  Send(Batch(1, 0, 3, true));  // valid
   auto nan = Batch(1, 1, 2, false);
   steps_[1].reward = std::nanf("");
-  Send(nan);                                        // NaN
+  Send(nan);  // NaN
   auto schema = Batch(1, 2, 2, false);
   schema.schema_version = 99;
-  Send(schema);                                     // wrong schema
-  Send(Batch(1, 3, 101, false));                    // oversized
+  Send(schema);                   // wrong schema
+  Send(Batch(1, 3, 101, false));  // oversized
   auto shape = Batch(1, 4, 2, false);
   shape.width = kW + 1;
-  Send(shape);                                      // wrong image size
+  Send(shape);  // wrong image size
   auto bounds = Batch(1, 5, 2, false);
   steps_[0].action[2] = 7.0f;
-  Send(bounds);                                     // action out of bounds
-  Send(Batch(1, 9, 2, false));                      // valid, after a gap of 3 valid seq numbers
-  Send(Batch(2, 0, 2, false));                      // valid, but its episode start was never seen
-  Send(Batch(1, 0, 1, true));                       // actor 1 restarted
-  auto rejoined = Batch(3, 0, 3, false);            // an unseen episode ends, the next is seen whole
+  Send(bounds);                           // action out of bounds
+  Send(Batch(1, 9, 2, false));            // valid, after a gap of 3 valid seq numbers
+  Send(Batch(2, 0, 2, false));            // valid, but its episode start was never seen
+  Send(Batch(1, 0, 1, true));             // actor 1 restarted
+  auto rejoined = Batch(3, 0, 3, false);  // an unseen episode ends, the next is seen whole
   steps_[0].truncated = true;
   steps_[1].episode_start = true;
   steps_[1].first_frame = frame_;
@@ -105,7 +105,7 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kOversized)], 1u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kShape)], 1u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kActionBounds)], 1u);
-  EXPECT_EQ(c.seq_gaps, 3u);         // 6, 7, 8: refused batches arrived, so they are no gap
+  EXPECT_EQ(c.seq_gaps, 3u);  // 6, 7, 8: refused batches arrived, so they are no gap
   EXPECT_EQ(c.actor_restarts, 1u);
   EXPECT_EQ(c.orphan_steps, 2u + 1u);     // actor 2's steps, actor 3's first
   EXPECT_EQ(c.steps, 3u + 2u + 1u + 2u);  // actor 1: 3, 2, 1; actor 3: 2

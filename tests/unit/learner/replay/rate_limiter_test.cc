@@ -22,7 +22,7 @@ TEST(RateLimiterTest, InsertsFreelyUntilTheMinimumSizeAndSamplesWaitForIt) {
 }
 
 TEST(RateLimiterTest, KeepsTheSamplesPerInsertRatioWithinTheErrorBuffer) {
-  RateLimiter limiter(Options());  // min_diff 32, max_diff 48
+  RateLimiter limiter(Options());                     // min_diff 32, max_diff 48
   ASSERT_TRUE(limiter.AwaitAndInsert(10, 1ms).ok());  // diff 40
   // Samples may take diff down to min_diff = 32.
   ASSERT_TRUE(limiter.AwaitAndSample(8, 1ms).ok());
@@ -60,7 +60,7 @@ TEST(RateLimiterTest, CloseWakesEveryWaiter) {
   ASSERT_TRUE(limiter.AwaitAndInsert(10, 1ms).ok());
   ASSERT_TRUE(limiter.AwaitAndInsert(2, 1ms).ok());  // diff 48 = max_diff: inserts block
   ASSERT_FALSE(limiter.CanInsert(1));
-  RateLimiter empty(Options());                      // samples block
+  RateLimiter empty(Options());  // samples block
   Status insert_result, sample_result;
   std::thread inserter([&] { insert_result = limiter.AwaitAndInsert(1, 60s); });
   std::thread sampler([&] { sample_result = empty.AwaitAndSample(1, 60s); });
@@ -102,7 +102,8 @@ TEST(RateLimiterTest, ManyThreadsKeepTheRatioAndTheCounts) {
   for (auto& t : threads) t.join();
   EXPECT_EQ(limiter.inserts(), kInserters * kInsertsEach);
   EXPECT_EQ(inserted.load(), kInserters * kInsertsEach);
-  const double diff = static_cast<double>(limiter.inserts()) * o.samples_per_insert - static_cast<double>(limiter.samples());
+  const double diff =
+      static_cast<double>(limiter.inserts()) * o.samples_per_insert - static_cast<double>(limiter.samples());
   EXPECT_GE(diff, o.samples_per_insert * o.min_size_to_sample - o.error_buffer);
   EXPECT_LE(diff, o.samples_per_insert * o.min_size_to_sample + o.error_buffer + 4);
 }

@@ -12,7 +12,12 @@ namespace {
 constexpr int kSide = 4;
 
 ReplayOptions Small(int64_t capacity, int64_t frames = 0) {
-  return {.capacity = capacity, .frame_capacity = frames, .frame_stack = 3, .height = kSide, .width = kSide, .depth_bits = 8};
+  return {.capacity = capacity,
+          .frame_capacity = frames,
+          .frame_stack = 3,
+          .height = kSide,
+          .width = kSide,
+          .depth_bits = 8};
 }
 
 // A frame whose every pixel encodes (stream, step): the property tests read it back.
@@ -110,7 +115,8 @@ TEST(ReplayBufferTest, SixteenBitFramesAreLittleEndianAndEightBitOnesTakeOneByte
   EXPECT_FLOAT_EQ(batch->frames(0, 1), 1.0f);
   EXPECT_FLOAT_EQ(batch->next_frames(0, 0), 0x8000 / 65535.0f);
   EXPECT_FLOAT_EQ(batch->next_frames(0, 1), 1 / 65535.0f);
-  EXPECT_EQ(buffer.StartEpisode(1, std::vector<uint8_t>(2), Vec(1, 0)).code(), StatusCode::kInvalidArgument);  // 8-bit size
+  EXPECT_EQ(buffer.StartEpisode(1, std::vector<uint8_t>(2), Vec(1, 0)).code(),
+            StatusCode::kInvalidArgument);  // 8-bit size
   ReplayOptions eight = o;
   eight.depth_bits = 8;
   EXPECT_EQ(ReplayBuffer::BytesAtCapacity(o) - ReplayBuffer::BytesAtCapacity(eight), 8 * 2);  // 8 frames x 2 pixels

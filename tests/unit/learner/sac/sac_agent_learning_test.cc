@@ -111,7 +111,7 @@ TEST_P(SacAgentLearningTest, LearnsToSteerTowardTheGoalSeenInTheImage) {
     }
     b.vec = nn::Mat::Zero(kBatch, policy::kVectorObsDim);
     b.next_vec = b.vec;
-    b.next_frames = b.frames;        // terminal: the next state does not matter
+    b.next_frames = b.frames;  // terminal: the next state does not matter
     b.not_done = nn::Mat::Zero(kBatch, 1);
     agent.Update(b);
   }
@@ -124,7 +124,9 @@ TEST_P(SacAgentLearningTest, LearnsToSteerTowardTheGoalSeenInTheImage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentLearningTest, ::testing::Bool(),
-                         [](const ::testing::TestParamInfo<bool>& info) { return std::string(info.param ? "Fused" : "Exact"); });
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return std::string(info.param ? "Fused" : "Exact");
+                         });
 
 }  // namespace
 }  // namespace cfsnav::learner::sac

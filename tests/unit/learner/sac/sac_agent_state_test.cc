@@ -48,8 +48,10 @@ TEST(SacAgentStateTest, TheSavedPolicyLoadsIntoAnActorsPolicy) {
   ASSERT_EQ(state.policy_size(), static_cast<int>(broadcast.size()));
   EXPECT_TRUE(std::equal(broadcast.begin(), broadcast.end(), state.policy().begin()));
   policy::Policy policy(Spec());
-  EXPECT_TRUE(policy.LoadFlat({state.policy().data(), static_cast<std::size_t>(state.policy_size())},
-                              state.architecture_fingerprint()).ok());
+  EXPECT_TRUE(policy
+                  .LoadFlat({state.policy().data(), static_cast<std::size_t>(state.policy_size())},
+                            state.architecture_fingerprint())
+                  .ok());
 }
 
 TEST(SacAgentStateTest, AnotherArchitecturesStateIsRefusedAndNothingChanges) {

@@ -42,8 +42,8 @@ void ExpectGradientsMatch(const nn::ParameterList& params, const std::function<d
   for (std::size_t i = 0; i < params.size(); ++i) {
     ASSERT_GT(analytic[i].cwiseAbs().maxCoeff(), 0.0) << what << " " << params[i]->name << ": no gradient at all";
     const auto r = nn::CheckDirectionalGradient(&params[i]->value, analytic[i], loss, 1e-6, &rng);
-    EXPECT_LT(r.rel_error(), tolerance) << what << " " << params[i]->name << ": analytic " << r.analytic
-                                        << ", numeric " << r.numeric;
+    EXPECT_LT(r.rel_error(), tolerance) << what << " " << params[i]->name << ": analytic " << r.analytic << ", numeric "
+                                        << r.numeric;
   }
 }
 
@@ -73,7 +73,8 @@ TEST(SacAgentTest, CriticLossGradientsMatchFiniteDifferences) {
   agent.CriticLossAndGrad(b, target, nullptr);
   const auto params = Concat(agent.trunk().Parameters(), agent.critic().Parameters());
   // loss() re-zeroes the gradients; ExpectGradientsMatch copied them first.
-  ExpectGradientsMatch(params, [&] { return agent.CriticLossAndGrad(b, target, nullptr); }, 1e-3, "critic");
+  ExpectGradientsMatch(
+      params, [&] { return agent.CriticLossAndGrad(b, target, nullptr); }, 1e-3, "critic");
 }
 
 TEST(SacAgentTest, ActorLossWithCfsGradientsMatchFiniteDifferences) {
@@ -87,12 +88,13 @@ TEST(SacAgentTest, ActorLossWithCfsGradientsMatchFiniteDifferences) {
   agent.Encode(b.frames, &enc);
   double log_pi = 0;
   agent.ActorLossAndGrad(enc, b, noise, &log_pi, nullptr);
-  ExpectGradientsMatch(agent.actor().Parameters(),
-                       [&] {
-                         double unused = 0;
-                         return agent.ActorLossAndGrad(enc, b, noise, &unused, nullptr);
-                       },
-                       1e-3, "actor");
+  ExpectGradientsMatch(
+      agent.actor().Parameters(),
+      [&] {
+        double unused = 0;
+        return agent.ActorLossAndGrad(enc, b, noise, &unused, nullptr);
+      },
+      1e-3, "actor");
 }
 
 TEST(SacAgentTest, TemperatureGradientMatchesFiniteDifferences) {
@@ -102,15 +104,16 @@ TEST(SacAgentTest, TemperatureGradientMatchesFiniteDifferences) {
   agent.TemperatureLossAndGrad(log_pi_mean);
   const nn::Mat analytic = agent.log_alpha().grad;
   std::mt19937_64 rng(1);
-  const auto res = nn::CheckGradient(&agent.log_alpha().value, analytic,
-                                     [&] { return agent.TemperatureLossAndGrad(log_pi_mean); }, 1e-3, 1, &rng);
+  const auto res = nn::CheckGradient(
+      &agent.log_alpha().value, analytic, [&] { return agent.TemperatureLossAndGrad(log_pi_mean); }, 1e-3, 1, &rng);
   EXPECT_LT(res.max_rel_error, 1e-3) << res.worst;
 }
 
 TEST(SacAgentTest, ReconstructionLossGradientsMatchFiniteDifferences) {
   const auto spec = SmallSpec();
   SacAgent agent(spec, SacOptions{.decoder_latent_lambda = 0.1f}, 8);
-  Jitter(Concat(Concat(agent.trunk().Parameters(), agent.critic().head().Parameters()), agent.decoder().Parameters()), 23);
+  Jitter(Concat(Concat(agent.trunk().Parameters(), agent.critic().head().Parameters()), agent.decoder().Parameters()),
+         23);
   const Batch b = RandomBatch(spec, 3, 9);
   const auto loss = [&] {
     SharedEncoding enc;
@@ -118,8 +121,8 @@ TEST(SacAgentTest, ReconstructionLossGradientsMatchFiniteDifferences) {
     return agent.ReconstructionLossAndGrad(enc, b);
   };
   loss();
-  const auto params = Concat(Concat(agent.trunk().Parameters(), agent.critic().head().Parameters()),
-                             agent.decoder().Parameters());
+  const auto params =
+      Concat(Concat(agent.trunk().Parameters(), agent.critic().head().Parameters()), agent.decoder().Parameters());
   ExpectGradientsMatch(params, loss, 1e-3, "rae");
 }
 
@@ -136,7 +139,8 @@ TEST(SacAgentTest, FusedCriticAndReconstructionGradientsMatchFiniteDifferences) 
     return critic + rae;
   };
   loss();
-  const auto params = Concat(Concat(agent.trunk().Parameters(), agent.critic().Parameters()), agent.decoder().Parameters());
+  const auto params =
+      Concat(Concat(agent.trunk().Parameters(), agent.critic().Parameters()), agent.decoder().Parameters());
   ExpectGradientsMatch(params, loss, 1e-3, "fused");
 }
 
@@ -144,7 +148,7 @@ TEST(SacAgentTest, ReconstructionTargetQuantisesLikeSacAe) {
   auto spec = SmallSpec();
   SacAgent agent(spec, SacOptions{}, 10);
   nn::Mat frames = nn::Mat::Zero(1, spec.frames * spec.height * spec.width);
-  frames(0, 0) = 1.0f;                     // byte 255 -> 31 / 32 - 0.5
+  frames(0, 0) = 1.0f;                                  // byte 255 -> 31 / 32 - 0.5
   frames(0, spec.height * spec.width) = 8.0f / 255.0f;  // frame 1, pixel 0: byte 8 -> 1 / 32 - 0.5
   const nn::Mat t = agent.ReconstructionTarget(frames);
   EXPECT_FLOAT_EQ(t(0, 0), 31.0f / 32.0f - 0.5f);
@@ -167,7 +171,7 @@ TEST_P(SacAgentUpdateTest, UpdateIsDeterministicForASeedAndReportsMetrics) {
   EXPECT_EQ(ma.critic_loss, mc.critic_loss);
   EXPECT_EQ(ma.reconstruction_loss, mc.reconstruction_loss);
   EXPECT_EQ(a.updates(), 3);
-  EXPECT_TRUE(ma.actor_updated);  // updates 0 and 2 are actor steps (actor_update_every 2)
+  EXPECT_TRUE(ma.actor_updated);                     // updates 0 and 2 are actor steps (actor_update_every 2)
   EXPECT_EQ(ma.cfs_zero_fraction.names.size(), 2u);  // latent and hidden1 by default
   EXPECT_TRUE(std::isfinite(ma.actor_loss) && std::isfinite(ma.alpha) && std::isfinite(ma.q_mean));
   EXPECT_GT(ma.reconstruction_loss, 0.0);
@@ -210,7 +214,9 @@ TEST(SacAgentLearningRateTest, TheScheduleScalesTheOptimisersSteps) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ExactAndFused, SacAgentUpdateTest, ::testing::Bool(),
-                         [](const ::testing::TestParamInfo<bool>& info) { return std::string(info.param ? "Fused" : "Exact"); });
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return std::string(info.param ? "Fused" : "Exact");
+                         });
 
 }  // namespace
 }  // namespace cfsnav::learner::sac

@@ -27,7 +27,7 @@ TEST(ObstaclesTest, EveryObstacleIsInsideTheArenaAndClearOfStartsAndGoals) {
   for (const Primitive& p : *placed) {
     EXPECT_LE(std::abs(p.center.x()), 0.5 * arena.x);
     EXPECT_LE(std::abs(p.center.y()), 0.5 * arena.y);
-    EXPECT_GE(p.center.z() - 0.5 * p.size.z(), -1e-9);          // not below the ground
+    EXPECT_GE(p.center.z() - 0.5 * p.size.z(), -1e-9);           // not below the ground
     EXPECT_LE(p.center.z() + 0.5 * p.size.z(), arena.z + 1e-9);  // nor above the ceiling
     for (const auto& q : keep) EXPECT_GE(p.ClearanceTo(q), env.obstacle_clearance() + 0.25);
   }

@@ -112,10 +112,11 @@ TEST(DepthRendererTest, SameSeedSameImagesBitForBit) {
   std::vector<std::vector<float>> runs;
   for (int run = 0; run < 2; ++run) {
     const config::Config cfg = c;
-    auto env = env::SwarmEnv::Create(cfg, 3, [](const env::CameraModel& m) -> Expected<std::unique_ptr<env::DepthCameras>> {
-      CFSNAV_ASSIGN_OR_RETURN(auto egl, EglDepthCameras::Create(m, 8));
-      return std::unique_ptr<env::DepthCameras>(std::move(egl));
-    });
+    auto env =
+        env::SwarmEnv::Create(cfg, 3, [](const env::CameraModel& m) -> Expected<std::unique_ptr<env::DepthCameras>> {
+          CFSNAV_ASSIGN_OR_RETURN(auto egl, EglDepthCameras::Create(m, 8));
+          return std::unique_ptr<env::DepthCameras>(std::move(egl));
+        });
     ASSERT_TRUE(env.ok()) << env.status().message();
     ASSERT_TRUE((*env)->Reset(9).ok());
     std::vector<float> actions(24, 0.3f);
