@@ -78,24 +78,13 @@ Status ActorLoop::PollPolicy() {
 
 void ActorLoop::ChooseActions(std::vector<float>* actions) {
   const int n = env_->num_uavs();
-  actions->resize(3 * static_cast<std::size_t>(n));
+  actions->resize(static_cast<std::size_t>(n) * policy::kActionDim);
   if (policy_version_ == 0 || swarm_steps_ < config_.actor().random_steps()) {
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     for (float& a : *actions) a = u(rng_);
     return;
   }
-  const auto& frames = env_->frames();
-  const nn::Mat obs = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                          frames.data(), n, static_cast<Eigen::Index>(frames.size() / n))
-                          .cast<nn::Scalar>();
-  const nn::Mat vec = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                          env_->vector_obs().data(), n, 6)
-                          .cast<nn::Scalar>();
-  nn::Mat act;
-  policy_->Act(obs, vec, false, &rng_, &act);
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) (*actions)[3 * i + k] = static_cast<float>(act(i, k));
-  }
+  policy_->ActOnSwarm(env_->frames(), env_->vector_obs(), n, /*deterministic=*/false, &rng_, actions);
 }
 
 void ActorLoop::Record(const env::StepOutcome& out, const std::vector<float>& actions) {

@@ -133,7 +133,7 @@ cfsnav_add_test(NAME configs_test LABEL unit
 
 cfsnav_add_test(NAME dashboard_integration_test LABEL integration
   SOURCES integration/learner/dashboard_test.cc
-  LIBS cfsnav_metrics PkgConfig::HTTPLIB)
+  LIBS cfsnav_metrics protobuf::libprotobuf PkgConfig::HTTPLIB)
 target_compile_definitions(dashboard_integration_test PRIVATE CFSNAV_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/tests/output")
 add_dependencies(dashboard_integration_test cfsnav-launch cfsnav-learner cfsnav-actor)
 

@@ -49,8 +49,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
   CFSNAV_RETURN_IF_ERROR(policy.LoadFlat(r.policy, r.fingerprint));
   const int n = env->num_uavs();
   std::mt19937_64 action_rng;  // drawn from only by a stochastic evaluation
-  std::vector<float> actions(3 * static_cast<std::size_t>(n));
-  nn::Mat act;
+  std::vector<float> actions;
   for (int e = worker; e < r.episodes; e += r.jobs) {
     CFSNAV_RETURN_IF_ERROR(env->Reset(EpisodeSeed(r.seed, e)));
     action_rng.seed(EpisodeSeed(r.seed, e) ^ 0xac7105eedULL);  // per episode: the same whatever `jobs`
@@ -64,17 +63,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
     positions();
     bool over = false;
     while (!over) {
-      const auto& frames = env->frames();
-      const nn::Mat obs = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                              frames.data(), n, static_cast<Eigen::Index>(frames.size() / n))
-                              .cast<nn::Scalar>();
-      const nn::Mat vec = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                              env->vector_obs().data(), n, 6)
-                              .cast<nn::Scalar>();
-      policy.Act(obs, vec, !r.stochastic, &action_rng, &act);
-      for (int i = 0; i < n; ++i) {
-        for (int k = 0; k < 3; ++k) actions[3 * i + k] = static_cast<float>(act(i, k));
-      }
+      policy.ActOnSwarm(env->frames(), env->vector_obs(), n, !r.stochastic, &action_rng, &actions);
       CFSNAV_ASSIGN_OR_RETURN(const env::StepOutcome out, env->Step(actions));
       positions();
       for (int i = 0; i < n && record; ++i) {

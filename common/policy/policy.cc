@@ -35,6 +35,19 @@ void Policy::Act(const nn::Mat& frames, const nn::Mat& vec, bool deterministic, 
   *actions = acts.pi_tanh;
 }
 
+void Policy::ActOnSwarm(std::span<const float> frames, std::span<const float> vector_obs, int uavs, bool deterministic,
+                        std::mt19937_64* rng, std::vector<float>* actions) const {
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::Index n = uavs;
+  const nn::Mat obs =
+      Eigen::Map<const RowMajor>(frames.data(), n, static_cast<Eigen::Index>(frames.size()) / n).cast<Scalar>();
+  const nn::Mat vec = Eigen::Map<const RowMajor>(vector_obs.data(), n, kVectorObsDim).cast<Scalar>();
+  nn::Mat act;
+  Act(obs, vec, deterministic, rng, &act);
+  actions->resize(static_cast<std::size_t>(n) * kActionDim);
+  Eigen::Map<RowMajor>(actions->data(), n, kActionDim) = act.cast<float>();
+}
+
 Status Policy::LoadFlat(std::span<const float> flat, uint64_t fingerprint) {
   return nn::LoadFlatValues(Parameters(), flat, fingerprint);
 }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <random>
 #include <span>
+#include <vector>
 
 #include "common/policy/conv_trunk.h"
 #include "common/policy/gaussian_actor.h"
@@ -26,6 +27,11 @@ class Policy {
   // frames: [N, k*H*W] NCHW in [0, 1]; vec: [N, 6]. actions: [N, 3] in [-1, 1]; the mean action
   // when deterministic, else a sample drawn with rng.
   void Act(const nn::Mat& frames, const nn::Mat& vec, bool deterministic, std::mt19937_64* rng, nn::Mat* actions) const;
+  // Act() on a swarm's observations as the simulator lays them out, UAV after UAV: `frames`
+  // holds `uavs` stacked frames, `vector_obs` kVectorObsDim values per UAV; `actions` becomes
+  // kActionDim values per UAV. The one inference call of the actor loop and of evaluation.
+  void ActOnSwarm(std::span<const float> frames, std::span<const float> vector_obs, int uavs, bool deterministic,
+                  std::mt19937_64* rng, std::vector<float>* actions) const;
 
   Status LoadFlat(std::span<const float> flat, uint64_t fingerprint);
   nn::ParameterList Parameters() { return PolicyParameters(&trunk_, &actor_); }

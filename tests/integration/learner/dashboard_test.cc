@@ -7,6 +7,8 @@
 #include <fstream>
 #include <regex>
 
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
 
@@ -14,6 +16,17 @@
 
 namespace cfsnav::testing {
 namespace {
+
+// The update count in an /api/status body (its "status" is the latest metrics line), read with
+// protobuf's strict JSON parser, so the body must be valid JSON; -1 when it is not or has none.
+double StatusUpdate(const std::string& body) {
+  google::protobuf::Struct parsed;
+  if (!google::protobuf::util::JsonStringToMessage(body, &parsed).ok()) return -1;
+  const auto& fields = parsed.fields();
+  if (!fields.contains("status") || !fields.at("status").has_struct_value()) return -1;
+  const auto& line = fields.at("status").struct_value().fields();
+  return line.contains("update") ? line.at("update").number_value() : -1;
+}
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -84,7 +97,7 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   ASSERT_TRUE(WaitFor(
       [&] {
         first = status();
-        return live_actors(first) == 2 && Field(first, "update") >= 50;
+        return live_actors(first) == 2 && StatusUpdate(first) >= 50;
       },
       120s))
       << first << "\n"
@@ -93,11 +106,17 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   ASSERT_TRUE(WaitFor(
       [&] {
         later = status();
-        return Field(later, "update") > Field(first, "update") + 20;
+        return StatusUpdate(later) > StatusUpdate(first) + 20;
       },
       60s))
       << later;
   EXPECT_NE(later.find("\"host\":"), std::string::npos);
+  // The history the charts read is valid JSON, one metrics line per element.
+  auto history = client.Get("/api/history?since=0", auth);
+  ASSERT_TRUE(history);
+  google::protobuf::ListValue lines;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(history->body, &lines).ok()) << history->body.substr(0, 500);
+  EXPECT_GT(lines.values_size(), 0);
 
   // The Prometheus exposition, checked by Prometheus's own linter.
   auto metrics = client.Get("/metrics", auth);

@@ -64,5 +64,30 @@ TEST(PolicyTest, SampledActionsAreBoundedAndSeeded) {
   EXPECT_LE(a1.cwiseAbs().maxCoeff(), 1.0f);
 }
 
+// The swarm's observations as the simulator lays them out (UAV after UAV, row-major) give the
+// actions Act() gives on the matrices, UAV after UAV.
+TEST(PolicyTest, ActingOnASwarmIsActingOnItsRows) {
+  Policy p(Spec(true));
+  p.Init(6);
+  const int uavs = 5;
+  const nn::Mat frames = Frames(uavs, p.spec(), 7), vec = nn::Mat::Random(uavs, kVectorObsDim);
+  std::vector<float> flat_frames, flat_vec;
+  for (int i = 0; i < uavs; ++i) {
+    for (Eigen::Index j = 0; j < frames.cols(); ++j) flat_frames.push_back(static_cast<float>(frames(i, j)));
+    for (Eigen::Index j = 0; j < vec.cols(); ++j) flat_vec.push_back(static_cast<float>(vec(i, j)));
+  }
+  for (const bool deterministic : {true, false}) {
+    std::mt19937_64 r1(3), r2(3);
+    nn::Mat expected;
+    p.Act(frames, vec, deterministic, &r1, &expected);
+    std::vector<float> actions;
+    p.ActOnSwarm(flat_frames, flat_vec, uavs, deterministic, &r2, &actions);
+    ASSERT_EQ(actions.size(), static_cast<std::size_t>(uavs * kActionDim));
+    for (int i = 0; i < uavs; ++i) {
+      for (int k = 0; k < kActionDim; ++k) EXPECT_EQ(actions[i * kActionDim + k], expected(i, k)) << i << "," << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cfsnav::policy
