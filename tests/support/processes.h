@@ -95,6 +95,30 @@ inline int WaitExit(pid_t pid, std::chrono::seconds limit) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
 }
 
+// A child that is stopped when the test leaves its scope, a failed ASSERT included (a launcher
+// left running keeps its whole cluster training beside later tests): SIGTERM, then SIGKILL after
+// `grace`. Stop() does it early and returns WaitExit's code.
+class ScopedChild {
+ public:
+  explicit ScopedChild(pid_t pid, std::chrono::seconds grace = std::chrono::seconds(90)) : pid_(pid), grace_(grace) {}
+  ScopedChild(const ScopedChild&) = delete;
+  ScopedChild& operator=(const ScopedChild&) = delete;
+  ~ScopedChild() {
+    if (pid_ > 0) Stop();
+  }
+  pid_t pid() const { return pid_; }
+  int Stop() {
+    ::kill(pid_, SIGTERM);
+    const int code = WaitExit(pid_, grace_);
+    pid_ = -1;
+    return code;
+  }
+
+ private:
+  pid_t pid_;
+  std::chrono::seconds grace_;
+};
+
 inline void KillMatching(const std::string& pattern) { std::system(("pkill -9 -f -- '" + pattern + "'").c_str()); }
 
 // Processes other than this one whose command line (arguments joined by spaces) contains `text`.

@@ -56,8 +56,8 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
                            "dashboard { port: 0 access_token: \""
                         << kToken << "\" }\n"
                         << "transport { domain_id: " << TestDomainId(37) << " }\n";
-  const pid_t launcher = Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2"}, log);
-  ASSERT_GT(launcher, 0);
+  ScopedChild launcher(Spawn("cfsnav-launch", {"--config", config, "--run-dir", run, "--actors", "2"}, log));
+  ASSERT_GT(launcher.pid(), 0);
   std::smatch m;
   int port = 0;
   ASSERT_TRUE(WaitFor(
@@ -161,8 +161,7 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   EXPECT_TRUE(fs::exists(png) && fs::file_size(png) > 10000) << png;
   std::printf("dashboard screenshot: %s\n", png.c_str());
 
-  ::kill(launcher, SIGTERM);
-  EXPECT_EQ(WaitExit(launcher, 90s), 0) << ReadFile(log);
+  EXPECT_EQ(launcher.Stop(), 0) << ReadFile(log);
   if (!HasFailure()) fs::remove_all(dir);
 }
 
