@@ -64,7 +64,10 @@ class Reader {
 
   Status ReadRecord(MetricsRecord* record) {
     CFSNAV_RETURN_IF_ERROR(Expect('{'));
-    if (Peek() == '}') return Finish();
+    if (Peek() == '}') {
+      ++pos_;
+      return Finish();
+    }
     while (true) {
       std::string key;
       CFSNAV_RETURN_IF_ERROR(ReadString(&key));

@@ -69,6 +69,7 @@ TEST(MetricsRecordTest, SettingANameAgainReplacesItInPlace) {
   r.Set("a", 3);
   EXPECT_EQ(r.ToJson(), "{\"a\":3,\"b\":2}");
   EXPECT_EQ(MetricsRecord().ToJson(), "{}");
+  EXPECT_TRUE(MetricsRecord::Parse("{}").ok());
 }
 
 // Logs written before the record existed held bare nan/inf tokens: they still read.
