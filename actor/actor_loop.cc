@@ -36,20 +36,11 @@ Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& con
   return a;
 }
 
-void ActorLoop::Quantise(const float* normalised, std::vector<uint8_t>* bytes) const {
-  const auto& cam = env_->spec().camera;
-  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
-  if (cam.depth_bits == 16) {
-    bytes->resize(2 * pixels);
-    for (std::size_t p = 0; p < pixels; ++p) {
-      const auto v = static_cast<uint16_t>(std::lround(std::clamp(normalised[p], 0.0f, 1.0f) * 65535.0f));
-      (*bytes)[2 * p] = static_cast<uint8_t>(v & 0xff);
-      (*bytes)[2 * p + 1] = static_cast<uint8_t>(v >> 8);
-    }
-    return;
-  }
-  bytes->resize(pixels);
-  env::QuantiseDepth8(std::span<const float>(normalised, pixels), *bytes);
+void ActorLoop::EncodeNewestFrame(int uav, std::vector<uint8_t>* bytes) const {
+  const obs::ObservationSpec& o = env_->spec().observation;
+  const std::size_t newest = (static_cast<std::size_t>(uav) * o.frames + o.frames - 1) * o.Pixels();
+  bytes->resize(o.FrameBytes());
+  o.Encode(std::span<const float>(env_->frames()).subspan(newest, o.Pixels()), *bytes);
 }
 
 Status ActorLoop::PollPolicy() {
@@ -88,9 +79,7 @@ void ActorLoop::ChooseActions(std::vector<float>* actions) {
 }
 
 void ActorLoop::Record(const env::StepOutcome& out, const std::vector<float>& actions) {
-  const auto& cam = env_->spec().camera;
-  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
-  const int k = env_->spec().frame_stack;
+  constexpr int kVec = obs::kVectorObsDim, kAct = obs::kActionDim;
   for (int i = 0; i < env_->num_uavs(); ++i) {
     if (!out.was_active[i]) continue;
     PendingStep p;
@@ -98,14 +87,14 @@ void ActorLoop::Record(const env::StepOutcome& out, const std::vector<float>& ac
     p.step.episode_start = episode_start_[i] != 0;
     if (p.step.episode_start) {
       p.first_frame = first_frame_[i];
-      std::copy(&first_vec_[6 * i], &first_vec_[6 * i] + 6, p.step.first_vec.begin());
+      std::copy_n(&first_vec_[kVec * i], kVec, p.step.first_vec.begin());
     }
-    std::copy(&actions[3 * i], &actions[3 * i] + 3, p.step.action.begin());
+    std::copy_n(&actions[kAct * i], kAct, p.step.action.begin());
     p.step.reward = out.reward[i];
     p.step.terminal = out.arrived[i] || out.collided[i];
     p.step.truncated = out.truncated[i];
-    std::copy(&env_->vector_obs()[6 * i], &env_->vector_obs()[6 * i] + 6, p.step.next_vec.begin());
-    Quantise(&env_->frames()[(static_cast<std::size_t>(i) * k + k - 1) * pixels], &p.next_frame);
+    std::copy_n(&env_->vector_obs()[kVec * i], kVec, p.step.next_vec.begin());
+    EncodeNewestFrame(i, &p.next_frame);
     pending_.push_back(std::move(p));
     episode_start_[i] = 0;
     returns_[i] += out.reward[i];
@@ -123,14 +112,14 @@ Status ActorLoop::Flush(const std::atomic<bool>& stop) {
     s.next_frame = p.next_frame;
     wire_steps_.push_back(s);
   }
-  const auto& cam = env_->spec().camera;
+  const obs::ObservationSpec& o = env_->spec().observation;
   dds::TransitionBatchMsg batch;
   batch.actor_id = static_cast<uint32_t>(actor_id_);
   batch.seq = seq_++;
   batch.policy_version = policy_version_;
-  batch.height = static_cast<uint16_t>(cam.height);
-  batch.width = static_cast<uint16_t>(cam.width);
-  batch.depth_bits = static_cast<uint8_t>(cam.depth_bits);
+  batch.height = static_cast<uint16_t>(o.height);
+  batch.width = static_cast<uint16_t>(o.width);
+  batch.depth_bits = static_cast<uint8_t>(o.depth_bits);
   batch.steps = wire_steps_;
   // Backpressure: a full learner blocks the write; keep the batch and try again.
   while (true) {
@@ -182,17 +171,13 @@ Status ActorLoop::PublishStatus() {
 
 Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
   const int n = env_->num_uavs();
-  const auto& cam = env_->spec().camera;
-  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
-  const int k = env_->spec().frame_stack;
   const auto start_episode = [&]() -> Status {
     CFSNAV_RETURN_IF_ERROR(env_->Reset(rng_()));
     ++episode_;
     episode_start_.assign(n, 1);
     first_vec_ = env_->vector_obs();
     first_frame_.resize(n);
-    for (int i = 0; i < n; ++i)
-      Quantise(&env_->frames()[(static_cast<std::size_t>(i) * k + k - 1) * pixels], &first_frame_[i]);
+    for (int i = 0; i < n; ++i) EncodeNewestFrame(i, &first_frame_[i]);
     returns_.assign(n, 0.0);
     return Status::Ok();
   };

@@ -46,7 +46,8 @@ class ActorLoop {
   Status Flush(const std::atomic<bool>& stop);
   Status PublishStatus();
   Status PublishStatusWhenDue();  // every actor.status_period_s, also while a write is held back
-  void Quantise(const float* normalised, std::vector<uint8_t>* bytes) const;
+  // UAV `uav`'s newest frame, encoded as on the wire (obs::ObservationSpec::Encode).
+  void EncodeNewestFrame(int uav, std::vector<uint8_t>* bytes) const;
 
   config::Config config_;
   int actor_id_;
@@ -68,7 +69,7 @@ class ActorLoop {
   std::vector<PendingStep> pending_;
   std::vector<dds::UavStepMsg> wire_steps_;
   std::vector<char> episode_start_;  // per UAV: its next step opens an episode
-  std::vector<float> first_vec_;     // per UAV, 6 values
+  std::vector<float> first_vec_;     // per UAV, kVectorObsDim values
   std::vector<std::vector<uint8_t>> first_frame_;
   double policy_latency_ms_ = 0;  // publish to applied, of policy_version_
   uint64_t seq_ = 0, policy_version_ = 0, episode_ = 0, episodes_done_ = 0, uav_steps_ = 0;

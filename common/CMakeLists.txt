@@ -7,7 +7,8 @@ add_library(cfsnav_util STATIC
   util/memory.cc
   util/stop_signal.cc
   util/run_dir_lock.cc
-  util/json.cc)
+  util/json.cc
+  util/subprocess.cc)
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 
@@ -36,6 +37,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(cfsnav_eigen INTERFACE -Wno-maybe-uninitialized)
 endif()
 
+# The shapes of what a UAV observes and does, and the depth frames' encoding.
+add_library(cfsnav_obs STATIC obs/observation_spec.cc)
+target_link_libraries(cfsnav_obs PUBLIC cfsnav_util cfsnav_proto)
+
 cfsnav_add_scalar_library(NAME cfsnav_nn
   SOURCES
     nn/parameter.cc
@@ -58,7 +63,7 @@ cfsnav_add_scalar_library(NAME cfsnav_policy
     policy/gaussian_actor.cc
     policy/policy.cc
   LIBS cfsnav_nn
-  PUBLIC_LIBS cfsnav_proto)
+  PUBLIC_LIBS cfsnav_obs cfsnav_proto)
 
 # The only target that includes Cyclone DDS.
 find_package(CycloneDDS REQUIRED)
@@ -78,7 +83,7 @@ endif()
 add_library(cfsnav_dds STATIC dds/dds.cc dds/security.cc dds/topics.cc dds/wire.cc)
 target_include_directories(cfsnav_dds PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(cfsnav_dds PRIVATE CFSNAV_DDS_SECURITY_PLUGIN_DIR="${CFSNAV_DDS_SECURITY_PLUGIN_DIR}")
-target_link_libraries(cfsnav_dds PUBLIC cfsnav_util cfsnav_proto cfsnav_idl CycloneDDS::ddsc)
+target_link_libraries(cfsnav_dds PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_idl CycloneDDS::ddsc)
 
 # Checkpoint files: the store of a run directory, reading and verifying one file.
 add_library(cfsnav_checkpoint STATIC checkpoint/checkpoint_store.cc)

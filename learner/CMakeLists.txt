@@ -10,7 +10,7 @@ cfsnav_add_scalar_library(NAME cfsnav_sac
 add_library(cfsnav_replay STATIC
   replay/rate_limiter.cc
   replay/replay_buffer.cc)
-target_link_libraries(cfsnav_replay PUBLIC cfsnav_util cfsnav_eigen)
+target_link_libraries(cfsnav_replay PUBLIC cfsnav_obs cfsnav_util cfsnav_eigen)
 
 add_library(cfsnav_ingest STATIC ingest/ingest.cc)
 target_link_libraries(cfsnav_ingest PUBLIC cfsnav_replay cfsnav_dds)

@@ -32,19 +32,16 @@ Learner::~Learner() {
 Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, const std::string& config_text) {
   std::unique_ptr<Learner> l(new Learner(c));
   l->config_text_ = config_text;
-  const replay::ReplayOptions replay_options{.capacity = c.replay().capacity(),
-                                             .frame_stack = c.camera().frame_stack(),
-                                             .height = c.camera().height(),
-                                             .width = c.camera().width(),
-                                             .depth_bits = c.camera().depth_bits()};
+  const obs::ObservationSpec observation = obs::ObservationSpec::FromConfig(c.camera());
+  const replay::ReplayOptions replay_options{.capacity = c.replay().capacity(), .observation = observation};
   // A clear error now rather than an OOM kill hours in, when replay fills.
   const int64_t need = replay::ReplayBuffer::BytesAtCapacity(replay_options), available = AvailableMemoryBytes();
   if (available > 0 && need > available) {
     const auto gib = [](int64_t b) { return std::to_string(static_cast<double>(b) / (1 << 30)).substr(0, 5) + " GiB"; };
     return InvalidArgument("replay.capacity = " + std::to_string(c.replay().capacity()) + ": replay needs " +
-                           gib(need) + " at capacity (" + std::to_string(c.camera().width()) + "x" +
-                           std::to_string(c.camera().height()) + " frames of " +
-                           std::to_string(c.camera().depth_bits()) + " bits), only " + gib(available) +
+                           gib(need) + " at capacity (" + std::to_string(observation.width) + "x" +
+                           std::to_string(observation.height) + " frames of " + std::to_string(observation.depth_bits) +
+                           " bits), only " + gib(available) +
                            " of memory is available; lower replay.capacity or the image size");
   }
   l->agent_ = std::make_unique<sac::SacAgent>(policy::PolicySpecFromConfig(c), sac::SacOptionsFromConfig(c), c.seed());
@@ -55,9 +52,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   CFSNAV_ASSIGN_OR_RETURN(l->transitions_, dds::Subscriber<dds::TransitionBatchMsg>::Create(l->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(l->policy_out_, dds::Publisher<dds::PolicyMsg>::Create(l->connection_.get()));
   CFSNAV_ASSIGN_OR_RETURN(l->statuses_, dds::Subscriber<dds::ActorStatusMsg>::Create(l->connection_.get()));
-  const dds::BatchExpectation expect{static_cast<uint16_t>(c.camera().height()),
-                                     static_cast<uint16_t>(c.camera().width()),
-                                     static_cast<uint8_t>(c.camera().depth_bits()),
+  const dds::BatchExpectation expect{observation,
                                      static_cast<uint32_t>(c.env().num_uavs() * c.actor().steps_per_batch())};
   l->ingest_ = std::make_unique<ingest::Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
   l->checkpoints_ = std::make_unique<checkpoint::CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());

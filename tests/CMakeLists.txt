@@ -6,6 +6,10 @@ cfsnav_add_test(NAME util_test LABEL unit
           unit/common/util/json_test.cc
   LIBS cfsnav_util)
 
+cfsnav_add_test(NAME subprocess_test LABEL unit
+  SOURCES unit/common/util/subprocess_test.cc
+  LIBS cfsnav_util)
+
 cfsnav_add_test(NAME mutex_test LABEL unit CONCURRENCY
   SOURCES unit/common/util/mutex_test.cc
   LIBS cfsnav_util)
@@ -23,6 +27,10 @@ cfsnav_add_test(NAME config_test LABEL unit
           unit/common/config/cfsnav_config_main_test.cc
   LIBS cfsnav_config)
 add_dependencies(config_test cfsnav-config)
+
+cfsnav_add_test(NAME obs_test LABEL unit
+  SOURCES unit/common/obs/observation_spec_test.cc
+  LIBS cfsnav_obs)
 
 cfsnav_add_test(NAME nn_test LABEL unit
   SOURCES unit/common/nn/conv2d_test.cc unit/common/nn/conv_transpose2d_test.cc

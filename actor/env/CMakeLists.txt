@@ -27,7 +27,7 @@ add_library(cfsnav_env STATIC
   swarm_env.cc
   scenario.cc)
 target_include_directories(cfsnav_env SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
-target_link_libraries(cfsnav_env PUBLIC cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE ${BULLET_LIBRARIES})
+target_link_libraries(cfsnav_env PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE ${BULLET_LIBRARIES})
 
 # The only target that includes EGL/GL.
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)

@@ -4,17 +4,19 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/obs/observation_spec.h"
+
 namespace cfsnav::actor::env {
 
 CameraModel CameraModel::FromConfig(const config::CameraConfig& c) {
+  const obs::ObservationSpec frame = obs::ObservationSpec::FromConfig(c);
   CameraModel m;
-  m.width = c.width();
-  m.height = c.height();
+  m.width = frame.width;
+  m.height = frame.height;
   m.horizontal_fov = c.horizontal_fov_deg() * std::numbers::pi / 180.0;
   m.min_range = c.min_range();
   m.max_range = c.max_range();
   m.noise_stddev = c.noise_stddev();
-  m.depth_bits = c.depth_bits();
   return m;
 }
 
@@ -32,18 +34,5 @@ float CameraModel::Normalise(double depth) const {
 }
 
 double CameraModel::Metric(float normalised) const { return min_range + normalised * (max_range - min_range); }
-
-void QuantiseDepth(std::span<const float> normalised, int bits, std::span<uint16_t> out) {
-  const float top = static_cast<float>((1 << bits) - 1);
-  for (std::size_t i = 0; i < normalised.size(); ++i) {
-    out[i] = static_cast<uint16_t>(std::lround(std::clamp(normalised[i], 0.0f, 1.0f) * top));
-  }
-}
-
-void QuantiseDepth8(std::span<const float> normalised, std::span<uint8_t> out) {
-  for (std::size_t i = 0; i < normalised.size(); ++i) {
-    out[i] = static_cast<uint8_t>(std::lround(std::clamp(normalised[i], 0.0f, 1.0f) * 255.0f));
-  }
-}
 
 }  // namespace cfsnav::actor::env

@@ -2,7 +2,8 @@
 // y left, z up; no pitch), square pixels, horizontal field of view from the config. Depth is
 // z-depth (distance along the optical axis), what depth cameras report, clipped to
 // [min_range, max_range]. Shared by the ray-cast camera (actor/env) and the EGL renderer
-// (actor/env/render), so that both produce the same image. A value type.
+// (actor/env/render), so that both produce the same image. Its resolution is the observation's
+// frame (common/obs); how frames are encoded is the observation's too. A value type.
 #pragma once
 
 #include <cstdint>
@@ -16,11 +17,11 @@
 namespace cfsnav::actor::env {
 
 struct CameraModel {
-  int width = 84, height = 84;
-  double horizontal_fov = 1.5707963267948966;  // radians
-  double min_range = 0.2, max_range = 20;      // metres
-  double noise_stddev = 0;                     // metres
-  int depth_bits = 8;
+  // Zero until FromConfig (or a test) sets them: the config's camera section is the one source.
+  int width = 0, height = 0;            // pixels
+  double horizontal_fov = 0;            // radians
+  double min_range = 0, max_range = 0;  // metres
+  double noise_stddev = 0;              // metres
 
   static CameraModel FromConfig(const config::CameraConfig& camera);
   double focal_px() const;  // fx = fy
@@ -33,9 +34,5 @@ struct CameraModel {
   // Normalised depth back to metres.
   double Metric(float normalised) const;
 };
-
-// Normalised [0, 1] depth -> integers of depth_bits (round to nearest).
-void QuantiseDepth(std::span<const float> normalised, int bits, std::span<uint16_t> out);
-void QuantiseDepth8(std::span<const float> normalised, std::span<uint8_t> out);
 
 }  // namespace cfsnav::actor::env

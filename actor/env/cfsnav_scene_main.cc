@@ -47,15 +47,15 @@ int main(int argc, char** argv) {
               actor::env::WriteSceneView(drawing, view, out_dir + "/" + actor::env::ViewName(view) + ".png"));
         }
         // The newest frame of each UAV's stack.
-        const auto& cam = env->spec().camera;
-        const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
-        const int k = env->spec().frame_stack;
+        const std::size_t pixels = env->spec().observation.Pixels();
+        const int k = env->spec().observation.frames;
         std::vector<float> newest;
         for (int i = 0; i < env->num_uavs(); ++i) {
           const float* f = &env->frames()[(i * k + k - 1) * pixels];
           newest.insert(newest.end(), f, f + pixels);
         }
-        CFSNAV_RETURN_IF_ERROR(actor::env::WriteDepthGrid(newest, env->num_uavs(), cam, out_dir + "/depth.png"));
+        CFSNAV_RETURN_IF_ERROR(
+            actor::env::WriteDepthGrid(newest, env->num_uavs(), env->spec().camera, out_dir + "/depth.png"));
         spdlog::info("wrote top.png, front.png, side.png, depth.png to {} ({} UAVs, {} obstacles)", out_dir,
                      env->num_uavs(), env->obstacles().size());
         return Status::Ok();

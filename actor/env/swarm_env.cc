@@ -18,7 +18,7 @@ SwarmSpec SwarmSpec::FromConfig(const config::Config& c, uint64_t world_seed) {
   s.limits = UavLimits::FromConfig(c.uav());
   s.uav_radius = c.uav().collision_radius();
   s.camera = CameraModel::FromConfig(c.camera());
-  s.frame_stack = c.camera().frame_stack();
+  s.observation = obs::ObservationSpec::FromConfig(c.camera());
   s.substeps = static_cast<int>(std::lround(c.env().action_period_s() * c.env().physics_rate_hz()));
   s.dt = 1.0 / c.env().physics_rate_hz();
   s.background = MakeScene(c.env().scene())->Background(s.arena, world_seed);
@@ -37,10 +37,9 @@ Expected<std::unique_ptr<SwarmEnv>> SwarmEnv::Create(const config::Config& confi
   } else {
     env->cameras_ = std::make_unique<RayCastCameras>(env->world_.get(), env->spec_.camera);
   }
-  const std::size_t pixels = static_cast<std::size_t>(env->spec_.camera.width) * env->spec_.camera.height;
-  env->depth_.assign(n * pixels, 0.0f);
-  env->frames_.assign(n * pixels * env->spec_.frame_stack, 0.0f);
-  env->vector_obs_.assign(static_cast<std::size_t>(n) * 6, 0.0f);
+  env->depth_.assign(n * env->spec_.observation.Pixels(), 0.0f);
+  env->frames_.assign(n * env->spec_.observation.StackValues(), 0.0f);
+  env->vector_obs_.assign(static_cast<std::size_t>(n) * obs::kVectorObsDim, 0.0f);
   return env;
 }
 
@@ -81,7 +80,7 @@ Status SwarmEnv::Reset(uint64_t episode_seed) {
 
 Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
   const int n = num_uavs();
-  const std::size_t pixels = static_cast<std::size_t>(spec_.camera.width) * spec_.camera.height;
+  const std::size_t pixels = spec_.observation.Pixels();
   // Cameras of the UAVs that need an observation: all at reset, else those that acted this step.
   poses_.clear();
   positions_.clear();
@@ -101,7 +100,7 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
       std::memmove(&depth_[i * pixels], &depth_[k * pixels], pixels * sizeof(float));
   }
   std::normal_distribution<float> noise(0.0f, static_cast<float>(spec_.camera.noise_stddev));
-  const int k = spec_.frame_stack;
+  const int k = spec_.observation.frames;
   for (const CameraPose& pose : poses_) {
     const int i = pose.uav;
     float* img = &depth_[i * pixels];
@@ -119,9 +118,10 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
       for (int f = 0; f + 1 < k; ++f) std::memcpy(stack + f * pixels, newest, pixels * sizeof(float));
     }
     const Eigen::Vector3d g = GoalInBodyFrame(uavs_[i], goals_[i]);
+    float* vec = &vector_obs_[i * obs::kVectorObsDim];  // goal in the body frame, then velocity
     for (int d = 0; d < 3; ++d) {
-      vector_obs_[i * 6 + d] = static_cast<float>(g[d]);
-      vector_obs_[i * 6 + 3 + d] = static_cast<float>(uavs_[i].velocity[d]);
+      vec[d] = static_cast<float>(g[d]);
+      vec[3 + d] = static_cast<float>(uavs_[i].velocity[d]);
     }
   }
   return Status::Ok();
@@ -129,9 +129,9 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
 
 Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
   const int n = num_uavs();
-  if (actions.size() != static_cast<std::size_t>(n) * 3) {
+  if (actions.size() != static_cast<std::size_t>(n) * obs::kActionDim) {
     return InvalidArgument("SwarmEnv::Step: " + std::to_string(actions.size()) + " action values for " +
-                           std::to_string(n) + " UAVs (need 3 each)");
+                           std::to_string(n) + " UAVs (need " + std::to_string(obs::kActionDim) + " each)");
   }
   StepOutcome out;
   out.reward.assign(n, 0.0f);
@@ -147,7 +147,8 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
   std::vector<double> previous_distance(n, 0.0);
   for (int i = 0; i < n; ++i) {
     if (!active_[i]) continue;
-    const Eigen::Vector3d a(actions[3 * i], actions[3 * i + 1], actions[3 * i + 2]);
+    const float* action = &actions[i * obs::kActionDim];  // forward, climb, yaw rate
+    const Eigen::Vector3d a(action[0], action[1], action[2]);
     if (!a.allFinite()) return InvalidArgument("SwarmEnv::Step: action of UAV " + std::to_string(i) + " is not finite");
     commands[i] = CommandFromAction(spec_.limits, a);
     previous_distance[i] = (uavs_[i].position - goals_[i]).norm();
@@ -169,7 +170,7 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
     }
   }
   ++steps_;
-  const std::size_t pixels = static_cast<std::size_t>(spec_.camera.width) * spec_.camera.height;
+  const std::size_t pixels = spec_.observation.Pixels();
   CFSNAV_RETURN_IF_ERROR(RenderAndObserve(false));
   for (int i = 0; i < n; ++i) {
     if (!active_[i]) continue;

@@ -27,6 +27,7 @@
 #include "actor/env/geometry.h"
 #include "actor/env/scenes/scene.h"
 #include "actor/env/uav_dynamics.h"
+#include "common/obs/observation_spec.h"
 #include "common/util/status.h"
 #include "config.pb.h"
 
@@ -40,9 +41,9 @@ struct SwarmSpec {
   UavLimits limits;
   double uav_radius = 0.25;
   CameraModel camera;
-  int frame_stack = 4;
-  int substeps = 20;  // physics steps per action
-  double dt = 0.01;   // seconds per physics step
+  obs::ObservationSpec observation;  // the frames stacked into each UAV's observation
+  int substeps = 20;                 // physics steps per action
+  double dt = 0.01;                  // seconds per physics step
   Geometry background;
 
   static SwarmSpec FromConfig(const config::Config& config, uint64_t world_seed);

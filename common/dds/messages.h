@@ -9,6 +9,8 @@
 #include <span>
 #include <string>
 
+#include "common/obs/observation_spec.h"
+
 namespace cfsnav::dds {
 
 inline constexpr uint32_t kSchemaVersion = 2;  // 2: frames in one sequence per batch
@@ -16,13 +18,13 @@ inline constexpr uint32_t kSchemaVersion = 2;  // 2: frames in one sequence per 
 struct UavStepMsg {
   uint16_t uav = 0;
   bool episode_start = false;
-  std::span<const uint8_t> first_frame;  // with episode_start: the first observation's frame
-  std::array<float, 6> first_vec{};      // goal in body frame, velocity
-  std::array<float, 3> action{};
+  std::span<const uint8_t> first_frame;               // with episode_start: the first observation's frame
+  std::array<float, obs::kVectorObsDim> first_vec{};  // goal in body frame, velocity
+  std::array<float, obs::kActionDim> action{};
   float reward = 0;
   bool terminal = false, truncated = false;
-  std::array<float, 6> next_vec{};
-  std::span<const uint8_t> next_frame;  // height * width values of depth_bits (16: little endian)
+  std::array<float, obs::kVectorObsDim> next_vec{};
+  std::span<const uint8_t> next_frame;  // one frame of the declared shape (obs::ObservationSpec::Encode)
 };
 
 struct TransitionBatchMsg {

@@ -33,6 +33,10 @@ void Borrow(std::span<const T> from, Seq* seq) {
 // two conversions.
 struct TransitionsTopic {
   using Wire = cfsnav_msg_TransitionBatch;
+  // The IDL's fixed arrays (idl/transitions.idl) are the observation's and the action's sizes.
+  static_assert(sizeof(cfsnav_msg_UavStep::first_vec) == sizeof(float) * obs::kVectorObsDim);
+  static_assert(sizeof(cfsnav_msg_UavStep::next_vec) == sizeof(float) * obs::kVectorObsDim);
+  static_assert(sizeof(cfsnav_msg_UavStep::action) == sizeof(float) * obs::kActionDim);
   using Msg = TransitionBatchMsg;
   static constexpr const char* kName = "/transitions";
   static constexpr Profile kProfile = Profile::kTransitions;
@@ -75,7 +79,7 @@ struct TransitionsTopic {
   Msg FromWire(const Wire& w) {
     const auto wire = View(w.steps._buffer, w.steps._length);
     const auto all_frames = View(w.frames._buffer, w.frames._length);
-    const std::size_t frame_bytes = std::size_t{w.height} * w.width * (w.depth_bits == 16 ? 2 : 1);
+    const std::size_t frame_bytes = obs::FrameBytes(w.height, w.width, w.depth_bits);
     std::size_t expected = 0;
     for (const cfsnav_msg_UavStep& s : wire) expected += (s.episode_start ? 2 : 1) * frame_bytes;
     const bool framed = expected == all_frames.size();
@@ -92,12 +96,12 @@ struct TransitionsTopic {
       o.uav = s.uav;
       o.episode_start = s.episode_start;
       o.first_frame = s.episode_start ? next() : std::span<const uint8_t>();
-      std::copy(s.first_vec, s.first_vec + 6, o.first_vec.begin());
-      std::copy(s.action, s.action + 3, o.action.begin());
+      std::copy(std::begin(s.first_vec), std::end(s.first_vec), o.first_vec.begin());
+      std::copy(std::begin(s.action), std::end(s.action), o.action.begin());
       o.reward = s.reward;
       o.terminal = s.terminal;
       o.truncated = s.truncated;
-      std::copy(s.next_vec, s.next_vec + 6, o.next_vec.begin());
+      std::copy(std::begin(s.next_vec), std::end(s.next_vec), o.next_vec.begin());
       o.next_frame = next();
     }
     return {w.schema_version, w.actor_id, w.seq, w.policy_version, w.height, w.width, w.depth_bits, steps};

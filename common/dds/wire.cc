@@ -77,8 +77,9 @@ const char* RejectionName(Rejection r) {
 Rejection CheckTransitions(const TransitionBatchMsg& b, const BatchExpectation& e) {
   if (b.schema_version != kSchemaVersion) return Rejection::kSchemaVersion;
   if (b.steps.size() > e.max_steps) return Rejection::kOversized;
-  if (b.height != e.height || b.width != e.width || b.depth_bits != e.depth_bits) return Rejection::kShape;
-  const std::size_t frame_bytes = static_cast<std::size_t>(b.height) * b.width * (b.depth_bits == 16 ? 2u : 1u);
+  const obs::ObservationSpec& o = e.observation;
+  if (b.height != o.height || b.width != o.width || b.depth_bits != o.depth_bits) return Rejection::kShape;
+  const std::size_t frame_bytes = o.FrameBytes();
   for (const UavStepMsg& s : b.steps) {
     if (s.next_frame.size() != frame_bytes) return Rejection::kShape;
     if (s.episode_start && s.first_frame.size() != frame_bytes) return Rejection::kShape;

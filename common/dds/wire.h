@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/dds/messages.h"
+#include "common/obs/observation_spec.h"
 #include "common/util/status.h"
 
 namespace cfsnav::dds {
@@ -35,8 +36,7 @@ inline constexpr int kRejectionKinds = 6;
 const char* RejectionName(Rejection r);
 
 struct BatchExpectation {
-  uint16_t height = 84, width = 84;
-  uint8_t depth_bits = 8;
+  obs::ObservationSpec observation;  // the frames' shape and encoding a batch must declare
   uint32_t max_steps = 64 * 10000;
 };
 

@@ -10,7 +10,8 @@ nn::ParameterList PolicyParameters(ConvTrunk* trunk, GaussianActor* actor) {
 
 Policy::Policy(const PolicySpec& spec)
     : spec_(spec),
-      trunk_("encoder", spec.frames, spec.height, spec.width, spec.num_conv_layers, spec.num_filters),
+      trunk_("encoder", spec.observation.frames, spec.observation.height, spec.observation.width, spec.num_conv_layers,
+             spec.num_filters),
       actor_(spec, trunk_.feature_size()) {}
 
 void Policy::Init(uint64_t seed) {

@@ -4,9 +4,7 @@ namespace cfsnav::policy {
 
 PolicySpec PolicySpecFromConfig(const config::Config& c) {
   PolicySpec s;
-  s.frames = c.camera().frame_stack();
-  s.height = c.camera().height();
-  s.width = c.camera().width();
+  s.observation = obs::ObservationSpec::FromConfig(c.camera());
   s.num_conv_layers = c.network().num_conv_layers();
   s.num_filters = c.network().num_filters();
   s.latent_dim = c.network().latent_dim();

@@ -3,12 +3,13 @@
 // A value type.
 #pragma once
 
+#include "common/obs/observation_spec.h"
 #include "config.pb.h"
 
 namespace cfsnav::policy {
 
-inline constexpr int kVectorObsDim = 6;  // goal in the body frame (3) + own velocity (3)
-inline constexpr int kActionDim = 3;     // forward speed, climb speed, yaw rate
+using obs::kActionDim;
+using obs::kVectorObsDim;
 
 struct CfsSpec {
   bool enabled = true;
@@ -22,9 +23,7 @@ struct CfsSpec {
 };
 
 struct PolicySpec {
-  int frames = 4;
-  int height = 84;
-  int width = 84;
+  obs::ObservationSpec observation;  // the image the conv trunk reads: frames x height x width
   int num_conv_layers = 4;
   int num_filters = 32;
   int latent_dim = 50;

@@ -10,24 +10,19 @@ int64_t FrameCapacity(const ReplayOptions& o) {
   return o.frame_capacity > 0 ? o.frame_capacity : o.capacity * 5 / 4 + 1024;
 }
 
-std::size_t FrameBytes(const ReplayOptions& o) {
-  return static_cast<std::size_t>(o.height) * o.width * (o.depth_bits == 16 ? 2 : 1);
-}
-
 }  // namespace
 
 ReplayBuffer::ReplayBuffer(ReplayOptions o)
     : options_(o),
-      pixels_(static_cast<std::size_t>(o.height) * o.width),
-      frame_bytes_(FrameBytes(o)),
+      frame_bytes_(o.observation.FrameBytes()),
       frames_(static_cast<std::size_t>(FrameCapacity(o)) * frame_bytes_, 0),
       slot_id_(static_cast<std::size_t>(FrameCapacity(o)), 0) {
   transitions_.reserve(static_cast<std::size_t>(o.capacity));
 }
 
 int64_t ReplayBuffer::BytesAtCapacity(const ReplayOptions& o) {
-  return FrameCapacity(o) * static_cast<int64_t>(FrameBytes(o)) +
-         o.capacity * static_cast<int64_t>(sizeof(Transition) + (o.frame_stack + 1) * sizeof(uint64_t));
+  return FrameCapacity(o) * static_cast<int64_t>(o.observation.FrameBytes()) +
+         o.capacity * static_cast<int64_t>(sizeof(Transition) + (o.observation.frames + 1) * sizeof(uint64_t));
 }
 
 uint64_t ReplayBuffer::StoreFrame(std::span<const uint8_t> frame) {
@@ -39,14 +34,15 @@ uint64_t ReplayBuffer::StoreFrame(std::span<const uint8_t> frame) {
 }
 
 Status ReplayBuffer::StartEpisode(uint64_t stream, std::span<const uint8_t> frame, std::span<const float> vec) {
-  if (frame.size() != frame_bytes_ || vec.size() != 6) {
+  if (frame.size() != frame_bytes_ || vec.size() != obs::kVectorObsDim) {
     return InvalidArgument("replay: episode start of stream " + std::to_string(stream) + " has " +
                            std::to_string(frame.size()) + " frame bytes and " + std::to_string(vec.size()) +
-                           " vector values (need " + std::to_string(frame_bytes_) + " and 6)");
+                           " vector values (need " + std::to_string(frame_bytes_) + " and " +
+                           std::to_string(obs::kVectorObsDim) + ")");
   }
   MutexLock lock(&mu_);
   Stream& s = streams_[stream];
-  s.history.assign(options_.frame_stack, StoreFrame(frame));
+  s.history.assign(options_.observation.frames, StoreFrame(frame));
   std::copy(vec.begin(), vec.end(), s.vec);
   s.in_episode = true;
   return Status::Ok();
@@ -60,7 +56,7 @@ bool ReplayBuffer::InEpisode(uint64_t stream) const {
 
 Status ReplayBuffer::Add(uint64_t stream, std::span<const float> action, float reward, bool terminal, bool truncated,
                          std::span<const uint8_t> next_frame, std::span<const float> next_vec) {
-  if (next_frame.size() != frame_bytes_ || next_vec.size() != 6 || action.size() != 3) {
+  if (next_frame.size() != frame_bytes_ || next_vec.size() != obs::kVectorObsDim || action.size() != obs::kActionDim) {
     return InvalidArgument("replay: transition of stream " + std::to_string(stream) + " has the wrong shape");
   }
   MutexLock lock(&mu_);
@@ -73,7 +69,7 @@ Status ReplayBuffer::Add(uint64_t stream, std::span<const float> action, float r
   Transition t;
   t.frame_ids = s.history;
   t.frame_ids.push_back(new_frame);
-  std::copy(s.vec, s.vec + 6, t.vec);
+  std::copy(std::begin(s.vec), std::end(s.vec), t.vec);
   std::copy(next_vec.begin(), next_vec.end(), t.next_vec);
   std::copy(action.begin(), action.end(), t.action);
   t.reward = reward;
@@ -100,16 +96,12 @@ bool ReplayBuffer::Valid(const Transition& t) const {
 }
 
 void ReplayBuffer::CopyStack(const Transition& t, int first, float* out) const {
-  const float scale = 1.0f / static_cast<float>((1 << options_.depth_bits) - 1);
-  for (int f = 0; f < options_.frame_stack; ++f) {
+  const obs::ObservationSpec& o = options_.observation;
+  for (int f = 0; f < o.frames; ++f) {
     const uint64_t id = t.frame_ids[static_cast<std::size_t>(first + f)];
-    const uint8_t* src = &frames_[static_cast<std::size_t>(id % slot_id_.size()) * frame_bytes_];
-    float* dst = out + f * pixels_;
-    if (options_.depth_bits == 16) {
-      for (std::size_t p = 0; p < pixels_; ++p) dst[p] = static_cast<float>(src[2 * p] | (src[2 * p + 1] << 8)) * scale;
-    } else {
-      for (std::size_t p = 0; p < pixels_; ++p) dst[p] = static_cast<float>(src[p]) * scale;
-    }
+    const std::size_t slot = static_cast<std::size_t>(id % slot_id_.size());
+    o.Decode(std::span<const uint8_t>(frames_).subspan(slot * frame_bytes_, frame_bytes_),
+             std::span<float>(out + f * o.Pixels(), o.Pixels()));
   }
 }
 
@@ -117,12 +109,12 @@ Expected<sac::Batch> ReplayBuffer::Sample(int n, std::mt19937_64* rng) const {
   MutexLock lock(&mu_);
   if (transitions_.empty()) return FailedPrecondition("replay: sampling an empty buffer");
   sac::Batch b;
-  const int stacked = options_.frame_stack * static_cast<int>(pixels_);
+  const auto stacked = static_cast<Eigen::Index>(options_.observation.StackValues());
   b.frames.resize(n, stacked);
   b.next_frames.resize(n, stacked);
-  b.vec.resize(n, 6);
-  b.next_vec.resize(n, 6);
-  b.action.resize(n, 3);
+  b.vec.resize(n, obs::kVectorObsDim);
+  b.next_vec.resize(n, obs::kVectorObsDim);
+  b.action.resize(n, obs::kActionDim);
   b.reward.resize(n, 1);
   b.not_done.resize(n, 1);
   std::uniform_int_distribution<std::size_t> pick(0, transitions_.size() - 1);
@@ -136,11 +128,11 @@ Expected<sac::Batch> ReplayBuffer::Sample(int n, std::mt19937_64* rng) const {
       return Internal("replay: no transition with intact frames in 64 draws (frame_capacity too small)");
     CopyStack(*t, 0, b.frames.row(i).data());
     CopyStack(*t, 1, b.next_frames.row(i).data());
-    for (int d = 0; d < 6; ++d) {
+    for (int d = 0; d < obs::kVectorObsDim; ++d) {
       b.vec(i, d) = t->vec[d];
       b.next_vec(i, d) = t->next_vec[d];
     }
-    for (int d = 0; d < 3; ++d) b.action(i, d) = t->action[d];
+    for (int d = 0; d < obs::kActionDim; ++d) b.action(i, d) = t->action[d];
     b.reward(i, 0) = t->reward;
     b.not_done(i, 0) = t->terminal ? 0.0f : 1.0f;
   }

@@ -21,6 +21,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/obs/observation_spec.h"
 #include "common/util/mutex.h"
 #include "common/util/status.h"
 #include "learner/sac/batch.h"
@@ -28,18 +29,16 @@
 namespace cfsnav::learner::replay {
 
 struct ReplayOptions {
-  int64_t capacity = 100000;   // transitions
-  int64_t frame_capacity = 0;  // frames; 0: capacity * 5 / 4 + 1024
-  int frame_stack = 4;
-  int height = 84, width = 84;
-  int depth_bits = 8;  // 8 or 16
+  int64_t capacity = 100000;         // transitions
+  int64_t frame_capacity = 0;        // frames; 0: capacity * 5 / 4 + 1024
+  obs::ObservationSpec observation;  // stack depth, frame shape and encoding
 };
 
 class ReplayBuffer {
  public:
   explicit ReplayBuffer(ReplayOptions options);
 
-  // frame: height * width quantised values as on the wire (common/dds/messages.h); vec: 6 values.
+  // frame: one encoded frame as on the wire (obs::ObservationSpec::Encode); vec: kVectorObsDim values.
   Status StartEpisode(uint64_t stream, std::span<const uint8_t> frame, std::span<const float> vec);
   Status Add(uint64_t stream, std::span<const float> action, float reward, bool terminal, bool truncated,
              std::span<const uint8_t> next_frame, std::span<const float> next_vec);
@@ -57,13 +56,13 @@ class ReplayBuffer {
  private:
   struct Transition {
     std::vector<uint64_t> frame_ids;  // k + 1 global frame ids
-    float vec[6], next_vec[6], action[3];
+    float vec[obs::kVectorObsDim], next_vec[obs::kVectorObsDim], action[obs::kActionDim];
     float reward;
     bool terminal;
   };
   struct Stream {
     std::vector<uint64_t> history;  // the last k frame ids
-    float vec[6];
+    float vec[obs::kVectorObsDim];
     bool in_episode = false;
   };
   uint64_t StoreFrame(std::span<const uint8_t> frame) CFSNAV_REQUIRES(mu_);  // returns the global id
@@ -71,7 +70,7 @@ class ReplayBuffer {
   void CopyStack(const Transition& t, int first, float* out) const CFSNAV_REQUIRES(mu_);
 
   ReplayOptions options_;
-  std::size_t pixels_, frame_bytes_;
+  std::size_t frame_bytes_;
   mutable Mutex mu_;
   std::vector<uint8_t> frames_ CFSNAV_GUARDED_BY(mu_);          // frame_capacity * frame_bytes
   std::vector<uint64_t> slot_id_ CFSNAV_GUARDED_BY(mu_);        // global id held by each slot

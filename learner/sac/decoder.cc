@@ -16,12 +16,12 @@ Decoder::Decoder(const policy::PolicySpec& spec, nn::ImageShape feature_shape)
   }
   // The encoder's first conv maps H to (H - 3) / 2 + 1; output padding restores H exactly.
   const int before = shapes_.back().h;
-  const int output_padding = spec.height - ((before - 1) * 2 + 3);
-  assert(output_padding == spec.width - ((shapes_.back().w - 1) * 2 + 3));
-  deconvs_.emplace_back("decoder.deconv" + std::to_string(deconvs_.size()), spec.num_filters, spec.frames, 2,
-                        output_padding);
+  const int output_padding = spec.observation.height - ((before - 1) * 2 + 3);
+  assert(output_padding == spec.observation.width - ((shapes_.back().w - 1) * 2 + 3));
+  deconvs_.emplace_back("decoder.deconv" + std::to_string(deconvs_.size()), spec.num_filters, spec.observation.frames,
+                        2, output_padding);
   shapes_.push_back(deconvs_.back().OutputShape(shapes_.back()));
-  assert(shapes_.back().h == spec.height && shapes_.back().w == spec.width);
+  assert(shapes_.back().h == spec.observation.height && shapes_.back().w == spec.observation.width);
 }
 
 void Decoder::Forward(const nn::Mat& latent, DecoderActivations* a) const {

@@ -46,8 +46,10 @@ SacAgent::SacAgent(const policy::PolicySpec& spec, const SacOptions& o, uint64_t
     : spec_(spec),
       options_(o),
       rng_(seed),
-      trunk_("encoder", spec.frames, spec.height, spec.width, spec.num_conv_layers, spec.num_filters),
-      target_trunk_("target_encoder", spec.frames, spec.height, spec.width, spec.num_conv_layers, spec.num_filters),
+      trunk_("encoder", spec.observation.frames, spec.observation.height, spec.observation.width, spec.num_conv_layers,
+             spec.num_filters),
+      target_trunk_("target_encoder", spec.observation.frames, spec.observation.height, spec.observation.width,
+                    spec.num_conv_layers, spec.num_filters),
       critic_("critic", spec, trunk_.feature_size()),
       target_critic_("target_critic", spec, trunk_.feature_size()),
       actor_(spec, trunk_.feature_size()),
@@ -168,7 +170,7 @@ double SacAgent::TemperatureLossAndGrad(double log_pi_mean) {
 }
 
 nn::Mat SacAgent::ReconstructionTarget(const nn::Mat& frames) const {
-  const int k = spec_.frames, hw = spec_.height * spec_.width;
+  const int k = spec_.observation.frames, hw = static_cast<int>(spec_.observation.Pixels());
   const Scalar bins = static_cast<Scalar>(1 << options_.reconstruction_bits);
   const Scalar drop = static_cast<Scalar>(1 << (8 - options_.reconstruction_bits));
   nn::Mat target(frames.rows(), frames.cols());

@@ -37,8 +37,7 @@ struct Outcome {
 
 policy::PolicySpec Spec(const Variant& v) {
   policy::PolicySpec s;
-  s.frames = 1;
-  s.height = s.width = kSize;
+  s.observation = {.frames = 1, .height = kSize, .width = kSize, .depth_bits = 8};
   s.num_filters = 8;
   s.latent_dim = kLatent;
   s.hidden_dim = 64;

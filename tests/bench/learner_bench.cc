@@ -37,8 +37,7 @@ struct UpdateCase {
 
 policy::PolicySpec PaperSpec(const UpdateCase& c, bool smoke) {
   policy::PolicySpec s;
-  s.frames = c.frames;
-  s.height = s.width = c.image;
+  s.observation = {.frames = c.frames, .height = c.image, .width = c.image, .depth_bits = 8};
   // Like for like with the reference: CFS (MLP width 64) on the actor input and first hidden layer.
   s.cfs.on_visual_latent = false;
   s.cfs.on_actor_input = true;

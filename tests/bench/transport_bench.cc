@@ -62,8 +62,7 @@ double Median(std::vector<double> v) {
 struct BatchBuilder {
   explicit BatchBuilder(const config::Config& c, uint32_t actor_id) : uavs(c.env().num_uavs()) {
     const int n = c.env().num_uavs() * c.actor().steps_per_batch();
-    const std::size_t frame_bytes =
-        static_cast<std::size_t>(c.camera().width() * c.camera().height()) * (c.camera().depth_bits() == 8 ? 1 : 2);
+    const std::size_t frame_bytes = obs::ObservationSpec::FromConfig(c.camera()).FrameBytes();
     std::mt19937 rng(actor_id);
     frame.resize(frame_bytes);
     for (uint8_t& b : frame) b = static_cast<uint8_t>(rng());
@@ -76,9 +75,10 @@ struct BatchBuilder {
       s.next_frame = frame;
     }
     batch.actor_id = actor_id;
-    batch.height = static_cast<uint16_t>(c.camera().height());
-    batch.width = static_cast<uint16_t>(c.camera().width());
-    batch.depth_bits = static_cast<uint8_t>(c.camera().depth_bits());
+    const obs::ObservationSpec o = obs::ObservationSpec::FromConfig(c.camera());
+    batch.height = static_cast<uint16_t>(o.height);
+    batch.width = static_cast<uint16_t>(o.width);
+    batch.depth_bits = static_cast<uint8_t>(o.depth_bits);
     batch.steps = steps;
   }
   // The first batch opens every UAV's episode (so that ingest puts every step into replay).
@@ -161,19 +161,14 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
   }
   auto connection = dds::Connection::Open(c.transport(), "learner");
   auto input = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection->get());
-  learner::replay::ReplayBuffer replay({.capacity = c.replay().capacity(),
-                                        .frame_stack = c.camera().frame_stack(),
-                                        .height = c.camera().height(),
-                                        .width = c.camera().width(),
-                                        .depth_bits = c.camera().depth_bits()});
+  const obs::ObservationSpec observation = obs::ObservationSpec::FromConfig(c.camera());
+  learner::replay::ReplayBuffer replay({.capacity = c.replay().capacity(), .observation = observation});
   // Never holding inserts back: below min_size_to_sample every insert proceeds.
   learner::replay::RateLimiter limiter(
       {.samples_per_insert = 1, .min_size_to_sample = int64_t{1} << 60, .error_buffer = 0});
   BatchBuilder shape(c, 0);
-  learner::ingest::Ingest ingest(
-      input->get(), &replay, &limiter,
-      {static_cast<uint16_t>(c.camera().height()), static_cast<uint16_t>(c.camera().width()),
-       static_cast<uint8_t>(c.camera().depth_bits()), static_cast<uint32_t>(shape.steps.size())});
+  learner::ingest::Ingest ingest(input->get(), &replay, &limiter,
+                                 {observation, static_cast<uint32_t>(shape.steps.size())});
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> raw_batches{0}, raw_steps{0};
   std::thread taker([&] {

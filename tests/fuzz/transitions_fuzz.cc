@@ -41,14 +41,14 @@ class OneSample : public dds::Subscriber<dds::TransitionBatchMsg> {
 };
 
 struct Fixture {
-  learner::replay::ReplayBuffer replay{learner::replay::ReplayOptions{
-      .capacity = 64, .frame_capacity = 0, .frame_stack = kStack, .height = kSide, .width = kSide, .depth_bits = 8}};
+  const obs::ObservationSpec observation{.frames = kStack, .height = kSide, .width = kSide, .depth_bits = 8};
+  learner::replay::ReplayBuffer replay{
+      learner::replay::ReplayOptions{.capacity = 64, .frame_capacity = 0, .observation = observation}};
   // Never holds ingest back: no trainer samples here.
   learner::replay::RateLimiter limiter{
       learner::replay::RateLimiterOptions{.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e15}};
   OneSample input;
-  learner::ingest::Ingest ingest{&input, &replay, &limiter,
-                                 dds::BatchExpectation{kSide, kSide, 8, kUavs* kStepsPerBatch}};
+  learner::ingest::Ingest ingest{&input, &replay, &limiter, dds::BatchExpectation{observation, kUavs* kStepsPerBatch}};
   std::mt19937_64 rng{1};
   std::atomic<bool> stop{false};
 };
@@ -90,8 +90,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
     s.terminal = in.ConsumeBool();
     s.truncated = in.ConsumeBool();
     for (float& v : s.next_vec) v = AnyFloat(in);
-    frames_needed +=
-        (s.episode_start ? 2 : 1) * std::size_t{wire.height} * wire.width * (wire.depth_bits == 16 ? 2 : 1);
+    frames_needed += (s.episode_start ? 2 : 1) * obs::FrameBytes(wire.height, wire.width, wire.depth_bits);
   }
   const std::size_t frames_length = in.ConsumeBool() ? std::min<std::size_t>(frames_needed, 1 << 20)
                                                      : in.ConsumeIntegralInRange<std::size_t>(0, 4096);

@@ -22,7 +22,7 @@ inline learner::sac::Batch RandomBatch(const policy::PolicySpec& s, int n, uint6
     return m;
   };
   learner::sac::Batch b;
-  const int pixels = s.frames * s.height * s.width;
+  const int pixels = static_cast<int>(s.observation.StackValues());
   b.frames = fill(n, pixels, unit, true);
   b.next_frames = fill(n, pixels, unit, true);
   b.vec = fill(n, policy::kVectorObsDim, symmetric, false);

@@ -7,8 +7,11 @@
 namespace cfsnav::actor::env {
 namespace {
 
+// The config's defaults: 84 x 84, 90 degrees, 0.2-20 m.
+CameraModel Default() { return CameraModel::FromConfig(config::CameraConfig()); }
+
 TEST(CameraModelTest, PinholeGeometryFollowsTheFieldOfView) {
-  CameraModel m;  // 84 x 84, 90 degrees
+  const CameraModel m = Default();
   EXPECT_NEAR(m.focal_px(), 42.0, 1e-9);
   EXPECT_NEAR(m.vertical_fov(), M_PI / 2, 1e-9);
   // The left edge of the image looks 45 degrees to the left (+y), through pixel centres.
@@ -19,24 +22,12 @@ TEST(CameraModelTest, PinholeGeometryFollowsTheFieldOfView) {
 }
 
 TEST(CameraModelTest, NormalisationClipsToTheRange) {
-  CameraModel m;
+  const CameraModel m = Default();
   EXPECT_FLOAT_EQ(m.Normalise(0.0), 0.0f);
   EXPECT_FLOAT_EQ(m.Normalise(0.2), 0.0f);
   EXPECT_FLOAT_EQ(m.Normalise(10.1), 0.5f);
   EXPECT_FLOAT_EQ(m.Normalise(100.0), 1.0f);
   EXPECT_NEAR(m.Metric(m.Normalise(7.3)), 7.3, 1e-5);
-}
-
-TEST(CameraModelTest, QuantisationRoundsToTheNearestLevel) {
-  const std::vector<float> v = {0.0f, 0.5f, 1.0f, 1.2f, -0.1f, 0.001f};
-  std::vector<uint8_t> q8(v.size());
-  QuantiseDepth8(v, q8);
-  EXPECT_EQ(q8, (std::vector<uint8_t>{0, 128, 255, 255, 0, 0}));
-  std::vector<uint16_t> q16(v.size());
-  QuantiseDepth(v, 16, q16);
-  EXPECT_EQ(q16[1], 32768);
-  EXPECT_EQ(q16[2], 65535);
-  EXPECT_EQ(q16[5], 66);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ namespace cfsnav::actor::env {
 namespace {
 
 CameraModel SmallCamera() {
-  CameraModel m;
+  CameraModel m = CameraModel::FromConfig(config::CameraConfig());  // the config's defaults
   m.width = 32;
   m.height = 24;
   return m;

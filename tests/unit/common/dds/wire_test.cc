@@ -52,7 +52,7 @@ class TransitionWireTest : public ::testing::Test {
     batch_.width = 5;
     batch_.depth_bits = 8;
     batch_.steps = steps_;
-    expect_ = {4, 5, 8, 100};
+    expect_ = {{.frames = 1, .height = 4, .width = 5, .depth_bits = 8}, 100};
   }
   std::vector<uint8_t> frame_;
   std::vector<UavStepMsg> steps_;

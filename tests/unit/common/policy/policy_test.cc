@@ -7,8 +7,7 @@ namespace {
 
 PolicySpec Spec(bool cfs) {
   PolicySpec s;
-  s.frames = 2;
-  s.height = s.width = 20;
+  s.observation = {.frames = 2, .height = 20, .width = 20, .depth_bits = 8};
   s.num_filters = 4;
   s.latent_dim = 6;
   s.hidden_dim = 16;
@@ -20,7 +19,7 @@ PolicySpec Spec(bool cfs) {
 nn::Mat Frames(int n, const PolicySpec& s, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  nn::Mat f(n, s.frames * s.height * s.width);
+  nn::Mat f(n, static_cast<Eigen::Index>(s.observation.StackValues()));
   for (Eigen::Index i = 0; i < f.size(); ++i) f.data()[i] = u(rng);
   return f;
 }

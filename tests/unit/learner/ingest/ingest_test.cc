@@ -12,6 +12,7 @@ namespace {
 using namespace std::chrono_literals;
 
 constexpr int kH = 4, kW = 5;
+constexpr obs::ObservationSpec kObservation{.frames = 2, .height = kH, .width = kW, .depth_bits = 8};
 
 class IngestTest : public ::testing::Test {
  protected:
@@ -69,9 +70,9 @@ uint64_t Taken(const IngestCounters& c) {
 }
 
 TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
-  replay::ReplayBuffer replay({.capacity = 1000, .frame_stack = 2, .height = kH, .width = kW, .depth_bits = 8});
+  replay::ReplayBuffer replay({.capacity = 1000, .observation = kObservation});
   replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e9});
-  Ingest ingest(subscriber_.get(), &replay, &limiter, {kH, kW, 8, 100});
+  Ingest ingest(subscriber_.get(), &replay, &limiter, {kObservation, 100});
   const std::atomic<bool> stop{false};
 
   Send(Batch(1, 0, 3, true));  // valid
@@ -116,10 +117,10 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
 }
 
 TEST_F(IngestTest, HeldBackByTheRateLimiterItTakesNothingMoreAndStopsOnRequest) {
-  replay::ReplayBuffer replay({.capacity = 1000, .frame_stack = 2, .height = kH, .width = kW, .depth_bits = 8});
+  replay::ReplayBuffer replay({.capacity = 1000, .observation = kObservation});
   // No room beyond the first 2 inserts until something is sampled.
   replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = 2, .error_buffer = 0});
-  Ingest ingest(subscriber_.get(), &replay, &limiter, {kH, kW, 8, 100});
+  Ingest ingest(subscriber_.get(), &replay, &limiter, {kObservation, 100});
   std::atomic<bool> stop{false};
   Send(Batch(1, 0, 2, true));
   Send(Batch(1, 1, 2, false));

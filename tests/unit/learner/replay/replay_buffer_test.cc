@@ -14,10 +14,7 @@ constexpr int kSide = 4;
 ReplayOptions Small(int64_t capacity, int64_t frames = 0) {
   return {.capacity = capacity,
           .frame_capacity = frames,
-          .frame_stack = 3,
-          .height = kSide,
-          .width = kSide,
-          .depth_bits = 8};
+          .observation = {.frames = 3, .height = kSide, .width = kSide, .depth_bits = 8}};
 }
 
 // A frame whose every pixel encodes (stream, step): the property tests read it back.
@@ -102,7 +99,8 @@ TEST(ReplayBufferTest, UniformOverWhatItHolds) {
 // 16-bit frames are kept as the wire's little-endian byte pairs and decoded when sampled; the
 // memory is one byte a pixel at 8 bits, two at 16.
 TEST(ReplayBufferTest, SixteenBitFramesAreLittleEndianAndEightBitOnesTakeOneByte) {
-  ReplayOptions o{.capacity = 4, .frame_capacity = 8, .frame_stack = 1, .height = 1, .width = 2, .depth_bits = 16};
+  ReplayOptions o{
+      .capacity = 4, .frame_capacity = 8, .observation = {.frames = 1, .height = 1, .width = 2, .depth_bits = 16}};
   ReplayBuffer buffer(o);
   const std::vector<uint8_t> first = {0x34, 0x12, 0xff, 0xff}, next = {0x00, 0x80, 0x01, 0x00};
   ASSERT_TRUE(buffer.StartEpisode(0, first, Vec(0, 0)).ok());
@@ -118,7 +116,7 @@ TEST(ReplayBufferTest, SixteenBitFramesAreLittleEndianAndEightBitOnesTakeOneByte
   EXPECT_EQ(buffer.StartEpisode(1, std::vector<uint8_t>(2), Vec(1, 0)).code(),
             StatusCode::kInvalidArgument);  // 8-bit size
   ReplayOptions eight = o;
-  eight.depth_bits = 8;
+  eight.observation.depth_bits = 8;
   EXPECT_EQ(ReplayBuffer::BytesAtCapacity(o) - ReplayBuffer::BytesAtCapacity(eight), 8 * 2);  // 8 frames x 2 pixels
 }
 

@@ -18,8 +18,7 @@ constexpr int kFrames = 2;
 
 policy::PolicySpec TaskSpec() {
   policy::PolicySpec s;
-  s.frames = kFrames;
-  s.height = s.width = kSize;
+  s.observation = {.frames = kFrames, .height = kSize, .width = kSize, .depth_bits = 8};
   s.num_filters = 8;
   s.latent_dim = 16;
   s.hidden_dim = 64;

@@ -10,8 +10,7 @@ namespace {
 
 policy::PolicySpec Spec() {
   policy::PolicySpec s;
-  s.frames = 2;
-  s.height = s.width = 20;
+  s.observation = {.frames = 2, .height = 20, .width = 20, .depth_bits = 8};
   s.num_filters = 4;
   s.latent_dim = 6;
   s.hidden_dim = 16;

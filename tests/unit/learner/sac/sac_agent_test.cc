@@ -10,8 +10,7 @@ namespace {
 
 policy::PolicySpec SmallSpec() {
   policy::PolicySpec s;
-  s.frames = 2;
-  s.height = s.width = 20;  // 20 -> 9 -> 7 -> 5 -> 3
+  s.observation = {.frames = 2, .height = 20, .width = 20, .depth_bits = 8};  // 20 -> 9 -> 7 -> 5 -> 3
   s.num_filters = 8;
   s.latent_dim = 5;
   s.hidden_dim = 12;
@@ -147,9 +146,10 @@ TEST(SacAgentTest, FusedCriticAndReconstructionGradientsMatchFiniteDifferences) 
 TEST(SacAgentTest, ReconstructionTargetQuantisesLikeSacAe) {
   auto spec = SmallSpec();
   SacAgent agent(spec, SacOptions{}, 10);
-  nn::Mat frames = nn::Mat::Zero(1, spec.frames * spec.height * spec.width);
-  frames(0, 0) = 1.0f;                                  // byte 255 -> 31 / 32 - 0.5
-  frames(0, spec.height * spec.width) = 8.0f / 255.0f;  // frame 1, pixel 0: byte 8 -> 1 / 32 - 0.5
+  nn::Mat frames = nn::Mat::Zero(1, static_cast<Eigen::Index>(spec.observation.StackValues()));
+  frames(0, 0) = 1.0f;  // byte 255 -> 31 / 32 - 0.5
+  frames(0, static_cast<Eigen::Index>(spec.observation.Pixels())) =
+      8.0f / 255.0f;  // frame 1, pixel 0: byte 8 -> 1 / 32 - 0.5
   const nn::Mat t = agent.ReconstructionTarget(frames);
   EXPECT_FLOAT_EQ(t(0, 0), 31.0f / 32.0f - 0.5f);
   EXPECT_FLOAT_EQ(t(0, 1), 1.0f / 32.0f - 0.5f);  // NHWC: pixel 0, channel 1

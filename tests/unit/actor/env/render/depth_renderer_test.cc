@@ -127,7 +127,7 @@ TEST(DepthRendererTest, SameSeedSameImagesBitForBit) {
 }
 
 TEST(DepthRendererTest, RefusesMoreCamerasThanItWasBuiltFor) {
-  env::CameraModel model;
+  env::CameraModel model = env::CameraModel::FromConfig(config::CameraConfig());
   model.width = model.height = 16;
   auto egl = EglDepthCameras::Create(model, 2);
   ASSERT_TRUE(egl.ok()) << egl.status().message();
