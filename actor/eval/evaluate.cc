@@ -1,8 +1,6 @@
 #include "actor/eval/evaluate.h"
 
-#include <poll.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <signal.h>
 
 #include <chrono>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include "actor/env/swarm_env.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
+#include "common/util/subprocess.h"
 
 namespace cfsnav::actor::eval {
 namespace {
@@ -150,61 +149,42 @@ Expected<ScenarioResult> EvaluateScenario(const EvalRequest& r, const std::funct
   }
   const auto started = std::chrono::steady_clock::now();
   const int jobs = std::min(r.jobs, r.episodes);
-  std::vector<pid_t> workers;
-  std::vector<int> fds;
+  std::vector<Subprocess> workers;
   for (int w = 0; w < jobs; ++w) {
-    int p[2];
-    if (::pipe(p) != 0) return Internal("pipe() failed");
-    std::fflush(nullptr);
-    const pid_t pid = ::fork();
-    if (pid < 0) return Internal("fork() failed");
-    if (pid == 0) {
-      ::close(p[0]);
-      for (int fd : fds) ::close(fd);
-      Pipe pipe(p[1]);
-      const Status s = RunWorker(r, cfg, w, &pipe);
-      if (!s.ok()) pipe.Line("X %s\n", s.message().c_str());
-      pipe.Flush();
-      std::_Exit(s.ok() ? 0 : 1);
-    }
-    ::close(p[1]);
-    workers.push_back(pid);
-    fds.push_back(p[0]);
+    CFSNAV_ASSIGN_OR_RETURN(Subprocess worker, Subprocess::Fork([&](int pipe_fd) {
+                              Pipe pipe(pipe_fd);
+                              const Status s = RunWorker(r, cfg, w, &pipe);
+                              if (!s.ok()) pipe.Line("X %s\n", s.message().c_str());
+                              pipe.Flush();
+                              return s.ok() ? 0 : 1;
+                            }));
+    workers.push_back(std::move(worker));
   }
   Collected c;
-  std::vector<std::string> partial(fds.size());
-  std::vector<pollfd> open;
-  for (int fd : fds) open.push_back({fd, POLLIN, 0});
-  char buffer[65536];
-  while (!open.empty()) {
-    if (::poll(open.data(), open.size(), -1) < 0) continue;
-    for (std::size_t k = 0; k < open.size();) {
-      if ((open[k].revents & (POLLIN | POLLHUP)) == 0) {
-        ++k;
-        continue;
-      }
-      const std::size_t w = static_cast<std::size_t>(std::find(fds.begin(), fds.end(), open[k].fd) - fds.begin());
-      const ssize_t got = ::read(open[k].fd, buffer, sizeof(buffer));
-      if (got <= 0) {
-        ::close(open[k].fd);
-        open.erase(open.begin() + static_cast<std::ptrdiff_t>(k));
-        continue;
-      }
-      partial[w].append(buffer, static_cast<std::size_t>(got));
-      for (std::size_t nl; (nl = partial[w].find('\n')) != std::string::npos;) {
+  std::vector<Subprocess*> reading;
+  for (Subprocess& w : workers) reading.push_back(&w);
+  std::vector<std::string> lines;
+  while (!reading.empty()) {
+    WaitForOutput(reading, std::chrono::milliseconds(1000));
+    for (auto it = reading.begin(); it != reading.end();) {
+      lines.clear();
+      const bool open = (*it)->ReadLines(&lines);
+      for (const std::string& line : lines) {
         const int before = c.done;
-        Parse(partial[w].substr(0, nl), cfg.env().num_uavs(), &c);
-        partial[w].erase(0, nl + 1);
+        Parse(line, cfg.env().num_uavs(), &c);
         if (c.done != before && progress) progress(c.done, r.episodes);
       }
-      ++k;
+      it = open ? it + 1 : reading.erase(it);
     }
   }
   int failed = 0;
-  for (pid_t pid : workers) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failed;
+  for (Subprocess& w : workers) {
+    auto exit = w.Wait(std::chrono::minutes(1));  // its output closed: it is exiting
+    if (!exit.ok()) {
+      w.Signal(SIGKILL);
+      exit = w.Wait(std::chrono::minutes(1));
+    }
+    if (!exit.ok() || !exit->clean()) ++failed;
   }
   if (!c.error.empty()) return Internal("evaluation worker: " + c.error);
   if (failed > 0 || c.done != r.episodes || static_cast<int>(c.episodes.size()) != r.episodes) {

@@ -16,31 +16,34 @@
 namespace cfsnav {
 namespace {
 
-// In the child, before it runs anything else: the parent-death signal, the environment and
-// where its output goes. Only async-signal-safe calls but setenv, which the child may make:
-// it is single-threaded after fork.
-void PrepareChild(const ChildOptions& options, pid_t parent, int pipe_write) {
+// In the child, before it runs anything else: the parent-death signal, the environment and,
+// with `redirect`, its stdout and stderr (into the file, else the pipe). The child is
+// single-threaded after fork, so setenv is safe there.
+void PrepareChild(const ChildOptions& options, pid_t parent, int pipe_write, bool redirect) {
   if (options.stop_with_parent) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
   }
-  int out = pipe_write;
-  if (!options.output_file.empty()) {
-    out = ::open(options.output_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (out < 0) ::_exit(127);
+  if (redirect) {
+    int out = pipe_write;
+    if (!options.output_file.empty()) {
+      out = ::open(options.output_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      if (out < 0) ::_exit(127);
+    }
+    ::dup2(out, STDOUT_FILENO);
+    ::dup2(out, STDERR_FILENO);
   }
-  ::dup2(out, STDOUT_FILENO);
-  ::dup2(out, STDERR_FILENO);
   for (const auto& [name, value] : options.environment) ::setenv(name.c_str(), value.c_str(), 1);
 }
 
-// Forks with the output set up; in the child runs `child` (which does not return), in the
-// parent returns the Subprocess.
+// Forks with the output set up; in the child runs child(pipe write end) (which does not
+// return), in the parent returns the Subprocess. `redirect`: the child's stdout and stderr go
+// to the pipe or the output file (Exec); else it keeps ours and has the pipe (Fork).
 template <typename ChildBody>
-Expected<Subprocess> Start(const ChildOptions& options, const std::string& what, ChildBody child,
+Expected<Subprocess> Start(const ChildOptions& options, const std::string& what, bool redirect, ChildBody child,
                            Subprocess (*make)(pid_t, int)) {
   int fds[2] = {-1, -1};
-  const bool piped = options.output_file.empty();
+  const bool piped = !redirect || options.output_file.empty();
   if (piped && ::pipe2(fds, O_CLOEXEC) != 0) return Internal(what + ": pipe: " + std::strerror(errno));
   const pid_t parent = ::getpid();
   std::fflush(nullptr);  // what this process buffered is not written twice
@@ -55,8 +58,8 @@ Expected<Subprocess> Start(const ChildOptions& options, const std::string& what,
   }
   if (pid == 0) {
     if (piped) ::close(fds[0]);
-    PrepareChild(options, parent, fds[1]);
-    child();  // does not return
+    PrepareChild(options, parent, fds[1], redirect);
+    child(fds[1]);  // does not return
     std::_Exit(127);
   }
   if (piped) {
@@ -84,8 +87,8 @@ Expected<Subprocess> Subprocess::Exec(const std::vector<std::string>& argv, cons
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   return Start(
-      options, argv[0],
-      [&] {
+      options, argv[0], /*redirect=*/true,
+      [&](int) {
         ::execvp(args[0], args.data());
         std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
         ::_exit(127);
@@ -93,11 +96,11 @@ Expected<Subprocess> Subprocess::Exec(const std::vector<std::string>& argv, cons
       [](pid_t pid, int fd) { return Subprocess(pid, fd); });
 }
 
-Expected<Subprocess> Subprocess::Fork(const std::function<int()>& work, const ChildOptions& options) {
+Expected<Subprocess> Subprocess::Fork(const std::function<int(int pipe_fd)>& work, const ChildOptions& options) {
   return Start(
-      options, "worker",
-      [&] {
-        const int code = work();
+      options, "worker", /*redirect=*/false,
+      [&](int pipe_fd) {
+        const int code = work(pipe_fd);
         std::fflush(nullptr);
         std::_Exit(code);  // no atexit handlers or static destructors of the parent's state
       },

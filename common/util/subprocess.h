@@ -3,11 +3,13 @@
 //
 //   Subprocess::Exec(argv, options)  a program (argv[0] a path, or a name looked up on PATH);
 //                                    one that cannot start exits 127
-//   Subprocess::Fork(work, options)  a copy of this process running `work`, for workers that
-//                                    hold resources of their own (an EGL context, a Bullet world);
-//                                    its exit code is what `work` returns
-//   output: stdout and stderr into a pipe that ReadLines() reads line by line (the default), or
-//           into options.output_file
+//   Subprocess::Fork(work, options)  a copy of this process running work(pipe_fd), for workers
+//                                    that hold resources of their own (an EGL context, a Bullet
+//                                    world); its exit code is what `work` returns
+//   output: an exec'd program's stdout and stderr go into a pipe that ReadLines() reads line by
+//           line (the default), or into options.output_file; a forked worker keeps this
+//           process's stdout and stderr (its logs go where ours go) and writes its results to
+//           the pipe it is given
 //   stop_with_parent: the child gets SIGTERM when the thread that started it dies (a launcher
 //           killed with -9 takes its cluster along; PR_SET_PDEATHSIG)
 //
@@ -41,7 +43,7 @@ struct ExitStatus {
 };
 
 struct ChildOptions {
-  std::string output_file;                         // empty: a pipe (ReadLines); else truncated and written
+  std::string output_file;                         // Exec: empty for a pipe (ReadLines); else truncated and written
   std::map<std::string, std::string> environment;  // set on top of this process's
   bool stop_with_parent = true;
 };
@@ -49,7 +51,8 @@ struct ChildOptions {
 class Subprocess {
  public:
   static Expected<Subprocess> Exec(const std::vector<std::string>& argv, const ChildOptions& options = {});
-  static Expected<Subprocess> Fork(const std::function<int()>& work, const ChildOptions& options = {});
+  // options.output_file is not used: the worker writes to the pipe_fd it is given.
+  static Expected<Subprocess> Fork(const std::function<int(int pipe_fd)>& work, const ChildOptions& options = {});
 
   Subprocess(Subprocess&& other) noexcept;
   Subprocess& operator=(Subprocess&& other) noexcept;

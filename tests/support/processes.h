@@ -5,9 +5,7 @@
 // link cfsnav_metrics).
 #pragma once
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -24,6 +23,7 @@
 #include <vector>
 
 #include "common/metrics/metrics_record.h"
+#include "common/util/subprocess.h"
 
 namespace cfsnav::testing {
 
@@ -34,23 +34,15 @@ inline std::string ReadFile(const std::filesystem::path& p) {
   return s.str();
 }
 
-// Starts `argv` as a child (argv[0] a path, or a name looked up on PATH), stdout and stderr
-// into `log`, `env` set on top of this process's environment. The child only execs, so this
-// is safe in a process that has started DDS (a forked participant would be unusable, but the
-// exec replaces it). Returns the pid, -1 on failure; a command that cannot start exits 127.
+// Starts `argv` as a child (common/util/subprocess.h: argv[0] a path, or a name looked up on
+// PATH; a command that cannot start exits 127), stdout and stderr into `log`, `env` set on top
+// of this process's environment; it gets SIGTERM if this test process dies. The child only
+// execs, so this is safe in a process that has started DDS. Returns the pid (reaped by
+// WaitExit), -1 on failure.
 inline pid_t SpawnCommand(const std::vector<std::string>& argv, const std::filesystem::path& log,
                           const std::map<std::string, std::string>& env = {}) {
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  ::dup2(fd, STDOUT_FILENO);
-  ::dup2(fd, STDERR_FILENO);
-  for (const auto& [name, value] : env) ::setenv(name.c_str(), value.c_str(), 1);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  ::execvp(args[0], args.data());
-  ::_exit(127);
+  auto child = Subprocess::Exec(argv, {.output_file = log.string(), .environment = env, .stop_with_parent = true});
+  return child.ok() ? child->Release() : -1;
 }
 
 // Starts build/bin/`binary` (CFSNAV_BIN_DIR, defined by the including target) with `args`.
@@ -86,13 +78,13 @@ inline bool WaitFor(const std::function<bool()>& ok, std::chrono::seconds limit)
 // Waits up to `limit` for `pid` to exit; its exit code, or -1 (killed then) when it did not,
 // or -2 when a signal ended it.
 inline int WaitExit(pid_t pid, std::chrono::seconds limit) {
-  int status = 0;
-  if (!WaitFor([&] { return ::waitpid(pid, &status, WNOHANG) == pid; }, limit)) {
+  std::optional<ExitStatus> exit;
+  if (!WaitFor([&] { return (exit = TryReap(pid)).has_value(); }, limit)) {
     ::kill(pid, SIGKILL);
-    ::waitpid(pid, &status, 0);
+    while (!(exit = TryReap(pid))) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return -1;
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
+  return exit->signal != 0 ? -2 : exit->code;
 }
 
 // A child that is stopped when the test leaves its scope, a failed ASSERT included (a launcher

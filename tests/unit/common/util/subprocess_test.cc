@@ -62,8 +62,8 @@ TEST(SubprocessTest, AProgramThatCannotStartExits127SayingWhy) {
 }
 
 TEST(SubprocessTest, AForkedWorkerRunsItsFunctionAndExitsWithItsResult) {
-  auto child = Subprocess::Fork([] {
-    std::printf("worker %d\n", 7);
+  auto child = Subprocess::Fork([](int pipe_fd) {
+    ::dprintf(pipe_fd, "worker %d\n", 7);
     return 5;
   });
   ASSERT_TRUE(child.ok());
@@ -98,10 +98,10 @@ TEST(SubprocessTest, AReleasedChildIsReapedByItsPid) {
 
 // A middle process starts a long-running child and dies: the child gets SIGTERM and ends too.
 TEST(SubprocessTest, AChildStopsWithTheProcessThatStartedIt) {
-  auto middle = Subprocess::Fork([] {
+  auto middle = Subprocess::Fork([](int pipe_fd) {
     auto sleeper = Subprocess::Exec({"sleep", "60"});
     if (!sleeper.ok()) return 1;
-    std::printf("%d\n", static_cast<int>(sleeper->Release()));
+    ::dprintf(pipe_fd, "%d\n", static_cast<int>(sleeper->Release()));
     return 0;  // exits at once, leaving the sleeper
   });
   ASSERT_TRUE(middle.ok());
