@@ -20,10 +20,10 @@ int main(int argc, char** argv) {
   AddCommonFlags(&flags, &common);
   int64_t actor_id = 0, max_steps = 0;
   bool from_host = false;
-  flags.AddInt("actor-id", &actor_id, "this actor's id K (seeds with seed + K); default 0");
+  flags.AddInt("actor-id", &actor_id, {0, 65535}, "this actor's id K (seeds with seed + K); default 0");
   flags.AddBool("actor-id-from-host", &from_host,
                 "derive the id from the host name (a hash, in [0, 65535]): scaled containers, one name each");
-  flags.AddInt("max-steps", &max_steps, "stop after this many swarm steps (0: until signalled)");
+  flags.AddInt("max-steps", &max_steps, {}, "stop after this many swarm steps (0: until signalled)");
   const auto resolve_id = [&] {
     if (!from_host) return;
     char host[256] = {};
@@ -36,9 +36,6 @@ int main(int argc, char** argv) {
                   return static_cast<int>(actor_id);
                 },
                 [&](const config::Config& cfg) -> Status {
-                  if (actor_id < 0 || actor_id > 65535) {
-                    return InvalidArgument("--actor-id = " + std::to_string(actor_id) + ": must be in [0, 65535]");
-                  }
                   const std::atomic<bool>& stop = InstallStopSignal();
                   nn::SetThreads(cfg.actor().num_threads());
                   CFSNAV_ASSIGN_OR_RETURN(auto loop, actor::ActorLoop::Create(cfg, static_cast<int>(actor_id)));

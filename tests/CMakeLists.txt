@@ -109,6 +109,16 @@ cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
   SOURCES unit/learner/ingest/ingest_test.cc
   LIBS cfsnav_ingest)
 
+cfsnav_add_test(NAME numeric_flags_integration_test LABEL integration
+  SOURCES integration/numeric_flags_test.cc
+  LIBS cfsnav_metrics)
+add_dependencies(numeric_flags_integration_test cfsnav-launch cfsnav-actor cfsnav-eval cfsnav-scene
+                 cfsnav-bench-learner cfsnav-causal-check cfsnav-bench-transport)
+
+cfsnav_add_test(NAME supervisor_test LABEL unit
+  SOURCES unit/deploy/supervisor_test.cc
+  LIBS cfsnav_deploy)
+
 cfsnav_add_test(NAME launch_integration_test LABEL integration
   SOURCES integration/deploy/cfsnav_launch_test.cc
   LIBS cfsnav_checkpoint cfsnav_metrics)

@@ -12,6 +12,32 @@ Status BadValue(const std::string& name, const std::string& value, const std::st
   return InvalidArgument("--" + name + " = \"" + value + "\": " + why);
 }
 
+Status ParseInt(const std::string& name, const std::string& v, IntRange range, int64_t* out) {
+  int64_t parsed = 0;
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
+  if (ec != std::errc() || end != v.data() + v.size() || v.empty()) return BadValue(name, v, "expected an integer");
+  if (parsed < range.min || parsed > range.max) {
+    return BadValue(name, v, "must be in [" + std::to_string(range.min) + ", " + std::to_string(range.max) + "]");
+  }
+  *out = parsed;
+  return Status::Ok();
+}
+
+Status ParseDouble(const std::string& name, const std::string& v, DoubleRange range, double* out) {
+  double parsed = 0;
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
+  if (ec != std::errc() || end != v.data() + v.size() || v.empty() || !std::isfinite(parsed)) {
+    return BadValue(name, v, "expected a finite number");
+  }
+  if (parsed < range.min || parsed > range.max) {
+    std::ostringstream why;
+    why << "must be in [" << range.min << ", " << range.max << "]";
+    return BadValue(name, v, why.str());
+  }
+  *out = parsed;
+  return Status::Ok();
+}
+
 }  // namespace
 
 FlagParser::FlagParser(std::string program, std::string summary)
@@ -36,25 +62,29 @@ void FlagParser::AddString(const std::string& name, std::string* out, std::strin
        }});
 }
 
-void FlagParser::AddInt(const std::string& name, int64_t* out, std::string help) {
-  Add({name, std::move(help), true, false, false, [name, out](const std::string& v) {
+void FlagParser::AddInt(const std::string& name, int64_t* out, IntRange range, std::string help) {
+  Add({name, std::move(help), true, false, false,
+       [name, out, range](const std::string& v) { return ParseInt(name, v, range, out); }});
+}
+
+void FlagParser::AddInt(const std::string& name, std::optional<int64_t>* out, IntRange range, std::string help) {
+  Add({name, std::move(help), true, false, false, [name, out, range](const std::string& v) {
          int64_t parsed = 0;
-         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
-         if (ec != std::errc() || end != v.data() + v.size() || v.empty()) {
-           return BadValue(name, v, "expected an integer");
-         }
+         CFSNAV_RETURN_IF_ERROR(ParseInt(name, v, range, &parsed));
          *out = parsed;
          return Status::Ok();
        }});
 }
 
-void FlagParser::AddDouble(const std::string& name, double* out, std::string help) {
-  Add({name, std::move(help), true, false, false, [name, out](const std::string& v) {
+void FlagParser::AddDouble(const std::string& name, double* out, DoubleRange range, std::string help) {
+  Add({name, std::move(help), true, false, false,
+       [name, out, range](const std::string& v) { return ParseDouble(name, v, range, out); }});
+}
+
+void FlagParser::AddDouble(const std::string& name, std::optional<double>* out, DoubleRange range, std::string help) {
+  Add({name, std::move(help), true, false, false, [name, out, range](const std::string& v) {
          double parsed = 0;
-         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
-         if (ec != std::errc() || end != v.data() + v.size() || v.empty() || !std::isfinite(parsed)) {
-           return BadValue(name, v, "expected a finite number");
-         }
+         CFSNAV_RETURN_IF_ERROR(ParseDouble(name, v, range, &parsed));
          *out = parsed;
          return Status::Ok();
        }});

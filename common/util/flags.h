@@ -1,11 +1,15 @@
 // Command-line flags of every cfsnav binary: `--name value`, `--name=value`, boolean `--name`,
 // repeatable flags, positional arguments, and `--help`. A binary registers what it accepts,
 // then Parse() returns the first error as a one-line Status naming the flag and the value.
+// Every number has its range: a value outside it is such an error. A flag whose default comes
+// from elsewhere (the config) is an optional that stays empty unless the flag is given.
 // Single-threaded: used from main() only.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,13 +17,23 @@
 
 namespace cfsnav {
 
+// Closed ranges of numeric flags.
+struct IntRange {
+  int64_t min = 0, max = std::numeric_limits<int64_t>::max();
+};
+struct DoubleRange {
+  double min = 0, max = std::numeric_limits<double>::max();
+};
+
 class FlagParser {
  public:
   FlagParser(std::string program, std::string summary);
 
   void AddString(const std::string& name, std::string* out, std::string help);
-  void AddInt(const std::string& name, int64_t* out, std::string help);
-  void AddDouble(const std::string& name, double* out, std::string help);
+  void AddInt(const std::string& name, int64_t* out, IntRange range, std::string help);
+  void AddInt(const std::string& name, std::optional<int64_t>* out, IntRange range, std::string help);
+  void AddDouble(const std::string& name, double* out, DoubleRange range, std::string help);
+  void AddDouble(const std::string& name, std::optional<double>* out, DoubleRange range, std::string help);
   void AddBool(const std::string& name, bool* out, std::string help);
   void AddRepeated(const std::string& name, std::vector<std::string>* out, std::string help);
   // Accept positional arguments (collected in order); without this they are an error.

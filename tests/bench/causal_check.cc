@@ -158,8 +158,8 @@ int main(int argc, char** argv) {
   nn::SetThreads(1);
   FlagParser flags("cfsnav-causal-check", "CFS on a cause vs a spurious correlate, in miniature.");
   int64_t seeds = 5, updates = 1500;
-  flags.AddInt("seeds", &seeds, "seeds per variant (default 5)");
-  flags.AddInt("updates", &updates, "updates per run (default 1500)");
+  flags.AddInt("seeds", &seeds, {1, 1000}, "seeds per variant (default 5)");
+  flags.AddInt("updates", &updates, {1, 10000000}, "updates per run (default 1500)");
   if (Status s = flags.Parse(argc, argv); !s.ok() || flags.help_requested()) {
     std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
     return s.ok() ? 0 : 2;

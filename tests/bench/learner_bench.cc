@@ -131,8 +131,8 @@ int main(int argc, char** argv) {
   std::string script = "../shared/reference/sac_rae_torch.py";
   flags.AddBool("torch-ref", &torch_ref, "also run the PyTorch reference and print ratios");
   flags.AddString("reference", &script, "path of sac_rae_torch.py");
-  flags.AddInt("steps", &steps, "timed updates per configuration (even; default 10)");
-  flags.AddInt("threads", &threads, "Eigen threads (default 1)");
+  flags.AddInt("steps", &steps, {2, 100000}, "timed updates per configuration (even; default 10)");
+  flags.AddInt("threads", &threads, {1, 256}, "Eigen threads (default 1)");
   flags.AddBool("smoke", &smoke, "tiny networks, for a quick check that the benchmark runs");
   bench::SplitArgs args = bench::SplitBenchmarkFlags(argc, argv);
   if (Status s = flags.Parse(args.ours); !s.ok() || flags.help_requested()) {

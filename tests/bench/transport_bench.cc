@@ -339,38 +339,34 @@ int main(int argc, char** argv) {
   std::string publishers_list = "1,2,4", result;
   double seconds = 6;
   std::string security_certs;
-  int64_t versions = 10, latency_actors = 2, publish_as = -1, domain = -1;
+  int64_t versions = 10, latency_actors = 2, domain = 0;
+  std::optional<int64_t> publish_as;
   bool smoke = false, security = false;
   FlagParser flags("cfsnav-bench-transport", "Ingest throughput beside ddsperf, and policy broadcast latency.");
   flags.AddString("config", &config_path, "batch shape and transport (default configs/quickstart.pbtxt)");
   flags.AddString("paper-config", &paper_path, "the paper network, for the latency part");
   flags.AddString("publishers", &publishers_list, "publisher process counts (default 1,2,4)");
-  flags.AddDouble("seconds", &seconds, "publishing time per point (default 6)");
-  flags.AddInt("versions", &versions, "policy versions per latency run, the first 2 not counted (default 10)");
-  flags.AddInt("latency-actors", &latency_actors, "cfsnav-actor processes in the latency part (default 2)");
+  flags.AddDouble("seconds", &seconds, {3, 3600}, "publishing time per point (default 6)");
+  flags.AddInt("versions", &versions, {kWarmUpVersions + 1, 100000},
+               "policy versions per latency run, the first 2 not counted (default 10)");
+  flags.AddInt("latency-actors", &latency_actors, {1, 64}, "cfsnav-actor processes in the latency part (default 2)");
   flags.AddBool("smoke", &smoke, "1 publisher, 3 s, 4 versions (the CTest bench entry)");
   flags.AddBool("security", &security, "also measure ingest with DDS Security on (a PKI by deploy/make-certs.sh)");
   flags.AddString("security-certs", &security_certs, "internal: the publisher's PKI (empty: no security)");
-  flags.AddInt("publish-as", &publish_as, "internal: run as publisher number N");
-  flags.AddInt("domain", &domain, "internal: the publisher's domain");
+  flags.AddInt("publish-as", &publish_as, {0, 1024}, "internal: run as publisher number N");
+  flags.AddInt("domain", &domain, {0, 230}, "internal: the publisher's domain");
   flags.AddString("result", &result, "internal: where the publisher writes its counts");
   if (Status s = flags.Parse(argc, argv); !s.ok() || flags.help_requested()) {
     std::fprintf(s.ok() ? stdout : stderr, "%s\n", s.ok() ? flags.Usage().c_str() : s.message().c_str());
     return s.ok() ? 0 : 2;
   }
-  if (versions <= kWarmUpVersions) {
-    return std::fprintf(stderr, "--versions = %lld: must be more than %d\n", static_cast<long long>(versions),
-                        kWarmUpVersions),
-           2;
-  }
-  if (seconds < 3) return std::fprintf(stderr, "--seconds = %g: must be at least 3\n", seconds), 2;
   auto cfg = LoadConfigFile(config_path);
   if (!cfg.ok()) return std::fprintf(stderr, "%s\n", cfg.status().message().c_str()), 2;
   KeepFreedMemory();  // as every cfsnav process does (common/util/memory.h)
-  if (publish_as >= 0) {
+  if (publish_as) {
     cfg->mutable_transport()->set_domain_id(static_cast<int>(domain));
     Secure(security_certs, &*cfg);
-    return Publish(*cfg, static_cast<uint32_t>(publish_as), seconds, result);
+    return Publish(*cfg, static_cast<uint32_t>(*publish_as), seconds, result);
   }
   std::vector<int> counts;
   {

@@ -9,6 +9,8 @@ struct Parsed {
   std::string name;
   int64_t count = 7;
   double rate = 0.5;
+  std::optional<int64_t> limit;
+  std::optional<double> seconds;
   bool verbose = false;
   std::vector<std::string> sets;
   std::vector<std::string> positional;
@@ -17,8 +19,10 @@ struct Parsed {
 FlagParser MakeParser(Parsed* p, bool positional) {
   FlagParser parser("prog", "test program");
   parser.AddString("name", &p->name, "a name");
-  parser.AddInt("count", &p->count, "a count");
-  parser.AddDouble("rate", &p->rate, "a rate");
+  parser.AddInt("count", &p->count, {-5, 100}, "a count");
+  parser.AddDouble("rate", &p->rate, {0, 10}, "a rate");
+  parser.AddInt("limit", &p->limit, {1, 256}, "a limit (default: the config's)");
+  parser.AddDouble("seconds", &p->seconds, {0.5, 60}, "a time (default: none)");
   parser.AddBool("verbose", &p->verbose, "talk");
   parser.AddRepeated("set", &p->sets, "override");
   if (positional) parser.AllowPositional(&p->positional, "FILE");
@@ -65,6 +69,35 @@ TEST(FlagParserTest, RejectsBadNumbersNamingFlagAndValue) {
   Parsed q;
   auto parser2 = MakeParser(&q, false);
   EXPECT_EQ(parser2.Parse({"--rate=nan"}).message(), "--rate = \"nan\": expected a finite number");
+}
+
+// Every number has its range; -3 is not a count of actors, and not a way to ask for the default.
+TEST(FlagParserTest, RejectsNumbersOutsideTheirRangeNamingTheRange) {
+  for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--count", "101"}, "--count = \"101\": must be in [-5, 100]"},
+           {{"--count=-6"}, "--count = \"-6\": must be in [-5, 100]"},
+           {{"--limit", "-3"}, "--limit = \"-3\": must be in [1, 256]"},
+           {{"--limit", "0"}, "--limit = \"0\": must be in [1, 256]"},
+           {{"--rate", "10.5"}, "--rate = \"10.5\": must be in [0, 10]"},
+           {{"--seconds", "0.25"}, "--seconds = \"0.25\": must be in [0.5, 60]"}}) {
+    Parsed p;
+    auto parser = MakeParser(&p, false);
+    EXPECT_EQ(parser.Parse(args).message(), message);
+  }
+}
+
+TEST(FlagParserTest, AnOptionalFlagIsEmptyUnlessGiven) {
+  Parsed p;
+  auto parser = MakeParser(&p, false);
+  ASSERT_TRUE(parser.Parse(std::vector<std::string>{}).ok());
+  EXPECT_FALSE(p.limit.has_value());
+  EXPECT_FALSE(p.seconds.has_value());
+  Parsed q;
+  auto given = MakeParser(&q, false);
+  ASSERT_TRUE(given.Parse({"--limit", "1", "--seconds=0.5", "--count", "-5"}).ok());
+  EXPECT_EQ(q.limit, 1);
+  EXPECT_EQ(q.seconds, 0.5);
+  EXPECT_EQ(q.count, -5);
 }
 
 TEST(FlagParserTest, RejectsAMissingValueAndRepeatsOfSingleFlags) {

@@ -1,0 +1,260 @@
+#include "actor/eval/eval_command.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "actor/env/scene_view.h"
+#include "actor/eval/checkpoint_policy.h"
+#include "actor/eval/evaluate.h"
+#include "actor/eval/report.h"
+#include "common/checkpoint/checkpoint_store.h"
+#include "common/config/config_loader.h"
+#include "common/plot/curves_plot.h"
+
+namespace cfsnav::actor::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+// "paper" is configs/paper/suite.pbtxt; anything else is a file.
+Expected<EvalSuite> LoadSuite(const std::string& name) {
+  const std::string path = name == "paper" ? "configs/paper/suite.pbtxt" : name;
+  EvalSuite suite;
+  CFSNAV_RETURN_IF_ERROR(LoadTextProtoFile(path, "suite", &suite));
+  if (suite.table_size() == 0) return InvalidArgument(path + ": a suite needs at least one table");
+  for (const auto& t : suite.table()) {
+    for (const auto& c : t.column()) {
+      if (c.scenario().empty())
+        return InvalidArgument(path + ": table \"" + t.title() + "\" has a column without a scenario");
+    }
+  }
+  return suite;
+}
+
+void DrawProgress(const std::string& what, int done, int total) {
+  constexpr int kWidth = 30;
+  const int filled = total > 0 ? kWidth * done / total : 0;
+  std::fprintf(stderr, "\r  %-34s [%s%s] %d/%d episodes", what.c_str(), std::string(filled, '#').c_str(),
+               std::string(kWidth - filled, '.').c_str(), done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+std::string FileSafe(std::string s) {
+  for (char& c : s) {
+    if (c == '/' || c == ':') c = '_';
+  }
+  return s;
+}
+
+Status WriteTrajectories(const ScenarioResult& r, const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return InvalidArgument(dir.string() + ": " + ec.message());
+  for (const Trajectory& t : r.trajectories) {
+    env::SceneDrawing d;
+    const auto& env = t.config.env();
+    d.arena = {env.arena_x(), env.arena_y(), env.arena_z()};
+    d.obstacles = t.obstacles;
+    d.starts = t.starts;
+    d.goals = t.goals;
+    d.paths = t.paths;
+    d.collided = t.collided;
+    int arrived = 0, collided = 0;
+    for (std::size_t i = 0; i < t.paths.size(); ++i) arrived += t.arrived[i], collided += t.collided[i];
+    d.title = r.scenario + ", episode " + std::to_string(t.episode) + ": " + std::to_string(arrived) + " of " +
+              std::to_string(t.paths.size()) + " arrived, " + std::to_string(collided) + " collided (x)";
+    for (env::View view : env::kAllViews) {
+      const fs::path png = dir / ("episode" + std::to_string(t.episode) + "-" + env::ViewName(view) + ".png");
+      CFSNAV_RETURN_IF_ERROR(env::WriteSceneView(d, view, png.string()));
+    }
+  }
+  return Status::Ok();
+}
+
+// What every evaluation of a policy shares; one checkpoint is evaluated on every scenario of
+// `suite` (scenarios that come to the same environment once).
+struct EvalSettings {
+  const EvalSuite* suite;
+  int jobs = 1, trajectories = 0;
+  bool stochastic = false;
+  fs::path out_dir;
+};
+
+Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const CheckpointPolicy& p, const config::Config& cfg,
+                                           const std::string& label) {
+  PolicyResults r;
+  r.checkpoint = p.source;
+  r.updates = p.updates;
+  r.stochastic = s.stochastic;
+  r.label = label;
+  std::map<std::string, std::string> evaluated;  // env bytes -> scenario
+  for (const auto& table : s.suite->table()) {
+    for (const auto& column : table.column()) {
+      if (r.by_scenario.count(column.scenario())) continue;
+      CFSNAV_ASSIGN_OR_RETURN(const config::Config scenario_cfg, ScenarioConfig(cfg, column.scenario()));
+      const std::string key = scenario_cfg.env().SerializeAsString();
+      if (const auto same = evaluated.find(key); same != evaluated.end()) {
+        r.by_scenario[column.scenario()] = r.by_scenario[same->second];
+        continue;
+      }
+      const EvalRequest request{cfg,           column.scenario(),   p.policy,
+                                p.fingerprint, s.suite->episodes(), s.suite->seed(),
+                                s.jobs,        s.trajectories,      s.stochastic};
+      CFSNAV_ASSIGN_OR_RETURN(ScenarioResult result, EvaluateScenario(request, [&](int done, int total) {
+                                DrawProgress(r.label + " " + column.scenario(), done, total);
+                              }));
+      if (s.trajectories > 0) {
+        CFSNAV_RETURN_IF_ERROR(WriteTrajectories(result, s.out_dir / FileSafe(r.label) / FileSafe(column.scenario())));
+      }
+      std::printf("%-10s %8lld updates  %-28s %s  (%d UAV-episodes, %.0f s)\n", r.label.c_str(),
+                  static_cast<long long>(r.updates), column.scenario().c_str(), PaperCells(result.summary).c_str(),
+                  result.summary.uavs, result.seconds);
+      std::fflush(stdout);
+      evaluated[key] = column.scenario();
+      r.by_scenario[column.scenario()] = std::move(result);
+    }
+  }
+  return r;
+}
+
+// checkpoints.png: success and SPL (%) of each run's checkpoints against their update counts.
+Status WriteCheckpointCurves(const std::vector<PolicyResults>& results, const std::string& scenario, bool stochastic,
+                             const fs::path& path) {
+  plot::MetricsColumns columns;
+  std::vector<std::string> success, spl;
+  for (const PolicyResults& r : results) {
+    const env::MetricsSummary& m = r.by_scenario.at(scenario).summary;
+    const std::string s = r.label + " success %", l = r.label + " SPL %";
+    if (!columns.count(s)) success.push_back(s), spl.push_back(l);
+    columns[s].emplace_back(static_cast<double>(r.updates), 100.0 * m.success_rate);
+    columns[l].emplace_back(static_cast<double>(r.updates), 100.0 * m.spl);
+  }
+  const std::string policy = stochastic ? "stochastic" : "deterministic";
+  return plot::WriteCurves(columns, {{"success % (" + policy + ")", success}, {"SPL % (" + policy + ")", spl}},
+                           "every checkpoint on " + scenario, path.string());
+}
+
+// The config a checkpoint is evaluated with: --config's, else the one it was trained with.
+Expected<config::Config> ConfigOf(const CommonFlags& common, const CheckpointPolicy& p) {
+  if (!common.config_path.empty()) return LoadConfigFile(common.config_path);
+  return p.config;
+}
+
+}  // namespace
+
+void AddEvalFlags(FlagParser* flags, EvalCommand* c) {
+  c->jobs = std::max(1u, std::thread::hardware_concurrency());
+  flags->AddString("checkpoint", &c->checkpoint, "checkpoint file or run directory (its newest valid checkpoint)");
+  flags->AddString("compare", &c->compare, "a second checkpoint, evaluated the same way; deltas are printed");
+  flags->AddString("scenario", &c->scenario,
+                   "one scenario, e.g. forest/cylinder:4/circle/uavs:10 (default playground)");
+  flags->AddString("suite", &c->suite_name, "paper (configs/paper/suite.pbtxt) or a suite file: every table");
+  flags->AddInt("episodes", &c->episodes, {1, 1000000}, "episodes per scenario (default: the suite's, else 20)");
+  flags->AddInt("seed", &c->seed, {}, "evaluation seed (default: the suite's, else 1)");
+  flags->AddInt("jobs", &c->jobs, {1, 1024}, "worker processes (default: one per core)");
+  flags->AddInt("trajectories", &c->trajectories, {0, 1000000}, "episodes per scenario drawn as PNG (default 1)");
+  flags->AddString("out", &c->out_dir, "output directory (default eval)");
+  flags->AddBool("stochastic", &c->stochastic, "sample actions as in training instead of taking the mean action");
+  flags->AddBool("every-checkpoint", &c->every_checkpoint,
+                 "every checkpoint of the run directories given, on one scenario, drawn in checkpoints.png");
+  flags->AddRepeated("label", &c->labels, "names of the policies in the tables, in order (default: checkpoint names)");
+}
+
+Expected<config::Config> EvalCommandConfig(const EvalCommand& c, const CommonFlags& common) {
+  if (c.checkpoint.empty()) return InvalidArgument("--checkpoint is required (see --help)");
+  CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p, LoadCheckpointPolicy(c.checkpoint));
+  return ConfigOf(common, p);
+}
+
+namespace {
+
+// The suite --suite names, or one table of the one --scenario; --episodes and --seed applied.
+Expected<EvalSuite> SuiteOf(const EvalCommand& c) {
+  EvalSuite suite;
+  if (!c.suite_name.empty()) {
+    CFSNAV_ASSIGN_OR_RETURN(suite, LoadSuite(c.suite_name));
+  } else {
+    auto* table = suite.add_table();
+    table->set_title("Evaluation");
+    auto* column = table->add_column();
+    column->set_label(c.scenario.empty() ? "playground" : c.scenario);
+    column->set_scenario(column->label());
+  }
+  if (c.episodes) suite.set_episodes(static_cast<int>(*c.episodes));
+  if (c.seed) suite.set_seed(static_cast<uint64_t>(*c.seed));
+  for (auto& table : *suite.mutable_table()) {
+    table.set_caption((table.caption().empty() ? "" : table.caption() + "; ") + std::to_string(suite.episodes()) +
+                      " episodes per scenario, seed " + std::to_string(suite.seed()) +
+                      (c.stochastic ? ", stochastic policy" : ", deterministic policy"));
+  }
+  return suite;
+}
+
+}  // namespace
+
+Status RunEvalCommand(const EvalCommand& c, const CommonFlags& common) {
+  if (!c.scenario.empty() && !c.suite_name.empty()) return InvalidArgument("--scenario and --suite: give one");
+  if (c.every_checkpoint && !c.suite_name.empty()) {
+    return InvalidArgument("--every-checkpoint and --suite: give --scenario (one scenario per checkpoint)");
+  }
+  CFSNAV_ASSIGN_OR_RETURN(const EvalSuite suite, SuiteOf(c));
+  std::vector<std::string> paths = {c.checkpoint};
+  if (!c.compare.empty()) paths.push_back(c.compare);
+  if (!c.labels.empty() && c.labels.size() != paths.size()) {
+    return InvalidArgument("--label given " + std::to_string(c.labels.size()) + " times for " +
+                           std::to_string(paths.size()) + " checkpoint(s)");
+  }
+  for (std::size_t k = 0; k < paths.size() && c.every_checkpoint; ++k) {
+    if (!fs::is_directory(paths[k])) {
+      return InvalidArgument((k == 0 ? "--checkpoint = " : "--compare = ") + paths[k] +
+                             ": --every-checkpoint takes run directories");
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(c.out_dir, ec);
+  if (ec) return InvalidArgument("--out = " + c.out_dir + ": " + ec.message());
+  const EvalSettings settings{&suite, static_cast<int>(c.jobs),
+                              c.every_checkpoint ? 0 : static_cast<int>(c.trajectories), c.stochastic, c.out_dir};
+  std::vector<PolicyResults> results;
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    std::string label = c.labels.empty() ? fs::path(paths[k]).filename().string() : c.labels[k];
+    if (label.empty()) label = paths[k];
+    std::vector<std::string> files = {paths[k]};
+    if (c.every_checkpoint) {
+      files = checkpoint::CheckpointStore(paths[k], 1).List();
+      if (files.empty()) return NotFound("run directory " + paths[k] + ": holds no checkpoint");
+    }
+    for (const std::string& file : files) {
+      Expected<CheckpointPolicy> loaded = LoadCheckpointPolicy(file);
+      if (!loaded.ok() && c.every_checkpoint) {  // as a run directory's newest: corrupt ones are skipped
+        spdlog::warn("skipped: {}", loaded.status().message());
+        continue;
+      }
+      if (!loaded.ok()) return loaded.status();
+      const CheckpointPolicy& p = *loaded;
+      CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg, ResolveConfig(common, [&] { return ConfigOf(common, p); }));
+      spdlog::info("{}: {} ({} updates)", label, p.source, p.updates);
+      CFSNAV_ASSIGN_OR_RETURN(PolicyResults r, EvaluateCheckpoint(settings, p, cfg, label));
+      results.push_back(std::move(r));
+    }
+  }
+  if (results.empty()) return NotFound("--checkpoint = " + c.checkpoint + ": no valid checkpoint to evaluate");
+  if (c.every_checkpoint) {
+    const std::string& name = suite.table(0).column(0).scenario();
+    CFSNAV_RETURN_IF_ERROR(WriteCheckpointCurves(results, name, c.stochastic, fs::path(c.out_dir) / "checkpoints.png"));
+  } else {
+    std::printf("\n%s", MarkdownTables(suite, results).c_str());
+  }
+  CFSNAV_RETURN_IF_ERROR(WriteResultsJson((fs::path(c.out_dir) / "results.json").string(), results));
+  CFSNAV_RETURN_IF_ERROR(WriteResultsCsv((fs::path(c.out_dir) / "results.csv").string(), results));
+  spdlog::info("wrote {}/results.json, results.csv and {}", c.out_dir,
+               c.every_checkpoint ? "checkpoints.png" : "trajectory PNGs");
+  return Status::Ok();
+}
+
+}  // namespace cfsnav::actor::eval

@@ -1,0 +1,126 @@
+#include "deploy/local_cluster.h"
+
+#include <signal.h>
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "common/metrics/metrics_record.h"
+#include "common/util/subprocess.h"
+
+namespace cfsnav::deploy {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Child {
+  std::string name;
+  std::vector<std::string> argv;
+  std::optional<Subprocess> process;
+};
+
+std::vector<Child> ClusterChildren(const ClusterOptions& o) {
+  std::vector<Child> children;
+  Child learner{"learner", {o.bin_dir + "/cfsnav-learner", "--run-dir", o.run_dir}, std::nullopt};
+  learner.argv.insert(learner.argv.end(), o.shared_args.begin(), o.shared_args.end());
+  if (o.max_updates)
+    learner.argv.insert(learner.argv.end(), {"--set", "learner.max_updates=" + std::to_string(*o.max_updates)});
+  children.push_back(std::move(learner));
+  for (int k = 0; k < o.actors; ++k) {
+    Child actor{
+        "actor-" + std::to_string(k), {o.bin_dir + "/cfsnav-actor", "--actor-id", std::to_string(k)}, std::nullopt};
+    actor.argv.insert(actor.argv.end(), o.shared_args.begin(), o.shared_args.end());
+    children.push_back(std::move(actor));
+  }
+  return children;
+}
+
+// Prints what a child wrote, prefixed with its name; at its end, reaps it.
+void Drain(Child* c, int index, Supervisor* supervisor, Clock::time_point now) {
+  if (!c->process) return;
+  std::vector<std::string> lines;
+  c->process->ReadLines(&lines);
+  for (const std::string& line : lines) std::cout << "[" << c->name << "] " << line << "\n";
+  if (const auto exit = c->process->TryWait()) {
+    lines.clear();
+    c->process->ReadLines(&lines);  // what it wrote last (all of it is in the pipe by now)
+    for (const std::string& line : lines) std::cout << "[" << c->name << "] " << line << "\n";
+    c->process.reset();
+    supervisor->OnExit(index, *exit, now);
+  }
+}
+
+void Perform(const SupervisorAction& a, std::vector<Child>* children, Supervisor* supervisor, Clock::time_point now) {
+  Child& c = (*children)[static_cast<std::size_t>(a.process)];
+  switch (a.kind) {
+    case SupervisorAction::kStart: {
+      auto started = Subprocess::Exec(c.argv, {.output_file = "", .environment = {}, .stop_with_parent = true});
+      if (started.ok()) {
+        c.process = std::move(*started);
+      } else {
+        std::cout << "cfsnav-launch: cannot start " << c.name << ": " << started.status().message() << "\n";
+        supervisor->OnStartFailed(a.process, now);
+      }
+      break;
+    }
+    case SupervisorAction::kTerminate:
+      if (c.process) c.process->Signal(SIGTERM);
+      break;
+    case SupervisorAction::kKill:
+      if (c.process) c.process->Signal(SIGKILL);
+      break;
+  }
+}
+
+void PrintProgress(const ClusterOptions& o, double seconds, const Supervisor& supervisor, int processes) {
+  const auto m = metrics::ReadLastMetricsRecord(o.run_dir + "/metrics.jsonl");
+  if (!m.ok()) return;
+  const auto field = [&m](const char* name) { return m->Get(name).value_or(0.0); };
+  std::printf(
+      "cfsnav-launch: %.0fs | updates %.0f | env steps %.0f | replay %.0f | policy v%.0f | episodes %.0f | "
+      "success %.2f | alive %d/%d\n",
+      seconds, field("update"), field("env_steps"), field("replay_size"), field("policy_version"), field("episodes"),
+      field("success_rate"), supervisor.running(), processes);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+Status RunLocalCluster(const ClusterOptions& o, const std::atomic<bool>& stop) {
+  std::signal(SIGPIPE, SIG_IGN);  // a child's closed pipe is an exit to reap, not a reason to die
+  std::vector<Child> children = ClusterChildren(o);
+  std::vector<std::string> names;
+  for (const Child& c : children) names.push_back(c.name);
+  Supervisor supervisor(names, o.supervisor);
+  const auto started = Clock::now();
+  auto last_progress = started;
+  bool announced = false;
+  while (!supervisor.over()) {
+    std::vector<Subprocess*> reading;
+    for (Child& c : children) {
+      if (c.process) reading.push_back(&*c.process);
+    }
+    WaitForOutput(reading, std::chrono::milliseconds(200));
+    const auto now = Clock::now();
+    for (std::size_t i = 0; i < children.size(); ++i) Drain(&children[i], static_cast<int>(i), &supervisor, now);
+    const double seconds = std::chrono::duration<double>(now - started).count();
+    if (stop) supervisor.RequestStop("signal", now);
+    if (o.duration_s && seconds >= *o.duration_s) supervisor.RequestStop("duration", now);
+    for (const SupervisorAction& a : supervisor.Step(now)) Perform(a, &children, &supervisor, now);
+    for (const std::string& line : supervisor.TakeLog()) std::cout << "cfsnav-launch: " << line << "\n";
+    if (!announced) {
+      std::cout << "cfsnav-launch: learner + " << o.actors << " actors, run directory " << o.run_dir << "\n";
+      announced = true;
+    }
+    std::cout.flush();
+    if (now - last_progress >= o.progress_period) {
+      last_progress = now;
+      PrintProgress(o, seconds, supervisor, static_cast<int>(children.size()));
+    }
+  }
+  std::cout << "cfsnav-launch: done" << (supervisor.failed() ? " (a process failed)" : "") << "\n";
+  return supervisor.failed() ? Internal("a process failed for good") : Status::Ok();
+}
+
+}  // namespace cfsnav::deploy
