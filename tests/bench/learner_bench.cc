@@ -121,6 +121,63 @@ TorchFigures RunTorch(const std::string& script, const UpdateCase& c, int steps,
   return f;
 }
 
+std::string Tag(const UpdateCase& c) {
+  return std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
+}
+
+void RegisterBenchmarks(const std::vector<UpdateCase>& cases, bool smoke, int64_t iterations) {
+  benchmark::RegisterBenchmark("sgemm_1024", BM_Sgemm)
+      ->Arg(smoke ? 128 : 1024)
+      ->Repetitions(3)
+      ->ReportAggregatesOnly(false);
+  for (const auto& c : cases) {
+    for (const bool fused : {false, true}) {
+      benchmark::RegisterBenchmark(((fused ? "update_fused_" : "update_") + Tag(c)).c_str(), BM_Update, c, smoke, fused)
+          ->Iterations(iterations)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+    benchmark::RegisterBenchmark(("inference_" + Tag(c)).c_str(), BM_Inference, c, smoke)
+        ->Arg(8)
+        ->Arg(14)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->MinTime(smoke ? 0.01 : 0.5);
+  }
+}
+
+// One case's lines of the summary: ours against SGEMM, and with --torch-ref against PyTorch.
+void PrintCase(const bench::CapturingReporter& reporter, const UpdateCase& c, double sgemm, const std::string& torch,
+               int64_t steps) {
+  const std::string tag = Tag(c);
+  double update_ms[2] = {0, 0};
+  for (const bool fused : {false, true}) {
+    const std::string name = (fused ? "update_fused_" : "update_") + tag + "/";
+    update_ms[fused] = reporter.Find(name)->time / 2.0;
+    const double rate = reporter.Counter(name, "GFLOP/s");
+    std::printf("update %s (%s): %.1f ms (amortised), %.1f GFLOP/update, %.1f GFLOP/s = %.0f%% of SGEMM\n", tag.c_str(),
+                fused ? "fused encoder update" : "exact SAC-AE", update_ms[fused],
+                reporter.Counter(name, "GFLOP/update"), rate, 100.0 * rate / sgemm);
+  }
+  const auto inference = [&](int uavs) {
+    return reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/")->time;
+  };
+  for (int uavs : {8, 14}) std::printf("  inference %d UAVs: %.2f ms\n", uavs, inference(uavs));
+  if (torch.empty()) return;
+  const std::pair<const char*, const char*> envs[] = {
+      {"as installed", ""}, {"malloc tuned", "MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776"}};
+  for (const auto& [label, env] : envs) {
+    const TorchFigures t = RunTorch(torch, c, std::max<int64_t>(4, steps), env);
+    if (t.update_ms < 0) continue;
+    std::printf("  PyTorch (%s): update %.1f ms -> ours / PyTorch = %.2f exact, %.2f fused", label, t.update_ms,
+                update_ms[0] / t.update_ms, update_ms[1] / t.update_ms);
+    for (const auto& [uavs, ms] : t.inference_ms) {
+      std::printf("; inference %d UAVs %.2f ms -> %.2f", uavs, ms, inference(uavs) / ms);
+    }
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -145,75 +202,20 @@ int main(int argc, char** argv) {
   }
   nn::SetThreads(static_cast<int>(threads));
   const std::vector<UpdateCase> cases = {{64, 3}, {84, 4}};
-  const int iterations = std::max<int64_t>(1, steps / 2);
-
-  benchmark::RegisterBenchmark("sgemm_1024", BM_Sgemm)
-      ->Arg(smoke ? 128 : 1024)
-      ->Repetitions(3)
-      ->ReportAggregatesOnly(false);
-  for (const auto& c : cases) {
-    const std::string tag =
-        std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
-    for (const bool fused : {false, true}) {
-      benchmark::RegisterBenchmark(((fused ? "update_fused_" : "update_") + tag).c_str(), BM_Update, c, smoke, fused)
-          ->Iterations(iterations)
-          ->Unit(benchmark::kMillisecond)
-          ->UseRealTime();
-    }
-    benchmark::RegisterBenchmark(("inference_" + tag).c_str(), BM_Inference, c, smoke)
-        ->Arg(8)
-        ->Arg(14)
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime()
-        ->MinTime(smoke ? 0.01 : 0.5);
-  }
+  RegisterBenchmarks(cases, smoke, std::max<int64_t>(1, steps / 2));
   int bench_argc = static_cast<int>(args.theirs.size());
   benchmark::Initialize(&bench_argc, args.theirs.data());
   bench::CapturingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-
   for (const auto& c : cases) {
-    const std::string tag =
-        std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
-    if (reporter.Find("update_" + tag + "/") == nullptr || reporter.Find("update_fused_" + tag + "/") == nullptr ||
-        reporter.Find("inference_" + tag + "/") == nullptr) {
-      return 0;  // filtered: no summary
+    for (const char* kind : {"update_", "update_fused_", "inference_"}) {
+      if (reporter.Find(kind + Tag(c) + "/") == nullptr) return 0;  // filtered: no summary
     }
   }
   const double sgemm = reporter.Counter("sgemm", "GFLOP/s");
   std::printf("\n== summary (Eigen threads %d; best single-thread SGEMM this run: %.1f GFLOP/s)\n",
               static_cast<int>(threads), sgemm);
-  for (const auto& c : cases) {
-    const std::string tag =
-        std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
-    double update_ms[2] = {0, 0};
-    for (const bool fused : {false, true}) {
-      const std::string name = (fused ? "update_fused_" : "update_") + tag + "/";
-      update_ms[fused] = reporter.Find(name)->time / 2.0;
-      const double rate = reporter.Counter(name, "GFLOP/s");
-      std::printf("update %s (%s): %.1f ms (amortised), %.1f GFLOP/update, %.1f GFLOP/s = %.0f%% of SGEMM\n",
-                  tag.c_str(), fused ? "fused encoder update" : "exact SAC-AE", update_ms[fused],
-                  reporter.Counter(name, "GFLOP/update"), rate, 100.0 * rate / sgemm);
-    }
-    for (int uavs : {8, 14}) {
-      std::printf("  inference %d UAVs: %.2f ms\n", uavs,
-                  reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/")->time);
-    }
-    if (!torch_ref) continue;
-    const std::pair<const char*, const char*> envs[] = {
-        {"as installed", ""}, {"malloc tuned", "MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776"}};
-    for (const auto& [label, env] : envs) {
-      const TorchFigures t = RunTorch(script, c, std::max<int64_t>(4, steps), env);
-      if (t.update_ms < 0) continue;
-      std::printf("  PyTorch (%s): update %.1f ms -> ours / PyTorch = %.2f exact, %.2f fused", label, t.update_ms,
-                  update_ms[0] / t.update_ms, update_ms[1] / t.update_ms);
-      for (const auto& [uavs, ms] : t.inference_ms) {
-        const double ours = reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/")->time;
-        std::printf("; inference %d UAVs %.2f ms -> %.2f", uavs, ms, ours / ms);
-      }
-      std::printf("\n");
-    }
-  }
+  for (const auto& c : cases) PrintCase(reporter, c, sgemm, torch_ref ? script : "", steps);
   std::printf(
       "(exact: the encoding of s after the critic step is computed once for the actor and RAE losses,\n"
       " the reference computes it for each: same results, less work. fused: sac.fused_encoder_update,\n"

@@ -332,13 +332,107 @@ LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_c
   return out;
 }
 
+// What the tables share: the batch shape, the measuring time, and where the processes' logs go.
+struct Run {
+  config::Config cfg;
+  std::string config_path;
+  double seconds = 6;
+  fs::path tmp;
+};
+
+// Ingest against ddsperf for each publisher count; `mb_per_s` receives ingest's MB/s. Whether
+// the target (>= 0.8 x ddsperf, zero loss) was met.
+bool IngestTable(const Run& r, const std::vector<int>& counts, std::vector<double>* mb_per_s) {
+  const std::string xml = dds::TransportXml(r.cfg.transport());
+  const std::size_t bytes = BatchBuilder(r.cfg, 0).WireBytes();
+  std::printf("transition batches of %s: %d steps (%d UAVs x %d), %dx%d frames, %.1f kB on the wire; %g s per point\n",
+              r.config_path.c_str(), r.cfg.env().num_uavs() * r.cfg.actor().steps_per_batch(), r.cfg.env().num_uavs(),
+              r.cfg.actor().steps_per_batch(), r.cfg.camera().width(), r.cfg.camera().height(), bytes / 1e3, r.seconds);
+  std::printf("%-11s %13s %9s %12s %7s | %12s | %12s %6s | %6s\n", "publishers", "transitions/s", "MB/s",
+              "batches sent", "lost", "take-only", "ddsperf MB/s", "lost", "ratio");
+  bool met = true;
+  for (int n : counts) {
+    const IngestPoint p = MeasureIngest(r.cfg, r.config_path, n, r.seconds, true, "", r.tmp);
+    const IngestPoint raw = MeasureIngest(r.cfg, r.config_path, n, r.seconds, false, "", r.tmp);
+    mb_per_s->push_back(p.mb_per_s);
+    const DdsperfPoint d = MeasureDdsperf(xml, n, bytes, r.seconds, r.tmp);
+    const uint64_t lost = p.sent - std::min(p.sent, p.taken);
+    const double ratio = d.mb_per_s > 0 ? p.mb_per_s / d.mb_per_s : 0;
+    std::printf("%-11d %13.0f %9.1f %12llu %7llu | %12.1f | %12.1f %6llu | %5.2fx%s\n", n, p.steps_per_s, p.mb_per_s,
+                static_cast<unsigned long long>(p.sent), static_cast<unsigned long long>(lost), raw.mb_per_s,
+                d.mb_per_s, static_cast<unsigned long long>(d.lost), ratio, d.ran ? "" : "  (ddsperf did not run)");
+    if (p.failed_writes > 0)
+      std::printf("            %llu writes timed out (held back past max_blocking_time)\n",
+                  static_cast<unsigned long long>(p.failed_writes));
+    met = met && lost == 0 && ratio >= 0.8;
+  }
+  std::printf("target (ingest >= 0.80 x ddsperf MB/s, zero loss): %s\n\n", met ? "met" : "NOT met");
+  return met;
+}
+
+// The cost of DDS Security as deploy/make-certs.sh's governance sets it up: every sample
+// encrypted (AES-GCM), submessages signed, discovery and liveliness encrypted.
+Status SecurityTable(const Run& r, const std::vector<int>& counts, const std::vector<double>& plain_mb_per_s) {
+  const fs::path certs = r.tmp / "certs";
+  const std::string make =
+      "deploy/make-certs.sh --out " + certs.string() + " --actors 16 > " + (r.tmp / "certs.log").string() + " 2>&1";
+  if (std::system(make.c_str()) != 0) return Internal("deploy/make-certs.sh failed: " + (r.tmp / "certs.log").string());
+  std::printf("%-11s %13s %9s %7s | %12s | %6s\n", "publishers", "transitions/s", "MB/s", "lost", "no security",
+              "ratio");
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    const IngestPoint p = MeasureIngest(r.cfg, r.config_path, counts[i], r.seconds, true, certs.string(), r.tmp);
+    std::printf("%-11d %13.0f %9.1f %7llu | %12.1f | %5.2fx  (DDS Security)\n", counts[i], p.steps_per_s, p.mb_per_s,
+                static_cast<unsigned long long>(p.sent - std::min(p.sent, p.taken)), plain_mb_per_s[i],
+                plain_mb_per_s[i] > 0 ? p.mb_per_s / plain_mb_per_s[i] : 0);
+  }
+  std::printf("\n");
+  return Status::Ok();
+}
+
+// Publish-to-applied latency of policy broadcasts, for each config. Whether every actor applied
+// each version within 100 ms.
+bool LatencyTable(const std::vector<std::string>& configs, int actors, int versions, const fs::path& tmp) {
+  std::printf("%-34s %10s %6s %11s %11s %14s\n", "policy broadcast", "floats", "actor", "median ms", "max ms",
+              "swarm steps/s");
+  bool within = true;
+  int domain_for = 180;
+  for (const std::string& path : configs) {
+    const LatencyPoint l = MeasureLatency(path, domain_for++, actors, versions, tmp);
+    if (l.versions < versions) {
+      std::printf("%-34s only %d of %d versions applied by every actor (logs in %s)\n", path.c_str(), l.versions,
+                  versions, tmp.c_str());
+      within = false;
+      continue;
+    }
+    for (const auto& [id, ms] : l.ms) {
+      const double worst = *std::max_element(ms.begin(), ms.end());
+      std::printf("%-34s %10zu %6u %11.1f %11.1f %14.1f\n", path.c_str(), l.floats, id, Median(ms), worst,
+                  l.swarm_steps_per_s.at(id));
+      within = within && worst <= 100;
+    }
+  }
+  std::printf("target (every actor applies each version within 100 ms): %s\n", within ? "met" : "NOT met");
+  return within;
+}
+
+// --publishers: counts in [1, 16], comma-separated.
+Expected<std::vector<int>> PublisherCounts(const std::string& list_text) {
+  std::vector<int> counts;
+  std::stringstream list(list_text);
+  for (std::string item; std::getline(list, item, ',');) {
+    const int n = std::atoi(item.c_str());
+    if (n < 1 || n > 16) return InvalidArgument("--publishers: \"" + item + "\" is not a count in [1, 16]");
+    counts.push_back(n);
+  }
+  return counts;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string config_path = "configs/quickstart.pbtxt", paper_path = "configs/paper/train_playground.pbtxt";
-  std::string publishers_list = "1,2,4", result;
+  std::string publishers_list = "1,2,4", result, security_certs;
   double seconds = 6;
-  std::string security_certs;
   int64_t versions = 10, latency_actors = 2, domain = 0;
   std::optional<int64_t> publish_as;
   bool smoke = false, security = false;
@@ -368,83 +462,20 @@ int main(int argc, char** argv) {
     Secure(security_certs, &*cfg);
     return Publish(*cfg, static_cast<uint32_t>(*publish_as), seconds, result);
   }
-  std::vector<int> counts;
-  {
-    std::stringstream list(smoke ? "1" : publishers_list);
-    for (std::string item; std::getline(list, item, ',');) {
-      const int n = std::atoi(item.c_str());
-      if (n < 1 || n > 16)
-        return std::fprintf(stderr, "--publishers: \"%s\" is not a count in [1, 16]\n", item.c_str()), 2;
-      counts.push_back(n);
-    }
-  }
+  const auto counts = PublisherCounts(smoke ? "1" : publishers_list);
+  if (!counts.ok()) return std::fprintf(stderr, "%s\n", counts.status().message().c_str()), 2;
   if (smoke) seconds = 3, versions = 4;
-  const fs::path tmp = fs::temp_directory_path() / ("cfsnav_bench_transport_" + std::to_string(::getpid()));
-  fs::create_directories(tmp);
-  const std::string xml = dds::TransportXml(cfg->transport());
-  const std::size_t bytes = BatchBuilder(*cfg, 0).WireBytes();
-  std::printf("transition batches of %s: %d steps (%d UAVs x %d), %dx%d frames, %.1f kB on the wire; %g s per point\n",
-              config_path.c_str(), cfg->env().num_uavs() * cfg->actor().steps_per_batch(), cfg->env().num_uavs(),
-              cfg->actor().steps_per_batch(), cfg->camera().width(), cfg->camera().height(), bytes / 1e3, seconds);
-  std::printf("%-11s %13s %9s %12s %7s | %12s | %12s %6s | %6s\n", "publishers", "transitions/s", "MB/s",
-              "batches sent", "lost", "take-only", "ddsperf MB/s", "lost", "ratio");
-  bool met = true;
+  const Run run{*cfg, config_path, seconds,
+                fs::temp_directory_path() / ("cfsnav_bench_transport_" + std::to_string(::getpid()))};
+  fs::create_directories(run.tmp);
   std::vector<double> plain_mb_per_s;
-  for (int n : counts) {
-    const IngestPoint p = MeasureIngest(*cfg, config_path, n, seconds, true, "", tmp);
-    const IngestPoint raw = MeasureIngest(*cfg, config_path, n, seconds, false, "", tmp);
-    plain_mb_per_s.push_back(p.mb_per_s);
-    const DdsperfPoint d = MeasureDdsperf(xml, n, bytes, seconds, tmp);
-    const uint64_t lost = p.sent - std::min(p.sent, p.taken);
-    const double ratio = d.mb_per_s > 0 ? p.mb_per_s / d.mb_per_s : 0;
-    std::printf("%-11d %13.0f %9.1f %12llu %7llu | %12.1f | %12.1f %6llu | %5.2fx%s\n", n, p.steps_per_s, p.mb_per_s,
-                static_cast<unsigned long long>(p.sent), static_cast<unsigned long long>(lost), raw.mb_per_s,
-                d.mb_per_s, static_cast<unsigned long long>(d.lost), ratio, d.ran ? "" : "  (ddsperf did not run)");
-    if (p.failed_writes > 0)
-      std::printf("            %llu writes timed out (held back past max_blocking_time)\n",
-                  static_cast<unsigned long long>(p.failed_writes));
-    met = met && lost == 0 && ratio >= 0.8;
-  }
-  std::printf("target (ingest >= 0.80 x ddsperf MB/s, zero loss): %s\n\n", met ? "met" : "NOT met");
+  const bool met = IngestTable(run, *counts, &plain_mb_per_s);
   if (security) {
-    // The cost of DDS Security as deploy/make-certs.sh's governance sets it up: every sample
-    // encrypted (AES-GCM), submessages signed, discovery and liveliness encrypted.
-    const fs::path certs = tmp / "certs";
-    const std::string make =
-        "deploy/make-certs.sh --out " + certs.string() + " --actors 16 > " + (tmp / "certs.log").string() + " 2>&1";
-    if (std::system(make.c_str()) != 0)
-      return std::fprintf(stderr, "deploy/make-certs.sh failed: %s\n", (tmp / "certs.log").c_str()), 1;
-    std::printf("%-11s %13s %9s %7s | %12s | %6s\n", "publishers", "transitions/s", "MB/s", "lost", "no security",
-                "ratio");
-    for (std::size_t i = 0; i < counts.size(); ++i) {
-      const IngestPoint p = MeasureIngest(*cfg, config_path, counts[i], seconds, true, certs.string(), tmp);
-      std::printf("%-11d %13.0f %9.1f %7llu | %12.1f | %5.2fx  (DDS Security)\n", counts[i], p.steps_per_s, p.mb_per_s,
-                  static_cast<unsigned long long>(p.sent - std::min(p.sent, p.taken)), plain_mb_per_s[i],
-                  plain_mb_per_s[i] > 0 ? p.mb_per_s / plain_mb_per_s[i] : 0);
-    }
-    std::printf("\n");
+    if (Status s = SecurityTable(run, *counts, plain_mb_per_s); !s.ok())
+      return std::fprintf(stderr, "%s\n", s.message().c_str()), 1;
   }
-  std::printf("%-34s %10s %6s %11s %11s %14s\n", "policy broadcast", "floats", "actor", "median ms", "max ms",
-              "swarm steps/s");
-  bool within = true;
-  int domain_for = 180;
-  for (const std::string& path : {config_path, paper_path}) {
-    const LatencyPoint l =
-        MeasureLatency(path, domain_for++, static_cast<int>(latency_actors), static_cast<int>(versions), tmp);
-    if (l.versions < versions) {
-      std::printf("%-34s only %d of %lld versions applied by every actor (logs in %s)\n", path.c_str(), l.versions,
-                  static_cast<long long>(versions), tmp.c_str());
-      within = false;
-      continue;
-    }
-    for (const auto& [id, ms] : l.ms) {
-      const double worst = *std::max_element(ms.begin(), ms.end());
-      std::printf("%-34s %10zu %6u %11.1f %11.1f %14.1f\n", path.c_str(), l.floats, id, Median(ms), worst,
-                  l.swarm_steps_per_s.at(id));
-      within = within && worst <= 100;
-    }
-  }
-  std::printf("target (every actor applies each version within 100 ms): %s\n", within ? "met" : "NOT met");
-  if (within && met) fs::remove_all(tmp);  // else kept: the processes' logs
+  const bool within =
+      LatencyTable({config_path, paper_path}, static_cast<int>(latency_actors), static_cast<int>(versions), run.tmp);
+  if (within && met) fs::remove_all(run.tmp);  // else kept: the processes' logs
   return 0;
 }
