@@ -158,7 +158,7 @@ void AddEvalFlags(FlagParser* flags, EvalCommand* c) {
   flags->AddInt("seed", &c->seed, {}, "evaluation seed (default: the suite's, else 1)");
   flags->AddInt("jobs", &c->jobs, {1, 1024}, "worker processes (default: one per core)");
   flags->AddInt("trajectories", &c->trajectories, {0, 1000000}, "episodes per scenario drawn as PNG (default 1)");
-  flags->AddString("out", &c->out_dir, "output directory (default eval)");
+  flags->AddString("out", &c->out_dir, "output directory (default runs/eval)");
   flags->AddBool("stochastic", &c->stochastic, "sample actions as in training instead of taking the mean action");
   flags->AddBool("every-checkpoint", &c->every_checkpoint,
                  "every checkpoint of the run directories given, on one scenario, drawn in checkpoints.png");

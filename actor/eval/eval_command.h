@@ -17,7 +17,7 @@
 namespace cfsnav::actor::eval {
 
 struct EvalCommand {
-  std::string checkpoint, compare, scenario, suite_name, out_dir = "eval";
+  std::string checkpoint, compare, scenario, suite_name, out_dir = "runs/eval";
   std::vector<std::string> labels;
   bool stochastic = false, every_checkpoint = false;
   std::optional<int64_t> episodes, seed;  // default: the suite's, else 20 and 1

@@ -46,7 +46,7 @@ GaussianActor::GaussianActor(const PolicySpec& spec, int feature_size)
       fc3_("actor.fc3", spec.hidden_dim, 2 * kActionDim) {}
 
 void GaussianActor::Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise,
-                            ActorActivations* a) const {
+                            GaussianActorActivations* a) const {
   head_.Forward(features, &a->head);
   ForwardMask(latent_mask_, a->head.latent, &a->latent_mask, &a->latent_out);
   a->input.resize(features.rows(), spec_.latent_dim + kVectorObsDim);
@@ -79,7 +79,7 @@ void GaussianActor::Forward(const nn::Mat& features, const nn::Mat& vec, const n
   a->log_pi = (-Scalar(0.5) * noise->array().square() - a->log_std.array() - squash).rowwise().sum() - log_norm;
 }
 
-void GaussianActor::Backward(const nn::Mat& features, const nn::Mat& vec, const ActorActivations& a,
+void GaussianActor::Backward(const nn::Mat& features, const nn::Mat& vec, const GaussianActorActivations& a,
                              const nn::Mat& d_pi_tanh, const nn::Mat& d_log_pi) {
   (void)vec;  // the vector observation is data: no gradient leaves through it
   const auto t = a.pi_tanh.array();
@@ -110,7 +110,7 @@ void GaussianActor::Backward(const nn::Mat& features, const nn::Mat& vec, const 
   head_.Backward(features, a.head, d_latent, nullptr);
 }
 
-MaskZeroFractions GaussianActor::ZeroFractions(const ActorActivations& a) const {
+MaskZeroFractions GaussianActor::ZeroFractions(const GaussianActorActivations& a) const {
   MaskZeroFractions out;
   const auto add = [&](const std::optional<CfsMask>& m, const CfsMaskCache& c, const char* name) {
     if (!m) return;

@@ -16,7 +16,7 @@
 
 namespace cfsnav::policy {
 
-struct ActorActivations {
+struct GaussianActorActivations {
   EncoderHeadActivations head;
   CfsMaskCache latent_mask, input_mask, hidden1_mask, hidden2_mask;
   nn::Mat latent_out;            // z after its mask
@@ -42,13 +42,13 @@ class GaussianActor {
 
   // features: conv trunk output; vec: [N, 6]; noise: [N, 3] standard normal draws, or null for
   // the deterministic policy (pi = mean, log_pi not computed).
-  void Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise, ActorActivations* acts) const;
+  void Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise, GaussianActorActivations* acts) const;
   // From dL/d(pi_tanh) [N, 3] and dL/d(log_pi) [N, 1]: accumulates the actor's gradients
   // (encoder head, MLP, CFS). The conv features get none: SAC-AE detaches them for the actor.
-  void Backward(const nn::Mat& features, const nn::Mat& vec, const ActorActivations& acts, const nn::Mat& d_pi_tanh,
-                const nn::Mat& d_log_pi);
+  void Backward(const nn::Mat& features, const nn::Mat& vec, const GaussianActorActivations& acts,
+                const nn::Mat& d_pi_tanh, const nn::Mat& d_log_pi);
 
-  MaskZeroFractions ZeroFractions(const ActorActivations& acts) const;
+  MaskZeroFractions ZeroFractions(const GaussianActorActivations& acts) const;
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
 

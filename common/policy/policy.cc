@@ -24,7 +24,7 @@ void Policy::Act(const nn::Mat& frames, const nn::Mat& vec, bool deterministic, 
                  nn::Mat* actions) const {
   ConvTrunkActivations conv;
   trunk_.Forward(frames, &conv);
-  ActorActivations acts;
+  GaussianActorActivations acts;
   if (deterministic) {
     actor_.Forward(conv.features(), vec, nullptr, &acts);
   } else {

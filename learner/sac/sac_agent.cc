@@ -80,7 +80,7 @@ nn::Mat SacAgent::DrawNoise(int rows) {
 nn::Mat SacAgent::TargetQ(const Batch& b, const nn::Mat& noise) const {
   policy::ConvTrunkActivations next_conv, target_conv;
   trunk_.Forward(b.next_frames, &next_conv);
-  policy::ActorActivations next_act;
+  policy::GaussianActorActivations next_act;
   actor_.Forward(next_conv.features(), b.next_vec, &noise, &next_act);
   target_trunk_.Forward(b.next_frames, &target_conv);
   policy::EncoderHeadActivations target_head;
@@ -138,7 +138,7 @@ void SacAgent::Encode(const nn::Mat& frames, SharedEncoding* enc) const {
 double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, const nn::Mat& noise, double* log_pi_mean,
                                   policy::MaskZeroFractions* zero_fraction) {
   nn::ZeroGrad(actor_adam_.parameters());
-  policy::ActorActivations act;
+  policy::GaussianActorActivations act;
   actor_.Forward(enc.conv.features(), b.vec, &noise, &act);
   CriticActivations q;
   critic_.ForwardQ(enc.head.latent, b.vec, act.pi_tanh, &q);

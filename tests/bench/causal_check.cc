@@ -71,7 +71,7 @@ Episodes Draw(int n, bool test, std::mt19937_64* rng) {
   return e;
 }
 
-double GreedyReward(learner::sac::SacAgent* agent, const Episodes& e, policy::ActorActivations* acts) {
+double GreedyReward(learner::sac::SacAgent* agent, const Episodes& e, policy::GaussianActorActivations* acts) {
   policy::ConvTrunkActivations conv;
   agent->trunk().Forward(e.frames, &conv);
   agent->actor().Forward(conv.features(), e.vec, nullptr, acts);
@@ -87,7 +87,7 @@ Outcome Run(const Variant& v, uint64_t seed, int updates) {
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
   Outcome o;
   if (v.cfs) {  // the mask before any update
-    policy::ActorActivations acts;
+    policy::GaussianActorActivations acts;
     std::mt19937_64 probe_rng(seed + 3000);
     GreedyReward(&agent, Draw(1, false, &probe_rng), &acts);
     o.init_c = acts.input_mask.mask(0, kLatent);
@@ -105,7 +105,7 @@ Outcome Run(const Variant& v, uint64_t seed, int updates) {
     } else {
       policy::ConvTrunkActivations conv;
       agent.trunk().Forward(e.frames, &conv);
-      policy::ActorActivations acts;
+      policy::GaussianActorActivations acts;
       nn::Mat noise(1, 3);
       for (int k = 0; k < 3; ++k) noise(0, k) = normal(rng);
       agent.actor().Forward(conv.features(), e.vec, &noise, &acts);
@@ -135,7 +135,7 @@ Outcome Run(const Variant& v, uint64_t seed, int updates) {
     b.not_done = nn::Mat::Zero(n, 1);
     agent.Update(b);
   }
-  policy::ActorActivations acts;
+  policy::GaussianActorActivations acts;
   std::mt19937_64 eval_rng(seed + 2000);
   o.train_reward = GreedyReward(&agent, Draw(500, false, &eval_rng), &acts);
   o.test_reward = GreedyReward(&agent, Draw(500, true, &eval_rng), &acts);

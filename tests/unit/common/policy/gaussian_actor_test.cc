@@ -41,12 +41,12 @@ TEST(ActorTest, SquashedGaussianLossGradientsMatchFiniteDifferences) {
     const nn::Mat noise = Normal(3, kActionDim, &rng);
     const nn::Mat r_pi = Normal(3, kActionDim, &rng), r_logpi = Normal(3, 1, &rng);
     const auto loss = [&] {
-      ActorActivations a;
+      GaussianActorActivations a;
       actor.Forward(features, vec, &noise, &a);
       return (a.pi_tanh.cast<double>().array() * r_pi.cast<double>().array()).sum() +
              (a.log_pi.cast<double>().array() * r_logpi.cast<double>().array()).sum();
     };
-    ActorActivations acts;
+    GaussianActorActivations acts;
     actor.Forward(features, vec, &noise, &acts);
     nn::ZeroGrad(actor.Parameters());
     actor.Backward(features, vec, acts, r_pi, r_logpi);
@@ -66,13 +66,13 @@ TEST(ActorTest, ActionsAreBoundedAndLogStdStaysInRange) {
   actor.Init(&rng);
   const nn::Mat features = 50.0f * Normal(64, 10, &rng), vec = Normal(64, kVectorObsDim, &rng);
   const nn::Mat noise = Normal(64, kActionDim, &rng);
-  ActorActivations a;
+  GaussianActorActivations a;
   actor.Forward(features, vec, &noise, &a);
   EXPECT_LE(a.pi_tanh.cwiseAbs().maxCoeff(), 1.0f);
   EXPECT_GE(a.log_std.minCoeff(), spec.log_std_min);
   EXPECT_LE(a.log_std.maxCoeff(), spec.log_std_max);
   EXPECT_TRUE(a.log_pi.allFinite());
-  ActorActivations det;
+  GaussianActorActivations det;
   actor.Forward(features, vec, nullptr, &det);
   EXPECT_EQ(det.pi_tanh, a.mean_tanh);
 }
@@ -82,7 +82,7 @@ TEST(ActorTest, CfsOffHasNoMaskParametersAndTheSameTrunk) {
   GaussianActor with(SmallSpec(true), 10), without(SmallSpec(false), 10);
   EXPECT_GT(with.Parameters().size(), without.Parameters().size());
   for (nn::Parameter* p : without.Parameters()) EXPECT_EQ(p->name.find("cfs"), std::string::npos) << p->name;
-  ActorActivations a;
+  GaussianActorActivations a;
   without.Init(&rng);
   without.Forward(Normal(2, 10, &rng), Normal(2, kVectorObsDim, &rng), nullptr, &a);
   EXPECT_TRUE(without.ZeroFractions(a).values.empty());

@@ -53,7 +53,7 @@ double MeanGreedyReward(const SacAgent& agent_const, int episodes, uint64_t seed
   }
   policy::ConvTrunkActivations conv;
   agent.trunk().Forward(frames, &conv);
-  policy::ActorActivations acts;
+  policy::GaussianActorActivations acts;
   agent.actor().Forward(conv.features(), nn::Mat::Zero(episodes, policy::kVectorObsDim), nullptr, &acts);
   double total = 0;
   for (int i = 0; i < episodes; ++i) total += 1.0 - std::abs(acts.pi_tanh(i, 0) - xs[i]);
@@ -87,7 +87,7 @@ TEST_P(SacAgentLearningTest, LearnsToSteerTowardTheGoalSeenInTheImage) {
     } else {
       policy::ConvTrunkActivations conv;
       agent.trunk().Forward(frame, &conv);
-      policy::ActorActivations acts;
+      policy::GaussianActorActivations acts;
       nn::Mat noise(1, 3);
       for (int k = 0; k < 3; ++k) noise(0, k) = normal(rng);
       agent.actor().Forward(conv.features(), nn::Mat::Zero(1, policy::kVectorObsDim), &noise, &acts);
