@@ -75,9 +75,9 @@ TEST(TelemetryTest, ANaNLossLeavesTheHistoryAndTheStatusValidJson) {
   google::protobuf::ListValue lines;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(history, &lines).ok()) << history;
   ASSERT_EQ(lines.values_size(), 2) << history;
-  const auto& first = lines.values(0).struct_value().fields();
-  ASSERT_TRUE(first.contains("critic_loss")) << history;
-  EXPECT_EQ(first.at("critic_loss").kind_case(), google::protobuf::Value::kNullValue) << history;
+  // The null, read from the text: looking it up in the parsed Struct crashed the TSan tree (a SEGV
+  // in protobuf's Map code inlined from its headers, beside Debian's uninstrumented library).
+  EXPECT_NE(history.find("\"critic_loss\":null"), std::string::npos) << history;
   google::protobuf::Struct status;
   t.OnReport(diverged, Values(3));
   EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(t.StatusJson(), &status).ok()) << t.StatusJson();
