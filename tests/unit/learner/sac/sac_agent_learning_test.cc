@@ -73,7 +73,7 @@ TEST_P(SacAgentLearningTest, LearnsToSteerTowardTheGoalSeenInTheImage) {
 
   // Replay of one-step episodes.
   std::vector<nn::RowVec> images;
-  std::vector<std::array<float, 3>> actions;
+  std::vector<std::array<float, policy::kActionDim>> actions;
   std::vector<float> rewards;
   const double before = MeanGreedyReward(agent, 200, 100);
 
@@ -81,17 +81,17 @@ TEST_P(SacAgentLearningTest, LearnsToSteerTowardTheGoalSeenInTheImage) {
   for (int step = 0; step < kWarmup + kUpdates; ++step) {
     const float x = pos(rng);
     nn::Mat frame = DepthImage(x);
-    std::array<float, 3> a{};
+    std::array<float, policy::kActionDim> a{};
     if (step < kWarmup) {
       for (auto& v : a) v = uniform(rng);
     } else {
       policy::ConvTrunkActivations conv;
       agent.trunk().Forward(frame, &conv);
       policy::GaussianActorActivations acts;
-      nn::Mat noise(1, 3);
-      for (int k = 0; k < 3; ++k) noise(0, k) = normal(rng);
+      nn::Mat noise(1, policy::kActionDim);
+      for (int k = 0; k < policy::kActionDim; ++k) noise(0, k) = normal(rng);
       agent.actor().Forward(conv.features(), nn::Mat::Zero(1, policy::kVectorObsDim), &noise, &acts);
-      for (int k = 0; k < 3; ++k) a[k] = acts.pi_tanh(0, k);
+      for (int k = 0; k < policy::kActionDim; ++k) a[k] = acts.pi_tanh(0, k);
     }
     images.push_back(frame);
     actions.push_back(a);
@@ -99,13 +99,13 @@ TEST_P(SacAgentLearningTest, LearnsToSteerTowardTheGoalSeenInTheImage) {
     if (step < kWarmup) continue;
     Batch b;
     b.frames.resize(kBatch, frame.cols());
-    b.action.resize(kBatch, 3);
+    b.action.resize(kBatch, policy::kActionDim);
     b.reward.resize(kBatch, 1);
     std::uniform_int_distribution<std::size_t> pick(0, images.size() - 1);
     for (int i = 0; i < kBatch; ++i) {
       const std::size_t j = pick(rng);
       b.frames.row(i) = images[j];
-      for (int k = 0; k < 3; ++k) b.action(i, k) = actions[j][k];
+      for (int k = 0; k < policy::kActionDim; ++k) b.action(i, k) = actions[j][k];
       b.reward(i, 0) = rewards[j];
     }
     b.vec = nn::Mat::Zero(kBatch, policy::kVectorObsDim);
