@@ -86,6 +86,7 @@ Status Learner::Resume() {
   CFSNAV_RETURN_IF_ERROR(agent_->LoadState(*payload).WithContext("resuming from " + checkpoints_->directory()));
   policy_version_ = static_cast<uint64_t>(payload->policy_version());
   env_steps_before_resume_ = static_cast<uint64_t>(payload->env_steps());
+  wall_time_before_resume_ = payload->wall_time_s();
   spdlog::info("resumed from checkpoint at update {} (policy version {}, env steps {}); replay starts empty",
                agent_->updates(), policy_version_, env_steps_before_resume_);
   return Status::Ok();
@@ -103,6 +104,7 @@ Status Learner::Checkpoint() {
   agent_->SaveState(&p);
   p.set_policy_version(static_cast<int64_t>(policy_version_));
   p.set_env_steps(static_cast<int64_t>(env_steps_before_resume_ + ingest_->counters().steps));
+  p.set_wall_time_s(wall_time_before_resume_ + Seconds(std::chrono::steady_clock::now() - started_));
   p.set_config_text(config_text_);
   const Status s = checkpoints_->Write(p);
   // A full disk: the previous checkpoints are intact and training goes on.
@@ -130,7 +132,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   for (uint64_t r : in.refused) refused += r;
   metrics::MetricsRecord record;
   record.Set("update", static_cast<double>(m.update + 1));
-  record.Set("wall_time", Seconds(now - started_));
+  record.Set("wall_time", wall_time_before_resume_ + Seconds(now - started_));
   record.Set("env_steps", static_cast<double>(env_steps_before_resume_ + in.steps));
   record.Set("critic_loss", m.critic_loss);
   record.Set("actor_loss", m.actor_loss);

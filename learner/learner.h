@@ -66,6 +66,7 @@ class Learner {
   std::vector<float> flat_;  // broadcast buffer, re-used
   uint64_t policy_version_ = 0;
   uint64_t env_steps_before_resume_ = 0;  // env_steps stays a run total across restarts
+  double wall_time_before_resume_ = 0;    // seconds; wall_time too
   std::unique_ptr<Telemetry> telemetry_;
   std::unique_ptr<http::DashboardServer> dashboard_;  // after telemetry_: stops before it goes
   std::ofstream metrics_log_;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,20 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   for (int id : {0, 1}) EXPECT_GT(ActorField(last, id, "policy_version"), version_at_resume) << last;
   EXPECT_NE(log.find("stopping (learner finished)"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(run / "checkpoints" / "ckpt-000000001200.pb"));
+  // wall_time is the run's total: the first line after the resume (where the update count goes
+  // back) is later than every line of the first session up to the checkpoint it resumed from.
+  std::vector<std::pair<double, double>> times;  // (update, wall_time) per line
+  std::istringstream lines(ReadFile(metrics));
+  for (std::string line; std::getline(lines, line);) {
+    if (auto r = metrics::MetricsRecord::Parse(line); r.ok())
+      times.emplace_back(*r->Get("update"), *r->Get("wall_time"));
+  }
+  std::size_t resume = 1;
+  while (resume < times.size() && times[resume].first > times[resume - 1].first) ++resume;
+  ASSERT_LT(resume, times.size()) << "no resume in metrics.jsonl";
+  double before = 0;
+  for (std::size_t i = 0; i < resume && times[i].first <= resumed; ++i) before = times[i].second;
+  EXPECT_GE(times[resume].second, before) << "wall_time restarted at the resume";
   // The update-to-data ratio held since the resume: with 8 samples per inserted step, minimum
   // size 200 and error buffer 1024, the rate limiter keeps 8 x inserted - sampled within
   // 1600 +- 1024 (inserted: steps accepted since; those of episodes begun before the restart
