@@ -89,21 +89,10 @@ target_link_libraries(cfsnav_dds PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsn
 add_library(cfsnav_checkpoint STATIC checkpoint/checkpoint_store.cc)
 target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
 
-# Only the OpenCV modules used (Debian's per-module -dev packages); OpenCV's CMake config comes
-# with libopencv-dev, which would pull in every module, so the three are found directly. GLOBAL
-# variables of this directory: actor/env's scene views use them too.
-find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-set(OPENCV_LIBRARIES)
-foreach(module core imgproc imgcodecs)
-  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
-  list(APPEND OPENCV_LIBRARIES ${OPENCV_${module}_LIBRARY})
-endforeach()
-set(OPENCV_LIBRARIES ${OPENCV_LIBRARIES} CACHE INTERNAL "OpenCV core, imgproc, imgcodecs")
-
-# Charts of the learner's metrics and the evaluations' results, and cfsnav-plot.
-add_library(cfsnav_plot STATIC plot/curves_plot.cc)
-target_include_directories(cfsnav_plot SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})
-target_link_libraries(cfsnav_plot PUBLIC cfsnav_metrics ${OPENCV_LIBRARIES})
+# Charts (gnuplot, run as a child process: gnuplot-nox from setup.sh) of the learner's metrics,
+# the evaluations' results and the study, and cfsnav-plot.
+add_library(cfsnav_plot STATIC plot/chart.cc plot/intervals.cc plot/curves_plot.cc plot/study_plots.cc)
+target_link_libraries(cfsnav_plot PUBLIC cfsnav_metrics cfsnav_util)
 
 add_executable(cfsnav-plot plot/cfsnav_plot_main.cc)
 target_link_libraries(cfsnav-plot PRIVATE cfsnav_plot)

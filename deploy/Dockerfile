@@ -32,10 +32,11 @@ RUN BUILD_DIR=/build CMAKE_ARGS=-DCFSNAV_BUILD_TESTS=OFF /src/deploy/setup.sh --
 
 FROM debian:bookworm-slim
 COPY --from=build /out/runtime-packages.txt /opt/cfsnav/runtime-packages.txt
-# Plus what is loaded at run time, not linked: Mesa's EGL and software GL, Chart.js.
+# Plus what is loaded or run at run time, not linked: Mesa's EGL and software GL, Chart.js,
+# gnuplot (the charts of cfsnav-plot and cfsnav-eval).
 RUN apt-get update -q \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
-      $(cat /opt/cfsnav/runtime-packages.txt) libegl-mesa0 libgl1-mesa-dri libjs-chart.js \
+      $(cat /opt/cfsnav/runtime-packages.txt) libegl-mesa0 libgl1-mesa-dri libjs-chart.js gnuplot-nox \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /out/bin/ /opt/cfsnav/bin/
 COPY configs/ /opt/cfsnav/configs/

@@ -37,6 +37,7 @@ packages=(
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
   libgtest-dev libgmock-dev libbenchmark-dev             # tests and benchmarks
   libcpp-httplib-dev libjs-chart.js                      # the learner's dashboard and /metrics
+  gnuplot-nox                                            # charts (common/plot: cfsnav-plot, eval)
   openssl                                                # deploy/make-certs.sh (DDS Security)
 )
 if [ "$test_tools" -eq 1 ]; then

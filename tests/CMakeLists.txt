@@ -134,8 +134,10 @@ cfsnav_add_bench(NAME cfsnav-bench-transport SOURCES bench/transport_bench.cc
 add_dependencies(cfsnav-bench-transport cfsnav-actor)
 
 cfsnav_add_test(NAME plot_test LABEL unit
-  SOURCES unit/common/plot/curves_plot_test.cc
-  LIBS cfsnav_plot)
+  SOURCES unit/common/plot/chart_test.cc unit/common/plot/intervals_test.cc unit/common/plot/curves_plot_test.cc
+          unit/common/plot/study_plots_test.cc
+  LIBS cfsnav_plot ${OPENCV_LIBRARIES})
+target_include_directories(plot_test SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 
 cfsnav_add_test(NAME scene_view_test LABEL unit
   SOURCES unit/actor/env/scene_view_test.cc

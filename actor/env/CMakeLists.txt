@@ -38,7 +38,17 @@ add_library(cfsnav_env_render STATIC
   render/cameras_for_config.cc)
 target_link_libraries(cfsnav_env_render PUBLIC cfsnav_env PRIVATE OpenGL::OpenGL OpenGL::EGL)
 
-# Scene and trajectory views and depth grids (OpenCV, found in common/).
+# Scene and trajectory views and depth grids: projections drawn with OpenCV. Only the modules
+# used (Debian's per-module -dev packages); OpenCV's CMake config comes with libopencv-dev, which
+# would pull in every module, so the three are found directly (cache variables: the tests use
+# them too).
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+set(OPENCV_LIBRARIES)
+foreach(module core imgproc imgcodecs)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  list(APPEND OPENCV_LIBRARIES ${OPENCV_${module}_LIBRARY})
+endforeach()
+set(OPENCV_LIBRARIES ${OPENCV_LIBRARIES} CACHE INTERNAL "OpenCV core, imgproc, imgcodecs")
 add_library(cfsnav_env_view STATIC scene_view.cc)
 target_include_directories(cfsnav_env_view SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})
 target_link_libraries(cfsnav_env_view PUBLIC cfsnav_env ${OPENCV_LIBRARIES})

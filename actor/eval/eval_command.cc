@@ -14,7 +14,8 @@
 #include "actor/eval/report.h"
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_loader.h"
-#include "common/plot/curves_plot.h"
+#include "common/plot/chart.h"
+#include "common/plot/intervals.h"
 
 namespace cfsnav::actor::eval {
 namespace {
@@ -122,21 +123,48 @@ Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const Checkpoi
   return r;
 }
 
-// checkpoints.png: success and SPL (%) of each run's checkpoints against their update counts.
+// checkpoints.png: success and SPL (%) of each run's checkpoints against their update counts,
+// success with the Wilson 95 % interval of its UAV-episodes as a band.
 Status WriteCheckpointCurves(const std::vector<PolicyResults>& results, const std::string& scenario, bool stochastic,
                              const fs::path& path) {
-  plot::MetricsColumns columns;
-  std::vector<std::string> success, spl;
-  for (const PolicyResults& r : results) {
-    const env::MetricsSummary& m = r.by_scenario.at(scenario).summary;
-    const std::string s = r.label + " success %", l = r.label + " SPL %";
-    if (!columns.count(s)) success.push_back(s), spl.push_back(l);
-    columns[s].emplace_back(static_cast<double>(r.updates), 100.0 * m.success_rate);
-    columns[l].emplace_back(static_cast<double>(r.updates), 100.0 * m.spl);
-  }
   const std::string policy = stochastic ? "stochastic" : "deterministic";
-  return plot::WriteCurves(columns, {{"success % (" + policy + ")", success}, {"SPL % (" + policy + ")", spl}},
-                           "every checkpoint on " + scenario, path.string());
+  plot::Panel success, spl;
+  success.title = "success, " + policy + " policy (band: 95 % interval)";
+  spl.title = "SPL, " + policy + " policy";
+  success.x.label = spl.x.label = "updates";
+  success.y.label = "success (%)";
+  spl.y.label = "SPL (%)";
+  success.y.fixed = spl.y.fixed = true;
+  success.y.lo = spl.y.lo = 0;
+  success.y.hi = spl.y.hi = 100;
+  std::vector<std::string> labels;
+  for (const PolicyResults& r : results) {
+    auto at = std::find(labels.begin(), labels.end(), r.label);
+    if (at == labels.end()) {
+      const int color = static_cast<int>(labels.size());
+      labels.push_back(r.label);
+      success.bands.push_back({"", {}, {}, {}, color});
+      success.lines.push_back({r.label, {}, {}, false, color});
+      spl.lines.push_back({r.label, {}, {}, false, color});
+      at = labels.end() - 1;
+    }
+    const std::size_t k = static_cast<std::size_t>(at - labels.begin());
+    const env::MetricsSummary& m = r.by_scenario.at(scenario).summary;
+    const double updates = static_cast<double>(r.updates);
+    const plot::Interval ci = plot::WilsonInterval(m.success_rate * m.uavs, m.uavs);
+    success.bands[k].x.push_back(updates);
+    success.bands[k].low.push_back(100 * ci.low);
+    success.bands[k].high.push_back(100 * ci.high);
+    success.lines[k].x.push_back(updates);
+    success.lines[k].y.push_back(100 * m.success_rate);
+    spl.lines[k].x.push_back(updates);
+    spl.lines[k].y.push_back(100 * m.spl);
+  }
+  plot::Figure figure;
+  figure.title = "every checkpoint on " + scenario;
+  figure.panels = {std::move(success), std::move(spl)};
+  figure.columns = 2;
+  return plot::WriteFigure(figure, path.string());
 }
 
 // The config a checkpoint is evaluated with: --config's, else the one it was trained with.

@@ -1,9 +1,12 @@
-// cfsnav-plot: training curves of one or more runs as PNG (common/plot/curves_plot.h).
-//   build/bin/cfsnav-plot --run-dir DIR [--run-dir DIR2 ...] --out DIR
-// Writes DIR/<run name>-curves.png per run. Exit 2 on a missing or unreadable log.
-#include <cstdio>
+// cfsnav-plot: training curves of one or more runs (common/plot/curves_plot.h).
+//   build/bin/cfsnav-plot --run-dir RUN [--run-dir RUN2 ...] [--out DIR] [--smoothing 0.6]
+//       [--x updates|wall-time] [--format png|svg]
+// Writes DIR/curves.png (every quantity, the runs overlaid) and DIR/masks.png (the CFS masks'
+// zero fractions), each with its gnuplot script beside it (.gp).
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "common/plot/curves_plot.h"
 #include "common/util/flags.h"
@@ -11,42 +14,41 @@
 int main(int argc, char** argv) {
   using namespace cfsnav;
   namespace fs = std::filesystem;
-  FlagParser flags("cfsnav-plot", "Training curves from a run directory's metrics.jsonl, as PNG.");
+  FlagParser flags("cfsnav-plot", "Training curves from run directories' metrics.jsonl, as PNG or SVG.");
   std::vector<std::string> runs;
-  std::string out = ".";
-  flags.AddRepeated("run-dir", &runs, "a run directory (repeat for several)");
-  flags.AddString("out", &out, "output directory (default .)");
-  if (Status s = flags.Parse(argc, argv); !s.ok() || flags.help_requested()) {
-    (s.ok() ? std::cout : std::cerr) << (s.ok() ? flags.Usage() : s.message() + "\n");
-    return s.ok() ? 0 : 2;
-  }
-  if (runs.empty()) {
-    std::cerr << "--run-dir is required (see --help)\n";
-    return 2;
-  }
+  std::string out = "runs/plots", x_axis = "updates", format = "png";
+  plot::CurveOptions options;
+  flags.AddRepeated("run-dir", &runs, "a run directory (repeat to overlay several)");
+  flags.AddString("out", &out, "output directory (default runs/plots)");
+  flags.AddDouble("smoothing", &options.smoothing, {0, 0.999}, "EMA weight, as TensorBoard's (default 0.6; 0: raw)");
+  flags.AddString("x", &x_axis, "updates or wall-time (minutes, across resumes); default updates");
+  flags.AddString("format", &format, "png or svg (default png)");
+  const Status parsed = flags.Parse(argc, argv);
+  const auto fail = [](const std::string& message) { return std::cerr << message << "\n", 2; };
+  if (!parsed.ok()) return fail(parsed.message());
+  if (flags.help_requested()) return std::cout << flags.Usage(), 0;
+  if (runs.empty()) return fail("--run-dir is required (see --help)");
+  if (x_axis != "updates" && x_axis != "wall-time")
+    return fail("--x = \"" + x_axis + "\": must be updates or wall-time");
+  if (format != "png" && format != "svg") return fail("--format = \"" + format + "\": must be png or svg");
+  options.wall_time = x_axis == "wall-time";
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) {
-    std::cerr << "--out = " << out << ": " << ec.message() << "\n";
-    return 2;
-  }
+  if (ec) return fail("--out = " + out + ": " + ec.message());
+  std::vector<plot::RunLog> logs;
   for (const std::string& run : runs) {
     int skipped = 0;
-    const std::string log = (fs::path(run) / "metrics.jsonl").string();
-    auto columns = plot::ReadMetricsLog(log, &skipped);
-    if (!columns.ok()) {
-      std::cerr << columns.status().message() << "\n";
-      return 2;
-    }
-    std::string name = fs::path(run).filename().string();
-    if (name.empty()) name = fs::path(run).parent_path().filename().string();
-    const std::string png = (fs::path(out) / (name + "-curves.png")).string();
-    if (Status s = plot::WriteCurves(*columns, plot::TrainingPanels(), "run " + run, png); !s.ok()) {
-      std::cerr << s.message() << "\n";
-      return 2;
-    }
-    std::printf("%s: %zu lines -> %s%s\n", log.c_str(), columns->at("update").size(), png.c_str(),
-                skipped > 0 ? (" (" + std::to_string(skipped) + " unreadable lines skipped)").c_str() : "");
+    auto records = plot::ReadMetricsLog((fs::path(run) / "metrics.jsonl").string(), &skipped);
+    if (!records.ok()) return fail(records.status().message());
+    if (skipped > 0) std::cerr << run << ": skipped " << skipped << " unreadable line(s)\n";
+    const std::string name = fs::path(run).lexically_normal().filename().string();
+    logs.push_back({name.empty() ? run : name, *std::move(records)});
+  }
+  for (const auto& [file, figure] : {std::pair{"curves", plot::TrainingFigure(logs, options)},
+                                     std::pair{"masks", plot::MaskFigure(logs, options)}}) {
+    const std::string path = (fs::path(out) / (std::string(file) + "." + format)).string();
+    if (Status s = plot::WriteFigure(figure, path); !s.ok()) return std::cerr << s.message() << "\n", 1;
+    std::cout << "wrote " << path << "\n";
   }
   return 0;
 }

@@ -2,147 +2,131 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <optional>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
-#include "common/metrics/metrics_record.h"
+#include "common/plot/intervals.h"
 
 namespace cfsnav::plot {
 namespace {
 
-constexpr int kPanelWidth = 420, kPanelHeight = 260, kColumns = 3;
+struct PanelSpec {
+  const char* title;
+  const char* y_label;
+  const char* series;  // a field of the metrics record, or a prefix ending in '*'
+  double scale = 1;    // the values are multiplied by it (fractions as %)
+};
 
-std::vector<std::string> Matching(const MetricsColumns& columns, const std::string& series) {
-  if (series.empty() || series.back() != '*')
-    return columns.count(series) ? std::vector<std::string>{series} : std::vector<std::string>{};
-  std::vector<std::string> out;
+const PanelSpec kTrainingPanels[] = {
+    {"episode return (recent episodes)", "return", "episode_return"},
+    {"success rate (recent episodes)", "success (%)", "success_rate", 100},
+    {"SPL (recent episodes)", "SPL (%)", "spl", 100},
+    {"critic loss", "loss", "critic_loss"},
+    {"actor loss", "loss", "actor_loss"},
+    {"reconstruction loss (RAE)", "loss", "reconstruction_loss"},
+    {"temperature alpha", "alpha", "alpha"},
+    {"policy entropy", "entropy (nats)", "entropy"},
+    {"mean Q", "Q", "q_mean"},
+    {"CFS masks: features off", "features off (%)", "cfs_zero_fraction_*", 100},
+};
+
+// The names `series` stands for in `runs` (a prefix: every match, in order of appearance).
+std::vector<std::string> Names(const std::vector<RunLog>& runs, const std::string& series) {
+  if (series.empty() || series.back() != '*') return {series};
   const std::string prefix = series.substr(0, series.size() - 1);
-  for (const auto& [name, values] : columns) {
-    if (name.rfind(prefix, 0) == 0) out.push_back(name);
+  std::vector<std::string> names;
+  for (const RunLog& run : runs) {
+    for (const metrics::MetricsRecord& r : run.records) {
+      for (const auto& [name, value] : r.values()) {
+        if (name.rfind(prefix, 0) == 0 && std::find(names.begin(), names.end(), name) == names.end())
+          names.push_back(name);
+      }
+    }
   }
-  return out;
+  return names;
 }
 
-std::string Short(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), std::abs(v) >= 1e4 || (std::abs(v) < 1e-2 && v != 0) ? "%.2e" : "%.3g", v);
-  return b;
-}
-
-// An update count as people write it: 12000, not 1.20e+04.
-std::string Updates(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%.0f", v);
-  return b;
-}
-
-void DrawPanel(cv::Mat* img, cv::Rect area, const Panel& panel, const MetricsColumns& columns) {
-  const cv::Scalar black(0, 0, 0), grey(190, 190, 190);
-  static const cv::Scalar colours[] = {{200, 80, 20}, {30, 30, 200}, {40, 150, 40}, {160, 40, 160}, {20, 140, 200}};
-  cv::putText(*img, panel.title, area.tl() + cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
-  const cv::Rect plot(area.x + 58, area.y + 28, area.width - 70, area.height - 58);
-  cv::rectangle(*img, plot, grey, 1);
-  const std::vector<std::string> names = [&] {
-    std::vector<std::string> all;
-    for (const std::string& s : panel.series) {
-      for (std::string& n : Matching(columns, s)) all.push_back(std::move(n));
-    }
-    return all;
-  }();
-  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
-  for (const std::string& n : names) {
-    for (const auto& [x, y] : columns.at(n)) {
-      if (!std::isfinite(y)) continue;
-      x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x), y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
-    }
-  }
-  if (names.empty() || x_lo > x_hi) {
-    cv::putText(*img, "(not in this log)", plot.tl() + cv::Point(10, 30), cv::FONT_HERSHEY_SIMPLEX, 0.45, grey, 1,
-                cv::LINE_AA);
-    return;
-  }
-  if (y_hi - y_lo < 1e-12) y_hi = y_lo + 1, y_lo -= 1;
-  if (x_hi - x_lo < 1e-12) x_hi = x_lo + 1;
-  const auto px = [&](double x, double y) {
-    return cv::Point(plot.x + static_cast<int>(std::lround((x - x_lo) / (x_hi - x_lo) * plot.width)),
-                     plot.y + plot.height - static_cast<int>(std::lround((y - y_lo) / (y_hi - y_lo) * plot.height)));
-  };
-  cv::putText(*img, Short(y_hi), {area.x + 4, plot.y + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
-  cv::putText(*img, Short(y_lo), {area.x + 4, plot.y + plot.height}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1,
-              cv::LINE_AA);
-  cv::putText(*img, Updates(x_lo), {plot.x, plot.y + plot.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1,
-              cv::LINE_AA);
-  const std::string right = Updates(x_hi) + " updates";
-  cv::putText(*img, right, {plot.x + plot.width - 8 * static_cast<int>(right.size()), plot.y + plot.height + 16},
-              cv::FONT_HERSHEY_SIMPLEX, 0.38, black, 1, cv::LINE_AA);
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    const cv::Scalar c = colours[k % std::size(colours)];
-    std::vector<cv::Point> line;
-    for (const auto& [x, y] : columns.at(names[k])) {
-      if (std::isfinite(y)) line.push_back(px(x, y));
-    }
-    cv::polylines(*img, line, false, c, 1, cv::LINE_AA);
-    if (names.size() > 1) {
-      cv::putText(*img, names[k], plot.tl() + cv::Point(6, 14 + 14 * static_cast<int>(k)), cv::FONT_HERSHEY_SIMPLEX,
-                  0.38, c, 1, cv::LINE_AA);
+Panel MakePanel(const std::vector<RunLog>& runs, const PanelSpec& spec, const CurveOptions& o) {
+  Panel p;
+  p.title = spec.title;
+  p.x.label = o.wall_time ? "wall time (min)" : "updates";
+  p.y.label = spec.y_label;
+  const std::string series = spec.series;
+  const std::vector<std::string> names = Names(runs, series);
+  const std::string prefix = series.back() == '*' ? series.substr(0, series.size() - 1) : std::string();
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    for (std::size_t s = 0; s < names.size(); ++s) {
+      LineSeries raw;
+      for (const metrics::MetricsRecord& record : runs[r].records) {
+        const std::optional<double> x = record.Get(o.wall_time ? "wall_time" : "update");
+        const std::optional<double> y = record.Get(names[s]);
+        if (!x || !y) continue;
+        raw.x.push_back(o.wall_time ? *x / 60 : *x);
+        raw.y.push_back(*y * spec.scale);
+        if (std::isfinite(*y)) lo = std::min(lo, *y * spec.scale), hi = std::max(hi, *y * spec.scale);
+      }
+      if (raw.x.empty()) continue;
+      const int color = static_cast<int>(r * names.size() + s);
+      LineSeries smooth{"", raw.x, SmoothEma(raw.y, o.smoothing), false, color};
+      std::string label = runs.size() > 1 || names.size() == 1 ? runs[r].name : "";
+      if (names.size() > 1) label += (label.empty() ? "" : ": ") + names[s].substr(prefix.size());
+      smooth.name = label;
+      raw.faint = true;
+      raw.color = color;
+      if (o.smoothing > 0) p.lines.push_back(std::move(raw));
+      p.lines.push_back(std::move(smooth));
     }
   }
+  // Losses and the temperature span decades as training goes: a log axis keeps them readable.
+  p.y.log = lo > 0 && hi / lo >= 100;
+  return p;
 }
 
 }  // namespace
 
-Expected<MetricsColumns> ReadMetricsLog(const std::string& path, int* skipped) {
+Expected<std::vector<metrics::MetricsRecord>> ReadMetricsLog(const std::string& path, int* skipped) {
   std::ifstream in(path);
   if (!in) return NotFound(path + ": cannot open metrics log");
-  // Top-level numbers only: the per-actor values are not curves.
-  MetricsColumns columns;
+  std::vector<metrics::MetricsRecord> records;
   int bad = 0;
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    const auto record = metrics::MetricsRecord::Parse(line);
+    auto record = metrics::MetricsRecord::Parse(line);
     const std::optional<double> update = record.ok() ? record->Get("update") : std::nullopt;
     if (!update || !std::isfinite(*update)) {
       ++bad;
       continue;
     }
-    for (const auto& [name, v] : record->values()) columns[name].emplace_back(*update, v);
+    records.push_back(std::move(*record));
   }
   if (skipped != nullptr) *skipped = bad;
-  if (columns.empty()) return InvalidArgument(path + ": no metrics lines (one JSON object with \"update\" per line)");
-  return columns;
+  if (records.empty()) return InvalidArgument(path + ": no metrics lines (one JSON object with \"update\" per line)");
+  return records;
 }
 
-std::vector<Panel> TrainingPanels() {
-  return {{"episode return (recent episodes)", {"episode_return"}},
-          {"success rate (recent episodes)", {"success_rate"}},
-          {"SPL (recent episodes)", {"spl"}},
-          {"critic loss", {"critic_loss"}},
-          {"actor loss", {"actor_loss"}},
-          {"reconstruction loss (RAE)", {"reconstruction_loss"}},
-          {"temperature alpha", {"alpha"}},
-          {"policy entropy", {"entropy"}},
-          {"CFS mask: fraction of features off", {"cfs_zero_fraction_*"}}};
+Figure TrainingFigure(const std::vector<RunLog>& runs, const CurveOptions& o) {
+  Figure f;
+  f.title = "training curves";
+  for (const RunLog& r : runs) f.title += (&r == &runs.front() ? ": " : ", ") + r.name;
+  for (const PanelSpec& spec : kTrainingPanels) f.panels.push_back(MakePanel(runs, spec, o));
+  return f;
 }
 
-Status WriteCurves(const MetricsColumns& columns, const std::vector<Panel>& panels, const std::string& title,
-                   const std::string& path) {
-  // Fewer panels than a row holds make a narrower image, not an empty right-hand side.
-  const int panel_count = static_cast<int>(panels.size());
-  const int columns_used = std::max(1, std::min(kColumns, panel_count));
-  const int rows = (panel_count + columns_used - 1) / columns_used;
-  cv::Mat img(rows * kPanelHeight + 36, columns_used * kPanelWidth, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::putText(img, title, {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  for (std::size_t k = 0; k < panels.size(); ++k) {
-    const int r = static_cast<int>(k) / columns_used, c = static_cast<int>(k) % columns_used;
-    DrawPanel(&img, cv::Rect(c * kPanelWidth, 36 + r * kPanelHeight, kPanelWidth, kPanelHeight), panels[k], columns);
-  }
-  if (!cv::imwrite(path, img)) return InvalidArgument(path + ": cannot write PNG");
-  return Status::Ok();
+Figure MaskFigure(const std::vector<RunLog>& runs, const CurveOptions& o) {
+  Figure f;
+  f.title = "CFS masks: the fraction of features switched off";
+  Panel p = MakePanel(runs, kTrainingPanels[std::size(kTrainingPanels) - 1], o);
+  p.y.log = false;
+  p.y.fixed = true;
+  p.y.lo = 0;
+  p.y.hi = 100;
+  f.panels.push_back(std::move(p));
+  f.columns = 1;
+  f.panel_width = 720;
+  f.panel_height = 420;
+  return f;
 }
 
 }  // namespace cfsnav::plot

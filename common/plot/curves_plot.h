@@ -1,34 +1,36 @@
-// Training curves from a learner's metrics log (<run_dir>/metrics.jsonl, read line by line
-// through common/metrics/metrics_record.h): ReadMetricsLog() keeps every top-level value by name;
-// WriteCurves() draws the chosen ones against `update` as a grid of panels (OpenCV, PNG), the
-// CFS mask's zero fractions together in one panel as in the paper's mask figure. Pure functions;
-// thread-safe.
+// Training curves from learners' metrics logs (<run_dir>/metrics.jsonl, read line by line
+// through common/metrics/metrics_record.h), as charts (common/plot/chart.h): each panel one
+// quantity, every run overlaid in its own colour, the raw series faint under its smoothing
+// (TensorBoard's debiased exponential moving average), log scale where a panel's values span
+// two decades or more. TrainingFigure is cfsnav-plot's curves.png; MaskFigure is the paper's
+// mask figure (the fraction of each CFS mask's features switched off, against updates).
+// Pure functions; thread-safe.
 #pragma once
 
-#include <map>
 #include <string>
 #include <vector>
 
+#include "common/metrics/metrics_record.h"
+#include "common/plot/chart.h"
 #include "common/util/status.h"
 
 namespace cfsnav::plot {
 
-// Column name -> values, one per line that has it (aligned with "update" where present).
-using MetricsColumns = std::map<std::string, std::vector<std::pair<double, double>>>;  // (update, value)
+// The lines of a metrics log that parse; those that do not (a line cut by a crash) are counted
+// in `*skipped`. NotFound without the file, InvalidArgument without a line with "update".
+Expected<std::vector<metrics::MetricsRecord>> ReadMetricsLog(const std::string& path, int* skipped = nullptr);
 
-// Lines that do not parse are skipped and counted in `*skipped` (a log cut by a crash).
-Expected<MetricsColumns> ReadMetricsLog(const std::string& path, int* skipped = nullptr);
-
-struct Panel {
-  std::string title;
-  std::vector<std::string> series;  // column names drawn together; a prefix ending in '*' matches all
+struct RunLog {
+  std::string name;  // the legend's entry
+  std::vector<metrics::MetricsRecord> records;
 };
 
-// The panels of the training-curve figure: episode return, success rate, SPL, critic, actor and
-// reconstruction losses, temperature, entropy, Q, and the CFS zero fractions.
-std::vector<Panel> TrainingPanels();
+struct CurveOptions {
+  double smoothing = 0.6;  // the EMA's weight in [0, 1); 0: none
+  bool wall_time = false;  // x: the run's wall time (minutes, across resumes) instead of updates
+};
 
-Status WriteCurves(const MetricsColumns& columns, const std::vector<Panel>& panels, const std::string& title,
-                   const std::string& path);
+Figure TrainingFigure(const std::vector<RunLog>& runs, const CurveOptions& options);
+Figure MaskFigure(const std::vector<RunLog>& runs, const CurveOptions& options);
 
 }  // namespace cfsnav::plot

@@ -42,7 +42,7 @@ LIBRARY_OWNERS = [
     (re.compile(r'^dds/'), 'Cyclone DDS', {'common/dds'}),
     (re.compile(r'^(EGL|GL|GLES\d*)/'), 'EGL/OpenGL', {'actor/env/render'}),
     (re.compile(r'^(btBullet|Bullet|LinearMath/|BulletCollision/|BulletDynamics/)'), 'Bullet', {'actor/env'}),
-    (re.compile(r'^opencv2/'), 'OpenCV', {'common/plot', 'actor/env'}),
+    (re.compile(r'^opencv2/'), 'OpenCV', {'actor/env'}),
     (re.compile(r'^httplib\.h$'), 'cpp-httplib', {'learner'}),
 ]
 # Link dependencies on outside libraries (CMake names or paths) and the targets that may link
@@ -51,7 +51,7 @@ LINK_OWNERS = [
     (re.compile(r'CycloneDDS::'), 'Cyclone DDS', {'cfsnav_dds'}),
     (re.compile(r'OpenGL::'), 'EGL/OpenGL', {'cfsnav_env_render'}),
     (re.compile(r'(^|/)lib(Bullet|LinearMath)'), 'Bullet', {'cfsnav_env'}),
-    (re.compile(r'opencv_'), 'OpenCV', {'cfsnav_plot', 'cfsnav_env_view'}),
+    (re.compile(r'opencv_'), 'OpenCV', {'cfsnav_env_view'}),
     (re.compile(r'HTTPLIB'), 'cpp-httplib', {'cfsnav_dashboard'}),
 ]
 SOURCE_SUFFIXES = ('.h', '.cc', '.in')

@@ -1,10 +1,13 @@
+#include "common/plot/curves_plot.h"
+
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
-#include "common/plot/curves_plot.h"
+#include "tests/unit/common/plot/png_check.h"
 
 namespace cfsnav::plot {
 namespace {
@@ -15,41 +18,89 @@ fs::path Temp(const std::string& name) {
   return fs::temp_directory_path() / ("cfsnav_curves_plot_" + std::to_string(::getpid()) + "_" + name);
 }
 
-TEST(CurvesPlotTest, ReadsTopLevelNumbersSkipsBrokenLinesAndDraws) {
+// A run whose critic loss spans four decades and whose two masks close as it trains.
+RunLog TrainedRun(const std::string& name, double offset) {
+  RunLog run{name, {}};
+  for (int u = 10; u <= 300; u += 10) {
+    metrics::MetricsRecord r;
+    r.Set("update", u);
+    r.Set("wall_time", 6.0 * u + offset);
+    r.Set("critic_loss", 1000.0 / (u * u / 100.0));
+    r.Set("success_rate", u / 300.0);
+    r.Set("cfs_zero_fraction_latent", 0.5 + u / 1000.0);
+    r.Set("cfs_zero_fraction_hidden1", 0.4);
+    run.records.push_back(r);
+  }
+  return run;
+}
+
+const Panel& Titled(const Figure& f, const std::string& title) {
+  for (const Panel& p : f.panels) {
+    if (p.title == title) return p;
+  }
+  ADD_FAILURE() << "no panel " << title;
+  return f.panels.front();
+}
+
+TEST(CurvesPlotTest, ReadsEveryLineWithAnUpdateAndSkipsBrokenOnes) {
   const fs::path log = Temp("metrics.jsonl");
-  std::ofstream(log)
-      << "{\"update\":10,\"critic_loss\":1.5,\"per_actor\":{\"0\":{\"env_steps\":7}},\"cfs_zero_fraction_latent\":0.2}"
-         "\n"
-      << "{\"update\":20,\"critic_loss\":0.5,\"cfs_zero_fraction_latent\":0.4,\"cfs_zero_fraction_hidden1\":0.1}\n"
-      << "{\"update\":30,\"critic_lo\n";  // cut by a crash
+  std::ofstream(log) << "{\"update\":10,\"critic_loss\":1.5,\"per_actor\":{\"0\":{\"env_steps\":7}}}\n"
+                     << "{\"update\":20,\"critic_loss\":null}\n"
+                     << "{\"update\":30,\"critic_lo\n";  // cut by a crash
   int skipped = 0;
-  auto columns = ReadMetricsLog(log.string(), &skipped);
-  ASSERT_TRUE(columns.ok()) << columns.status().message();
+  const auto records = ReadMetricsLog(log.string(), &skipped);
+  ASSERT_TRUE(records.ok()) << records.status().message();
   EXPECT_EQ(skipped, 1);
-  ASSERT_EQ(columns->at("critic_loss").size(), 2u);
-  EXPECT_EQ(columns->at("critic_loss")[1], std::make_pair(20.0, 0.5));
-  EXPECT_EQ(columns->count("env_steps"), 0u);  // nested: not a curve
-  EXPECT_EQ(columns->at("cfs_zero_fraction_hidden1").size(), 1u);
-  const fs::path png = Temp("curves.png");
-  ASSERT_TRUE(WriteCurves(*columns, TrainingPanels(), "run", png.string()).ok());
-  EXPECT_FALSE(cv::imread(png.string()).empty());
+  ASSERT_EQ(records->size(), 2u);
+  EXPECT_TRUE(std::isnan(*(*records)[1].Get("critic_loss")));
   EXPECT_EQ(ReadMetricsLog("/nonexistent/metrics.jsonl").status().code(), StatusCode::kNotFound);
   std::ofstream(log) << "not json\n";
   EXPECT_EQ(ReadMetricsLog(log.string()).status().code(), StatusCode::kInvalidArgument);
   fs::remove(log);
-  fs::remove(png);
 }
 
-// Two panels make an image two panels wide: its right-hand quarter is drawn on, not blank.
-TEST(CurvesPlotTest, FewerPanelsThanARowHoldsLeaveNoEmptyColumn) {
-  const MetricsColumns columns = {{"a", {{0, 1}, {12000, 2}}}, {"b", {{0, 3}, {12000, 1}}}};
-  const fs::path png = Temp("two.png");
-  ASSERT_TRUE(WriteCurves(columns, {{"a", {"a"}}, {"b", {"b"}}}, "two", png.string()).ok());
-  const cv::Mat img = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
-  ASSERT_FALSE(img.empty());
-  const cv::Mat right_quarter = img(cv::Rect(img.cols * 3 / 4, 0, img.cols / 4, img.rows));
-  EXPECT_GT(cv::countNonZero(right_quarter < 128), 0);
+TEST(CurvesPlotTest, RunsAreOverlaidRawUnderSmoothedWithALogAxisForLossesSpanningDecades) {
+  const Figure f =
+      TrainingFigure({TrainedRun("cfs", 0), TrainedRun("baseline", 100)}, {.smoothing = 0.6, .wall_time = false});
+  const Panel& loss = Titled(f, "critic loss");
+  EXPECT_TRUE(loss.y.log);
+  ASSERT_EQ(loss.lines.size(), 4u);  // per run: raw (faint) and smoothed
+  EXPECT_TRUE(loss.lines[0].faint);
+  EXPECT_EQ(loss.lines[1].name, "cfs");
+  EXPECT_EQ(loss.lines[3].name, "baseline");
+  EXPECT_NE(loss.lines[1].color, loss.lines[3].color);
+  EXPECT_EQ(loss.x.label, "updates");
+  const Panel& success = Titled(f, "success rate (recent episodes)");
+  EXPECT_FALSE(success.y.log);
+  EXPECT_DOUBLE_EQ(success.lines[0].y.back(), 100);  // a fraction shown as %
+  const Figure raw = TrainingFigure({TrainedRun("cfs", 0)}, {.smoothing = 0, .wall_time = true});
+  const Panel& minutes = Titled(raw, "critic loss");
+  ASSERT_EQ(minutes.lines.size(), 1u);                // no smoothing: the series alone
+  EXPECT_DOUBLE_EQ(minutes.lines[0].x.front(), 1.0);  // 60 s
+  EXPECT_EQ(minutes.x.label, "wall time (min)");
+}
+
+TEST(CurvesPlotTest, TheMaskFigureShowsEveryMaskInPercent) {
+  const Figure f = MaskFigure({TrainedRun("cfs", 0)}, {});
+  ASSERT_EQ(f.panels.size(), 1u);
+  const Panel& p = f.panels[0];
+  EXPECT_TRUE(p.y.fixed);
+  EXPECT_EQ(p.y.hi, 100);
+  std::vector<std::string> names;
+  for (const LineSeries& l : p.lines) {
+    if (!l.faint) names.push_back(l.name);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"latent", "hidden1"}));
+}
+
+TEST(CurvesPlotTest, TheTrainingFigureIsDrawnWithEveryPanelFilled) {
+  const Figure f = TrainingFigure({TrainedRun("cfs", 0), TrainedRun("baseline", 100)}, {});
+  const fs::path png = Temp("curves.png");
+  ASSERT_TRUE(WriteFigure(f, png.string()).ok());
+  Figure drawn = f;  // panels without data ("no data") still hold their axes and label
+  ExpectPanelsDrawn(png, drawn);
   fs::remove(png);
+  fs::remove(png.string() + ".gp");
 }
 
 }  // namespace
