@@ -144,8 +144,8 @@ Status WriteCheckpointCurves(const std::vector<PolicyResults>& results, const st
       const int color = static_cast<int>(labels.size());
       labels.push_back(r.label);
       success.bands.push_back({"", {}, {}, {}, color});
-      success.lines.push_back({r.label, {}, {}, false, color});
-      spl.lines.push_back({r.label, {}, {}, false, color});
+      success.lines.push_back({r.label, {}, {}, false, true, color});
+      spl.lines.push_back({r.label, {}, {}, false, true, color});
       at = labels.end() - 1;
     }
     const std::size_t k = static_cast<std::size_t>(at - labels.begin());
@@ -164,6 +164,36 @@ Status WriteCheckpointCurves(const std::vector<PolicyResults>& results, const st
   figure.title = "every checkpoint on " + scenario;
   figure.panels = {std::move(success), std::move(spl)};
   figure.columns = 2;
+  return plot::WriteFigure(figure, path.string());
+}
+
+// tables.png: a panel per suite table, its scenarios side by side, a bar per policy at its
+// success rate with the Wilson 95 % interval of its UAV-episodes as whiskers.
+Status WriteTableBars(const EvalSuite& suite, const std::vector<PolicyResults>& results, const fs::path& path) {
+  plot::Figure figure;
+  figure.title = "success per scenario (whiskers: 95 % interval over UAV-episodes)";
+  figure.columns = 2;
+  for (const auto& table : suite.table()) {
+    plot::Panel panel;
+    panel.title = table.title();
+    panel.y.label = "success (%)";
+    panel.y.fixed = true;
+    panel.y.lo = 0;
+    panel.y.hi = 100;
+    for (const auto& column : table.column()) panel.categories.push_back(column.label());
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      plot::BarSeries bars{results[k].label, {}, {}, {}, static_cast<int>(k)};
+      for (const auto& column : table.column()) {
+        const env::MetricsSummary& m = results[k].by_scenario.at(column.scenario()).summary;
+        const plot::Interval ci = plot::WilsonInterval(m.success_rate * m.uavs, m.uavs);
+        bars.value.push_back(100 * m.success_rate);
+        bars.low.push_back(100 * ci.low);
+        bars.high.push_back(100 * ci.high);
+      }
+      panel.bars.push_back(std::move(bars));
+    }
+    figure.panels.push_back(std::move(panel));
+  }
   return plot::WriteFigure(figure, path.string());
 }
 
@@ -277,11 +307,12 @@ Status RunEvalCommand(const EvalCommand& c, const CommonFlags& common) {
     CFSNAV_RETURN_IF_ERROR(WriteCheckpointCurves(results, name, c.stochastic, fs::path(c.out_dir) / "checkpoints.png"));
   } else {
     std::printf("\n%s", MarkdownTables(suite, results).c_str());
+    CFSNAV_RETURN_IF_ERROR(WriteTableBars(suite, results, fs::path(c.out_dir) / "tables.png"));
   }
   CFSNAV_RETURN_IF_ERROR(WriteResultsJson((fs::path(c.out_dir) / "results.json").string(), results));
   CFSNAV_RETURN_IF_ERROR(WriteResultsCsv((fs::path(c.out_dir) / "results.csv").string(), results));
   spdlog::info("wrote {}/results.json, results.csv and {}", c.out_dir,
-               c.every_checkpoint ? "checkpoints.png" : "trajectory PNGs");
+               c.every_checkpoint ? "checkpoints.png" : "tables.png and trajectory PNGs");
   return Status::Ok();
 }
 

@@ -120,7 +120,7 @@ Status PanelScript(const Panel& p, int id, std::ostream& out) {
       const int color = b.color >= 0 ? b.color : static_cast<int>(s);
       plots.push_back(block + " using 1:2:(" + Number(width * 0.95) + ") with boxes fs solid 0.75 noborder lc rgb " +
                       Color(color) + " title " + Quote(b.name));
-      if (whiskers) plots.push_back(block + " using 1:2:3:4 with yerrorbars pt 0 lw 1.2 lc rgb '#333333' notitle");
+      if (whiskers) plots.push_back(block + " using 1:2:3:4 with yerrorbars pt 0 ps 0 lw 1.2 lc rgb '#333333' notitle");
     }
     for (std::size_t m = 0; m < p.markers.size(); ++m) {
       const Markers& mk = p.markers[m];
@@ -140,7 +140,7 @@ Status PanelScript(const Panel& p, int id, std::ostream& out) {
     out << "set xrange [-0.5:" << Number(static_cast<double>(n) - 0.5) << "]\nset xtics (";
     for (std::size_t c = 0; c < n; ++c) out << (c ? ", " : "") << Quote(p.categories[c]) << " " << c;
     out << ")" << (n > 4 ? " rotate by -25" : "") << "\nset xlabel " << Quote(p.x.label) << "\n";
-    out << "set key top right font \",8\"\n";
+    out << "set key top right opaque font \",8\"\n";
     AxisCommands("y", p.y, y, out);
   } else {
     // The range follows the solid lines and bands, so that a faint raw series' spikes are
@@ -187,11 +187,11 @@ Status PanelScript(const Panel& p, int id, std::ostream& out) {
       for (std::size_t i = 0; i < l.x.size(); ++i) out << Number(l.x[i]) << " " << Number(l.y[i]) << "\n";
       out << "EOD\n";
       const int color = l.color >= 0 ? l.color : static_cast<int>(s);
-      plots.push_back(block + " using 1:2 with lines " +
+      plots.push_back(block + " using 1:2 with " + (l.points ? "linespoints pt 7 ps 0.7 " : "lines ") +
                       (l.faint ? "lw 1 lc rgb " + Color(color, "b0") : "lw 2 lc rgb " + Color(color)) +
                       (l.name.empty() || l.faint ? " notitle" : " title " + Quote(l.name)));
     }
-    out << "set key top left font \",8\"\n";
+    out << "set key top left opaque font \",8\"\n";
     AxisCommands("x", p.x, x, out);
     AxisCommands("y", p.y, solid_y, out);
   }

@@ -21,6 +21,7 @@ struct LineSeries {
   std::string name;          // the legend's entry; empty: none
   std::vector<double> x, y;  // a non-finite y is a gap
   bool faint = false;        // drawn thin and translucent (the raw series under its smoothing)
+  bool points = false;       // a marker at each point (few points: checkpoints)
   int color = -1;            // index into the palette; -1: the series' own (its position)
 };
 

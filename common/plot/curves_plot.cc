@@ -68,7 +68,7 @@ Panel MakePanel(const std::vector<RunLog>& runs, const PanelSpec& spec, const Cu
       }
       if (raw.x.empty()) continue;
       const int color = static_cast<int>(r * names.size() + s);
-      LineSeries smooth{"", raw.x, SmoothEma(raw.y, o.smoothing), false, color};
+      LineSeries smooth{"", raw.x, SmoothEma(raw.y, o.smoothing), false, false, color};
       std::string label = runs.size() > 1 || names.size() == 1 ? runs[r].name : "";
       if (names.size() > 1) label += (label.empty() ? "" : ": ") + names[s].substr(prefix.size());
       smooth.name = label;

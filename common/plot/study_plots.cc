@@ -21,7 +21,7 @@ Panel MeanOverSeedsPanel(const std::string& title, const Axis& x, const Axis& y,
     }
     const int color = static_cast<int>(m);
     Band band{method.method + " 95 % (" + std::to_string(method.seeds.size()) + " seeds)", {}, {}, {}, color};
-    LineSeries mean{method.method, {}, {}, false, color};
+    LineSeries mean{method.method, {}, {}, false, false, color};
     for (const auto& [px, values] : at) {
       if (values.size() != method.seeds.size()) continue;  // a point every seed has
       const MeanInterval mi = MeanWithInterval(values);

@@ -19,8 +19,8 @@ Panel Lines() {
   p.title = "critic loss";
   p.x.label = "updates";
   p.y.label = "loss";
-  p.lines.push_back({"raw", {0, 10, 20, 30}, {4, 90, 2, 1}, true, 0});
-  p.lines.push_back({"run \"a\"", {0, 10, 20, 30}, {4, 3, 2, 1}, false, 0});
+  p.lines.push_back({"raw", {0, 10, 20, 30}, {4, 90, 2, 1}, true, false, 0});
+  p.lines.push_back({"run \"a\"", {0, 10, 20, 30}, {4, 3, 2, 1}, false, false, 0});
   p.bands.push_back({"95 %", {0, 10, 20, 30}, {3, 2, 1, 0.5}, {5, 4, 3, 1.5}, 1});
   return p;
 }
@@ -84,7 +84,7 @@ TEST(ChartTest, ALogAxisTakesWholeDecades) {
 
 TEST(ChartTest, MismatchedSeriesAreRefusedNamingThem) {
   Panel p;
-  p.lines.push_back({"short", {0, 1, 2}, {1, 2}, false, 0});
+  p.lines.push_back({"short", {0, 1, 2}, {1, 2}, false, false, 0});
   const auto script = GnuplotScript({"", {p}, 1, 400, 300}, "/tmp/x.png");
   EXPECT_EQ(script.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(script.status().message().find("\"short\""), std::string::npos);
