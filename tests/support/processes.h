@@ -89,7 +89,8 @@ inline int WaitExit(pid_t pid, std::chrono::seconds limit) {
 
 // A child that is stopped when the test leaves its scope, a failed ASSERT included (a launcher
 // left running keeps its whole cluster training beside later tests): SIGTERM, then SIGKILL after
-// `grace`. Stop() does it early and returns WaitExit's code.
+// `grace`. Stop() does it early and returns WaitExit's code; Wait() waits for the child to end
+// by itself (WaitExit: killed after `limit`).
 class ScopedChild {
  public:
   explicit ScopedChild(pid_t pid, std::chrono::seconds grace = std::chrono::seconds(90)) : pid_(pid), grace_(grace) {}
@@ -101,7 +102,10 @@ class ScopedChild {
   pid_t pid() const { return pid_; }
   int Stop() {
     ::kill(pid_, SIGTERM);
-    const int code = WaitExit(pid_, grace_);
+    return Wait(grace_);
+  }
+  int Wait(std::chrono::seconds limit) {
+    const int code = WaitExit(pid_, limit);
     pid_ = -1;
     return code;
   }

@@ -53,10 +53,11 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   const Cluster cluster = MakeCluster("cfsnav_launch_");
   // Plain references, not a structured binding: the lambdas below capture them (clang < 16).
   const fs::path &dir = cluster.dir, &config = cluster.config, &run = cluster.run, &out = cluster.out;
-  const pid_t launcher = Spawn(
+  // Stopped on any early return (a failed ASSERT): a cluster left running trains beside later tests.
+  ScopedChild launcher(Spawn(
       "cfsnav-launch",
-      {"--config", config, "--run-dir", run, "--actors", "2", "--max-updates", "1200", "--log-level", "info"}, out);
-  ASSERT_GE(launcher, 0);
+      {"--config", config, "--run-dir", run, "--actors", "2", "--max-updates", "1200", "--log-level", "info"}, out));
+  ASSERT_GE(launcher.pid(), 0);
   const fs::path metrics = run / "metrics.jsonl";
   const auto updates = [&] { return Field(LastLine(metrics), "update"); };
   ASSERT_TRUE(WaitFor([&] { return updates() >= 200; }, 90s)) << ReadFile(out);
@@ -75,7 +76,7 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   EXPECT_GT(ActorField(at450, 0, "policy_version"), ActorField(at200, 0, "policy_version")) << at200 << "\n" << at450;
   EXPECT_GT(ActorField(at450, 1, "ingested_steps"), 0) << at450;  // the restarted actor 1 too
   KillMatching("cfsnav-learner --run-dir " + run.string());
-  const int exit_code = WaitExit(launcher, 180s);
+  const int exit_code = launcher.Wait(180s);
   const std::string log = ReadFile(out);
   ASSERT_EQ(exit_code, 0) << log;
   EXPECT_NE(log.find("actor-1 ended (signal 9); restarting"), std::string::npos) << log;
