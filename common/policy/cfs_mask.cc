@@ -1,13 +1,16 @@
 #include "common/policy/cfs_mask.h"
 
+#include <cmath>
 #include "common/nn/activations.h"
+
 #include "common/nn/init.h"
 
 namespace cfsnav::policy {
 
-CfsMask::CfsMask(std::string name, int channels, int mlp_hidden, Scalar eps, Scalar init_weight)
+CfsMask::CfsMask(std::string name, int channels, int mlp_hidden, Scalar eps, Scalar init_weight, bool all_open_start)
     : eps_(eps),
       init_weight_(init_weight),
+      all_open_start_(all_open_start),
       weight_(name + ".w", 1, channels),
       fc1_(name + ".fc1", channels, mlp_hidden),
       fc2_(name + ".fc2", mlp_hidden, channels) {
@@ -51,6 +54,19 @@ void CfsMask::Init(std::mt19937_64* rng) {
   weight_.value.setConstant(init_weight_);
   nn::InitOrthogonal(&fc1_.weight(), &fc1_.bias(), rng);
   nn::InitOrthogonal(&fc2_.weight(), &fc2_.bias(), rng);
+  if (!all_open_start_) return;
+  // The mask does not depend on the input: its pre-activation at init is known, and raising
+  // the bias by what a channel lacks puts every w_hat at margin or above (m >= 100/101).
+  CfsMaskCache cache;
+  cache.w = weight_.value;
+  fc1_.Forward(cache.w, &cache.hidden);
+  nn::ReluInPlace(&cache.hidden);
+  nn::Mat pre;
+  fc2_.Forward(cache.hidden, &pre);
+  const Scalar margin = Scalar(10.0) * std::sqrt(eps_);
+  for (Eigen::Index c = 0; c < pre.cols(); ++c) {
+    if (pre(0, c) < margin) fc2_.bias().value(0, c) += margin - pre(0, c);
+  }
 }
 
 nn::ParameterList CfsMask::Parameters() {

@@ -25,7 +25,9 @@ struct CfsMaskCache {
 
 class CfsMask {
  public:
-  CfsMask(std::string name, int channels, int mlp_hidden, Scalar eps, Scalar init_weight);
+  // all_open_start: Init opens every channel (w_hat >= 10 sqrt(eps)) by raising the MLP's last
+  // bias where it has to; otherwise the initialisation's random selection stands.
+  CfsMask(std::string name, int channels, int mlp_hidden, Scalar eps, Scalar init_weight, bool all_open_start = false);
 
   void ComputeMask(CfsMaskCache* cache) const;
   // x' = x * mask, row by row.
@@ -43,6 +45,7 @@ class CfsMask {
  private:
   Scalar eps_;
   Scalar init_weight_;
+  bool all_open_start_;
   nn::Parameter weight_;
   nn::Linear fc1_;
   nn::Linear fc2_;

@@ -11,7 +11,7 @@ namespace {
 
 std::optional<CfsMask> MaybeMask(const PolicySpec& spec, bool here, const char* name, int channels) {
   if (!spec.cfs.enabled || !here) return std::nullopt;
-  return CfsMask(name, channels, spec.cfs.mlp_hidden, spec.cfs.eps, spec.cfs.init_weight);
+  return CfsMask(name, channels, spec.cfs.mlp_hidden, spec.cfs.eps, spec.cfs.init_weight, spec.cfs.all_open_start);
 }
 
 // out = x masked when the module exists, else x.

@@ -12,8 +12,8 @@ PolicySpec PolicySpecFromConfig(const config::Config& c) {
   s.log_std_min = c.network().log_std_min();
   s.log_std_max = c.network().log_std_max();
   const auto& cfs = c.network().cfs();
-  s.cfs = {cfs.enabled(),        cfs.eps(),        cfs.mlp_hidden(), cfs.init_weight(), cfs.on_visual_latent(),
-           cfs.on_actor_input(), cfs.on_hidden1(), cfs.on_hidden2()};
+  s.cfs = {cfs.enabled(),        cfs.eps(),        cfs.mlp_hidden(), cfs.init_weight(),   cfs.on_visual_latent(),
+           cfs.on_actor_input(), cfs.on_hidden1(), cfs.on_hidden2(), cfs.all_open_start()};
   return s;
 }
 

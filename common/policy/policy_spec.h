@@ -20,6 +20,7 @@ struct CfsSpec {
   bool on_actor_input = false;
   bool on_hidden1 = true;
   bool on_hidden2 = false;
+  bool all_open_start = false;  // every channel starts open (config.proto, CfsConfig)
 };
 
 struct PolicySpec {

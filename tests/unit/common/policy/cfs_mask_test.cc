@@ -1,5 +1,7 @@
 #include "common/policy/cfs_mask.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "common/nn/gradcheck.h"
@@ -31,6 +33,35 @@ TEST(CfsMaskTest, MaskIsExactlyZeroWhereWHatIsZeroAndNearOneElsewhere) {
   EXPECT_GT(zeros, 0);
   EXPECT_GT(ones, 0);
   EXPECT_FLOAT_EQ(CfsMask::ZeroFraction(cache), static_cast<float>(zeros) / 64.0f);
+}
+
+// The all-open start: every channel open (m >= 100/101) and on the steep part of the mask,
+// where the default initialisation closes about half of them (no gradient there).
+TEST(CfsMaskTest, AnAllOpenStartOpensEveryChannelWithAGradientToLearnFrom) {
+  for (const float eps : {1e-8f, 1e-2f}) {
+    for (uint64_t seed : {1, 2, 3}) {
+      std::mt19937_64 rng(seed), same(seed);
+      CfsMask drawn("cfs", 64, 16, eps, 1.0f), open("cfs", 64, 16, eps, 1.0f, /*all_open_start=*/true);
+      drawn.Init(&rng);
+      open.Init(&same);
+      CfsMaskCache a, b;
+      drawn.ComputeMask(&a);
+      open.ComputeMask(&b);
+      EXPECT_GT(CfsMask::ZeroFraction(a), 0.2f) << seed;
+      EXPECT_EQ(CfsMask::ZeroFraction(b), 0.0f) << seed;
+      EXPECT_GE(b.mask.minCoeff(), 100.0f / 101.0f - 1e-4f) << "eps " << eps << " seed " << seed;
+      // dm/dw_hat = 2 w_hat eps / (w_hat^2 + eps)^2, at least its value at w_hat = 10 sqrt(eps)
+      // for the channels raised to the margin: not the flat tail of an almost-one mask.
+      const float w = 10.0f * std::sqrt(eps);
+      const float slope = 2 * w * eps / ((w * w + eps) * (w * w + eps));
+      int steep = 0;
+      for (int c = 0; c < 64; ++c) {
+        const float wh = b.w_hat(0, c);
+        steep += 2 * wh * eps / ((wh * wh + eps) * (wh * wh + eps)) >= 0.99f * slope;
+      }
+      EXPECT_GE(steep, 64 * CfsMask::ZeroFraction(a) - 0.5f) << "every channel the default closed is steep here";
+    }
+  }
 }
 
 TEST(CfsMaskTest, ApplyScalesEachChannel) {
