@@ -39,13 +39,14 @@ std::vector<Child> ClusterChildren(const ClusterOptions& o) {
 // Prints what a child wrote, prefixed with its name; at its end, reaps it.
 void Drain(Child* c, int index, Supervisor* supervisor, Clock::time_point now) {
   if (!c->process) return;
-  std::vector<std::string> lines;
-  c->process->ReadLines(&lines);
-  for (const std::string& line : lines) std::cout << "[" << c->name << "] " << line << "\n";
-  if (const auto exit = c->process->TryWait()) {
-    lines.clear();
-    c->process->ReadLines(&lines);  // what it wrote last (all of it is in the pipe by now)
+  const auto print = [c] {
+    std::vector<std::string> lines;
+    c->process->ReadLines(&lines);
     for (const std::string& line : lines) std::cout << "[" << c->name << "] " << line << "\n";
+  };
+  print();
+  if (const auto exit = c->process->TryWait()) {
+    print();  // what it wrote last (all of it is in the pipe by now)
     c->process.reset();
     supervisor->OnExit(index, *exit, now);
   }

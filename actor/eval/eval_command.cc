@@ -123,6 +123,12 @@ Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const Checkpoi
   return r;
 }
 
+// The Wilson 95 % interval of a success rate over its UAV-episodes, in %.
+plot::Interval SuccessInterval(const env::MetricsSummary& m) {
+  const plot::Interval ci = plot::WilsonInterval(m.success_rate * m.uavs, m.uavs);
+  return {100 * ci.low, 100 * ci.high};
+}
+
 // checkpoints.png: success and SPL (%) of each run's checkpoints against their update counts,
 // success with the Wilson 95 % interval of its UAV-episodes as a band.
 Status WriteCheckpointCurves(const std::vector<PolicyResults>& results, const std::string& scenario, bool stochastic,
@@ -151,10 +157,10 @@ Status WriteCheckpointCurves(const std::vector<PolicyResults>& results, const st
     const std::size_t k = static_cast<std::size_t>(at - labels.begin());
     const env::MetricsSummary& m = r.by_scenario.at(scenario).summary;
     const double updates = static_cast<double>(r.updates);
-    const plot::Interval ci = plot::WilsonInterval(m.success_rate * m.uavs, m.uavs);
+    const plot::Interval ci = SuccessInterval(m);
     success.bands[k].x.push_back(updates);
-    success.bands[k].low.push_back(100 * ci.low);
-    success.bands[k].high.push_back(100 * ci.high);
+    success.bands[k].low.push_back(ci.low);
+    success.bands[k].high.push_back(ci.high);
     success.lines[k].x.push_back(updates);
     success.lines[k].y.push_back(100 * m.success_rate);
     spl.lines[k].x.push_back(updates);
@@ -185,10 +191,10 @@ Status WriteTableBars(const EvalSuite& suite, const std::vector<PolicyResults>& 
       plot::BarSeries bars{results[k].label, {}, {}, {}, static_cast<int>(k)};
       for (const auto& column : table.column()) {
         const env::MetricsSummary& m = results[k].by_scenario.at(column.scenario()).summary;
-        const plot::Interval ci = plot::WilsonInterval(m.success_rate * m.uavs, m.uavs);
+        const plot::Interval ci = SuccessInterval(m);
         bars.value.push_back(100 * m.success_rate);
-        bars.low.push_back(100 * ci.low);
-        bars.high.push_back(100 * ci.high);
+        bars.low.push_back(ci.low);
+        bars.high.push_back(ci.high);
       }
       panel.bars.push_back(std::move(bars));
     }

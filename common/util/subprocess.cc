@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <thread>
+#include <utility>
 
 namespace cfsnav {
 namespace {
@@ -37,11 +38,11 @@ void PrepareChild(const ChildOptions& options, pid_t parent, int pipe_write, boo
 }
 
 // Forks with the output set up; in the child runs child(pipe write end) (which does not
-// return), in the parent returns the Subprocess. `redirect`: the child's stdout and stderr go
-// to the pipe or the output file (Exec); else it keeps ours and has the pipe (Fork).
+// return), in the parent returns the child's pid and the pipe's read end (-1 without one). `redirect`: the child's
+// stdout and stderr go to the pipe or the output file (Exec); else it keeps ours and has the pipe (Fork).
 template <typename ChildBody>
-Expected<Subprocess> Start(const ChildOptions& options, const std::string& what, bool redirect, ChildBody child,
-                           Subprocess (*make)(pid_t, int)) {
+Expected<std::pair<pid_t, int>> Start(const ChildOptions& options, const std::string& what, bool redirect,
+                                      ChildBody child) {
   int fds[2] = {-1, -1};
   const bool piped = !redirect || options.output_file.empty();
   if (piped && ::pipe2(fds, O_CLOEXEC) != 0) return Internal(what + ": pipe: " + std::strerror(errno));
@@ -66,7 +67,7 @@ Expected<Subprocess> Start(const ChildOptions& options, const std::string& what,
     ::close(fds[1]);
     ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
   }
-  return make(pid, piped ? fds[0] : -1);
+  return std::pair<pid_t, int>(pid, piped ? fds[0] : -1);
 }
 
 }  // namespace
@@ -86,25 +87,21 @@ Expected<Subprocess> Subprocess::Exec(const std::vector<std::string>& argv, cons
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  return Start(
-      options, argv[0], /*redirect=*/true,
-      [&](int) {
-        ::execvp(args[0], args.data());
-        std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
-        ::_exit(127);
-      },
-      [](pid_t pid, int fd) { return Subprocess(pid, fd); });
+  CFSNAV_ASSIGN_OR_RETURN(const auto started, Start(options, argv[0], /*redirect=*/true, [&](int) {
+                            ::execvp(args[0], args.data());
+                            std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
+                            ::_exit(127);
+                          }));
+  return Subprocess(started.first, started.second);
 }
 
 Expected<Subprocess> Subprocess::Fork(const std::function<int(int pipe_fd)>& work, const ChildOptions& options) {
-  return Start(
-      options, "worker", /*redirect=*/false,
-      [&](int pipe_fd) {
-        const int code = work(pipe_fd);
-        std::fflush(nullptr);
-        std::_Exit(code);  // no atexit handlers or static destructors of the parent's state
-      },
-      [](pid_t pid, int fd) { return Subprocess(pid, fd); });
+  CFSNAV_ASSIGN_OR_RETURN(const auto started, Start(options, "worker", /*redirect=*/false, [&](int pipe_fd) {
+                            const int code = work(pipe_fd);
+                            std::fflush(nullptr);
+                            std::_Exit(code);  // no atexit handlers or static destructors of the parent's state
+                          }));
+  return Subprocess(started.first, started.second);
 }
 
 Subprocess::Subprocess(Subprocess&& other) noexcept
