@@ -91,7 +91,7 @@ void ActorLoop::Record(const env::StepOutcome& out, const std::vector<float>& ac
     }
     std::copy_n(&actions[kAct * i], kAct, p.step.action.begin());
     p.step.reward = out.reward[i];
-    p.step.terminal = out.arrived[i] || out.collided[i];
+    p.step.terminal = out.arrived[i] || out.failed[i];
     p.step.truncated = out.truncated[i];
     std::copy_n(&env_->vector_obs()[kVec * i], kVec, p.step.next_vec.begin());
     EncodeNewestFrame(i, &p.next_frame);

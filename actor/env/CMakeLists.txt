@@ -6,6 +6,7 @@ find_package(Bullet REQUIRED MODULE)
 # The only target that includes Bullet.
 add_library(cfsnav_env STATIC
   geometry.cc
+  terrain.cc
   scenes/scene.cc
   scenes/playground.cc
   scenes/grassland.cc
@@ -23,8 +24,11 @@ add_library(cfsnav_env STATIC
   bullet_world.cc
   ray_cast_cameras.cc
   reward.cc
+  hazard_depth.cc
+  reachability.cc
   episode_metrics.cc
   swarm_env.cc
+  scene_stats.cc
   scenario.cc)
 target_include_directories(cfsnav_env SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(cfsnav_env PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE ${BULLET_LIBRARIES})

@@ -7,18 +7,46 @@
 namespace cfsnav::actor::env {
 namespace {
 
-// Collision filter groups: rays see UAVs and solids, never the invisible boundary.
-constexpr int kUavGroup = 1, kSolidGroup = 2, kBoundaryGroup = 4, kRayGroup = 8;
-// userIndex tags; a UAV's userIndex2 is its index.
-constexpr int kSolidTag = 0, kGroundTag = 1, kBoundaryTag = 2, kUavTag = 3;
+// Collision filter groups: rays see UAVs and statics.
+constexpr int kUavGroup = 1, kStaticGroup = 2, kRayGroup = 8;
+// userIndex tags (a static's is its ContactKind); a UAV's userIndex2 is its index.
+constexpr int kUavTag = static_cast<int>(ContactKind::kUav);
 
 btVector3 Bt(const Eigen::Vector3d& v) {
   return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
 }
 
-std::unique_ptr<btCollisionShape> MakeShape(const Primitive& p) {
+ContactKind KindOf(PrimitiveRole role) {
+  switch (role) {
+    case PrimitiveRole::kObstacle:
+      return ContactKind::kObstacle;
+    case PrimitiveRole::kScenery:
+      return ContactKind::kScenery;
+    case PrimitiveRole::kGround:
+      return ContactKind::kGround;
+  }
+  return ContactKind::kObstacle;
+}
+
+// The terrain's triangles (Terrain::Tiles, as the renderer draws them) in a BVH mesh shape;
+// `mesh` receives the triangle storage the shape points into.
+std::unique_ptr<btCollisionShape> TerrainShape(const Terrain& terrain, std::unique_ptr<btTriangleMesh>* mesh) {
+  *mesh = std::make_unique<btTriangleMesh>(/*use32bitIndices=*/true, /*use4componentVertices=*/false);
+  for (const Terrain::Tile& tile : terrain.Tiles(8)) {
+    const std::vector<float>& v = tile.triangles;
+    for (std::size_t k = 0; k + 8 < v.size(); k += 9) {
+      (*mesh)->addTriangle(btVector3(v[k], v[k + 1], v[k + 2]), btVector3(v[k + 3], v[k + 4], v[k + 5]),
+                           btVector3(v[k + 6], v[k + 7], v[k + 8]), /*removeDuplicateVertices=*/false);
+    }
+  }
+  return std::make_unique<btBvhTriangleMeshShape>(mesh->get(), /*useQuantizedAabbCompression=*/true);
+}
+
+std::unique_ptr<btCollisionShape> MakeShape(const Primitive& p, std::unique_ptr<btTriangleMesh>* mesh) {
   const auto half = Bt(0.5 * p.size);
   switch (p.kind) {
+    case PrimitiveKind::kTerrain:
+      return TerrainShape(*p.terrain, mesh);
     case PrimitiveKind::kBox:
       return std::make_unique<btBoxShape>(half);
     case PrimitiveKind::kSphere:
@@ -51,7 +79,7 @@ struct IgnoreSelfRay : btCollisionWorld::ClosestRayResultCallback {
   IgnoreSelfRay(const btVector3& from, const btVector3& to, int self_uav)
       : ClosestRayResultCallback(from, to), self(self_uav) {
     m_collisionFilterGroup = kRayGroup;
-    m_collisionFilterMask = kUavGroup | kSolidGroup;
+    m_collisionFilterMask = kUavGroup | kStaticGroup;
   }
   bool needsCollision(btBroadphaseProxy* proxy) const override {
     if (!ClosestRayResultCallback::needsCollision(proxy)) return false;
@@ -64,6 +92,7 @@ struct IgnoreSelfRay : btCollisionWorld::ClosestRayResultCallback {
 }  // namespace
 
 struct BulletWorld::Object {
+  std::unique_ptr<btTriangleMesh> mesh;         // terrain only: the triangles own_shape uses
   std::unique_ptr<btCollisionShape> own_shape;  // null for UAVs (they share one sphere)
   btCollisionObject object;
   int group = 0, mask = 0;
@@ -87,7 +116,7 @@ BulletWorld::BulletWorld(const Geometry& statics, int num_uavs, double uav_radiu
     o->object.setUserIndex2(i);
     o->object.setCollisionFlags(btCollisionObject::CF_KINEMATIC_OBJECT);
     o->group = kUavGroup;
-    o->mask = kUavGroup | kSolidGroup | kBoundaryGroup | kRayGroup;
+    o->mask = kUavGroup | kStaticGroup | kRayGroup;
     world_->addCollisionObject(&o->object, o->group, o->mask);
     uavs_.push_back(std::move(o));
   }
@@ -110,19 +139,20 @@ void BulletWorld::SetStatics(const Geometry& statics) {
   ClearStatics();
   for (const Primitive& p : statics) {
     auto o = std::make_unique<Object>();
-    o->own_shape = MakeShape(p);
+    o->own_shape = MakeShape(p, &o->mesh);
     o->object.setCollisionShape(o->own_shape.get());
     btTransform t;
     t.setIdentity();
-    t.setOrigin(Bt(p.center));
-    t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(p.yaw)));
+    if (p.kind != PrimitiveKind::kTerrain) {  // terrain triangles are in world coordinates
+      t.setOrigin(Bt(p.center));
+      t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(p.yaw)));
+    }
     o->object.setWorldTransform(t);
     o->object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
     o->object.setActivationState(ISLAND_SLEEPING);  // its box is computed once, when added
-    const bool boundary = p.role == PrimitiveRole::kBoundary;
-    o->object.setUserIndex(boundary ? kBoundaryTag : (p.role == PrimitiveRole::kGround ? kGroundTag : kSolidTag));
-    o->group = boundary ? kBoundaryGroup : kSolidGroup;
-    o->mask = boundary ? kUavGroup : (kUavGroup | kRayGroup);
+    o->object.setUserIndex(static_cast<int>(KindOf(p.role)));
+    o->group = kStaticGroup;
+    o->mask = kUavGroup | kRayGroup;
     world_->addCollisionObject(&o->object, o->group, o->mask);
     statics_.push_back(std::move(o));
   }
@@ -173,12 +203,7 @@ std::vector<Contact> BulletWorld::DetectContacts() {
       continue;
     }
     if (!uav_active_[ua]) continue;
-    const int tag = b->getUserIndex();
-    contacts.push_back({ua,
-                        tag == kBoundaryTag ? ContactKind::kBoundary
-                        : tag == kGroundTag ? ContactKind::kGround
-                                            : ContactKind::kObstacle,
-                        -1});
+    contacts.push_back({ua, static_cast<ContactKind>(b->getUserIndex()), -1});
   }
   return contacts;
 }

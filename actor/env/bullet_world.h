@@ -1,6 +1,6 @@
 // The Bullet collision world of one swarm (the only place cfsnav includes Bullet): static
-// primitives (ground, scenery, obstacles, the arena's invisible boundary) and one sphere per
-// UAV, moved kinematically by the simulator. Collisions are Bullet's penetrating contacts;
+// primitives (ground and terrain, scenery, obstacles) and one sphere per UAV, moved
+// kinematically by the simulator. Collisions are Bullet's penetrating contacts;
 // ray casts serve the reference depth camera.
 // Owns every Bullet object (RAII, removed from the world before deletion). Not thread-safe:
 // Bullet here is single-threaded; one world per thread.
@@ -22,7 +22,8 @@ class btBroadphaseInterface;
 
 namespace cfsnav::actor::env {
 
-enum class ContactKind { kUav, kObstacle, kGround, kBoundary };
+// What a UAV touched: another UAV, or a static primitive of that role.
+enum class ContactKind { kUav, kObstacle, kScenery, kGround };
 
 struct Contact {
   int uav = -1;  // the UAV in contact
@@ -49,8 +50,8 @@ class BulletWorld {
   // that is active).
   std::vector<Contact> DetectContacts();
 
-  // Fraction t in (0, 1] of the closest hit on from -> to against solids, ground and enabled
-  // UAVs other than `self`; 1 when nothing is hit. Boundaries are invisible to rays.
+  // Fraction t in (0, 1] of the closest hit on from -> to against statics and enabled UAVs
+  // other than `self`; 1 when nothing is hit.
   double RayFraction(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int self) const;
 
   int num_uavs() const { return static_cast<int>(uavs_.size()); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace cfsnav::actor::env {
 namespace {
@@ -15,30 +16,52 @@ void MeanStd(const std::vector<double>& v, double* mean, double* stddev) {
   *stddev = std::sqrt(*stddev / static_cast<double>(v.size()));
 }
 
+constexpr const char* kNames[kOutcomes] = {"running",           "arrived",        "uav_collision", "obstacle_collision",
+                                           "scenery_collision", "ground_contact", "left_volume",   "timeout"};
+
 }  // namespace
 
+const char* OutcomeName(Outcome outcome) { return kNames[static_cast<int>(outcome)]; }
+
+Expected<Outcome> ParseOutcome(const std::string& name) {
+  for (int k = 0; k < kOutcomes; ++k) {
+    if (name == kNames[k]) return static_cast<Outcome>(k);
+  }
+  return InvalidArgument("outcome \"" + name + "\": not one of running, arrived, uav_collision, obstacle_collision, " +
+                         "scenery_collision, ground_contact, left_volume, timeout");
+}
+
+bool IsCollision(Outcome o) {
+  return o == Outcome::kUavCollision || o == Outcome::kObstacleCollision || o == Outcome::kSceneryCollision;
+}
+
 double UavEpisode::Spl() const {
-  if (!success) return 0.0;
+  if (!success()) return 0.0;
   return straight_line / std::max({path_length, straight_line, 1e-12});
 }
 
-MetricsSummary Summarise(const std::vector<UavEpisode>& episodes) {
+MetricsSummary Summarise(const std::vector<UavEpisode>& uav_episodes) {
   MetricsSummary s;
-  s.uavs = static_cast<int>(episodes.size());
-  if (episodes.empty()) return s;
-  std::vector<double> extra, speed;
-  for (const UavEpisode& e : episodes) {
-    s.success_rate += e.success;
-    s.collision_rate += e.collided;
+  s.uavs = static_cast<int>(uav_episodes.size());
+  if (uav_episodes.empty()) return s;
+  std::vector<double> extra;
+  std::map<int, std::pair<double, int>> episode_speed;  // episode -> (sum of speeds, UAVs)
+  for (const UavEpisode& e : uav_episodes) {
+    s.outcome_rate[static_cast<int>(e.outcome)] += 1;
+    s.collision_rate += IsCollision(e.outcome);
     s.spl += e.Spl();
-    if (e.success) {
-      extra.push_back(e.ExtraDistance());
-      speed.push_back(e.AverageSpeed());
-    }
+    if (e.success()) extra.push_back(e.ExtraDistance());
+    auto& [sum, count] = episode_speed[e.episode];
+    sum += e.AverageSpeed();
+    ++count;
   }
-  s.success_rate /= s.uavs;
+  for (double& r : s.outcome_rate) r /= s.uavs;
+  s.success_rate = s.rate(Outcome::kArrived);
   s.collision_rate /= s.uavs;
   s.spl /= s.uavs;
+  s.episodes = static_cast<int>(episode_speed.size());
+  std::vector<double> speed;
+  for (const auto& [episode, sum_count] : episode_speed) speed.push_back(sum_count.first / sum_count.second);
   MeanStd(extra, &s.extra_distance_mean, &s.extra_distance_std);
   MeanStd(speed, &s.speed_mean, &s.speed_std);
   return s;

@@ -15,11 +15,14 @@ double Primitive::FootprintRadius() const {
     case PrimitiveKind::kCylinder:
     case PrimitiveKind::kCone:
       return 0.5 * size.x();
+    case PrimitiveKind::kTerrain:
+      return 0.5 * std::hypot(size.x(), size.y());
   }
   return 0.5 * size.x();
 }
 
 double Primitive::ClearanceTo(const Eigen::Vector3d& p) const {
+  if (kind == PrimitiveKind::kTerrain) return p.z() - terrain->HeightAt(p.x(), p.y());
   const double radial = std::hypot(p.x() - center.x(), p.y() - center.y()) - FootprintRadius();
   const double vertical = std::abs(p.z() - center.z()) - 0.5 * size.z();
   if (radial <= 0 && vertical <= 0) return std::max(radial, vertical);

@@ -8,7 +8,7 @@ RewardTerms ComputeReward(const config::RewardConfig& r, double goal_radius, con
   RewardTerms t;
   t.arrived = in.distance < goal_radius;
   t.goal = t.arrived ? r.arrival_reward() : r.progress_weight() * (in.previous_distance - in.distance);
-  t.avoid = in.collided ? r.collision_reward() : -r.avoid_weight() * std::max(r.safe_distance() - in.min_depth, 0.0);
+  t.avoid = in.failed ? r.collision_reward() : -r.avoid_weight() * std::max(r.safe_distance() - in.min_depth, 0.0);
   return t;
 }
 

@@ -32,17 +32,21 @@ Status ApplyScenario(const std::string& name, config::EnvConfig* env) {
   }
   config::EnvConfig out = *env;
   out.set_scene(scene);
-  bool obstacles_given = false;
+  bool obstacles_given = false, on_path = false;
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const std::string& part = parts[i];
     if (part == "random" || part == "circle") {
       out.set_initialisation(part == "circle" ? config::EnvConfig::CIRCLE : config::EnvConfig::RANDOM);
       continue;
     }
+    if (part == "on_path") {
+      on_path = true;
+      continue;
+    }
     const auto colon = part.find(':');
     if (colon == std::string::npos) {
       return InvalidArgument("scenario \"" + name + "\": unknown part \"" + part +
-                             "\" (SHAPE:COUNT, random, circle or uavs:N)");
+                             "\" (SHAPE:COUNT, on_path, random, circle or uavs:N)");
     }
     const std::string key = part.substr(0, colon);
     CFSNAV_ASSIGN_OR_RETURN(const int n, Count(name, part, part.substr(colon + 1)));
@@ -62,6 +66,16 @@ Status ApplyScenario(const std::string& name, config::EnvConfig* env) {
     auto* o = out.add_obstacles();
     o->set_shape(shape);
     o->set_count(n);
+  }
+  for (auto& o : *out.mutable_obstacles()) {
+    if (!on_path) break;
+    o.set_placement(config::ObstacleSpec::ON_PATH);
+    // In the way, an obstacle is 1-2 m across unless the config sized it (the scenario's own
+    // obstacles come with the proto's defaults).
+    if (obstacles_given) {
+      o.set_min_size(1.0f);
+      o.set_max_size(2.0f);
+    }
   }
   *env = out;
   return Status::Ok();

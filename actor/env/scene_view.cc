@@ -12,7 +12,7 @@ namespace cfsnav::actor::env {
 namespace {
 
 constexpr int kPixelsPerMetre = 40;
-constexpr double kMargin = 1.0;  // metres around the arena
+constexpr double kMargin = 3.5;  // metres around the arena: the edge band's scenery shows
 
 // The two world axes a view shows (horizontal, vertical) and their extents.
 struct Axes {
@@ -39,8 +39,13 @@ cv::Point ToPixel(const Axes& ax, double h, double v) {
           static_cast<int>(std::lround((ax.v_hi - v) * kPixelsPerMetre))};
 }
 
+// Scenery is drawn lighter than obstacles; ground and terrain are left out of these views.
+bool Shown(const Primitive& p) { return p.role != PrimitiveRole::kGround; }
+
 void DrawPrimitive(cv::Mat* img, const Axes& ax, View view, const Primitive& p) {
-  const cv::Scalar fill(150, 150, 150), edge(60, 60, 60);
+  const bool scenery = p.role == PrimitiveRole::kScenery;
+  const cv::Scalar fill = scenery ? cv::Scalar(215, 225, 210) : cv::Scalar(150, 150, 150),
+                   edge = scenery ? cv::Scalar(150, 165, 145) : cv::Scalar(60, 60, 60);
   const bool round_top =
       p.kind == PrimitiveKind::kSphere || p.kind == PrimitiveKind::kCylinder || p.kind == PrimitiveKind::kCone;
   std::vector<cv::Point> outline;
@@ -128,7 +133,7 @@ class Perspective {
 // A primitive as a wireframe: rings at its bottom and top (a cone's top is its apex, a
 // sphere gets its equator and two meridians), boxes and prisms by their corners.
 void DrawWireframe(cv::Mat* img, const Perspective& cam, const Primitive& p) {
-  const cv::Scalar edge(90, 90, 90);
+  const cv::Scalar edge = p.role == PrimitiveRole::kScenery ? cv::Scalar(150, 175, 140) : cv::Scalar(90, 90, 90);
   const double lo = p.center.z() - 0.5 * p.size.z(), hi = p.center.z() + 0.5 * p.size.z();
   std::vector<Eigen::Vector2d> footprint;  // x-y offsets around the centre
   if (p.kind == PrimitiveKind::kBox) {
@@ -173,6 +178,26 @@ void DrawWireframe(cv::Mat* img, const Perspective& cam, const Primitive& p) {
   for (std::size_t k = 0; k < footprint.size(); k += stride) cv::line(*img, bottom[k], top[k], edge, 1, cv::LINE_AA);
 }
 
+// How far beyond the walls the perspective view draws scenery and terrain. Metres.
+constexpr double kSceneryShown = 6.0;
+
+// The terrain as lines along x and along y every metre, following its heights.
+void DrawTerrainGrid(cv::Mat* img, const Perspective& cam, const Terrain& terrain, const ArenaSize& a) {
+  const cv::Scalar line(200, 185, 160);
+  const double hx = 0.5 * a.x + kSceneryShown, hy = 0.5 * a.y + kSceneryShown;
+  for (int along_x = 0; along_x < 2; ++along_x) {
+    const double half_across = along_x ? hy : hx, half_along = along_x ? hx : hy;
+    for (double c = -half_across; c <= half_across + 1e-9; c += 1.0) {
+      std::vector<cv::Point> polyline;
+      for (double t = -half_along; t <= half_along + 1e-9; t += 0.5) {
+        const double x = along_x ? t : c, y = along_x ? c : t;
+        polyline.push_back(cam(Eigen::Vector3d(x, y, terrain.HeightAt(x, y))));
+      }
+      cv::polylines(*img, polyline, false, line, 1, cv::LINE_AA);
+    }
+  }
+}
+
 cv::Scalar UavColour(std::size_t i, std::size_t n) {
   cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<double>(180 * i / std::max<std::size_t>(n, 1)), 220, 200)), bgr;
   cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
@@ -214,6 +239,12 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
         cv::line(img, cam(corner(k)), cam(corner(k | bit)), cv::Scalar(200, 160, 0), bit == 4 ? 1 : 2, cv::LINE_AA);
       }
     }
+    for (const auto& p : s.background) {
+      if (p.kind == PrimitiveKind::kTerrain) DrawTerrainGrid(&img, cam, *p.terrain, s.arena);
+    }
+    for (const auto& p : s.background) {
+      if (Shown(p) && OutsideWalls(s.arena, p.center.x(), p.center.y()) < kSceneryShown) DrawWireframe(&img, cam, p);
+    }
     for (const auto& p : s.obstacles) DrawWireframe(&img, cam, p);
   } else {
     const Axes ax = AxesFor(view, s.arena);
@@ -223,6 +254,9 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
     const double lo[3] = {-0.5 * s.arena.x, -0.5 * s.arena.y, 0.0},
                  hi[3] = {0.5 * s.arena.x, 0.5 * s.arena.y, s.arena.z};
     cv::rectangle(img, ToPixel(ax, lo[ax.h], hi[ax.v]), ToPixel(ax, hi[ax.h], lo[ax.v]), cv::Scalar(200, 160, 0), 2);
+    for (const auto& p : s.background) {
+      if (Shown(p) && OutsideWalls(s.arena, p.center.x(), p.center.y()) < kMargin) DrawPrimitive(&img, ax, view, p);
+    }
     for (const auto& p : s.obstacles) DrawPrimitive(&img, ax, view, p);
   }
   const std::size_t n = s.starts.size();
@@ -232,7 +266,7 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
       std::vector<cv::Point> line;
       for (const auto& p : s.paths[i]) line.push_back(to_pixel(p));
       cv::polylines(img, line, false, UavColour(i, n), 2, cv::LINE_AA);
-      if (i < s.collided.size() && s.collided[i]) {
+      if (i < s.failed.size() && s.failed[i]) {
         const cv::Point c = line.back();
         cv::line(img, c + cv::Point(-8, -8), c + cv::Point(8, 8), cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
         cv::line(img, c + cv::Point(-8, 8), c + cv::Point(8, -8), cv::Scalar(0, 0, 0), 3, cv::LINE_AA);

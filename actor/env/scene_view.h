@@ -1,7 +1,9 @@
 // Pictures of a swarm world with OpenCV: orthographic views (top x-y, front y-z, side x-z) and
-// a perspective view of the arena, its obstacles, starts (green discs) and goals (red rings),
-// and, when given, each UAV's flown path in a colour of its own with a cross where it collided
-// (without paths, a line joins each start to its goal); and a grid of every UAV's depth image.
+// a perspective view of the arena, its background (scenery in light grey, the terrain as
+// contour-following grid lines, perspective only), obstacles, starts (green discs) and goals
+// (red rings), and, when given, each UAV's flown path in a colour of its own with a cross where
+// it failed (without paths, a line joins each start to its goal); and a grid of every UAV's
+// depth image.
 // Written as PNG. Pure functions of their inputs; thread-safe.
 #pragma once
 
@@ -23,10 +25,11 @@ const char* ViewName(View view);  // "top", "front", "side", "perspective"
 
 struct SceneDrawing {
   ArenaSize arena;
+  Geometry background;  // optional: ground, terrain, scenery
   Geometry obstacles;
   std::vector<Eigen::Vector3d> starts, goals;
   std::vector<std::vector<Eigen::Vector3d>> paths;  // per UAV; empty: no trajectories
-  std::vector<char> collided;                       // per UAV, with paths
+  std::vector<char> failed;                         // per UAV, with paths: a collision, ground or bounds
   std::string title;                                // drawn under the view's name
 };
 

@@ -6,9 +6,27 @@
 
 #include "actor/env/init/initialisation.h"
 #include "actor/env/obstacles/obstacles.h"
+#include "actor/env/reachability.h"
 #include "actor/env/reward.h"
 
 namespace cfsnav::actor::env {
+namespace {
+
+Outcome OutcomeOf(ContactKind kind) {
+  switch (kind) {
+    case ContactKind::kUav:
+      return Outcome::kUavCollision;
+    case ContactKind::kObstacle:
+      return Outcome::kObstacleCollision;
+    case ContactKind::kScenery:
+      return Outcome::kSceneryCollision;
+    case ContactKind::kGround:
+      return Outcome::kGroundContact;
+  }
+  return Outcome::kObstacleCollision;
+}
+
+}  // namespace
 
 SwarmSpec SwarmSpec::FromConfig(const config::Config& c, uint64_t world_seed) {
   SwarmSpec s;
@@ -21,7 +39,11 @@ SwarmSpec SwarmSpec::FromConfig(const config::Config& c, uint64_t world_seed) {
   s.observation = obs::ObservationSpec::FromConfig(c.camera());
   s.substeps = static_cast<int>(std::lround(c.env().action_period_s() * c.env().physics_rate_hz()));
   s.dt = 1.0 / c.env().physics_rate_hz();
-  s.background = MakeScene(c.env().scene())->Background(s.arena, world_seed);
+  s.background = MakeScene(c.env().scene())->Background(s.arena, c.env().scenery(), world_seed);
+  s.terrain = TerrainOf(s.background);
+  for (const Primitive& p : s.background) {
+    if (p.role == PrimitiveRole::kScenery) s.scenery.push_back(p);
+  }
   return s;
 }
 
@@ -37,37 +59,75 @@ Expected<std::unique_ptr<SwarmEnv>> SwarmEnv::Create(const config::Config& confi
   } else {
     env->cameras_ = std::make_unique<RayCastCameras>(env->world_.get(), env->spec_.camera);
   }
+  env->hazard_depth_ = std::make_unique<HazardDepth>(env->spec_.camera, env->spec_.reward.safety_depth());
   env->depth_.assign(n * env->spec_.observation.Pixels(), 0.0f);
   env->frames_.assign(n * env->spec_.observation.StackValues(), 0.0f);
   env->vector_obs_.assign(static_cast<std::size_t>(n) * obs::kVectorObsDim, 0.0f);
   return env;
 }
 
+Status SwarmEnv::DrawEpisode(std::mt19937_64* rng) {
+  CFSNAV_ASSIGN_OR_RETURN(StartsAndGoals sg, MakeInitialisation(spec_.env.initialisation())
+                                                 ->Draw(spec_.env, spec_.arena, *spec_.terrain, spec_.uav_radius, rng));
+  const double keep = spec_.env.scenery().clearance_m() + spec_.uav_radius;
+  for (const auto* points : {&sg.starts, &sg.goals}) {
+    for (const Eigen::Vector3d& p : *points) {
+      for (const Primitive& s : spec_.scenery) {
+        if (s.ClearanceTo(p) < keep)
+          return FailedPrecondition("a start or goal is within env.scenery.clearance_m of scenery");
+      }
+    }
+  }
+  CFSNAV_ASSIGN_OR_RETURN(
+      obstacles_, PlaceObstacles(spec_.env, spec_.arena, *spec_.terrain, spec_.uav_radius, sg.starts, sg.goals, rng));
+  Geometry solids = spec_.scenery;
+  solids.insert(solids.end(), obstacles_.begin(), obstacles_.end());
+  const ReachabilityGrid grid(spec_.arena, *spec_.terrain, solids, spec_.uav_radius, kPathClearance);
+  for (std::size_t i = 0; i < sg.starts.size(); ++i) {
+    if (!grid.Connected(sg.starts[i], sg.goals[i])) {
+      return FailedPrecondition("UAV " + std::to_string(i) + "'s goal is out of reach");
+    }
+  }
+  starts_ = std::move(sg.starts);
+  goals_ = std::move(sg.goals);
+  yaws_ = std::move(sg.yaws);
+  return Status::Ok();
+}
+
+bool SwarmEnv::OutsideVolume(const Eigen::Vector3d& p) const {
+  const double r = spec_.uav_radius;
+  return std::abs(p.x()) > 0.5 * spec_.arena.x - r || std::abs(p.y()) > 0.5 * spec_.arena.y - r ||
+         p.z() > spec_.terrain->HeightAt(p.x(), p.y()) + spec_.arena.z - r;
+}
+
 Status SwarmEnv::Reset(uint64_t episode_seed) {
   std::mt19937_64 rng(episode_seed);
-  CFSNAV_ASSIGN_OR_RETURN(
-      const StartsAndGoals sg,
-      MakeInitialisation(spec_.env.initialisation())->Draw(spec_.env, spec_.arena, spec_.uav_radius, &rng));
-  std::vector<Eigen::Vector3d> keep_clear = sg.starts;
-  keep_clear.insert(keep_clear.end(), sg.goals.begin(), sg.goals.end());
-  CFSNAV_ASSIGN_OR_RETURN(obstacles_, PlaceObstacles(spec_.env, spec_.arena, spec_.uav_radius, keep_clear, &rng));
+  Status drawn = Status::Ok();
+  rejected_draws_ = 0;
+  for (; rejected_draws_ < kResetDraws; ++rejected_draws_) {
+    drawn = DrawEpisode(&rng);
+    if (drawn.ok()) break;
+    // A placement the config cannot satisfy at all is the config's error: say it at once.
+    if (drawn.code() == StatusCode::kInvalidArgument) return drawn;
+  }
+  if (!drawn.ok()) {
+    return InvalidArgument("env: no episode after " + std::to_string(kResetDraws) + " draws of starts, goals and " +
+                           "obstacles (the last: " + drawn.message() +
+                           "); fewer UAVs or obstacles, or a smaller env.scenery.clearance_m or band_density");
+  }
   Geometry statics = spec_.background;
   statics.insert(statics.end(), obstacles_.begin(), obstacles_.end());
   CFSNAV_RETURN_IF_ERROR(cameras_->SetStatics(statics));
-  const Geometry boundary = ArenaBoundary(spec_.arena);
-  statics.insert(statics.end(), boundary.begin(), boundary.end());
   world_->SetStatics(statics);
 
   const int n = num_uavs();
-  starts_ = sg.starts;
-  goals_ = sg.goals;
   uavs_.assign(n, UavState{});
   active_.assign(n, 1);
   visible_.assign(n, 1);
   metrics_.assign(n, UavEpisode{});
   for (int i = 0; i < n; ++i) {
     uavs_[i].position = starts_[i];
-    uavs_[i].yaw = sg.yaws[i];
+    uavs_[i].yaw = yaws_[i];
     metrics_[i].straight_line = (goals_[i] - starts_[i]).norm();
     world_->SetUavEnabled(i, true);
     world_->SetUavActive(i, true);
@@ -137,9 +197,9 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
   out.reward.assign(n, 0.0f);
   out.was_active = active_;
   out.arrived.assign(n, 0);
-  out.collided.assign(n, 0);
+  out.failed.assign(n, 0);
   out.truncated.assign(n, 0);
-  out.collision_kind.assign(n, ContactKind::kObstacle);
+  out.outcome.assign(n, Outcome::kRunning);
   if (std::none_of(active_.begin(), active_.end(), [](char a) { return a != 0; })) {
     return FailedPrecondition("SwarmEnv::Step: the episode is over; call Reset()");
   }
@@ -153,20 +213,24 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
     commands[i] = CommandFromAction(spec_.limits, a);
     previous_distance[i] = (uavs_[i].position - goals_[i]).norm();
   }
+  const auto fail = [&](int i, Outcome how) {
+    out.failed[i] = 1;
+    out.outcome[i] = how;
+    world_->SetUavActive(i, false);  // it stops here; later contacts are not its own
+  };
   for (int sub = 0; sub < spec_.substeps; ++sub) {
     for (int i = 0; i < n; ++i) {
-      if (!active_[i] || out.collided[i]) continue;
+      if (!active_[i] || out.failed[i]) continue;
       const Eigen::Vector3d before = uavs_[i].position;
       StepUav(spec_.limits, commands[i], spec_.dt, &uavs_[i]);
       metrics_[i].path_length += (uavs_[i].position - before).norm();
       metrics_[i].flight_time += spec_.dt;
       world_->SetUavPosition(i, uavs_[i].position);
+      if (OutsideVolume(uavs_[i].position)) fail(i, Outcome::kLeftVolume);
     }
     for (const Contact& c : world_->DetectContacts()) {
-      if (out.collided[c.uav] || !active_[c.uav]) continue;
-      out.collided[c.uav] = 1;
-      out.collision_kind[c.uav] = c.kind;
-      world_->SetUavActive(c.uav, false);  // it stops here; later contacts are not its own
+      if (out.failed[c.uav] || !active_[c.uav]) continue;
+      fail(c.uav, OutcomeOf(c.kind));
     }
   }
   ++steps_;
@@ -175,16 +239,17 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
   for (int i = 0; i < n; ++i) {
     if (!active_[i]) continue;
     const double distance = (uavs_[i].position - goals_[i]).norm();
-    const float* img = &depth_[i * pixels];
-    const double min_depth = *std::min_element(img, img + pixels);
+    const double min_depth =
+        hazard_depth_->Nearest(uavs_[i].position, uavs_[i].yaw, std::span<const float>(&depth_[i * pixels], pixels),
+                               *spec_.terrain, spec_.uav_radius);
     const RewardTerms r = ComputeReward(spec_.reward, spec_.env.goal_radius(),
-                                        {previous_distance[i], distance, out.collided[i] != 0, min_depth});
+                                        {previous_distance[i], distance, out.failed[i] != 0, min_depth});
     out.reward[i] = static_cast<float>(r.total());
-    out.arrived[i] = r.arrived && !out.collided[i];
-    if (out.collided[i] || out.arrived[i]) {
+    out.arrived[i] = r.arrived && !out.failed[i];
+    if (out.arrived[i]) out.outcome[i] = Outcome::kArrived;
+    if (out.failed[i] || out.arrived[i]) {
       active_[i] = 0;
-      metrics_[i].success = out.arrived[i];
-      metrics_[i].collided = out.collided[i];
+      metrics_[i].outcome = out.outcome[i];
       if (spec_.env.after_terminal() == config::EnvConfig::REMOVE) {
         world_->SetUavEnabled(i, false);
         visible_[i] = 0;
@@ -193,6 +258,7 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
       }
     } else if (steps_ >= spec_.env.max_episode_steps()) {
       out.truncated[i] = 1;
+      out.outcome[i] = metrics_[i].outcome = Outcome::kTimeout;
       active_[i] = 0;
       world_->SetUavActive(i, false);
     }

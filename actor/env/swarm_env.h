@@ -1,14 +1,19 @@
 // One swarm of N UAVs in one world: what every actor process and every evaluation episode
 // runs.
 //
-//   config --> SwarmSpec (immutable: scene background, limits, camera, reward, sub-steps)
-//   Reset(seed): obstacles, starts/goals (seeded) --> BulletWorld statics, UAV states
+//   config --> SwarmSpec (immutable: scene background and terrain, limits, camera, reward,
+//     sub-steps)
+//   Reset(seed): starts/goals (above the local ground, env.scenery.clearance_m from scenery),
+//     obstacles, and a reachability check (every goal reachable from its start with 0.3 m
+//     beyond the UAV's radius, reachability.h); a draw that fails is redrawn whole, up to
+//     kResetDraws times --> BulletWorld statics, UAV states
 //   Step(actions [N,3] in [-1,1]):
 //     per sub-step (physics_rate_hz): first-order velocity response, move, Bullet contacts
-//     --> collisions (UAV, obstacle, ground, boundary = leaving the arena) end a UAV
-//     then arrival (goal_radius), depth cameras (EGL or ray cast), reward, frame stacks,
-//     truncation at max_episode_steps; a finished UAV is frozen in place or removed
-//     (env.after_terminal)
+//     (UAV, obstacle, scenery, ground) and the volume's bounds (the walls, and the ceiling
+//     arena_z above the local ground): each ends the UAV with that outcome
+//     then arrival (goal_radius), depth cameras (EGL or ray cast), reward (the collision
+//     reward for any of those failures; d_min from hazard_depth.h), frame stacks, time-out at
+//     max_episode_steps; a finished UAV is frozen in place or removed (env.after_terminal)
 //
 // Same seeds, same episode, bit for bit. Not thread-safe: one SwarmEnv per thread.
 #pragma once
@@ -25,6 +30,7 @@
 #include "actor/env/depth_cameras.h"
 #include "actor/env/episode_metrics.h"
 #include "actor/env/geometry.h"
+#include "actor/env/hazard_depth.h"
 #include "actor/env/scenes/scene.h"
 #include "actor/env/uav_dynamics.h"
 #include "common/obs/observation_spec.h"
@@ -41,20 +47,22 @@ struct SwarmSpec {
   UavLimits limits;
   double uav_radius = 0.25;
   CameraModel camera;
-  obs::ObservationSpec observation;  // the frames stacked into each UAV's observation
-  int substeps = 20;                 // physics steps per action
-  double dt = 0.01;                  // seconds per physics step
-  Geometry background;
+  obs::ObservationSpec observation;        // the frames stacked into each UAV's observation
+  int substeps = 20;                       // physics steps per action
+  double dt = 0.01;                        // seconds per physics step
+  Geometry background;                     // ground, terrain, scenery
+  std::shared_ptr<const Terrain> terrain;  // of the background (flat when it has none)
+  Geometry scenery;                        // the background's kScenery primitives
 
   static SwarmSpec FromConfig(const config::Config& config, uint64_t world_seed);
 };
 
 struct StepOutcome {
-  std::vector<float> reward;            // per UAV (0 for UAVs already finished)
-  std::vector<char> was_active;         // the UAV acted this step (a transition exists)
-  std::vector<char> arrived, collided;  // terminal causes, this step
-  std::vector<char> truncated;          // hit the step limit this step, not terminal
-  std::vector<ContactKind> collision_kind;
+  std::vector<float> reward;          // per UAV (0 for UAVs already finished)
+  std::vector<char> was_active;       // the UAV acted this step (a transition exists)
+  std::vector<char> arrived, failed;  // terminal, this step: arrival; a collision, ground or bounds
+  std::vector<char> truncated;        // hit the step limit this step, not terminal
+  std::vector<Outcome> outcome;       // how it ended this step (kRunning: it did not)
   bool episode_over = false;
 };
 
@@ -63,6 +71,11 @@ using CameraFactory = std::function<Expected<std::unique_ptr<DepthCameras>>(cons
 
 class SwarmEnv {
  public:
+  // Draws of starts, goals and obstacles Reset() tries before it gives up.
+  static constexpr int kResetDraws = 200;
+  // The reachability check's clearance beyond the UAV's radius. Metres.
+  static constexpr double kPathClearance = 0.3;
+
   static Expected<std::unique_ptr<SwarmEnv>> Create(const config::Config& config, uint64_t world_seed,
                                                     const CameraFactory& cameras = nullptr);
 
@@ -85,22 +98,32 @@ class SwarmEnv {
   const std::vector<UavEpisode>& metrics() const { return metrics_; }
   const std::vector<char>& active() const { return active_; }
   int steps() const { return steps_; }
+  // Draws the latest Reset() rejected (scenery too near, a goal out of reach, obstacles that
+  // did not fit) before the one it kept.
+  int rejected_draws() const { return rejected_draws_; }
 
  private:
   explicit SwarmEnv(SwarmSpec spec);
   Status RenderAndObserve(bool reset_stacks);
+  // One draw of starts, goals and obstacles; an error when it fails a check (a redraw may pass).
+  Status DrawEpisode(std::mt19937_64* rng);
+  // Whether a UAV at p has left the flight volume.
+  bool OutsideVolume(const Eigen::Vector3d& p) const;
 
   SwarmSpec spec_;
   std::unique_ptr<BulletWorld> world_;
   std::unique_ptr<DepthCameras> cameras_;
+  std::unique_ptr<HazardDepth> hazard_depth_;
   // Per episode.
   std::mt19937_64 noise_rng_;
   Geometry obstacles_;
   std::vector<Eigen::Vector3d> starts_, goals_;
+  std::vector<double> yaws_;
   std::vector<UavState> uavs_;
   std::vector<char> active_, visible_;
   std::vector<UavEpisode> metrics_;
   int steps_ = 0;
+  int rejected_draws_ = 0;
   // Observation buffers, re-used across steps.
   std::vector<float> depth_, frames_, vector_obs_;
   std::vector<CameraPose> poses_;

@@ -60,15 +60,20 @@ Status WriteTrajectories(const ScenarioResult& r, const fs::path& dir) {
     env::SceneDrawing d;
     const auto& env = t.config.env();
     d.arena = {env.arena_x(), env.arena_y(), env.arena_z()};
+    d.background = t.background;
     d.obstacles = t.obstacles;
     d.starts = t.starts;
     d.goals = t.goals;
     d.paths = t.paths;
-    d.collided = t.collided;
-    int arrived = 0, collided = 0;
-    for (std::size_t i = 0; i < t.paths.size(); ++i) arrived += t.arrived[i], collided += t.collided[i];
+    int arrived = 0, failed = 0;
+    for (const env::Outcome o : t.outcomes) {
+      d.failed.push_back(o != env::Outcome::kArrived && o != env::Outcome::kTimeout);
+      arrived += o == env::Outcome::kArrived;
+      failed += d.failed.back();
+    }
     d.title = r.scenario + ", episode " + std::to_string(t.episode) + ": " + std::to_string(arrived) + " of " +
-              std::to_string(t.paths.size()) + " arrived, " + std::to_string(collided) + " collided (x)";
+              std::to_string(t.paths.size()) + " arrived, " + std::to_string(failed) +
+              " collided, touched the ground or left (x)";
     for (env::View view : env::kAllViews) {
       const fs::path png = dir / ("episode" + std::to_string(t.episode) + "-" + env::ViewName(view) + ".png");
       CFSNAV_RETURN_IF_ERROR(env::WriteSceneView(d, view, png.string()));
@@ -314,11 +319,12 @@ Status RunEvalCommand(const EvalCommand& c, const CommonFlags& common) {
   } else {
     std::printf("\n%s", MarkdownTables(suite, results).c_str());
     CFSNAV_RETURN_IF_ERROR(WriteTableBars(suite, results, fs::path(c.out_dir) / "tables.png"));
+    CFSNAV_RETURN_IF_ERROR(WriteEpisodesJsonl((fs::path(c.out_dir) / "episodes.jsonl").string(), results));
   }
   CFSNAV_RETURN_IF_ERROR(WriteResultsJson((fs::path(c.out_dir) / "results.json").string(), results));
   CFSNAV_RETURN_IF_ERROR(WriteResultsCsv((fs::path(c.out_dir) / "results.csv").string(), results));
   spdlog::info("wrote {}/results.json, results.csv and {}", c.out_dir,
-               c.every_checkpoint ? "checkpoints.png" : "tables.png and trajectory PNGs");
+               c.every_checkpoint ? "checkpoints.png" : "episodes.jsonl, tables.png and trajectory PNGs");
   return Status::Ok();
 }
 

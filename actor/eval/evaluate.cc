@@ -20,10 +20,10 @@ namespace {
 
 uint64_t EpisodeSeed(uint64_t seed, int episode) { return seed * 1000003ULL + static_cast<uint64_t>(episode); }
 
-// The worker's side of the pipe, one line a record:
-//   E episode uav success collided path_length straight_line flight_time
-//   P episode uav x y z          (recorded episodes: a UAV's position after each step)
-//   C episode uav                (recorded episodes: the UAV collided)
+// The worker's side of the pipe, one line a record (numbers as %.17g: they round-trip, so
+// episodes.jsonl recomputes every aggregate exactly):
+//   P episode uav x y z          (a UAV's position at the start and after each of its steps)
+//   E episode uav outcome path_length straight_line flight_time sx sy sz gx gy gz
 //   D episode                    (the episode is complete)
 //   X message                    (the worker failed)
 class Pipe {
@@ -52,28 +52,26 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
   for (int e = worker; e < r.episodes; e += r.jobs) {
     CFSNAV_RETURN_IF_ERROR(env->Reset(EpisodeSeed(r.seed, e)));
     action_rng.seed(EpisodeSeed(r.seed, e) ^ 0xac7105eedULL);  // per episode: the same whatever `jobs`
-    const bool record = e < r.record_episodes;
-    const auto positions = [&] {
-      for (int i = 0; i < n && record; ++i) {
-        const Eigen::Vector3d& p = env->uavs()[i].position;
-        pipe->Line("P %d %d %.4f %.4f %.4f\n", e, i, p.x(), p.y(), p.z());
-      }
+    const auto position = [&](int i) {
+      const Eigen::Vector3d& p = env->uavs()[i].position;
+      pipe->Line("P %d %d %.17g %.17g %.17g\n", e, i, p.x(), p.y(), p.z());
     };
-    positions();
+    for (int i = 0; i < n; ++i) position(i);
     bool over = false;
     while (!over) {
       policy.ActOnSwarm(env->frames(), env->vector_obs(), n, !r.stochastic, &action_rng, &actions);
       CFSNAV_ASSIGN_OR_RETURN(const env::StepOutcome out, env->Step(actions));
-      positions();
-      for (int i = 0; i < n && record; ++i) {
-        if (out.collided[i]) pipe->Line("C %d %d\n", e, i);
+      for (int i = 0; i < n; ++i) {
+        if (out.was_active[i]) position(i);
       }
       over = out.episode_over;
     }
     for (int i = 0; i < n; ++i) {
       const env::UavEpisode& m = env->metrics()[i];
-      pipe->Line("E %d %d %d %d %.6f %.6f %.6f\n", e, i, m.success ? 1 : 0, m.collided ? 1 : 0, m.path_length,
-                 m.straight_line, m.flight_time);
+      const Eigen::Vector3d &s = env->starts()[i], &g = env->goals()[i];
+      pipe->Line("E %d %d %s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", e, i,
+                 env::OutcomeName(m.outcome), m.path_length, m.straight_line, m.flight_time, s.x(), s.y(), s.z(), g.x(),
+                 g.y(), g.z());
     }
     pipe->Line("D %d\n", e);
     pipe->Flush();
@@ -83,7 +81,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
 
 struct Collected {
   std::map<int, std::vector<env::UavEpisode>> episodes;  // by episode
-  std::map<int, Trajectory> recorded;
+  std::map<int, std::vector<UavFlight>> flights;         // by episode
   int done = 0;
   std::string error;
 };
@@ -104,26 +102,28 @@ void Parse(const std::string& line, int uavs, Collected* c) {
   }
   in >> i;
   if (i < 0 || i >= uavs) return;
+  auto& flights = c->flights[e];
+  flights.resize(static_cast<std::size_t>(uavs));
+  UavFlight& f = flights[static_cast<std::size_t>(i)];
   if (kind == 'E') {
-    int success = 0, collided = 0;
+    std::string outcome;
     env::UavEpisode m;
-    in >> success >> collided >> m.path_length >> m.straight_line >> m.flight_time;
-    m.success = success != 0;
-    m.collided = collided != 0;
+    m.episode = e;
+    in >> outcome >> m.path_length >> m.straight_line >> m.flight_time >> f.start.x() >> f.start.y() >> f.start.z() >>
+        f.goal.x() >> f.goal.y() >> f.goal.z();
+    const auto parsed = env::ParseOutcome(outcome);
+    if (!parsed.ok() || !in) {
+      c->error = "unreadable episode record \"" + line + "\"";
+      return;
+    }
+    m.outcome = *parsed;
     auto& list = c->episodes[e];
     list.resize(static_cast<std::size_t>(uavs));
     list[static_cast<std::size_t>(i)] = m;
-    return;
-  }
-  Trajectory& t = c->recorded[e];
-  t.paths.resize(static_cast<std::size_t>(uavs));
-  t.collided.resize(static_cast<std::size_t>(uavs), 0);
-  if (kind == 'P') {
+  } else if (kind == 'P') {
     Eigen::Vector3d p;
     in >> p.x() >> p.y() >> p.z();
-    t.paths[static_cast<std::size_t>(i)].push_back(p);
-  } else if (kind == 'C') {
-    t.collided[static_cast<std::size_t>(i)] = 1;
+    f.positions.push_back(p);
   }
 }
 
@@ -193,23 +193,38 @@ Expected<ScenarioResult> EvaluateScenario(const EvalRequest& r, const std::funct
   }
   ScenarioResult result;
   result.scenario = r.scenario;
-  for (const auto& [e, uavs] : c.episodes) result.uavs.insert(result.uavs.end(), uavs.begin(), uavs.end());
+  for (auto& [e, uavs] : c.episodes) {
+    result.uavs.insert(result.uavs.end(), uavs.begin(), uavs.end());
+    for (std::size_t i = 0; i < uavs.size(); ++i) {
+      UavFlight& f = c.flights[e][i];
+      f.episode = e;
+      f.episode_seed = EpisodeSeed(r.seed, e);
+      f.uav = static_cast<int>(i);
+      result.flights.push_back(std::move(f));
+    }
+  }
   result.summary = env::Summarise(result.uavs);
   // The recorded episodes' scenes, rebuilt here from the same seeds (ray-cast cameras: no EGL
   // in this process).
-  if (!c.recorded.empty()) {
+  if (r.record_episodes > 0) {
     config::Config scene_cfg = cfg;
     scene_cfg.mutable_camera()->set_backend(config::CameraConfig::RAYCAST);
     CFSNAV_ASSIGN_OR_RETURN(auto env, env::SwarmEnv::Create(scene_cfg, r.seed));
-    for (auto& [e, t] : c.recorded) {
+    const int n = cfg.env().num_uavs();
+    for (int e = 0; e < std::min(r.record_episodes, r.episodes); ++e) {
       CFSNAV_RETURN_IF_ERROR(env->Reset(EpisodeSeed(r.seed, e)));
+      Trajectory t;
       t.episode = e;
       t.config = cfg;
+      t.background = env->spec().background;
       t.obstacles = env->obstacles();
-      t.starts = env->starts();
-      t.goals = env->goals();
-      t.arrived.resize(t.paths.size(), 0);
-      for (std::size_t i = 0; i < t.paths.size(); ++i) t.arrived[i] = c.episodes[e][i].success ? 1 : 0;
+      for (int i = 0; i < n; ++i) {
+        const UavFlight& f = result.flights[static_cast<std::size_t>(e) * n + i];
+        t.starts.push_back(f.start);
+        t.goals.push_back(f.goal);
+        t.paths.push_back(f.positions);
+        t.outcomes.push_back(result.uavs[static_cast<std::size_t>(e) * n + i].outcome);
+      }
       result.trajectories.push_back(std::move(t));
     }
   }

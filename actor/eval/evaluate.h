@@ -6,9 +6,9 @@
 //     config = request.config with the scenario applied (actor/env/scenario.h)
 //     fork `jobs` workers (each: its own SwarmEnv, depth cameras and policy copy; episode e
 //       goes to worker e % jobs, seeded seed * 1000003 + e, the world seeded by `seed`)
-//     --> per episode, over a pipe: every UAV's episode metrics (and, for the first
-//         `record_episodes`, every UAV's path and where it collided)
-//     --> the summary of the paper's metrics over all UAVs of all episodes
+//     --> per episode, over a pipe: every UAV's episode metrics, start, goal and positions
+//     --> the summary of the paper's metrics over all UAVs of all episodes, and for the first
+//         `record_episodes` the scene (obstacles, background) to draw the flights in
 //
 // Workers are processes, not threads: each holds an EGL context and a Bullet world of its own,
 // and the caller's process touches neither. Same request, same numbers, whatever `jobs`.
@@ -41,20 +41,30 @@ struct EvalRequest {
   bool stochastic = false;  // sample actions (seeded per episode) instead of the mean action
 };
 
-// One recorded episode: the scene and each UAV's path.
+// One UAV's flight in one episode: where it started, where its goal was, and where it was
+// at the start and after each step it flew.
+struct UavFlight {
+  int episode = 0, uav = 0;
+  uint64_t episode_seed = 0;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero(), goal = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> positions;
+};
+
+// One recorded episode: the scene and each UAV's path and outcome.
 struct Trajectory {
   int episode = 0;
   config::Config config;  // as the episode ran (scenario applied)
-  env::Geometry obstacles;
+  env::Geometry background, obstacles;
   std::vector<Eigen::Vector3d> starts, goals;
-  std::vector<std::vector<Eigen::Vector3d>> paths;  // per UAV, one point per step
-  std::vector<char> collided, arrived;
+  std::vector<std::vector<Eigen::Vector3d>> paths;  // per UAV
+  std::vector<env::Outcome> outcomes;               // per UAV
 };
 
 struct ScenarioResult {
   std::string scenario;
   env::MetricsSummary summary;
   std::vector<env::UavEpisode> uavs;  // every UAV of every episode, episode after episode
+  std::vector<UavFlight> flights;     // flights[k] is the flight of uavs[k]
   std::vector<Trajectory> trajectories;
   double seconds = 0;
 };

@@ -15,16 +15,30 @@ std::string Format(const char* format, double a, double b = 0) {
   return buffer;
 }
 
-// Extra distance and speed are over successful UAVs: none, nothing to show.
-std::string MeanStd(const env::MetricsSummary& m, double mean, double std) {
-  return m.success_rate > 0 ? Format("%.2f ± %.2f", mean, std) : "-";
+// Mean ± std, or "-" when there is nothing to average (extra distance: no successful UAV).
+std::string MeanStd(bool any, double mean, double std) { return any ? Format("%.2f ± %.2f", mean, std) : "-"; }
+
+// The failure classes the tables and files report, in their order.
+constexpr env::Outcome kFailures[] = {env::Outcome::kUavCollision,     env::Outcome::kObstacleCollision,
+                                      env::Outcome::kSceneryCollision, env::Outcome::kGroundContact,
+                                      env::Outcome::kLeftVolume,       env::Outcome::kTimeout};
+
+std::string Vector(const Eigen::Vector3d& v) {
+  return "[" + JsonNumber(v.x()) + "," + JsonNumber(v.y()) + "," + JsonNumber(v.z()) + "]";
 }
 
 }  // namespace
 
 std::string PaperCells(const env::MetricsSummary& m) {
   return "| " + Format("%.1f", 100 * m.success_rate) + " | " + Format("%.1f", 100 * m.spl) + " | " +
-         MeanStd(m, m.extra_distance_mean, m.extra_distance_std) + " | " + MeanStd(m, m.speed_mean, m.speed_std) + " |";
+         MeanStd(m.success_rate > 0, m.extra_distance_mean, m.extra_distance_std) + " | " +
+         MeanStd(m.uavs > 0, m.speed_mean, m.speed_std) + " |";
+}
+
+std::string FailureCells(const env::MetricsSummary& m) {
+  std::string cells = "|";
+  for (const env::Outcome o : kFailures) cells += " " + Format("%.1f", 100 * m.rate(o)) + " |";
+  return cells;
 }
 
 std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResults>& policies) {
@@ -53,6 +67,18 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
         }
       }
     }
+    out << "\n"
+        << "How the other UAV-episodes ended (% of all):\n\n"
+        << "| scenario | policy | UAV collision | obstacle collision | scenery collision | ground contact | "
+           "left the volume | time-out |\n"
+        << "|---|---|---|---|---|---|---|---|\n";
+    for (const EvalColumn& column : table.column()) {
+      for (const PolicyResults& p : policies) {
+        const auto it = p.by_scenario.find(column.scenario());
+        if (it == p.by_scenario.end()) continue;
+        out << "| " << column.label() << " | " << p.label << " " << FailureCells(it->second.summary) << "\n";
+      }
+    }
     out << "\n";
   }
   return out.str();
@@ -71,10 +97,13 @@ Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults
     for (const auto& [name, r] : p.by_scenario) {
       const env::MetricsSummary& m = r.summary;
       out << (first ? "" : ",") << "{\"scenario\":" << JsonQuote(name) << ",\"uav_episodes\":" << m.uavs
-          << ",\"success_rate\":" << m.success_rate << ",\"collision_rate\":" << m.collision_rate
-          << ",\"spl\":" << m.spl << ",\"extra_distance_mean\":" << m.extra_distance_mean
-          << ",\"extra_distance_std\":" << m.extra_distance_std << ",\"speed_mean\":" << m.speed_mean
-          << ",\"speed_std\":" << m.speed_std << ",\"seconds\":" << r.seconds << "}";
+          << ",\"episodes\":" << m.episodes << ",\"success_rate\":" << JsonNumber(m.success_rate)
+          << ",\"collision_rate\":" << JsonNumber(m.collision_rate);
+      for (const env::Outcome o : kFailures) out << ",\"" << env::OutcomeName(o) << "_rate\":" << JsonNumber(m.rate(o));
+      out << ",\"spl\":" << JsonNumber(m.spl) << ",\"extra_distance_mean\":" << JsonNumber(m.extra_distance_mean)
+          << ",\"extra_distance_std\":" << JsonNumber(m.extra_distance_std)
+          << ",\"speed_mean\":" << JsonNumber(m.speed_mean) << ",\"speed_std\":" << JsonNumber(m.speed_std)
+          << ",\"seconds\":" << JsonNumber(r.seconds) << "}";
       first = false;
     }
     out << "]}";
@@ -86,15 +115,42 @@ Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults
 Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>& policies) {
   std::ofstream out(path);
   if (!out) return InvalidArgument(path + ": cannot write");
-  out << "policy,checkpoint,updates,actions,scenario,uav_episodes,success_rate,collision_rate,spl,extra_distance_mean,"
-         "extra_distance_std,speed_mean,speed_std,seconds\n";
+  out << "policy,checkpoint,updates,actions,scenario,uav_episodes,episodes,success_rate,collision_rate";
+  for (const env::Outcome o : kFailures) out << "," << env::OutcomeName(o) << "_rate";
+  out << ",spl,extra_distance_mean,extra_distance_std,speed_mean,speed_std,seconds\n";
   for (const PolicyResults& p : policies) {
     for (const auto& [name, r] : p.by_scenario) {
       const env::MetricsSummary& m = r.summary;
       out << p.label << "," << p.checkpoint << "," << p.updates << "," << (p.stochastic ? "sampled" : "mean") << ","
-          << name << "," << m.uavs << "," << m.success_rate << "," << m.collision_rate << "," << m.spl << ","
-          << m.extra_distance_mean << "," << m.extra_distance_std << "," << m.speed_mean << "," << m.speed_std << ","
-          << r.seconds << "\n";
+          << name << "," << m.uavs << "," << m.episodes << "," << JsonNumber(m.success_rate) << ","
+          << JsonNumber(m.collision_rate);
+      for (const env::Outcome o : kFailures) out << "," << JsonNumber(m.rate(o));
+      out << "," << JsonNumber(m.spl) << "," << JsonNumber(m.extra_distance_mean) << ","
+          << JsonNumber(m.extra_distance_std) << "," << JsonNumber(m.speed_mean) << "," << JsonNumber(m.speed_std)
+          << "," << JsonNumber(r.seconds) << "\n";
+    }
+  }
+  return out ? Status::Ok() : InvalidArgument(path + ": write failed");
+}
+
+Status WriteEpisodesJsonl(const std::string& path, const std::vector<PolicyResults>& policies) {
+  std::ofstream out(path);
+  if (!out) return InvalidArgument(path + ": cannot write");
+  for (const PolicyResults& p : policies) {
+    for (const auto& [name, r] : p.by_scenario) {
+      for (std::size_t k = 0; k < r.uavs.size() && k < r.flights.size(); ++k) {
+        const env::UavEpisode& m = r.uavs[k];
+        const UavFlight& f = r.flights[k];
+        out << "{\"policy\":" << JsonQuote(p.label) << ",\"updates\":" << p.updates
+            << ",\"scenario\":" << JsonQuote(name) << ",\"episode\":" << f.episode
+            << ",\"episode_seed\":" << f.episode_seed << ",\"uav\":" << f.uav << ",\"start\":" << Vector(f.start)
+            << ",\"goal\":" << Vector(f.goal) << ",\"outcome\":\"" << env::OutcomeName(m.outcome)
+            << "\",\"path_length\":" << JsonNumber(m.path_length)
+            << ",\"straight_line\":" << JsonNumber(m.straight_line) << ",\"flight_time\":" << JsonNumber(m.flight_time)
+            << ",\"positions\":[";
+        for (std::size_t s = 0; s < f.positions.size(); ++s) out << (s ? "," : "") << Vector(f.positions[s]);
+        out << "]}\n";
+      }
     }
   }
   return out ? Status::Ok() : InvalidArgument(path + ": write failed");

@@ -1,6 +1,11 @@
 // Evaluation results as people read them: the paper's row (success %, SPL %, extra distance
 // mean/std m, average speed mean/std m/s), tables of a suite in markdown with one row per
-// evaluated policy (and their delta when two are compared), and results.json / results.csv.
+// evaluated policy (and their delta when two are compared) followed by how the failed
+// UAV-episodes ended, and results.json / results.csv (every aggregate, numbers that read back
+// exactly) and episodes.jsonl (one line per UAV-episode: policy, scenario, episode, its seed,
+// UAV, start, goal, outcome, path length, straight line, flight time and the position at the
+// start and after every step: enough to recompute every aggregate; the path length is summed
+// over physics sub-steps, so the step positions' polyline is a little shorter).
 // Pure functions (the writers touch only the files named); thread-safe.
 #pragma once
 
@@ -22,8 +27,11 @@ struct PolicyResults {
   std::map<std::string, ScenarioResult> by_scenario;
 };
 
-// "| 95.0 | 90.1 | 0.42 ± 0.31 | 1.21 ± 0.10 |" (empty extra distance / speed: "-").
+// "| 95.0 | 90.1 | 0.42 ± 0.31 | 1.21 ± 0.10 |" (no success: extra distance "-").
 std::string PaperCells(const env::MetricsSummary& m);
+// "| 1.2 | 0.0 | 3.4 | 0.0 | 0.6 | 2.5 |": UAV, obstacle, scenery collision, ground contact,
+// left the volume, time-out, in % of all UAV-episodes.
+std::string FailureCells(const env::MetricsSummary& m);
 
 // Each table of `suite`: per column (scenario), a row per policy, and with two policies a
 // "delta" row (second minus first). One markdown table per suite table.
@@ -31,5 +39,6 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
 
 Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults>& policies);
 Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>& policies);
+Status WriteEpisodesJsonl(const std::string& path, const std::vector<PolicyResults>& policies);
 
 }  // namespace cfsnav::actor::eval

@@ -125,6 +125,8 @@ Status CheckEnv(const config::Config& c) {
                            Num(half_span) + ")");
   }
   CFSNAV_RETURN_IF_ERROR(Below("env.circle_height", env.circle_height(), "env.arena_z", env.arena_z()));
+  CFSNAV_RETURN_IF_ERROR(Below("env.scenery.edge_near_m", env.scenery().edge_near_m(), "env.scenery.edge_far_m",
+                               env.scenery().edge_far_m()));
   const double substeps = env.action_period_s() * env.physics_rate_hz();
   if (std::abs(substeps - std::round(substeps)) > 1e-3) {
     return InvalidArgument("env.action_period_s = " + Num(env.action_period_s()) +

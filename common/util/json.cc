@@ -1,5 +1,7 @@
 #include "common/util/json.h"
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 
 namespace cfsnav {
@@ -21,6 +23,13 @@ std::string JsonQuote(std::string_view s) {
   }
   out += '"';
   return out;
+}
+
+std::string JsonNumber(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return ec == std::errc() ? std::string(buffer, end) : "null";
 }
 
 }  // namespace cfsnav

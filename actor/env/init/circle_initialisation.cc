@@ -5,7 +5,8 @@
 
 namespace cfsnav::actor::env {
 
-Expected<StartsAndGoals> CircleInitialisation::Draw(const config::EnvConfig& env, const ArenaSize&, double uav_radius,
+Expected<StartsAndGoals> CircleInitialisation::Draw(const config::EnvConfig& env, const ArenaSize&,
+                                                    const Terrain& terrain, double uav_radius,
                                                     std::mt19937_64* rng) const {
   const int n = env.num_uavs();
   const double r = env.circle_radius();
@@ -18,9 +19,9 @@ Expected<StartsAndGoals> CircleInitialisation::Draw(const config::EnvConfig& env
   StartsAndGoals out;
   for (int i = 0; i < n; ++i) {
     const double a = offset + 2.0 * std::numbers::pi * i / n;
-    const Eigen::Vector3d s(r * std::cos(a), r * std::sin(a), env.circle_height());
-    out.starts.push_back(s);
-    out.goals.push_back(Eigen::Vector3d(-s.x(), -s.y(), s.z()));
+    const double x = r * std::cos(a), y = r * std::sin(a);
+    out.starts.emplace_back(x, y, terrain.HeightAt(x, y) + env.circle_height());
+    out.goals.emplace_back(-x, -y, terrain.HeightAt(-x, -y) + env.circle_height());
     out.yaws.push_back(a + std::numbers::pi);  // facing the centre, hence the goal
   }
   return out;

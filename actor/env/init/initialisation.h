@@ -22,8 +22,9 @@ struct StartsAndGoals {
 class Initialisation {
  public:
   virtual ~Initialisation() = default;
-  virtual Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, double uav_radius,
-                                        std::mt19937_64* rng) const = 0;
+  // Heights are drawn above the local ground (`terrain`): the volume follows it.
+  virtual Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, const Terrain& terrain,
+                                        double uav_radius, std::mt19937_64* rng) const = 0;
 };
 
 std::unique_ptr<Initialisation> MakeInitialisation(config::EnvConfig::Initialisation pattern);
@@ -33,16 +34,16 @@ std::unique_ptr<Initialisation> MakeInitialisation(config::EnvConfig::Initialisa
 // min_start_goal_distance from its start; random headings.
 class RandomInitialisation : public Initialisation {
  public:
-  Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, double uav_radius,
-                                std::mt19937_64* rng) const override;
+  Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, const Terrain& terrain,
+                                double uav_radius, std::mt19937_64* rng) const override;
 };
 
-// circle: starts evenly on a circle of circle_radius at circle_height (at a seeded random
+// circle: starts evenly on a circle of circle_radius at circle_height above the ground (at a seeded random
 // rotation), each goal diametrically opposite; every UAV faces its goal.
 class CircleInitialisation : public Initialisation {
  public:
-  Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, double uav_radius,
-                                std::mt19937_64* rng) const override;
+  Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, const Terrain& terrain,
+                                double uav_radius, std::mt19937_64* rng) const override;
 };
 
 }  // namespace cfsnav::actor::env

@@ -14,7 +14,8 @@ bool FarFromAll(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& ot
 }  // namespace
 
 Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env, const ArenaSize& arena,
-                                                    double uav_radius, std::mt19937_64* rng) const {
+                                                    const Terrain& terrain, double uav_radius,
+                                                    std::mt19937_64* rng) const {
   const double margin = uav_radius + 0.25;
   std::uniform_real_distribution<double> ux(-0.5 * arena.x + margin, 0.5 * arena.x - margin);
   std::uniform_real_distribution<double> uy(-0.5 * arena.y + margin, 0.5 * arena.y - margin);
@@ -26,7 +27,9 @@ Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env
   for (int i = 0; i < env.num_uavs(); ++i) {
     bool ok = false;
     for (int attempt = 0; attempt < kTries && !ok; ++attempt) {
-      const Eigen::Vector3d s(ux(*rng), uy(*rng), uz(*rng)), g(ux(*rng), uy(*rng), uz(*rng));
+      Eigen::Vector3d s(ux(*rng), uy(*rng), uz(*rng)), g(ux(*rng), uy(*rng), uz(*rng));
+      s.z() += terrain.HeightAt(s.x(), s.y());
+      g.z() += terrain.HeightAt(g.x(), g.y());
       ok = (s - g).norm() >= env.min_start_goal_distance() && FarFromAll(s, out.starts, separation) &&
            FarFromAll(g, out.goals, separation);
       if (ok) {

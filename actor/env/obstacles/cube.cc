@@ -3,11 +3,14 @@
 
 namespace cfsnav::actor::env {
 
-Primitive CubeObstacle::Make(const config::ObstacleSpec& spec, double x, double y, const ArenaSize& arena,
+Primitive CubeObstacle::Make(const config::ObstacleSpec& spec, const Spot& at, const ArenaSize& arena,
                              std::mt19937_64* rng) const {
   const double e = DrawSize(spec, rng);
-  return {
-      PrimitiveKind::kBox, PrimitiveRole::kSolid, {x, y, DrawFloatingCentre(e, arena, rng)}, {e, e, e}, DrawYaw(rng)};
+  return {PrimitiveKind::kBox,
+          PrimitiveRole::kObstacle,
+          {at.x, at.y, DrawFloatingCentre(e, at, arena, rng)},
+          {e, e, e},
+          DrawYaw(rng)};
 }
 
 }  // namespace cfsnav::actor::env

@@ -3,10 +3,14 @@
 
 namespace cfsnav::actor::env {
 
-Primitive SphereObstacle::Make(const config::ObstacleSpec& spec, double x, double y, const ArenaSize& arena,
+Primitive SphereObstacle::Make(const config::ObstacleSpec& spec, const Spot& at, const ArenaSize& arena,
                                std::mt19937_64* rng) const {
   const double d = DrawSize(spec, rng);
-  return {PrimitiveKind::kSphere, PrimitiveRole::kSolid, {x, y, DrawFloatingCentre(d, arena, rng)}, {d, d, d}, 0};
+  return {PrimitiveKind::kSphere,
+          PrimitiveRole::kObstacle,
+          {at.x, at.y, DrawFloatingCentre(d, at, arena, rng)},
+          {d, d, d},
+          0};
 }
 
 }  // namespace cfsnav::actor::env

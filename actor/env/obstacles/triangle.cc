@@ -3,10 +3,11 @@
 
 namespace cfsnav::actor::env {
 
-Primitive TriangleObstacle::Make(const config::ObstacleSpec& spec, double x, double y, const ArenaSize& arena,
+Primitive TriangleObstacle::Make(const config::ObstacleSpec& spec, const Spot& at, const ArenaSize& arena,
                                  std::mt19937_64* rng) const {
   const double side = DrawSize(spec, rng), h = DrawHeight(spec, arena, rng);
-  return {PrimitiveKind::kTriangularPrism, PrimitiveRole::kSolid, {x, y, 0.5 * h}, {side, side, h}, DrawYaw(rng)};
+  return {
+      PrimitiveKind::kTriangularPrism, PrimitiveRole::kObstacle, {at.x, at.y, 0.5 * h}, {side, side, h}, DrawYaw(rng)};
 }
 
 }  // namespace cfsnav::actor::env

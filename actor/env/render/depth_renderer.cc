@@ -142,6 +142,23 @@ Status EglDepthCameras::Init() {
       glVertexAttribDivisor(1 + col, 1);
     }
   }
+  // The terrain: its own vertex buffer, drawn as one instance of the identity transform.
+  glGenVertexArrays(1, &terrain_vao_);
+  glGenBuffers(1, &terrain_vbo_);
+  glGenBuffers(1, &identity_vbo_);
+  glBindVertexArray(terrain_vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, terrain_vbo_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  const Eigen::Matrix4f identity = Eigen::Matrix4f::Identity();
+  glBindBuffer(GL_ARRAY_BUFFER, identity_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(Eigen::Matrix4f), identity.data(), GL_STATIC_DRAW);
+  for (int col = 0; col < 4; ++col) {
+    glEnableVertexAttribArray(1 + col);
+    glVertexAttribPointer(1 + col, 4, GL_FLOAT, GL_FALSE, sizeof(Eigen::Matrix4f),
+                          reinterpret_cast<const void*>(col * 4 * sizeof(float)));
+    glVertexAttribDivisor(1 + col, 1);
+  }
   glBindVertexArray(0);
 
   const int width = model_.width * max_cameras_, height = model_.height;
@@ -170,24 +187,49 @@ EglDepthCameras::~EglDepthCameras() {
   glDeleteFramebuffers(1, &fbo_);
   glDeleteRenderbuffers(1, &depth_rb_);
   glDeleteTextures(1, &color_);
+  glDeleteBuffers(1, &identity_vbo_);
+  glDeleteBuffers(1, &terrain_vbo_);
+  glDeleteVertexArrays(1, &terrain_vao_);
   glDeleteBuffers(kMeshes, instance_vbo_.data());
   glDeleteBuffers(kMeshes, mesh_vbo_.data());
   glDeleteVertexArrays(kMeshes, vao_.data());
   glDeleteProgram(program_);
 }
 
-Status EglDepthCameras::SetStatics(const env::Geometry& statics) {
-  for (auto& list : statics_) list.clear();
-  for (const env::Primitive& p : statics) {
-    if (p.role == env::PrimitiveRole::kBoundary) continue;  // invisible
-    statics_[MeshIndex(p)].push_back({ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
+void EglDepthCameras::UploadTerrain(const std::shared_ptr<const env::Terrain>& terrain) {
+  if (terrain == terrain_) return;
+  terrain_ = terrain;
+  terrain_tiles_.clear();
+  if (terrain == nullptr) return;
+  std::vector<float> vertices;
+  for (const env::Terrain::Tile& tile : terrain->Tiles(8)) {
+    terrain_tiles_.push_back({static_cast<int>(vertices.size() / 3), static_cast<int>(tile.triangles.size() / 3),
+                              tile.centre.cast<float>(), static_cast<float>(tile.radius)});
+    vertices.insert(vertices.end(), tile.triangles.begin(), tile.triangles.end());
   }
-  return Status::Ok();
+  glBindBuffer(GL_ARRAY_BUFFER, terrain_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
+               GL_STATIC_DRAW);
 }
 
-bool EglDepthCameras::InFrustum(const Instance& inst, const Eigen::Matrix4f& view) const {
-  const Eigen::Vector3f e = view.topLeftCorner<3, 3>() * inst.centre + view.topRightCorner<3, 1>();
-  const float forward = -e.z(), r = inst.radius;
+Status EglDepthCameras::SetStatics(const env::Geometry& statics) {
+  CFSNAV_RETURN_IF_ERROR(context_->MakeCurrent());
+  for (auto& list : statics_) list.clear();
+  std::shared_ptr<const env::Terrain> terrain;
+  for (const env::Primitive& p : statics) {
+    if (p.kind == env::PrimitiveKind::kTerrain) {
+      terrain = p.terrain;
+      continue;
+    }
+    statics_[MeshIndex(p)].push_back({ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
+  }
+  UploadTerrain(terrain);
+  return GlCheck("terrain upload");
+}
+
+bool EglDepthCameras::InFrustum(const Eigen::Vector3f& centre, float r, const Eigen::Matrix4f& view) const {
+  const Eigen::Vector3f e = view.topLeftCorner<3, 3>() * centre + view.topRightCorner<3, 1>();
+  const float forward = -e.z();
   if (forward + r < 0.0f || forward - r > static_cast<float>(model_.max_range)) return false;
   const float th = static_cast<float>(0.5 * model_.horizontal_fov),
               tv = static_cast<float>(0.5 * model_.vertical_fov());
@@ -214,7 +256,7 @@ Status EglDepthCameras::Render(const env::SwarmView& view, std::span<float> out)
   glUseProgram(program_);
   const Eigen::Matrix4f projection = ProjectionMatrix(model_);
   glUniformMatrix4fv(projection_loc_, 1, GL_FALSE, projection.data());
-  const env::Primitive uav_sphere{env::PrimitiveKind::kSphere, env::PrimitiveRole::kSolid, Eigen::Vector3d::Zero(),
+  const env::Primitive uav_sphere{env::PrimitiveKind::kSphere, env::PrimitiveRole::kObstacle, Eigen::Vector3d::Zero(),
                                   Eigen::Vector3d::Constant(2.0 * view.uav_radius), 0};
   const int sphere = MeshIndex(uav_sphere);
   triangles_drawn_ = 0;
@@ -223,11 +265,17 @@ Status EglDepthCameras::Render(const env::SwarmView& view, std::span<float> out)
     const Eigen::Matrix4f v = ViewMatrix(cam.position, cam.yaw);
     glViewport(i * model_.width, 0, model_.width, model_.height);
     glUniformMatrix4fv(view_loc_, 1, GL_FALSE, v.data());
+    glBindVertexArray(terrain_vao_);
+    for (const TerrainTile& tile : terrain_tiles_) {
+      if (!InFrustum(tile.centre, tile.radius, v)) continue;
+      glDrawArraysInstanced(GL_TRIANGLES, tile.first, tile.count, 1);
+      triangles_drawn_ += tile.count / 3;
+    }
     for (int k = 0; k < kMeshes; ++k) {
       auto& visible = visible_[k];
       visible.clear();
       for (const Instance& inst : statics_[k]) {
-        if (InFrustum(inst, v)) visible.push_back(inst.model);
+        if (InFrustum(inst.centre, inst.radius, v)) visible.push_back(inst.model);
       }
       if (k == sphere) {
         for (std::size_t u = 0; u < view.uav_positions.size(); ++u) {
@@ -235,7 +283,7 @@ Status EglDepthCameras::Render(const env::SwarmView& view, std::span<float> out)
           env::Primitive p = uav_sphere;
           p.center = view.uav_positions[u];
           const Instance inst{ModelMatrix(p), p.center.cast<float>(), static_cast<float>(view.uav_radius)};
-          if (InFrustum(inst, v)) visible.push_back(inst.model);
+          if (InFrustum(inst.centre, inst.radius, v)) visible.push_back(inst.model);
         }
       }
       if (visible.empty()) continue;

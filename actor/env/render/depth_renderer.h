@@ -1,6 +1,7 @@
 // EglDepthCameras: every UAV's front depth camera rendered with OpenGL in a headless EGL
 // context (env::DepthCameras). One instanced draw per primitive kind and camera, after culling
-// to the camera's frustum (cost follows triangles drawn, not pixels); all cameras are viewports
+// to the camera's frustum (cost follows triangles drawn, not pixels), and one draw per terrain
+// tile in view (the terrain's triangles are uploaded once per terrain, not per episode); all cameras are viewports
 // of one float framebuffer read back with a single glReadPixels into a re-used buffer. The
 // fragment shader writes linear z-depth, the same quantity as env::CameraModel and the Bullet
 // ray-cast camera. Every GL call that can fail is checked; failures are Status values.
@@ -40,9 +41,15 @@ class EglDepthCameras : public env::DepthCameras {
     Eigen::Vector3f centre;
     float radius = 0;  // bounding sphere
   };
+  struct TerrainTile {
+    int first = 0, count = 0;  // vertices in terrain_vbo_
+    Eigen::Vector3f centre;
+    float radius = 0;
+  };
   EglDepthCameras(const env::CameraModel& model, int max_cameras, std::unique_ptr<EglContext> context);
   Status Init();
-  bool InFrustum(const Instance& inst, const Eigen::Matrix4f& view) const;
+  void UploadTerrain(const std::shared_ptr<const env::Terrain>& terrain);
+  bool InFrustum(const Eigen::Vector3f& centre, float radius, const Eigen::Matrix4f& view) const;
 
   env::CameraModel model_;
   int max_cameras_;
@@ -53,6 +60,9 @@ class EglDepthCameras : public env::DepthCameras {
   std::array<int, kMeshes> mesh_vertices_{};
   std::array<std::vector<Instance>, kMeshes> statics_;
   std::array<std::vector<Eigen::Matrix4f>, kMeshes> visible_;  // per camera, re-used
+  unsigned terrain_vao_ = 0, terrain_vbo_ = 0, identity_vbo_ = 0;
+  std::shared_ptr<const env::Terrain> terrain_;  // the one uploaded (null: none)
+  std::vector<TerrainTile> terrain_tiles_;
   std::vector<float> readback_;
   long triangles_drawn_ = 0;
 };

@@ -98,6 +98,8 @@ std::vector<float> UnitMesh(env::PrimitiveKind kind, Detail detail) {
       return Extrusion(Segments(detail), 0.5, 0, true);
     case env::PrimitiveKind::kTriangularPrism:
       return Extrusion(3, 1.0 / std::sqrt(3.0), std::numbers::pi / 2, false);
+    case env::PrimitiveKind::kTerrain:
+      return {};  // no unit mesh: its triangles are its own (Terrain::Tiles)
   }
   return Box();
 }

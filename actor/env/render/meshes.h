@@ -19,7 +19,7 @@ enum class Detail { kFine = 0, kCoarse = 1 };
 inline constexpr double kCoarseMaxRadius = 1.5;
 Detail DetailFor(const env::Primitive& p);
 
-// x, y, z per vertex, three vertices per triangle.
+// x, y, z per vertex, three vertices per triangle (empty for kTerrain, which has no unit mesh).
 std::vector<float> UnitMesh(env::PrimitiveKind kind, Detail detail = Detail::kFine);
 
 }  // namespace cfsnav::actor::env::render

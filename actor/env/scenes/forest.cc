@@ -1,21 +1,35 @@
-// forest: trees (trunk cylinder + conical crown) around and behind the arena, dense enough that
-// the camera sees trunks at every bearing.
+// forest: flat ground; trees (a trunk cylinder reaching above the ceiling and a conical crown)
+// and undergrowth (low bushes) bordering the walls, their crowns a canopy over the volume's
+// edges; a sparse band of trunks inside the outer band_width_m of the volume; more trees
+// behind, filling the far view.
+#include <cmath>
+
 #include "actor/env/scenes/scenes.h"
 
 namespace cfsnav::actor::env {
 
 const char* ForestScene::name() const { return "forest"; }
 
-Geometry ForestScene::Background(const ArenaSize& arena, uint64_t seed) const {
+Geometry ForestScene::Background(const ArenaSize& arena, const config::SceneryConfig& sc, uint64_t seed) const {
   Geometry g{Ground(arena)};
+  const Terrain flat;
   std::mt19937_64 rng(seed);
-  const double edge = 0.5 * std::hypot(arena.x, arena.y) + 1.5;
-  std::uniform_real_distribution<double> trunk_d(0.25, 0.5), trunk_h(2.0, 4.0), crown_d(1.5, 3.0), crown_h(3.0, 6.0);
-  Scatter(90, edge, edge + 14.0, &rng, [&](double x, double y, std::mt19937_64* r) {
-    const double td = trunk_d(*r), th = trunk_h(*r), cd = crown_d(*r), ch = crown_h(*r);
-    g.push_back({PrimitiveKind::kCylinder, PrimitiveRole::kSolid, {x, y, 0.5 * th}, {td, td, th}, 0});
-    g.push_back({PrimitiveKind::kCone, PrimitiveRole::kSolid, {x, y, th + 0.5 * ch}, {cd, cd, ch}, 0});
-  });
+  std::uniform_real_distribution<double> trunk_d(0.25, 0.5), above_ceiling(0.5, 2.5), crown_d(2.0, 3.5),
+      crown_h(2.5, 4.5), bush_d(0.4, 1.0);
+  const auto tree = [&](double x, double y) {
+    const double td = trunk_d(rng), th = arena.z + above_ceiling(rng), cd = crown_d(rng), ch = crown_h(rng);
+    g.push_back(Standing(flat, PrimitiveKind::kCylinder, x, y, {td, td, th}));
+    g.push_back({PrimitiveKind::kCone, PrimitiveRole::kScenery, {x, y, th + 0.5 * ch}, {cd, cd, ch}, 0});
+  };
+  ScatterAlongEdges(arena, sc.edge_near_m(), sc.edge_far_m(), EdgeCount(arena, sc, sc.edge_spacing_m()), &rng, tree);
+  ScatterAlongEdges(arena, sc.edge_near_m(), sc.edge_far_m(), EdgeCount(arena, sc, 2 * sc.edge_spacing_m()), &rng,
+                    [&](double x, double y) {
+                      const double d = bush_d(rng);
+                      g.push_back(Standing(flat, PrimitiveKind::kSphere, x, y, {d, d, d}, 0, 0.3 * d));
+                    });
+  // Inside the volume: the trunks (their crowns are above the ceiling), clear of the walls.
+  ScatterInBand(arena, sc.band_width_m(), sc.band_density(), 0.3, &rng, tree);
+  ScatterAlongEdges(arena, sc.edge_far_m() + 1.0, sc.edge_far_m() + 14.0, 60, &rng, tree);
   return g;
 }
 

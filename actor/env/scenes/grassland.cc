@@ -1,24 +1,43 @@
-// grassland: gently rolling ground (low wide mounds) with bushes around the arena.
+// grassland: rolling ground (+-relief_m inside the volume) rising to low hills beyond the
+// walls (0.2-0.5 slope_height_m, 6 m beyond edge_near_m), with bushes and hay bales (round, standing; square
+// ones stacked two high) along the walls, and more bushes behind.
+#include <algorithm>
+#include <cmath>
+
 #include "actor/env/scenes/scenes.h"
 
 namespace cfsnav::actor::env {
 
 const char* GrasslandScene::name() const { return "grassland"; }
 
-Geometry GrasslandScene::Background(const ArenaSize& arena, uint64_t seed) const {
-  Geometry g{Ground(arena)};
+Geometry GrasslandScene::Background(const ArenaSize& arena, const config::SceneryConfig& sc, uint64_t seed) const {
   std::mt19937_64 rng(seed);
-  const double edge = 0.5 * std::hypot(arena.x, arena.y) + 5.0;  // a mound's foot stays outside
-  std::uniform_real_distribution<double> bush(0.8, 2.2), mound(4.0, 9.0);
-  // Within the camera's 20 m: sparse bushes near the arena, low mounds a little further.
-  Scatter(150, edge - 3.0, edge + 10.0, &rng, [&](double x, double y, std::mt19937_64* r) {
-    const double d = bush(*r);
-    g.push_back({PrimitiveKind::kSphere, PrimitiveRole::kSolid, {x, y, 0.35 * d}, {d, d, d}, 0});
+  const auto relief = RandomRelief(5, 6.0, 16.0, &rng);
+  const auto hills = RandomRelief(3, 10.0, 25.0, &rng);
+  const auto terrain = SampleTerrain(arena, [&](double x, double y) {
+    const double rise =
+        Slope(OutsideWalls(arena, x, y), sc.edge_near_m(), 6.0, 0.5 * sc.slope_height_m() * (0.7 + 0.3 * hills(x, y)));
+    return sc.relief_m() * relief(x, y) + rise;
   });
-  Scatter(16, edge + 5.0, edge + 16.0, &rng, [&](double x, double y, std::mt19937_64* r) {
-    const double d = mound(*r);
-    g.push_back({PrimitiveKind::kCone, PrimitiveRole::kSolid, {x, y, 0.75}, {d, d, 1.5}, 0});
-  });
+  Geometry g{Ground(arena, terrain->MinHeight()), TerrainPrimitive(terrain)};
+  std::uniform_real_distribution<double> bush(0.8, 2.2), unit(0, 1), yaw(-3.14159, 3.14159);
+  const auto bush_at = [&](double x, double y) {
+    const double d = bush(rng);
+    g.push_back(Standing(*terrain, PrimitiveKind::kSphere, x, y, {d, d, d}, 0, 0.25 * d));
+  };
+  ScatterAlongEdges(arena, sc.edge_near_m(), sc.edge_far_m(), EdgeCount(arena, sc, sc.edge_spacing_m()), &rng,
+                    [&](double x, double y) {
+                      const double kind = unit(rng);
+                      if (kind < 0.5) return bush_at(x, y);
+                      if (kind < 0.8) {  // a round bale, standing
+                        const double d = 1.2 + 0.4 * unit(rng), h = 1.0 + 0.4 * unit(rng);
+                        return g.push_back(Standing(*terrain, PrimitiveKind::kCylinder, x, y, {d, d, h}));
+                      }
+                      // A stack of square bales: 1.2 x 0.9 x 0.8 m each, two or three high.
+                      const int high = 2 + (unit(rng) < 0.4);
+                      g.push_back(Standing(*terrain, PrimitiveKind::kBox, x, y, {1.2, 0.9, 0.8 * high}, yaw(rng)));
+                    });
+  ScatterAlongEdges(arena, sc.edge_far_m() + 1.0, sc.edge_far_m() + 12.0, 80, &rng, bush_at);
   return g;
 }
 

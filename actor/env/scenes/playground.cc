@@ -5,6 +5,8 @@ namespace cfsnav::actor::env {
 
 const char* PlaygroundScene::name() const { return "playground"; }
 
-Geometry PlaygroundScene::Background(const ArenaSize& arena, uint64_t) const { return {Ground(arena)}; }
+Geometry PlaygroundScene::Background(const ArenaSize& arena, const config::SceneryConfig&, uint64_t) const {
+  return {Ground(arena)};
+}
 
 }  // namespace cfsnav::actor::env

@@ -62,21 +62,40 @@ INSTANTIATE_TEST_SUITE_P(Shapes, ObstacleCollisionTest,
                                            PrimitiveKind::kTriangularPrism, PrimitiveKind::kCone),
                          ShapeName);
 
-TEST(BulletWorldTest, GroundAndBoundaryContactsAreTold) {
+TEST(BulletWorldTest, GroundSceneryAndObstacleContactsAreToldApart) {
   const ArenaSize arena;
-  Geometry statics = {Ground(arena)};
-  const Geometry boundary = ArenaBoundary(arena);
-  statics.insert(statics.end(), boundary.begin(), boundary.end());
+  const Geometry statics = {Ground(arena),
+                            {PrimitiveKind::kCylinder, PrimitiveRole::kScenery, {4, 0, 2}, {0.4, 0.4, 4}, 0},
+                            {PrimitiveKind::kBox, PrimitiveRole::kObstacle, {-4, 0, 2}, {1, 1, 1}, 0}};
   BulletWorld world(statics, 1, 0.25);
   auto down = FlyUntilContact(&world, {0, 0, 2}, {0, 0, -1});
   ASSERT_TRUE(down.has_value());
   EXPECT_EQ(down->kind, ContactKind::kGround);
-  auto up = FlyUntilContact(&world, {0, 0, 2}, {0, 0, 6});
-  ASSERT_TRUE(up.has_value());
-  EXPECT_EQ(up->kind, ContactKind::kBoundary);  // the ceiling
-  auto out = FlyUntilContact(&world, {0, 0, 2}, {12, 0, 2});
-  ASSERT_TRUE(out.has_value());
-  EXPECT_EQ(out->kind, ContactKind::kBoundary);  // leaving the arena
+  auto trunk = FlyUntilContact(&world, {0, 0, 2}, {6, 0, 2});
+  ASSERT_TRUE(trunk.has_value());
+  EXPECT_EQ(trunk->kind, ContactKind::kScenery);
+  auto box = FlyUntilContact(&world, {0, 0, 2}, {-6, 0, 2});
+  ASSERT_TRUE(box.has_value());
+  EXPECT_EQ(box->kind, ContactKind::kObstacle);
+}
+
+// A height field's triangles collide where Terrain::HeightAt says the surface is, and rays
+// stop there.
+TEST(BulletWorldTest, TerrainCollidesAndIsSeenWhereItsHeightFieldSays) {
+  std::vector<float> heights;
+  for (int j = 0; j <= 10; ++j) {
+    for (int i = 0; i <= 10; ++i) heights.push_back(static_cast<float>(0.3 * i + 0.1 * (j % 3)));  // a ramp, ridged
+  }
+  const auto terrain = std::make_shared<const Terrain>(-5.0, -5.0, 1.0, 10, 10, heights);
+  const ArenaSize arena;
+  BulletWorld world({Ground(arena, terrain->MinHeight()), TerrainPrimitive(terrain)}, 1, 0.25);
+  for (const auto& [x, y] : {std::pair{-3.3, 1.2}, {0.4, -2.7}, {2.6, 3.9}}) {
+    const double surface = terrain->HeightAt(x, y);
+    EXPECT_NEAR(10.0 - world.RayFraction({x, y, 10.0}, {x, y, 0.0}, -1) * 10.0, surface, 1e-3) << x << ", " << y;
+    auto down = FlyUntilContact(&world, {x, y, surface + 1.0}, {x, y, surface - 1.0});
+    ASSERT_TRUE(down.has_value());
+    EXPECT_EQ(down->kind, ContactKind::kGround);
+  }
 }
 
 TEST(BulletWorldTest, FrozenUavsStillStopOthersButNotEachOther) {
@@ -95,13 +114,12 @@ TEST(BulletWorldTest, FrozenUavsStillStopOthersButNotEachOther) {
   EXPECT_TRUE(world.DetectContacts().empty());
 }
 
-TEST(BulletWorldTest, RaysSeeSolidsAndOtherUavsButNotBoundariesOrThemselves) {
-  Primitive wall{PrimitiveKind::kBox, PrimitiveRole::kSolid, {5, 0, 2}, {1, 10, 4}, 0};
-  Primitive invisible{PrimitiveKind::kBox, PrimitiveRole::kBoundary, {2, 0, 2}, {0.5, 10, 4}, 0};
-  BulletWorld world({wall, invisible}, 2, 0.25);
+TEST(BulletWorldTest, RaysSeeSolidsAndOtherUavsButNotThemselves) {
+  Primitive wall{PrimitiveKind::kBox, PrimitiveRole::kObstacle, {5, 0, 2}, {1, 10, 4}, 0};
+  BulletWorld world({wall}, 2, 0.25);
   world.SetUavPosition(0, {0, 0, 2});
   world.SetUavPosition(1, {0, 5, 2});
-  EXPECT_NEAR(world.RayFraction({0, 0, 2}, {10, 0, 2}, 0) * 10, 4.5, 1e-3);   // wall face, through the boundary
+  EXPECT_NEAR(world.RayFraction({0, 0, 2}, {10, 0, 2}, 0) * 10, 4.5, 1e-3);   // the wall's face
   EXPECT_NEAR(world.RayFraction({0, 0, 2}, {0, 10, 2}, 0) * 10, 4.75, 1e-3);  // UAV 1's sphere
   EXPECT_EQ(world.RayFraction({0, 0, 2}, {0, -10, 2}, 0), 1.0);               // nothing; own sphere ignored
 }

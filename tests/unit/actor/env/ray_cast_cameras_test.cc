@@ -18,7 +18,7 @@ CameraModel SmallCamera() {
 
 TEST(RayCastCamerasTest, AWallFacingTheCameraHasOneZDepthEverywhere) {
   // z-depth of a plane perpendicular to the optical axis is the same at every pixel.
-  const Primitive wall{PrimitiveKind::kBox, PrimitiveRole::kSolid, {6.5, 0, 2}, {1, 100, 100}, 0};
+  const Primitive wall{PrimitiveKind::kBox, PrimitiveRole::kObstacle, {6.5, 0, 2}, {1, 100, 100}, 0};
   BulletWorld world({wall}, 1, 0.25);
   world.SetUavPosition(0, {0, 0, 2});
   RayCastCameras cams(&world, SmallCamera());
@@ -34,7 +34,7 @@ TEST(RayCastCamerasTest, HeadingAndImageAxesFollowTheCameraModel) {
   // A thin post 5 m to the UAV's left (+y) when it faces +y... i.e. straight ahead, and the
   // ground below: the post fills the centre column, the ground the bottom rows, the sky is
   // max_range.
-  const Primitive post{PrimitiveKind::kCylinder, PrimitiveRole::kSolid, {0, 5, 2}, {0.6, 0.6, 1.0}, 0};
+  const Primitive post{PrimitiveKind::kCylinder, PrimitiveRole::kObstacle, {0, 5, 2}, {0.6, 0.6, 1.0}, 0};
   const Primitive ground{PrimitiveKind::kBox, PrimitiveRole::kGround, {0, 0, -0.5}, {200, 200, 1}, 0};
   BulletWorld world({post, ground}, 1, 0.25);
   const CameraModel m = SmallCamera();

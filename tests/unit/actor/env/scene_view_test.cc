@@ -26,7 +26,7 @@ TEST(SceneViewTest, EveryViewWithTrajectoriesIsWritten) {
   d.starts = {{-4, -3, 1}, {4, 3, 1}};
   d.goals = {{4, 3, 1}, {-4, -3, 2}};
   d.paths = {{{-4, -3, 1}, {0, 0, 1.5}, {4, 3, 1}}, {{4, 3, 1}, {2, 1, 1}}};
-  d.collided = {0, 1};
+  d.failed = {0, 1};
   d.title = "test";
   for (View view : kAllViews) {
     const fs::path png = Temp(std::string(ViewName(view)) + ".png");

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "actor/env/reachability.h"
+
 namespace cfsnav::actor::env {
 namespace {
 
@@ -70,16 +72,15 @@ TEST(SwarmEnvTest, TwoUavsFlownHeadOnCollideWithEachOther) {
     auto r = (*env)->Step(Full(2, 1.0f));
     ASSERT_TRUE(r.ok()) << r.status().message();
     out = *r;
-    if (out.collided[0]) break;
+    if (out.failed[0]) break;
   }
-  ASSERT_TRUE(out.collided[0] && out.collided[1]);
-  EXPECT_EQ(out.collision_kind[0], ContactKind::kUav);
+  ASSERT_TRUE(out.failed[0] && out.failed[1]);
+  EXPECT_EQ(out.outcome[0], Outcome::kUavCollision);
   // Collision penalty plus the progress made in the last step (3 x up to 0.3 m).
   EXPECT_LT(out.reward[0], -10.0f + 3.0f * 0.31f);
   EXPECT_GT(out.reward[0], -10.0f);
   EXPECT_TRUE(out.episode_over);
-  EXPECT_FALSE((*env)->metrics()[0].success);
-  EXPECT_TRUE((*env)->metrics()[0].collided);
+  EXPECT_EQ((*env)->metrics()[0].outcome, Outcome::kUavCollision);
   // They met half-way: about one diameter apart around the centre.
   EXPECT_NEAR(((*env)->uavs()[0].position - (*env)->uavs()[1].position).norm(), 0.5, 0.05);
 }
@@ -100,7 +101,8 @@ TEST(SwarmEnvTest, ArrivalEndsTheUavWithTheBonusAndASuccess) {
   EXPECT_FALSE(out.truncated[0]);
   EXPECT_GT(out.reward[0], 49.0f);
   const UavEpisode& m = (*env)->metrics()[0];
-  EXPECT_TRUE(m.success);
+  EXPECT_EQ(m.outcome, Outcome::kArrived);
+  EXPECT_EQ(out.outcome[0], Outcome::kArrived);
   EXPECT_NEAR(m.straight_line, 4.0, 1e-9);
   EXPECT_NEAR(m.path_length, 3.5, 0.2);  // flew straight until within 0.5 m
   EXPECT_GT(m.Spl(), 0.99);
@@ -116,9 +118,11 @@ TEST(SwarmEnvTest, StepLimitTruncatesInsteadOfTerminating) {
     auto r = (*env)->Step(Full(2, -1.0f));  // hover: forward speed 0
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r->truncated[0] != 0, step == 3);
-    EXPECT_FALSE(r->arrived[0] || r->collided[0]);
+    EXPECT_FALSE(r->arrived[0] || r->failed[0]);
+    EXPECT_EQ(r->outcome[0], step == 3 ? Outcome::kTimeout : Outcome::kRunning);
     EXPECT_EQ(r->episode_over, step == 3);
   }
+  EXPECT_EQ((*env)->metrics()[1].outcome, Outcome::kTimeout);
   EXPECT_EQ((*env)->Step(Full(2, 0.0f)).status().code(), StatusCode::kFailedPrecondition);
 }
 
@@ -152,6 +156,67 @@ TEST(SwarmEnvTest, RemovedUavsLeaveTheWorldFrozenOnesStay) {
     for (int s = 0; s < 100 && !over; ++s) over = (*env)->Step(Full(1, 1.0f))->episode_over;
     ASSERT_TRUE(over);
     EXPECT_FALSE((*env)->active()[0]);
+  }
+}
+
+// Each way out of the volume is its own outcome: the ceiling and the walls end the UAV as
+// kLeftVolume, the floor as kGroundContact; each costs the collision reward.
+TEST(SwarmEnvTest, LeavingTheVolumeAndTouchingTheGroundAreOutcomesOfTheirOwn) {
+  struct Case {
+    float climb;
+    double altitude, min_forward_speed;  // a negative speed flies backwards, out of the circle
+    Outcome expected;
+  };
+  for (const Case& k : {Case{1.0f, 3.0, 0.0, Outcome::kLeftVolume}, Case{-1.0f, 0.8, 0.0, Outcome::kGroundContact},
+                        Case{0.0f, 2.0, -1.5, Outcome::kLeftVolume}}) {
+    config::Config c = CircleConfig(1, 7.0);
+    c.mutable_env()->set_circle_height(k.altitude);
+    c.mutable_uav()->set_max_climb_speed(2.0f);
+    c.mutable_uav()->set_min_forward_speed(k.min_forward_speed);
+    auto env = SwarmEnv::Create(c, 1);
+    ASSERT_TRUE(env.ok());
+    ASSERT_TRUE((*env)->Reset(6).ok());
+    StepOutcome out;
+    for (int step = 0; step < 100 && !out.episode_over; ++step) {
+      auto r = (*env)->Step(std::vector<float>{-1.0f, k.climb, 0.0f});
+      ASSERT_TRUE(r.ok()) << r.status().message();
+      out = *r;
+    }
+    ASSERT_TRUE(out.failed[0]);
+    EXPECT_EQ(out.outcome[0], k.expected) << OutcomeName(out.outcome[0]);
+    EXPECT_EQ((*env)->metrics()[0].outcome, k.expected);
+    EXPECT_LT(out.reward[0], -9.0f);
+  }
+}
+
+// Reset() keeps starts and goals clear of scenery and every goal reachable from its start,
+// in the densest scene, with obstacles in the way, seed after seed.
+TEST(SwarmEnvTest, StartsAndGoalsClearOfSceneryAndEveryGoalReachable) {
+  for (const auto scene : {config::EnvConfig::FOREST, config::EnvConfig::SNOW_MOUNTAIN, config::EnvConfig::GRASSLAND}) {
+    config::Config c = SmallConfig(8);
+    c.mutable_env()->set_scene(scene);
+    auto* o = c.mutable_env()->add_obstacles();
+    o->set_shape(config::ObstacleSpec::CYLINDER);
+    o->set_count(6);
+    o->set_placement(config::ObstacleSpec::ON_PATH);
+    auto env = SwarmEnv::Create(c, 2);
+    ASSERT_TRUE(env.ok());
+    const SwarmSpec& spec = (*env)->spec();
+    ASSERT_FALSE(spec.scenery.empty());
+    for (uint64_t seed = 1; seed <= 10; ++seed) {
+      ASSERT_TRUE((*env)->Reset(seed).ok());
+      Geometry solids = spec.scenery;
+      solids.insert(solids.end(), (*env)->obstacles().begin(), (*env)->obstacles().end());
+      const ReachabilityGrid grid(spec.arena, *spec.terrain, solids, spec.uav_radius, SwarmEnv::kPathClearance);
+      for (int i = 0; i < 8; ++i) {
+        for (const Eigen::Vector3d& p : {(*env)->starts()[i], (*env)->goals()[i]}) {
+          for (const Primitive& q : spec.scenery) {
+            EXPECT_GE(q.ClearanceTo(p), c.env().scenery().clearance_m() + spec.uav_radius);
+          }
+        }
+        EXPECT_TRUE(grid.Connected((*env)->starts()[i], (*env)->goals()[i])) << "seed " << seed << " UAV " << i;
+      }
+    }
   }
 }
 

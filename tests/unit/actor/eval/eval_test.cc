@@ -1,6 +1,10 @@
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
 #include "actor/eval/checkpoint_policy.h"
@@ -71,7 +75,7 @@ TEST(EvaluateTest, ResultsDoNotDependOnTheNumberOfWorkers) {
     ASSERT_EQ(two->uavs.size(), 12u);
     for (std::size_t i = 0; i < one->uavs.size(); ++i) {
       EXPECT_EQ(one->uavs[i].path_length, two->uavs[i].path_length) << i;
-      EXPECT_EQ(one->uavs[i].collided, two->uavs[i].collided) << i;
+      EXPECT_EQ(one->uavs[i].outcome, two->uavs[i].outcome) << i;
     }
     EXPECT_EQ(one->summary.spl, two->summary.spl);
     EXPECT_GT(one->uavs[0].straight_line, 0);
@@ -105,6 +109,81 @@ TEST(EvaluateTest, RecordsTrajectoriesOfTheFirstEpisodes) {
     ASSERT_GE(t.paths[i].size(), 2u);
     EXPECT_LT((t.paths[i].front() - t.starts[i]).norm(), 1e-3) << "a path starts at its UAV's start";
   }
+}
+
+double Number(const google::protobuf::Struct& s, const std::string& key) {
+  const auto it = s.fields().find(key);
+  return it == s.fields().end() ? std::nan("") : it->second.number_value();
+}
+
+// episodes.jsonl holds every UAV-episode, and the aggregates of results.json follow from it
+// exactly, recomputed here from the paper's formulas (not through Summarise).
+TEST(EvaluateTest, EpisodesJsonlRecomputesEveryAggregateExactly) {
+  EvalRequest r = Request(Small(), 2);
+  r.scenario = "forest/cube:2/on_path";
+  r.config.mutable_env()->set_max_episode_steps(40);
+  auto result = EvaluateScenario(r);
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  PolicyResults policy;
+  policy.label = "P";
+  policy.by_scenario[r.scenario] = *result;
+  const fs::path dir = fs::temp_directory_path() / ("cfsnav_episodes_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  ASSERT_TRUE(WriteEpisodesJsonl((dir / "episodes.jsonl").string(), {policy}).ok());
+  ASSERT_TRUE(WriteResultsJson((dir / "results.json").string(), {policy}).ok());
+
+  std::ifstream in(dir / "episodes.jsonl");
+  int lines = 0, arrived = 0;
+  double spl = 0, extra = 0, extra_sq = 0;
+  std::map<double, std::pair<double, int>> speed_by_episode;
+  std::map<std::string, int> outcomes;
+  for (std::string line; std::getline(in, line); ++lines) {
+    google::protobuf::Struct e;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(line, &e).ok()) << line;
+    const std::string outcome = e.fields().at("outcome").string_value();
+    const double p = Number(e, "path_length"), l = Number(e, "straight_line"), t = Number(e, "flight_time");
+    ++outcomes[outcome];
+    if (outcome == "arrived") {
+      ++arrived;
+      spl += l / std::max(p, l);
+      extra += p - l;
+      extra_sq += (p - l) * (p - l);
+    }
+    auto& [sum, count] = speed_by_episode[Number(e, "episode")];
+    sum += t > 0 ? p / t : 0.0;
+    ++count;
+    EXPECT_EQ(e.fields().at("positions").list_value().values_size() > 0, true);
+    EXPECT_EQ(e.fields().at("start").list_value().values_size(), 3);
+  }
+  ASSERT_EQ(lines, 12);  // 4 episodes x 3 UAVs
+
+  google::protobuf::Struct results;
+  std::ifstream json_in(dir / "results.json");
+  const std::string json((std::istreambuf_iterator<char>(json_in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &results).ok());
+  const google::protobuf::Struct& row = results.fields()
+                                            .at("policies")
+                                            .list_value()
+                                            .values(0)
+                                            .struct_value()
+                                            .fields()
+                                            .at("scenarios")
+                                            .list_value()
+                                            .values(0)
+                                            .struct_value();
+  EXPECT_EQ(Number(row, "uav_episodes"), 12);
+  EXPECT_EQ(Number(row, "success_rate"), arrived / 12.0);
+  EXPECT_EQ(Number(row, "spl"), spl / 12.0);
+  for (const char* failure :
+       {"uav_collision", "obstacle_collision", "scenery_collision", "ground_contact", "left_volume", "timeout"}) {
+    EXPECT_EQ(Number(row, std::string(failure) + "_rate"), outcomes[failure] / 12.0) << failure;
+  }
+  if (arrived > 0) EXPECT_DOUBLE_EQ(Number(row, "extra_distance_mean"), extra / arrived);
+  double speed_sum = 0;
+  for (const auto& [episode, sum_count] : speed_by_episode) speed_sum += sum_count.first / sum_count.second;
+  EXPECT_EQ(Number(row, "episodes"), 4);
+  EXPECT_DOUBLE_EQ(Number(row, "speed_mean"), speed_sum / 4.0);
+  fs::remove_all(dir);
 }
 
 TEST(EvaluateTest, BadRequestsAreClearErrors) {
@@ -205,7 +284,7 @@ TEST(ReportTest, PaperCellsTablesAndFiles) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_EQ(first.rfind("SAC+RAE,,0,mean,forest,0,0,", 0), 0u) << first;
+  EXPECT_EQ(first.rfind("SAC+RAE,,0,mean,forest,0,0,0,", 0), 0u) << first;
   fs::remove(json);
   fs::remove(csv);
 }

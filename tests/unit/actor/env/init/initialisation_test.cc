@@ -13,7 +13,7 @@ TEST(CircleInitialisationTest, StartsEvenlyOnTheCircleWithGoalsOpposite) {
   env.set_circle_radius(6);
   env.set_circle_height(2);
   std::mt19937_64 rng(1);
-  const auto sg = CircleInitialisation().Draw(env, {}, 0.25, &rng);
+  const auto sg = CircleInitialisation().Draw(env, {}, Terrain(), 0.25, &rng);
   ASSERT_TRUE(sg.ok());
   for (int i = 0; i < 10; ++i) {
     const Eigen::Vector3d s = sg->starts[i], g = sg->goals[i];
@@ -33,7 +33,7 @@ TEST(CircleInitialisationTest, TooSmallACircleIsRefused) {
   env.set_num_uavs(64);
   env.set_circle_radius(1);
   std::mt19937_64 rng(1);
-  EXPECT_EQ(CircleInitialisation().Draw(env, {}, 0.25, &rng).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(CircleInitialisation().Draw(env, {}, Terrain(), 0.25, &rng).status().code(), StatusCode::kInvalidArgument);
 }
 
 TEST(RandomInitialisationTest, RespectsSeparationVolumeAndSeed) {
@@ -41,8 +41,8 @@ TEST(RandomInitialisationTest, RespectsSeparationVolumeAndSeed) {
   env.set_num_uavs(14);
   const ArenaSize arena;
   std::mt19937_64 rng(5), rng2(5);
-  const auto sg = RandomInitialisation().Draw(env, arena, 0.25, &rng);
-  const auto again = RandomInitialisation().Draw(env, arena, 0.25, &rng2);
+  const auto sg = RandomInitialisation().Draw(env, arena, Terrain(), 0.25, &rng);
+  const auto again = RandomInitialisation().Draw(env, arena, Terrain(), 0.25, &rng2);
   ASSERT_TRUE(sg.ok() && again.ok());
   for (int i = 0; i < 14; ++i) {
     EXPECT_EQ(sg->starts[i], again->starts[i]);
@@ -55,6 +55,31 @@ TEST(RandomInitialisationTest, RespectsSeparationVolumeAndSeed) {
       for (int j = 0; j < i; ++j) EXPECT_GE((p - (*set)[j]).norm(), env.min_separation());
     }
     EXPECT_GE((sg->starts[i] - sg->goals[i]).norm(), env.min_start_goal_distance());
+  }
+}
+
+// On terrain, heights are drawn above the local ground: the volume follows it.
+TEST(InitialisationTest, HeightsFollowTheTerrain) {
+  std::vector<float> heights;
+  for (int j = 0; j <= 20; ++j) {
+    for (int i = 0; i <= 20; ++i) heights.push_back(static_cast<float>(0.1 * i - 0.05 * j));
+  }
+  const Terrain terrain(-10, -10, 1.0, 20, 20, heights);
+  config::EnvConfig env;
+  env.set_num_uavs(8);
+  const ArenaSize arena;
+  std::mt19937_64 rng(2);
+  const auto random = RandomInitialisation().Draw(env, arena, terrain, 0.25, &rng);
+  const auto circle = CircleInitialisation().Draw(env, arena, terrain, 0.25, &rng);
+  ASSERT_TRUE(random.ok() && circle.ok());
+  for (int i = 0; i < 8; ++i) {
+    for (const Eigen::Vector3d& p : {random->starts[i], random->goals[i]}) {
+      const double altitude = p.z() - terrain.HeightAt(p.x(), p.y());
+      EXPECT_GE(altitude, 0.5);
+      EXPECT_LE(altitude, 3.5);
+    }
+    const Eigen::Vector3d s = circle->starts[i];
+    EXPECT_NEAR(s.z() - terrain.HeightAt(s.x(), s.y()), env.circle_height(), 1e-9);
   }
 }
 
