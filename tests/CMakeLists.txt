@@ -72,6 +72,7 @@ cfsnav_add_test(NAME env_test LABEL unit
           unit/actor/env/swarm_env_test.cc unit/actor/env/scenario_test.cc
           unit/actor/env/camera_model_test.cc unit/actor/env/terrain_test.cc
           unit/actor/env/hazard_depth_test.cc unit/actor/env/reachability_test.cc
+          unit/actor/env/quadrotor_test.cc
   LIBS cfsnav_env)
 
 # Under ASan, Mesa's llvmpipe leaves a few blocks allocated from its JIT-compiled shaders at

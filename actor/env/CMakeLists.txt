@@ -17,6 +17,8 @@ add_library(cfsnav_env STATIC
   obstacles/sphere.cc
   obstacles/triangle.cc
   obstacles/cylinder.cc
+  obstacles/uav.cc
+  quadrotor.cc
   init/random_initialisation.cc
   init/circle_initialisation.cc
   uav_dynamics.cc

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "actor/env/quadrotor.h"
+
 namespace cfsnav::actor::env {
 namespace {
 
@@ -28,35 +30,86 @@ ContactKind KindOf(PrimitiveRole role) {
   return ContactKind::kObstacle;
 }
 
-// The terrain's triangles (Terrain::Tiles, as the renderer draws them) in a BVH mesh shape;
-// `mesh` receives the triangle storage the shape points into.
-std::unique_ptr<btCollisionShape> TerrainShape(const Terrain& terrain, std::unique_ptr<btTriangleMesh>* mesh) {
-  *mesh = std::make_unique<btTriangleMesh>(/*use32bitIndices=*/true, /*use4componentVertices=*/false);
+}  // namespace
+
+// A collision shape with what it points into: a terrain's triangles, a compound's children.
+struct BulletWorld::OwnedShape {
+  std::unique_ptr<btCollisionShape> shape;
+  std::unique_ptr<btTriangleMesh> mesh;
+  std::vector<OwnedShape> children;
+};
+
+namespace {
+
+using OwnedShape = BulletWorld::OwnedShape;
+
+btTransform Pose(const Eigen::Vector3d& position, double yaw) {
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(Bt(position));
+  t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(yaw)));
+  return t;
+}
+
+OwnedShape MakeShape(const Primitive& p);
+
+// The terrain's triangles (Terrain::Tiles, as the renderer draws them) in a BVH mesh shape.
+OwnedShape TerrainShape(const Terrain& terrain) {
+  OwnedShape owned;
+  auto& mesh = owned.mesh;
+  mesh = std::make_unique<btTriangleMesh>(/*use32bitIndices=*/true, /*use4componentVertices=*/false);
   for (const Terrain::Tile& tile : terrain.Tiles(8)) {
     const std::vector<float>& v = tile.triangles;
     for (std::size_t k = 0; k + 8 < v.size(); k += 9) {
-      (*mesh)->addTriangle(btVector3(v[k], v[k + 1], v[k + 2]), btVector3(v[k + 3], v[k + 4], v[k + 5]),
-                           btVector3(v[k + 6], v[k + 7], v[k + 8]), /*removeDuplicateVertices=*/false);
+      mesh->addTriangle(btVector3(v[k], v[k + 1], v[k + 2]), btVector3(v[k + 3], v[k + 4], v[k + 5]),
+                        btVector3(v[k + 6], v[k + 7], v[k + 8]), /*removeDuplicateVertices=*/false);
     }
   }
-  return std::make_unique<btBvhTriangleMeshShape>(mesh->get(), /*useQuantizedAabbCompression=*/true);
+  owned.shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), /*useQuantizedAabbCompression=*/true);
+  return owned;
 }
 
-std::unique_ptr<btCollisionShape> MakeShape(const Primitive& p, std::unique_ptr<btTriangleMesh>* mesh) {
+// The quadrotor's parts (quadrotor.h) as a compound in the body's own frame.
+OwnedShape QuadrotorShape(const Primitive& p) {
+  OwnedShape owned;
+  auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+  Primitive local = p;
+  local.center = Eigen::Vector3d::Zero();
+  local.yaw = 0;
+  for (const Primitive& part : QuadrotorParts(local)) {
+    owned.children.push_back(MakeShape(part));
+    // Arms and rotors are thinner than Bullet's default margin (4 cm), which would round them
+    // out of shape.
+    owned.children.back().shape->setMargin(0.001f);
+    compound->addChildShape(Pose(part.center, part.yaw), owned.children.back().shape.get());
+  }
+  owned.shape = std::move(compound);
+  return owned;
+}
+
+OwnedShape Owned(std::unique_ptr<btCollisionShape> shape) {
+  OwnedShape owned;
+  owned.shape = std::move(shape);
+  return owned;
+}
+
+OwnedShape MakeShape(const Primitive& p) {
   const auto half = Bt(0.5 * p.size);
   switch (p.kind) {
     case PrimitiveKind::kTerrain:
-      return TerrainShape(*p.terrain, mesh);
+      return TerrainShape(*p.terrain);
+    case PrimitiveKind::kQuadrotor:
+      return QuadrotorShape(p);
     case PrimitiveKind::kBox:
-      return std::make_unique<btBoxShape>(half);
+      return Owned(std::make_unique<btBoxShape>(half));
     case PrimitiveKind::kSphere:
-      return std::make_unique<btSphereShape>(half.x());
+      return Owned(std::make_unique<btSphereShape>(half.x()));
     case PrimitiveKind::kCylinder:
-      return std::make_unique<btCylinderShapeZ>(btVector3(half.x(), half.x(), half.z()));
+      return Owned(std::make_unique<btCylinderShapeZ>(btVector3(half.x(), half.x(), half.z())));
     case PrimitiveKind::kCone: {
       auto cone = std::make_unique<btConeShapeZ>(half.x(), static_cast<btScalar>(p.size.z()));
       cone->setMargin(0.001f);  // cones and hulls grow by their margin: keep them true to size
-      return cone;
+      return Owned(std::move(cone));
     }
     case PrimitiveKind::kTriangularPrism: {
       auto hull = std::make_unique<btConvexHullShape>();
@@ -69,10 +122,10 @@ std::unique_ptr<btCollisionShape> MakeShape(const Primitive& p, std::unique_ptr<
         }
       }
       hull->setMargin(0.001f);
-      return hull;
+      return Owned(std::move(hull));
     }
   }
-  return std::make_unique<btBoxShape>(half);
+  return Owned(std::make_unique<btBoxShape>(half));
 }
 
 struct IgnoreSelfRay : btCollisionWorld::ClosestRayResultCallback {
@@ -92,8 +145,7 @@ struct IgnoreSelfRay : btCollisionWorld::ClosestRayResultCallback {
 }  // namespace
 
 struct BulletWorld::Object {
-  std::unique_ptr<btTriangleMesh> mesh;         // terrain only: the triangles own_shape uses
-  std::unique_ptr<btCollisionShape> own_shape;  // null for UAVs (they share one sphere)
+  OwnedShape own_shape;  // empty for UAVs (they share one body)
   btCollisionObject object;
   int group = 0, mask = 0;
 };
@@ -103,15 +155,16 @@ BulletWorld::BulletWorld(const Geometry& statics, int num_uavs, double uav_radiu
       dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
       broadphase_(std::make_unique<btDbvtBroadphase>()),
       world_(std::make_unique<btCollisionWorld>(dispatcher_.get(), broadphase_.get(), config_.get())),
-      uav_shape_(std::make_unique<btSphereShape>(static_cast<btScalar>(uav_radius))),
+      uav_shape_(std::make_unique<OwnedShape>(
+          MakeShape(Quadrotor(Eigen::Vector3d::Zero(), 2.0 * uav_radius, 0.0, PrimitiveRole::kObstacle)))),
       uav_enabled_(num_uavs, true),
       uav_active_(num_uavs, true) {
-  // Statics never move and UAVs refresh their own boxes when moved (SetUavPosition): the
+  // Statics never move and UAVs refresh their own boxes when moved (SetUavPose): the
   // collision pass need not recompute every box (~200 in the forest) at each sub-step.
   world_->setForceUpdateAllAabbs(false);
   for (int i = 0; i < num_uavs; ++i) {
     auto o = std::make_unique<Object>();
-    o->object.setCollisionShape(uav_shape_.get());
+    o->object.setCollisionShape(uav_shape_->shape.get());
     o->object.setUserIndex(kUavTag);
     o->object.setUserIndex2(i);
     o->object.setCollisionFlags(btCollisionObject::CF_KINEMATIC_OBJECT);
@@ -139,15 +192,11 @@ void BulletWorld::SetStatics(const Geometry& statics) {
   ClearStatics();
   for (const Primitive& p : statics) {
     auto o = std::make_unique<Object>();
-    o->own_shape = MakeShape(p, &o->mesh);
-    o->object.setCollisionShape(o->own_shape.get());
-    btTransform t;
-    t.setIdentity();
-    if (p.kind != PrimitiveKind::kTerrain) {  // terrain triangles are in world coordinates
-      t.setOrigin(Bt(p.center));
-      t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(p.yaw)));
-    }
-    o->object.setWorldTransform(t);
+    o->own_shape = MakeShape(p);
+    o->object.setCollisionShape(o->own_shape.shape.get());
+    // Terrain triangles are in world coordinates.
+    o->object.setWorldTransform(p.kind == PrimitiveKind::kTerrain ? Pose(Eigen::Vector3d::Zero(), 0)
+                                                                   : Pose(p.center, p.yaw));
     o->object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
     o->object.setActivationState(ISLAND_SLEEPING);  // its box is computed once, when added
     o->object.setUserIndex(static_cast<int>(KindOf(p.role)));
@@ -158,11 +207,8 @@ void BulletWorld::SetStatics(const Geometry& statics) {
   }
 }
 
-void BulletWorld::SetUavPosition(int uav, const Eigen::Vector3d& position) {
-  btTransform t;
-  t.setIdentity();
-  t.setOrigin(Bt(position));
-  uavs_[uav]->object.setWorldTransform(t);
+void BulletWorld::SetUavPose(int uav, const Eigen::Vector3d& position, double yaw) {
+  uavs_[uav]->object.setWorldTransform(Pose(position, yaw));
   // Rays query the broadphase: a moved object needs its box there now, not at the next
   // collision pass.
   if (uav_enabled_[uav]) world_->updateSingleAabb(&uavs_[uav]->object);
@@ -184,6 +230,14 @@ void BulletWorld::SetUavActive(int uav, bool active) { uav_active_[uav] = active
 std::vector<Contact> BulletWorld::DetectContacts() {
   world_->performDiscreteCollisionDetection();
   std::vector<Contact> contacts;
+  // A compound body touches through several child pairs, a manifold each: one contact per pair
+  // of objects.
+  const auto add = [&](const Contact& c) {
+    for (const Contact& seen : contacts) {
+      if (seen.uav == c.uav && seen.kind == c.kind && seen.other_uav == c.other_uav) return;
+    }
+    contacts.push_back(c);
+  };
   const int manifolds = dispatcher_->getNumManifolds();
   for (int m = 0; m < manifolds; ++m) {
     const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
@@ -198,12 +252,12 @@ std::vector<Contact> BulletWorld::DetectContacts() {
     const int ua = a->getUserIndex2();
     if (b->getUserIndex() == kUavTag) {
       const int ub = b->getUserIndex2();
-      if (uav_active_[ua]) contacts.push_back({ua, ContactKind::kUav, ub});
-      if (uav_active_[ub]) contacts.push_back({ub, ContactKind::kUav, ua});
+      if (uav_active_[ua]) add({ua, ContactKind::kUav, ub});
+      if (uav_active_[ub]) add({ub, ContactKind::kUav, ua});
       continue;
     }
     if (!uav_active_[ua]) continue;
-    contacts.push_back({ua, static_cast<ContactKind>(b->getUserIndex()), -1});
+    add({ua, static_cast<ContactKind>(b->getUserIndex()), -1});
   }
   return contacts;
 }

@@ -1,6 +1,7 @@
 // The Bullet collision world of one swarm (the only place cfsnav includes Bullet): static
-// primitives (ground and terrain, scenery, obstacles) and one sphere per UAV, moved
-// kinematically by the simulator. Collisions are Bullet's penetrating contacts;
+// primitives (ground and terrain, scenery, obstacles) and one quadrotor body per UAV
+// (quadrotor.h: a compound of hub, arms and rotors, 2 x uav_radius across), moved kinematically
+// by the simulator. Collisions are Bullet's penetrating contacts;
 // ray casts serve the reference depth camera.
 // Owns every Bullet object (RAII, removed from the world before deletion). Not thread-safe:
 // Bullet here is single-threaded; one world per thread.
@@ -40,7 +41,7 @@ class BulletWorld {
 
   // Replaces the static geometry (a new episode's obstacles); UAVs stay.
   void SetStatics(const Geometry& statics);
-  void SetUavPosition(int uav, const Eigen::Vector3d& position);
+  void SetUavPose(int uav, const Eigen::Vector3d& position, double yaw);
   // A removed UAV neither collides nor is seen until re-enabled.
   void SetUavEnabled(int uav, bool enabled);
   // Whether it still moves: contacts between two UAVs that are both frozen are not reported.
@@ -56,6 +57,8 @@ class BulletWorld {
 
   int num_uavs() const { return static_cast<int>(uavs_.size()); }
 
+  struct OwnedShape;
+
  private:
   struct Object;
   void ClearStatics();
@@ -64,7 +67,7 @@ class BulletWorld {
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   std::unique_ptr<btCollisionWorld> world_;
-  std::unique_ptr<btCollisionShape> uav_shape_;
+  std::unique_ptr<OwnedShape> uav_shape_;
   std::vector<std::unique_ptr<Object>> statics_;
   std::vector<std::unique_ptr<Object>> uavs_;
   std::vector<bool> uav_enabled_, uav_active_;

@@ -28,7 +28,8 @@ struct SwarmView {
   std::span<const CameraPose> cameras;
   std::span<const Eigen::Vector3d> uav_positions;
   std::span<const char> uav_visible;  // removed UAVs are not seen
-  double uav_radius = 0.25;
+  double uav_radius = 0.25;           // half the quadrotor's span
+  std::span<const double> uav_yaws;   // headings (empty: all 0)
 };
 
 class DepthCameras {

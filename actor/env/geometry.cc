@@ -14,6 +14,7 @@ double Primitive::FootprintRadius() const {
     case PrimitiveKind::kSphere:
     case PrimitiveKind::kCylinder:
     case PrimitiveKind::kCone:
+    case PrimitiveKind::kQuadrotor:
       return 0.5 * size.x();
     case PrimitiveKind::kTerrain:
       return 0.5 * std::hypot(size.x(), size.y());

@@ -18,7 +18,8 @@ enum class PrimitiveKind {
   kCylinder,         // vertical; size.x = diameter, size.z = height
   kTriangularPrism,  // vertical, equilateral cross-section; size.x = side, size.z = height
   kCone,             // vertical, apex up; size.x = base diameter, size.z = height
-  kTerrain,          // the height field `terrain` (center and size: its bounding box)
+  kQuadrotor,        // a hub, 4 arms and 4 rotor discs (quadrotor.h); size.x = size.y = span, size.z = height
+  kTerrain,          // the height field `terrain` (center and size: its bounding box); no unit mesh
 };
 
 // What a primitive is, for the outcome of touching it (an obstacle collision, a scenery

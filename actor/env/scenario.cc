@@ -59,7 +59,7 @@ Status ApplyScenario(const std::string& name, config::EnvConfig* env) {
     config::ObstacleSpec::Shape shape;
     if (!config::ObstacleSpec::Shape_Parse(shape_name, &shape)) {
       return InvalidArgument("scenario \"" + name + "\": unknown obstacle shape \"" + key +
-                             "\" (cube, sphere, triangle, cylinder)");
+                             "\" (cube, sphere, triangle, cylinder, uav)");
     }
     if (!obstacles_given) out.clear_obstacles();
     obstacles_given = true;

@@ -4,7 +4,7 @@
 //   forest/cylinder:4              ... with 4 cylinders (replacing the config's obstacles)
 //   snow_mountain/cube:2/sphere:3/circle/uavs:10
 //   forest/cube:4/on_path          4 cubes of 1-2 m, each in some UAV's way (ObstacleSpec.ON_PATH)
-// Parts after the scene, in any order: SHAPE:COUNT (cube, sphere, triangle, cylinder; repeat
+// Parts after the scene, in any order: SHAPE:COUNT (cube, sphere, triangle, cylinder, uav; repeat
 // to mix), on_path (every obstacle placed on a path; those the scenario names sized 1-2 m),
 // random or circle, uavs:N. Errors name the part. Pure; thread-safe.
 #pragma once

@@ -46,8 +46,8 @@ void DrawPrimitive(cv::Mat* img, const Axes& ax, View view, const Primitive& p) 
   const bool scenery = p.role == PrimitiveRole::kScenery;
   const cv::Scalar fill = scenery ? cv::Scalar(215, 225, 210) : cv::Scalar(150, 150, 150),
                    edge = scenery ? cv::Scalar(150, 165, 145) : cv::Scalar(60, 60, 60);
-  const bool round_top =
-      p.kind == PrimitiveKind::kSphere || p.kind == PrimitiveKind::kCylinder || p.kind == PrimitiveKind::kCone;
+  const bool round_top = p.kind == PrimitiveKind::kSphere || p.kind == PrimitiveKind::kCylinder ||
+                         p.kind == PrimitiveKind::kCone || p.kind == PrimitiveKind::kQuadrotor;
   std::vector<cv::Point> outline;
   if (view == View::kTop && (p.kind == PrimitiveKind::kBox || p.kind == PrimitiveKind::kTriangularPrism)) {
     const bool box = p.kind == PrimitiveKind::kBox;

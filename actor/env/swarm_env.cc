@@ -131,7 +131,7 @@ Status SwarmEnv::Reset(uint64_t episode_seed) {
     metrics_[i].straight_line = (goals_[i] - starts_[i]).norm();
     world_->SetUavEnabled(i, true);
     world_->SetUavActive(i, true);
-    world_->SetUavPosition(i, starts_[i]);
+    world_->SetUavPose(i, starts_[i], yaws_[i]);
   }
   steps_ = 0;
   noise_rng_.seed(episode_seed ^ 0x9e3779b97f4a7c15ull);
@@ -144,7 +144,11 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
   // Cameras of the UAVs that need an observation: all at reset, else those that acted this step.
   poses_.clear();
   positions_.clear();
-  for (int i = 0; i < n; ++i) positions_.push_back(uavs_[i].position);
+  headings_.clear();
+  for (int i = 0; i < n; ++i) {
+    positions_.push_back(uavs_[i].position);
+    headings_.push_back(uavs_[i].yaw);
+  }
   for (int i = 0; i < n; ++i) {
     if (reset_stacks || active_[i]) {  // Step() renders before it retires finished UAVs
       poses_.push_back({uavs_[i].position, uavs_[i].yaw, i});
@@ -152,7 +156,7 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
   }
   // Render into the front of depth_, then move each image to its UAV's slot (back to front,
   // so that nothing is overwritten before it moves).
-  const SwarmView view{poses_, positions_, visible_, spec_.uav_radius};
+  const SwarmView view{poses_, positions_, visible_, spec_.uav_radius, headings_};
   CFSNAV_RETURN_IF_ERROR(cameras_->Render(view, std::span<float>(depth_.data(), poses_.size() * pixels)));
   for (std::size_t k = poses_.size(); k-- > 0;) {
     const int i = poses_[k].uav;
@@ -225,7 +229,7 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
       StepUav(spec_.limits, commands[i], spec_.dt, &uavs_[i]);
       metrics_[i].path_length += (uavs_[i].position - before).norm();
       metrics_[i].flight_time += spec_.dt;
-      world_->SetUavPosition(i, uavs_[i].position);
+      world_->SetUavPose(i, uavs_[i].position, uavs_[i].yaw);
       if (OutsideVolume(uavs_[i].position)) fail(i, Outcome::kLeftVolume);
     }
     for (const Contact& c : world_->DetectContacts()) {

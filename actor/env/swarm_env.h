@@ -128,6 +128,7 @@ class SwarmEnv {
   std::vector<float> depth_, frames_, vector_obs_;
   std::vector<CameraPose> poses_;
   std::vector<Eigen::Vector3d> positions_;
+  std::vector<double> headings_;
 };
 
 }  // namespace cfsnav::actor::env

@@ -94,7 +94,7 @@ void BM_Render(benchmark::State& state, Case c) {
     (void)egl->SetStatics(statics);
   } else {
     world = std::make_unique<actor::env::BulletWorld>(statics, c.uavs, cfg.uav().collision_radius());
-    for (int i = 0; i < c.uavs; ++i) world->SetUavPosition(i, (*env)->uavs()[i].position);
+    for (int i = 0; i < c.uavs; ++i) world->SetUavPose(i, (*env)->uavs()[i].position, (*env)->uavs()[i].yaw);
     egl = std::make_unique<actor::env::RayCastCameras>(world.get(), (*env)->spec().camera);
   }
   std::vector<actor::env::CameraPose> poses;

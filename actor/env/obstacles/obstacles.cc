@@ -37,6 +37,8 @@ std::unique_ptr<ObstacleShape> MakeObstacleShape(config::ObstacleSpec::Shape sha
       return std::make_unique<TriangleObstacle>();
     case config::ObstacleSpec::CYLINDER:
       return std::make_unique<CylinderObstacle>();
+    case config::ObstacleSpec::UAV:
+      return std::make_unique<UavObstacle>();
   }
   return std::make_unique<CubeObstacle>();
 }

@@ -1,5 +1,5 @@
-// Obstacles inside the arena: one ObstacleShape per kind (cube, sphere, triangle, cylinder; a
-// file each), and PlaceObstacles(), which draws every configured obstacle clear of the starts,
+// Obstacles inside the arena: one ObstacleShape per kind (cube, sphere, triangle, cylinder, uav;
+// a file each), and PlaceObstacles(), which draws every configured obstacle clear of the starts,
 // the goals and each other, uniformly or on the UAVs' paths (ObstacleSpec.placement), standing
 // on (or floating above) the local ground. Pure functions of their seed; thread-safe.
 #pragma once

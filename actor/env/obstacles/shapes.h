@@ -1,4 +1,4 @@
-// The four obstacle shapes (one .cc each). See obstacles.h.
+// The five obstacle shapes (one .cc each). See obstacles.h.
 #pragma once
 
 #include "actor/env/obstacles/obstacles.h"
@@ -24,6 +24,12 @@ class TriangleObstacle : public ObstacleShape {
 };
 
 class CylinderObstacle : public ObstacleShape {
+ public:
+  Primitive Make(const config::ObstacleSpec& spec, const Spot& at, const ArenaSize& arena,
+                 std::mt19937_64* rng) const override;
+};
+
+class UavObstacle : public ObstacleShape {
  public:
   Primitive Make(const config::ObstacleSpec& spec, const Spot& at, const ArenaSize& arena,
                  std::mt19937_64* rng) const override;

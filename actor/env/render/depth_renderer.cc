@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "actor/env/quadrotor.h"
 #include "actor/env/render/meshes.h"
 
 namespace cfsnav::actor::env::render {
@@ -54,7 +55,9 @@ Expected<GLuint> Compile(GLenum type, const char* source) {
   return shader;
 }
 
-int MeshIndex(const env::Primitive& p) { return static_cast<int>(p.kind) + 5 * static_cast<int>(DetailFor(p)); }
+int MeshIndex(const env::Primitive& p, int kinds) {
+  return static_cast<int>(p.kind) + kinds * static_cast<int>(DetailFor(p));
+}
 
 Eigen::Matrix4f ModelMatrix(const env::Primitive& p) {
   Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
@@ -221,7 +224,7 @@ Status EglDepthCameras::SetStatics(const env::Geometry& statics) {
       terrain = p.terrain;
       continue;
     }
-    statics_[MeshIndex(p)].push_back({ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
+    statics_[MeshIndex(p, kKinds)].push_back({ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
   }
   UploadTerrain(terrain);
   return GlCheck("terrain upload");
@@ -256,9 +259,8 @@ Status EglDepthCameras::Render(const env::SwarmView& view, std::span<float> out)
   glUseProgram(program_);
   const Eigen::Matrix4f projection = ProjectionMatrix(model_);
   glUniformMatrix4fv(projection_loc_, 1, GL_FALSE, projection.data());
-  const env::Primitive uav_sphere{env::PrimitiveKind::kSphere, env::PrimitiveRole::kObstacle, Eigen::Vector3d::Zero(),
-                                  Eigen::Vector3d::Constant(2.0 * view.uav_radius), 0};
-  const int sphere = MeshIndex(uav_sphere);
+  const int quadrotor =
+      MeshIndex(env::Quadrotor(Eigen::Vector3d::Zero(), 2.0 * view.uav_radius, 0.0, env::PrimitiveRole::kObstacle), kKinds);
   triangles_drawn_ = 0;
   for (int i = 0; i < n; ++i) {
     const env::CameraPose& cam = view.cameras[i];
@@ -277,11 +279,12 @@ Status EglDepthCameras::Render(const env::SwarmView& view, std::span<float> out)
       for (const Instance& inst : statics_[k]) {
         if (InFrustum(inst.centre, inst.radius, v)) visible.push_back(inst.model);
       }
-      if (k == sphere) {
+      if (k == quadrotor) {
         for (std::size_t u = 0; u < view.uav_positions.size(); ++u) {
           if (static_cast<int>(u) == cam.uav || !view.uav_visible[u]) continue;
-          env::Primitive p = uav_sphere;
-          p.center = view.uav_positions[u];
+          const double yaw = u < view.uav_yaws.size() ? view.uav_yaws[u] : 0.0;
+          const env::Primitive p =
+              env::Quadrotor(view.uav_positions[u], 2.0 * view.uav_radius, yaw, env::PrimitiveRole::kObstacle);
           const Instance inst{ModelMatrix(p), p.center.cast<float>(), static_cast<float>(view.uav_radius)};
           if (InFrustum(inst.centre, inst.radius, v)) visible.push_back(inst.model);
         }

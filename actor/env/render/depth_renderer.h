@@ -34,7 +34,7 @@ class EglDepthCameras : public env::DepthCameras {
 
  private:
   // One mesh per primitive kind and level of detail (meshes.h).
-  static constexpr int kKinds = 5;
+  static constexpr int kKinds = 6;  // the kinds with a unit mesh: all but kTerrain
   static constexpr int kMeshes = 2 * kKinds;
   struct Instance {
     Eigen::Matrix4f model;

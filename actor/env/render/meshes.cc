@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "actor/env/quadrotor.h"
+
 namespace cfsnav::actor::env::render {
 namespace {
 
@@ -80,6 +82,25 @@ std::vector<float> Box() {
   return v;
 }
 
+// The quadrotor's parts (quadrotor.h) of a unit body, each part's unit mesh placed by its own
+// scale, yaw and centre.
+std::vector<float> Quadrotor(Detail detail) {
+  env::Primitive unit{env::PrimitiveKind::kQuadrotor, env::PrimitiveRole::kObstacle, Eigen::Vector3d::Zero(),
+                      Eigen::Vector3d::Ones(), 0};
+  std::vector<float> v;
+  for (const env::Primitive& part : env::QuadrotorParts(unit)) {
+    const std::vector<float> mesh = UnitMesh(part.kind, detail);
+    const double c = std::cos(part.yaw), s = std::sin(part.yaw);
+    for (std::size_t k = 0; k + 2 < mesh.size(); k += 3) {
+      const double x = mesh[k] * part.size.x(), y = mesh[k + 1] * part.size.y(), z = mesh[k + 2] * part.size.z();
+      v.push_back(static_cast<float>(part.center.x() + c * x - s * y));
+      v.push_back(static_cast<float>(part.center.y() + s * x + c * y));
+      v.push_back(static_cast<float>(part.center.z() + z));
+    }
+  }
+  return v;
+}
+
 }  // namespace
 
 Detail DetailFor(const env::Primitive& p) {
@@ -98,6 +119,8 @@ std::vector<float> UnitMesh(env::PrimitiveKind kind, Detail detail) {
       return Extrusion(Segments(detail), 0.5, 0, true);
     case env::PrimitiveKind::kTriangularPrism:
       return Extrusion(3, 1.0 / std::sqrt(3.0), std::numbers::pi / 2, false);
+    case env::PrimitiveKind::kQuadrotor:
+      return Quadrotor(detail);
     case env::PrimitiveKind::kTerrain:
       return {};  // no unit mesh: its triangles are its own (Terrain::Tiles)
   }

@@ -12,7 +12,7 @@ std::optional<Contact> FlyUntilContact(BulletWorld* world, Eigen::Vector3d from,
   const Eigen::Vector3d step = 0.01 * (to - from).normalized();
   const int steps = static_cast<int>((to - from).norm() / 0.01);
   for (int i = 0; i < steps; ++i, from += step) {
-    world->SetUavPosition(0, from);
+    world->SetUavPose(0, from, 0.0);
     for (const Contact& c : world->DetectContacts()) {
       if (c.uav == 0) return c;
     }
@@ -22,15 +22,17 @@ std::optional<Contact> FlyUntilContact(BulletWorld* world, Eigen::Vector3d from,
 
 TEST(BulletWorldTest, TwoUavsFlownHeadOnCollide) {
   BulletWorld world({}, 2, 0.25);
-  world.SetUavPosition(1, {0, 0, 2});
+  world.SetUavPose(1, {0, 0, 2}, 0.0);
   std::optional<Contact> hit;
   for (double x = -3; x < 0 && !hit; x += 0.01) {
-    world.SetUavPosition(0, {x, 0, 2});
-    world.SetUavPosition(1, {-x, 0, 2});
+    world.SetUavPose(0, {x, 0, 2}, 0.0);
+    world.SetUavPose(1, {-x, 0, 2}, 0.0);
     const auto contacts = world.DetectContacts();
     if (!contacts.empty()) {
       hit = contacts.front();
-      EXPECT_NEAR(2 * -x, 0.5, 0.03);  // centres one diameter apart
+      // Centres 0.40 m apart: the rotor rims (0.3 + 0.19 of the 0.5 m span along the diagonals,
+      // 0.2 m along x) meet.
+      EXPECT_NEAR(2 * -x, 0.40, 0.03);
       EXPECT_EQ(contacts.size(), 2u);  // reported for both
     }
   }
@@ -100,9 +102,9 @@ TEST(BulletWorldTest, TerrainCollidesAndIsSeenWhereItsHeightFieldSays) {
 
 TEST(BulletWorldTest, FrozenUavsStillStopOthersButNotEachOther) {
   BulletWorld world({}, 3, 0.25);
-  world.SetUavPosition(0, {0, 0, 2});
-  world.SetUavPosition(1, {0.3, 0, 2});  // touching 0
-  world.SetUavPosition(2, {10, 0, 2});
+  world.SetUavPose(0, {0, 0, 2}, 0.0);
+  world.SetUavPose(1, {0.3, 0, 2}, 0.0);  // touching 0
+  world.SetUavPose(2, {10, 0, 2}, 0.0);
   world.SetUavActive(0, false);
   world.SetUavActive(1, false);
   EXPECT_TRUE(world.DetectContacts().empty());
@@ -117,10 +119,10 @@ TEST(BulletWorldTest, FrozenUavsStillStopOthersButNotEachOther) {
 TEST(BulletWorldTest, RaysSeeSolidsAndOtherUavsButNotThemselves) {
   Primitive wall{PrimitiveKind::kBox, PrimitiveRole::kObstacle, {5, 0, 2}, {1, 10, 4}, 0};
   BulletWorld world({wall}, 2, 0.25);
-  world.SetUavPosition(0, {0, 0, 2});
-  world.SetUavPosition(1, {0, 5, 2});
+  world.SetUavPose(0, {0, 0, 2}, 0.0);
+  world.SetUavPose(1, {0, 5, 2}, 0.0);
   EXPECT_NEAR(world.RayFraction({0, 0, 2}, {10, 0, 2}, 0) * 10, 4.5, 1e-3);   // the wall's face
-  EXPECT_NEAR(world.RayFraction({0, 0, 2}, {0, 10, 2}, 0) * 10, 4.75, 1e-3);  // UAV 1's sphere
+  EXPECT_NEAR(world.RayFraction({0, 0, 2}, {0, 10, 2}, 0) * 10, 4.93, 5e-3);  // UAV 1's hub (0.14 m wide)
   EXPECT_EQ(world.RayFraction({0, 0, 2}, {0, -10, 2}, 0), 1.0);               // nothing; own sphere ignored
 }
 

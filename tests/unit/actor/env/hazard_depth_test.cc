@@ -19,7 +19,7 @@ DMin Measure(const Geometry& statics, const Terrain& terrain, const Eigen::Vecto
   CameraModel m = CameraModel::FromConfig(config::CameraConfig());
   m.width = m.height = 32;
   BulletWorld world(statics, 1, 0.25);
-  world.SetUavPosition(0, position);
+  world.SetUavPose(0, position, 0.0);
   RayCastCameras cams(&world, m);
   const std::vector<CameraPose> poses = {{position, 0.0, 0}};
   const std::vector<Eigen::Vector3d> positions = {position};

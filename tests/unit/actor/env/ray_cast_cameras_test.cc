@@ -20,7 +20,7 @@ TEST(RayCastCamerasTest, AWallFacingTheCameraHasOneZDepthEverywhere) {
   // z-depth of a plane perpendicular to the optical axis is the same at every pixel.
   const Primitive wall{PrimitiveKind::kBox, PrimitiveRole::kObstacle, {6.5, 0, 2}, {1, 100, 100}, 0};
   BulletWorld world({wall}, 1, 0.25);
-  world.SetUavPosition(0, {0, 0, 2});
+  world.SetUavPose(0, {0, 0, 2}, 0.0);
   RayCastCameras cams(&world, SmallCamera());
   const std::vector<CameraPose> poses = {{{0, 0, 2}, 0.0, 0}};
   const std::vector<Eigen::Vector3d> positions = {{0, 0, 2}};

@@ -81,8 +81,9 @@ TEST(SwarmEnvTest, TwoUavsFlownHeadOnCollideWithEachOther) {
   EXPECT_GT(out.reward[0], -10.0f);
   EXPECT_TRUE(out.episode_over);
   EXPECT_EQ((*env)->metrics()[0].outcome, Outcome::kUavCollision);
-  // They met half-way: about one diameter apart around the centre.
-  EXPECT_NEAR(((*env)->uavs()[0].position - (*env)->uavs()[1].position).norm(), 0.5, 0.05);
+  // They met half-way, their rotors touching: 0.40 m apart (less by what the last sub-step
+  // overlapped) around the centre.
+  EXPECT_NEAR(((*env)->uavs()[0].position - (*env)->uavs()[1].position).norm(), 0.38, 0.04);
 }
 
 TEST(SwarmEnvTest, ArrivalEndsTheUavWithTheBonusAndASuccess) {

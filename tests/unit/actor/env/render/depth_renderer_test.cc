@@ -15,7 +15,7 @@ config::Config SceneConfig(config::EnvConfig::Scene scene) {
   c.mutable_env()->set_scene(scene);
   c.mutable_env()->set_num_uavs(8);
   for (auto shape : {config::ObstacleSpec::CUBE, config::ObstacleSpec::SPHERE, config::ObstacleSpec::TRIANGLE,
-                     config::ObstacleSpec::CYLINDER}) {
+                     config::ObstacleSpec::CYLINDER, config::ObstacleSpec::UAV}) {
     auto* o = c.mutable_env()->add_obstacles();
     o->set_shape(shape);
     o->set_count(2);
@@ -51,7 +51,9 @@ TEST_P(DepthRendererTest, AgreesWithBulletRayCastsAwayFromSilhouettes) {
   std::vector<Eigen::Vector3d> positions;
   for (const auto& u : (*env)->uavs()) positions.push_back(u.position);
   const std::vector<char> visible(8, 1);
-  const env::SwarmView view{poses, positions, visible, c.uav().collision_radius()};
+  std::vector<double> yaws;
+  for (const auto& u : (*env)->uavs()) yaws.push_back(u.yaw);
+  const env::SwarmView view{poses, positions, visible, c.uav().collision_radius(), yaws};
   const std::size_t pixels = 64 * 64;
   std::vector<float> rendered(8 * pixels);
   ASSERT_TRUE((*egl)->Render(view, rendered).ok());
@@ -139,9 +141,10 @@ TEST(DepthRendererTest, RefusesMoreCamerasThanItWasBuiltFor) {
 }
 
 TEST(MeshesTest, UnitMeshesAreTrianglesOfTheUnitShape) {
-  for (int k = 0; k < 10; ++k) {
-    const auto kind = static_cast<env::PrimitiveKind>(k % 5);
-    const auto mesh = UnitMesh(kind, static_cast<Detail>(k / 5));
+  for (int k = 0; k < 12; ++k) {
+    const auto kind = static_cast<env::PrimitiveKind>(k % 6);
+    const auto mesh = UnitMesh(kind, static_cast<Detail>(k / 6));
+    ASSERT_FALSE(mesh.empty());
     ASSERT_EQ(mesh.size() % 9, 0u);
     // The prism's cross-section is centred on its centroid: its corners lie at 1 / sqrt(3).
     const float bound = kind == env::PrimitiveKind::kTriangularPrism ? 0.5774f : 0.5f + 1e-6f;
