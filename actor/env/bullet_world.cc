@@ -150,7 +150,7 @@ struct BulletWorld::Object {
   int group = 0, mask = 0;
 };
 
-BulletWorld::BulletWorld(const Geometry& statics, int num_uavs, double uav_radius)
+BulletWorld::BulletWorld(const Geometry& background, int num_uavs, double uav_radius)
     : config_(std::make_unique<btDefaultCollisionConfiguration>()),
       dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
       broadphase_(std::make_unique<btDbvtBroadphase>()),
@@ -173,38 +173,37 @@ BulletWorld::BulletWorld(const Geometry& statics, int num_uavs, double uav_radiu
     world_->addCollisionObject(&o->object, o->group, o->mask);
     uavs_.push_back(std::move(o));
   }
-  SetStatics(statics);
+  for (const Primitive& p : background) background_.push_back(AddStatic(p));
 }
 
 BulletWorld::~BulletWorld() {
-  ClearStatics();
+  SetObstacles({});
+  for (auto& o : background_) world_->removeCollisionObject(&o->object);
   for (int i = 0; i < num_uavs(); ++i) {
     if (uav_enabled_[i]) world_->removeCollisionObject(&uavs_[i]->object);
   }
 }
 
-void BulletWorld::ClearStatics() {
-  for (auto& o : statics_) world_->removeCollisionObject(&o->object);
-  statics_.clear();
+std::unique_ptr<BulletWorld::Object> BulletWorld::AddStatic(const Primitive& p) {
+  auto o = std::make_unique<Object>();
+  o->own_shape = MakeShape(p);
+  o->object.setCollisionShape(o->own_shape.shape.get());
+  // Terrain triangles are in world coordinates.
+  o->object.setWorldTransform(p.kind == PrimitiveKind::kTerrain ? Pose(Eigen::Vector3d::Zero(), 0)
+                                                                 : Pose(p.center, p.yaw));
+  o->object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
+  o->object.setActivationState(ISLAND_SLEEPING);  // its box is computed once, when added
+  o->object.setUserIndex(static_cast<int>(KindOf(p.role)));
+  o->group = kStaticGroup;
+  o->mask = kUavGroup | kRayGroup;
+  world_->addCollisionObject(&o->object, o->group, o->mask);
+  return o;
 }
 
-void BulletWorld::SetStatics(const Geometry& statics) {
-  ClearStatics();
-  for (const Primitive& p : statics) {
-    auto o = std::make_unique<Object>();
-    o->own_shape = MakeShape(p);
-    o->object.setCollisionShape(o->own_shape.shape.get());
-    // Terrain triangles are in world coordinates.
-    o->object.setWorldTransform(p.kind == PrimitiveKind::kTerrain ? Pose(Eigen::Vector3d::Zero(), 0)
-                                                                   : Pose(p.center, p.yaw));
-    o->object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
-    o->object.setActivationState(ISLAND_SLEEPING);  // its box is computed once, when added
-    o->object.setUserIndex(static_cast<int>(KindOf(p.role)));
-    o->group = kStaticGroup;
-    o->mask = kUavGroup | kRayGroup;
-    world_->addCollisionObject(&o->object, o->group, o->mask);
-    statics_.push_back(std::move(o));
-  }
+void BulletWorld::SetObstacles(const Geometry& obstacles) {
+  for (auto& o : obstacles_) world_->removeCollisionObject(&o->object);
+  obstacles_.clear();
+  for (const Primitive& p : obstacles) obstacles_.push_back(AddStatic(p));
 }
 
 void BulletWorld::SetUavPose(int uav, const Eigen::Vector3d& position, double yaw) {

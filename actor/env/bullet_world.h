@@ -34,13 +34,14 @@ struct Contact {
 
 class BulletWorld {
  public:
-  BulletWorld(const Geometry& statics, int num_uavs, double uav_radius);
+  // `background` (ground, terrain, scenery) stays for the world's life.
+  BulletWorld(const Geometry& background, int num_uavs, double uav_radius);
   ~BulletWorld();
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;
 
-  // Replaces the static geometry (a new episode's obstacles); UAVs stay.
-  void SetStatics(const Geometry& statics);
+  // Replaces the obstacles (a new episode's); the background and the UAVs stay.
+  void SetObstacles(const Geometry& obstacles);
   void SetUavPose(int uav, const Eigen::Vector3d& position, double yaw);
   // A removed UAV neither collides nor is seen until re-enabled.
   void SetUavEnabled(int uav, bool enabled);
@@ -61,14 +62,14 @@ class BulletWorld {
 
  private:
   struct Object;
-  void ClearStatics();
+  std::unique_ptr<Object> AddStatic(const Primitive& p);
 
   std::unique_ptr<btCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   std::unique_ptr<btCollisionWorld> world_;
   std::unique_ptr<OwnedShape> uav_shape_;
-  std::vector<std::unique_ptr<Object>> statics_;
+  std::vector<std::unique_ptr<Object>> background_, obstacles_;
   std::vector<std::unique_ptr<Object>> uavs_;
   std::vector<bool> uav_enabled_, uav_active_;
 };

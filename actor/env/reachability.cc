@@ -10,46 +10,57 @@ ReachabilityGrid::ReachabilityGrid(const ArenaSize& arena, const Terrain& terrai
     : arena_(arena),
       terrain_(&terrain),
       cell_(cell),
+      keep_(uav_radius + clearance),
       nx_(static_cast<int>(std::ceil(arena.x / cell))),
       ny_(static_cast<int>(std::ceil(arena.y / cell))),
       nz_(static_cast<int>(std::ceil(arena.z / cell))) {
-  const auto index = [&](int i, int j, int k) { return (static_cast<long>(k) * ny_ + j) * nx_ + i; };
-  const auto centre = [&](int i, int j, int k) {
-    const double x = -0.5 * arena.x + (i + 0.5) * cell, y = -0.5 * arena.y + (j + 0.5) * cell;
-    return Eigen::Vector3d(x, y, terrain.HeightAt(x, y) + (k + 0.5) * cell);
-  };
   label_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, 0);
   // The volume's own bounds: the UAV's radius from walls, floor and ceiling.
   for (int k = 0; k < nz_; ++k) {
     for (int j = 0; j < ny_; ++j) {
       for (int i = 0; i < nx_; ++i) {
-        const Eigen::Vector3d c = centre(i, j, k);
+        const Eigen::Vector3d c = Centre(i, j, k);
         const double altitude = (k + 0.5) * cell;
         if (std::abs(c.x()) > 0.5 * arena.x - uav_radius || std::abs(c.y()) > 0.5 * arena.y - uav_radius ||
             altitude < uav_radius || altitude > arena.z - uav_radius) {
-          label_[index(i, j, k)] = -1;
+          label_[Index(i, j, k)] = -1;
         }
       }
     }
   }
-  // Solids, each over the columns its footprint (plus the clearance) can reach.
-  const double keep = uav_radius + clearance;
-  for (const Primitive& p : solids) {
-    if (p.kind == PrimitiveKind::kTerrain) continue;  // the floor, already the grid's base
-    const double reach = p.FootprintRadius() + keep;
-    const int i0 = std::max(0, static_cast<int>(std::floor((p.center.x() - reach + 0.5 * arena.x) / cell)));
-    const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.center.x() + reach + 0.5 * arena.x) / cell)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((p.center.y() - reach + 0.5 * arena.y) / cell)));
-    const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.center.y() + reach + 0.5 * arena.y) / cell)));
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        for (int k = 0; k < nz_; ++k) {
-          if (p.ClearanceTo(centre(i, j, k)) < keep) label_[index(i, j, k)] = -1;
-        }
+  for (const Primitive& p : solids) Block(p);
+  Label();
+}
+
+ReachabilityGrid::ReachabilityGrid(const ReachabilityGrid& base, const Geometry& more_solids) : ReachabilityGrid(base) {
+  for (int32_t& l : label_) l = l < 0 ? -1 : 0;
+  for (const Primitive& p : more_solids) Block(p);
+  Label();
+}
+
+Eigen::Vector3d ReachabilityGrid::Centre(int i, int j, int k) const {
+  const double x = -0.5 * arena_.x + (i + 0.5) * cell_, y = -0.5 * arena_.y + (j + 0.5) * cell_;
+  return {x, y, terrain_->HeightAt(x, y) + (k + 0.5) * cell_};
+}
+
+void ReachabilityGrid::Block(const Primitive& p) {
+  if (p.kind == PrimitiveKind::kTerrain) return;  // the floor, already the grid's base
+  // Over the columns its footprint (plus the clearance) can reach.
+  const double reach = p.FootprintRadius() + keep_;
+  const int i0 = std::max(0, static_cast<int>(std::floor((p.center.x() - reach + 0.5 * arena_.x) / cell_)));
+  const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.center.x() + reach + 0.5 * arena_.x) / cell_)));
+  const int j0 = std::max(0, static_cast<int>(std::floor((p.center.y() - reach + 0.5 * arena_.y) / cell_)));
+  const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.center.y() + reach + 0.5 * arena_.y) / cell_)));
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      for (int k = 0; k < nz_; ++k) {
+        if (p.ClearanceTo(Centre(i, j, k)) < keep_) label_[Index(i, j, k)] = -1;
       }
     }
   }
-  // Connected components of the free cells (6-neighbourhood), by flood fill.
+}
+
+void ReachabilityGrid::Label() {
   int32_t next = 1;
   std::vector<long> stack;
   for (long start = 0; start < static_cast<long>(label_.size()); ++start) {
@@ -65,7 +76,7 @@ ReachabilityGrid::ReachabilityGrid(const ArenaSize& arena, const Terrain& terrai
                                     {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
       for (const auto& n : neighbours) {
         if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] >= nx_ || n[1] >= ny_ || n[2] >= nz_) continue;
-        const long m = index(n[0], n[1], n[2]);
+        const long m = Index(n[0], n[1], n[2]);
         if (label_[m] != 0) continue;
         label_[m] = next;
         stack.push_back(m);
@@ -80,7 +91,7 @@ long ReachabilityGrid::CellOf(const Eigen::Vector3d& p) const {
   const int j = static_cast<int>(std::floor((p.y() + 0.5 * arena_.y) / cell_));
   const int k = static_cast<int>(std::floor((p.z() - terrain_->HeightAt(p.x(), p.y())) / cell_));
   if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) return -1;
-  return (static_cast<long>(k) * ny_ + j) * nx_ + i;
+  return Index(i, j, k);
 }
 
 bool ReachabilityGrid::Free(const Eigen::Vector3d& p) const {

@@ -60,6 +60,8 @@ Expected<std::unique_ptr<SwarmEnv>> SwarmEnv::Create(const config::Config& confi
     env->cameras_ = std::make_unique<RayCastCameras>(env->world_.get(), env->spec_.camera);
   }
   env->hazard_depth_ = std::make_unique<HazardDepth>(env->spec_.camera, env->spec_.reward.safety_depth());
+  env->scenery_grid_ = std::make_unique<ReachabilityGrid>(env->spec_.arena, *env->spec_.terrain, env->spec_.scenery,
+                                                          env->spec_.uav_radius, kPathClearance);
   env->depth_.assign(n * env->spec_.observation.Pixels(), 0.0f);
   env->frames_.assign(n * env->spec_.observation.StackValues(), 0.0f);
   env->vector_obs_.assign(static_cast<std::size_t>(n) * obs::kVectorObsDim, 0.0f);
@@ -80,9 +82,7 @@ Status SwarmEnv::DrawEpisode(std::mt19937_64* rng) {
   }
   CFSNAV_ASSIGN_OR_RETURN(
       obstacles_, PlaceObstacles(spec_.env, spec_.arena, *spec_.terrain, spec_.uav_radius, sg.starts, sg.goals, rng));
-  Geometry solids = spec_.scenery;
-  solids.insert(solids.end(), obstacles_.begin(), obstacles_.end());
-  const ReachabilityGrid grid(spec_.arena, *spec_.terrain, solids, spec_.uav_radius, kPathClearance);
+  const ReachabilityGrid grid(*scenery_grid_, obstacles_);
   for (std::size_t i = 0; i < sg.starts.size(); ++i) {
     if (!grid.Connected(sg.starts[i], sg.goals[i])) {
       return FailedPrecondition("UAV " + std::to_string(i) + "'s goal is out of reach");
@@ -118,7 +118,7 @@ Status SwarmEnv::Reset(uint64_t episode_seed) {
   Geometry statics = spec_.background;
   statics.insert(statics.end(), obstacles_.begin(), obstacles_.end());
   CFSNAV_RETURN_IF_ERROR(cameras_->SetStatics(statics));
-  world_->SetStatics(statics);
+  world_->SetObstacles(obstacles_);
 
   const int n = num_uavs();
   uavs_.assign(n, UavState{});

@@ -31,6 +31,7 @@
 #include "actor/env/episode_metrics.h"
 #include "actor/env/geometry.h"
 #include "actor/env/hazard_depth.h"
+#include "actor/env/reachability.h"
 #include "actor/env/scenes/scene.h"
 #include "actor/env/uav_dynamics.h"
 #include "common/obs/observation_spec.h"
@@ -114,6 +115,7 @@ class SwarmEnv {
   std::unique_ptr<BulletWorld> world_;
   std::unique_ptr<DepthCameras> cameras_;
   std::unique_ptr<HazardDepth> hazard_depth_;
+  std::unique_ptr<ReachabilityGrid> scenery_grid_;  // the background's; each episode adds its obstacles
   // Per episode.
   std::mt19937_64 noise_rng_;
   Geometry obstacles_;

@@ -1,10 +1,12 @@
 // cfsnav-bench-env: the simulator on one thread. UAV-steps/s (physics + depth cameras + reward)
-// for 8 and 14 UAVs at 64x64 and 84x84, in the playground and the forest with 4 obstacles, with
+// for 8 and 14 UAVs at 64x64 and 84x84, in the playground and in every test scene (grassland,
+// snow mountain, forest: their scenery and terrain) with 4 obstacles, with
 // EGL rendering and with the Bullet ray-cast cameras (the baseline) in the same run; and the
 // cameras alone (frames/s). Prints the EGL / ray-cast ratios.
 //   build/bin/cfsnav-bench-env [--smoke] [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <cctype>
 #include <cstdio>
 #include <iostream>
 #include <random>
@@ -21,11 +23,17 @@ using namespace cfsnav;
 
 struct Case {
   bool egl;
-  bool forest;
+  config::EnvConfig::Scene scene;
   int uavs;
   int size;
+  bool obstacles() const { return scene != config::EnvConfig::PLAYGROUND; }
+  std::string SceneName() const {
+    std::string name = config::EnvConfig::Scene_Name(scene);
+    for (char& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return name;
+  }
   std::string Name(const char* what) const {
-    return std::string(what) + "/" + (egl ? "egl" : "raycast") + "/" + (forest ? "forest4" : "playground") + "/" +
+    return std::string(what) + "/" + (egl ? "egl" : "raycast") + "/" + SceneName() + (obstacles() ? "4" : "") + "/" +
            std::to_string(uavs) + "uav/" + std::to_string(size) + "px";
   }
 };
@@ -33,8 +41,8 @@ struct Case {
 config::Config ConfigFor(const Case& c) {
   config::Config cfg;
   cfg.mutable_env()->set_num_uavs(c.uavs);
-  cfg.mutable_env()->set_scene(c.forest ? config::EnvConfig::FOREST : config::EnvConfig::PLAYGROUND);
-  if (c.forest) {
+  cfg.mutable_env()->set_scene(c.scene);
+  if (c.obstacles()) {
     auto* o = cfg.mutable_env()->add_obstacles();
     o->set_shape(config::ObstacleSpec::CYLINDER);
     o->set_count(4);
@@ -129,11 +137,12 @@ int main(int argc, char** argv) {
     return s.ok() ? 0 : 2;
   }
   std::vector<Case> cases;
-  for (const bool forest : {false, true}) {
+  for (const auto scene : {config::EnvConfig::PLAYGROUND, config::EnvConfig::GRASSLAND,
+                           config::EnvConfig::SNOW_MOUNTAIN, config::EnvConfig::FOREST}) {
     for (const int uavs : {8, 14}) {
       for (const int size : {64, 84}) {
-        if (smoke && (uavs != 8 || size != 64 || !forest)) continue;
-        for (const bool egl : {true, false}) cases.push_back({egl, forest, uavs, size});
+        if (smoke && (uavs != 8 || size != 64 || scene != config::EnvConfig::FOREST)) continue;
+        for (const bool egl : {true, false}) cases.push_back({egl, scene, uavs, size});
       }
     }
   }
@@ -166,8 +175,8 @@ int main(int argc, char** argv) {
     const double fe = reporter.Counter(c.Name("render") + "/", "frames/s"),
                  fr = reporter.Counter(rc.Name("render") + "/", "frames/s");
     if (se == 0 && fe == 0) continue;  // filtered out
-    std::printf("| %s | %d | %d | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n",
-                c.forest ? "forest, 4 obstacles" : "playground", c.uavs, c.size, se, sr, sr > 0 ? se / sr : 0.0, fe, fr,
+    std::printf("| %s%s | %d | %d | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", c.SceneName().c_str(),
+                c.obstacles() ? ", 4 obstacles" : "", c.uavs, c.size, se, sr, sr > 0 ? se / sr : 0.0, fe, fr,
                 fr > 0 ? fe / fr : 0.0);
   }
   return 0;

@@ -14,7 +14,7 @@ Geometry ForestScene::Background(const ArenaSize& arena, const config::SceneryCo
   Geometry g{Ground(arena)};
   const Terrain flat;
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> trunk_d(0.25, 0.5), above_ceiling(0.5, 2.5), crown_d(2.0, 3.5),
+  std::uniform_real_distribution<double> trunk_d(0.25, 0.5), above_ceiling(0.5, 2.5), crown_d(2.0, 3.0),
       crown_h(2.5, 4.5), bush_d(0.4, 1.0);
   const auto tree = [&](double x, double y) {
     const double td = trunk_d(rng), th = arena.z + above_ceiling(rng), cd = crown_d(rng), ch = crown_h(rng);
@@ -29,7 +29,7 @@ Geometry ForestScene::Background(const ArenaSize& arena, const config::SceneryCo
                     });
   // Inside the volume: the trunks (their crowns are above the ceiling), clear of the walls.
   ScatterInBand(arena, sc.band_width_m(), sc.band_density(), 0.3, &rng, tree);
-  ScatterAlongEdges(arena, sc.edge_far_m() + 1.0, sc.edge_far_m() + 14.0, 60, &rng, tree);
+  ScatterAlongEdges(arena, sc.edge_far_m() + 1.0, sc.edge_far_m() + 12.0, 40, &rng, tree);
   return g;
 }
 

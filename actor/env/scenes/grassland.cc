@@ -37,7 +37,7 @@ Geometry GrasslandScene::Background(const ArenaSize& arena, const config::Scener
                       const int high = 2 + (unit(rng) < 0.4);
                       g.push_back(Standing(*terrain, PrimitiveKind::kBox, x, y, {1.2, 0.9, 0.8 * high}, yaw(rng)));
                     });
-  ScatterAlongEdges(arena, sc.edge_far_m() + 1.0, sc.edge_far_m() + 12.0, 80, &rng, bush_at);
+  ScatterAlongEdges(arena, sc.edge_far_m() + 1.0, sc.edge_far_m() + 12.0, 30, &rng, bush_at);
   return g;
 }
 

@@ -54,20 +54,23 @@ double OutsideWalls(const ArenaSize& arena, double x, double y) {
 
 std::shared_ptr<const Terrain> SampleTerrain(const ArenaSize& arena,
                                              const std::function<double(double, double)>& height) {
-  constexpr double kMargin = 30.0, kBlend = 3.0;  // beyond the walls; camera range 20 m
-  const int nx = static_cast<int>(std::ceil(arena.x + 2 * kMargin)),
-            ny = static_cast<int>(std::ceil(arena.y + 2 * kMargin));
-  const double x0 = -0.5 * nx, y0 = -0.5 * ny;
+  // Beyond the walls by the camera's range (20 m) and the blend; cells of kCell metres (the
+  // renderer is triangle-bound: 2 m cells draw a quarter of what 1 m cells do, and the scenes'
+  // relief varies over 6 m and more).
+  constexpr double kMargin = 24.0, kBlend = 3.0, kCell = 2.0;
+  const int nx = static_cast<int>(std::ceil((arena.x + 2 * kMargin) / kCell)),
+            ny = static_cast<int>(std::ceil((arena.y + 2 * kMargin) / kCell));
+  const double x0 = -0.5 * nx * kCell, y0 = -0.5 * ny * kCell;
   std::vector<float> h(static_cast<std::size_t>(nx + 1) * (ny + 1));
   for (int j = 0; j <= ny; ++j) {
     for (int i = 0; i <= nx; ++i) {
-      const double x = x0 + i, y = y0 + j;
+      const double x = x0 + i * kCell, y = y0 + j * kCell;
       const double to_border = std::min({x - x0, -x0 - x, y - y0, -y0 - y});
       const double blend = std::clamp(to_border / kBlend, 0.0, 1.0);
       h[static_cast<std::size_t>(j) * (nx + 1) + i] = static_cast<float>(blend * height(x, y));
     }
   }
-  return std::make_shared<const Terrain>(x0, y0, 1.0, nx, ny, std::move(h));
+  return std::make_shared<const Terrain>(x0, y0, kCell, nx, ny, std::move(h));
 }
 
 std::function<double(double, double)> RandomRelief(int waves, double min_wavelength, double max_wavelength,

@@ -49,9 +49,9 @@ void ScatterAlongEdges(const ArenaSize& arena, double near, double far, int coun
 // per 100 m^2 of it, at least `wall_gap` from the walls.
 void ScatterInBand(const ArenaSize& arena, double width, double density, double wall_gap, std::mt19937_64* rng,
                    const std::function<void(double, double)>& make);
-// A terrain from a height function: 1 m cells over the square the cameras can see from the
-// volume (the arena plus camera range, 30 m margin at most 60 m either side), blended to 0 over
-// its outer 3 m so that it meets the slab.
+// A terrain from a height function: 2 m cells over the square the cameras can see from the
+// volume (the arena and 24 m beyond its walls), blended to 0 over its outer 3 m so that it
+// meets the slab.
 std::shared_ptr<const Terrain> SampleTerrain(const ArenaSize& arena,
                                              const std::function<double(double, double)>& height);
 // Smooth random relief in [-1, 1]: a sum of `waves` plane waves with wavelengths in
