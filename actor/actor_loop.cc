@@ -161,6 +161,12 @@ Status ActorLoop::PublishStatus() {
   s.spl = m.spl;
   s.extra_distance = m.extra_distance_mean;
   s.average_speed = m.speed_mean;
+  s.uav_collision_rate = m.rate(env::Outcome::kUavCollision);
+  s.obstacle_collision_rate = m.rate(env::Outcome::kObstacleCollision);
+  s.scenery_collision_rate = m.rate(env::Outcome::kSceneryCollision);
+  s.ground_contact_rate = m.rate(env::Outcome::kGroundContact);
+  s.left_volume_rate = m.rate(env::Outcome::kLeftVolume);
+  s.timeout_rate = m.rate(env::Outcome::kTimeout);
   double total = 0;
   for (double r : recent_returns_) total += r;
   s.episode_return = recent_returns_.empty() ? 0.0 : total / static_cast<double>(recent_returns_.size());

@@ -121,8 +121,16 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   const ingest::IngestCounters in = ingest_->counters();
   const std::map<uint32_t, dds::ActorStatusMsg> actors = telemetry_->Actors();
   double success = 0, episode_return = 0, spl = 0;
+  // How the actors' recent episodes ended, mean over actors.
+  std::vector<std::pair<const char*, double>> endings = {{"uav_collision_rate", 0},     {"obstacle_collision_rate", 0},
+                                                         {"scenery_collision_rate", 0}, {"ground_contact_rate", 0},
+                                                         {"left_volume_rate", 0},       {"timeout_rate", 0}};
   uint64_t episodes = 0;
   for (const auto& [id, s] : actors) {
+    const double share = 1.0 / static_cast<double>(actors.size());
+    const double rates[] = {s.uav_collision_rate,  s.obstacle_collision_rate, s.scenery_collision_rate,
+                            s.ground_contact_rate, s.left_volume_rate,        s.timeout_rate};
+    for (std::size_t k = 0; k < endings.size(); ++k) endings[k].second += share * rates[k];
     success += s.success_rate / static_cast<double>(actors.size());
     spl += s.spl / static_cast<double>(actors.size());
     episode_return += s.episode_return / static_cast<double>(actors.size());
@@ -152,6 +160,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   record.Set("success_rate", success);
   record.Set("spl", spl);
   record.Set("episode_return", episode_return);
+  for (const auto& [name, rate] : endings) record.Set(name, rate);
   // Refusals per reason; per actor what it sent and what it reports.
   for (int r = 1; r < dds::kRejectionKinds; ++r) {
     record.Set(std::string("refused_") + dds::RejectionName(static_cast<dds::Rejection>(r)),

@@ -151,13 +151,35 @@ struct StatusTopic {
     w->average_speed = m.average_speed;
     w->episode_return = m.episode_return;
     w->policy_latency_ms = m.policy_latency_ms;
+    w->uav_collision_rate = m.uav_collision_rate;
+    w->obstacle_collision_rate = m.obstacle_collision_rate;
+    w->scenery_collision_rate = m.scenery_collision_rate;
+    w->ground_contact_rate = m.ground_contact_rate;
+    w->left_volume_rate = m.left_volume_rate;
+    w->timeout_rate = m.timeout_rate;
   }
   Msg FromWire(const Wire& w) {
-    return {w.schema_version,   w.actor_id,      w.host == nullptr ? std::string() : std::string(w.host),
-            w.env_steps,        w.episodes,      w.policy_version,
-            w.steps_per_second, w.success_rate,  w.spl,
-            w.extra_distance,   w.average_speed, w.episode_return,
-            w.policy_latency_ms};
+    Msg m;
+    m.schema_version = w.schema_version;
+    m.actor_id = w.actor_id;
+    m.host = w.host == nullptr ? std::string() : std::string(w.host);
+    m.env_steps = w.env_steps;
+    m.episodes = w.episodes;
+    m.policy_version = w.policy_version;
+    m.steps_per_second = w.steps_per_second;
+    m.success_rate = w.success_rate;
+    m.spl = w.spl;
+    m.extra_distance = w.extra_distance;
+    m.average_speed = w.average_speed;
+    m.episode_return = w.episode_return;
+    m.policy_latency_ms = w.policy_latency_ms;
+    m.uav_collision_rate = w.uav_collision_rate;
+    m.obstacle_collision_rate = w.obstacle_collision_rate;
+    m.scenery_collision_rate = w.scenery_collision_rate;
+    m.ground_contact_rate = w.ground_contact_rate;
+    m.left_volume_rate = w.left_volume_rate;
+    m.timeout_rate = w.timeout_rate;
+    return m;
   }
 };
 
