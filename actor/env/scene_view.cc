@@ -113,6 +113,8 @@ class Perspective {
     scale_ = 0.85 * std::min(width / (hi_u - lo_u), height / (hi_v - lo_v));
     offset_ = Eigen::Vector2d(0.5 * (lo_u + hi_u), 0.5 * (lo_v + hi_v));
   }
+  // Whether w lies well in front of the eye (points behind it do not project).
+  bool InFront(const Eigen::Vector3d& w) const { return (w - eye_).dot(forward_) > 1.0; }
   cv::Point operator()(const Eigen::Vector3d& w) const {
     const Eigen::Vector2d p = (Project(w) - offset_) * scale_;
     return {static_cast<int>(std::lround(0.5 * width_ + p.x())), static_cast<int>(std::lround(0.5 * height_ - p.y()))};
@@ -133,7 +135,10 @@ class Perspective {
 // A primitive as a wireframe: rings at its bottom and top (a cone's top is its apex, a
 // sphere gets its equator and two meridians), boxes and prisms by their corners.
 void DrawWireframe(cv::Mat* img, const Perspective& cam, const Primitive& p) {
-  const cv::Scalar edge = p.role == PrimitiveRole::kScenery ? cv::Scalar(150, 175, 140) : cv::Scalar(90, 90, 90);
+  const bool scenery = p.role == PrimitiveRole::kScenery;
+  const cv::Scalar edge = scenery ? cv::Scalar(150, 175, 140) : cv::Scalar(90, 90, 90);
+  // Scenery in plain lines: hundreds of them anti-aliased make a PNG of half a megabyte.
+  const int line_type = scenery ? cv::LINE_8 : cv::LINE_AA;
   const double lo = p.center.z() - 0.5 * p.size.z(), hi = p.center.z() + 0.5 * p.size.z();
   std::vector<Eigen::Vector2d> footprint;  // x-y offsets around the centre
   if (p.kind == PrimitiveKind::kBox) {
@@ -163,7 +168,7 @@ void DrawWireframe(cv::Mat* img, const Perspective& cam, const Primitive& p) {
                                                : Eigen::Vector3d(0, u, v);
         ring.push_back(cam(p.center + d));
       }
-      cv::polylines(*img, ring, true, edge, 1, cv::LINE_AA);
+      cv::polylines(*img, ring, true, edge, 1, line_type);
     }
     return;
   }
@@ -172,10 +177,10 @@ void DrawWireframe(cv::Mat* img, const Perspective& cam, const Primitive& p) {
     bottom.push_back(at(f, lo));
     top.push_back(p.kind == PrimitiveKind::kCone ? cam(Eigen::Vector3d(p.center.x(), p.center.y(), hi)) : at(f, hi));
   }
-  cv::polylines(*img, bottom, true, edge, 1, cv::LINE_AA);
-  if (p.kind != PrimitiveKind::kCone) cv::polylines(*img, top, true, edge, 1, cv::LINE_AA);
+  cv::polylines(*img, bottom, true, edge, 1, line_type);
+  if (p.kind != PrimitiveKind::kCone) cv::polylines(*img, top, true, edge, 1, line_type);
   const std::size_t stride = footprint.size() > 4 ? footprint.size() / 4 : 1;
-  for (std::size_t k = 0; k < footprint.size(); k += stride) cv::line(*img, bottom[k], top[k], edge, 1, cv::LINE_AA);
+  for (std::size_t k = 0; k < footprint.size(); k += stride) cv::line(*img, bottom[k], top[k], edge, 1, line_type);
 }
 
 // How far beyond the walls the perspective view draws scenery and terrain. Metres.
@@ -189,11 +194,20 @@ void DrawTerrainGrid(cv::Mat* img, const Perspective& cam, const Terrain& terrai
     const double half_across = along_x ? hy : hx, half_along = along_x ? hx : hy;
     for (double c = -half_across; c <= half_across + 1e-9; c += 1.0) {
       std::vector<cv::Point> polyline;
+      const auto flush = [&] {
+        if (polyline.size() > 1) cv::polylines(*img, polyline, false, line, 1, cv::LINE_8);
+        polyline.clear();
+      };
       for (double t = -half_along; t <= half_along + 1e-9; t += 0.5) {
         const double x = along_x ? t : c, y = along_x ? c : t;
-        polyline.push_back(cam(Eigen::Vector3d(x, y, terrain.HeightAt(x, y))));
+        const Eigen::Vector3d w(x, y, terrain.HeightAt(x, y));
+        if (!cam.InFront(w)) {
+          flush();
+          continue;
+        }
+        polyline.push_back(cam(w));
       }
-      cv::polylines(*img, polyline, false, line, 1, cv::LINE_AA);
+      flush();
     }
   }
 }
@@ -243,7 +257,9 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
       if (p.kind == PrimitiveKind::kTerrain) DrawTerrainGrid(&img, cam, *p.terrain, s.arena);
     }
     for (const auto& p : s.background) {
-      if (Shown(p) && OutsideWalls(s.arena, p.center.x(), p.center.y()) < kSceneryShown) DrawWireframe(&img, cam, p);
+      if (Shown(p) && cam.InFront(p.center) && OutsideWalls(s.arena, p.center.x(), p.center.y()) < kSceneryShown) {
+        DrawWireframe(&img, cam, p);
+      }
     }
     for (const auto& p : s.obstacles) DrawWireframe(&img, cam, p);
   } else {
@@ -285,7 +301,7 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
   if (!s.title.empty()) {
     cv::putText(img, s.title, {8, 42}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  if (!cv::imwrite(path, img)) return InvalidArgument(path + ": cannot write PNG");
+  if (!cv::imwrite(path, img, {cv::IMWRITE_PNG_COMPRESSION, 9})) return InvalidArgument(path + ": cannot write PNG");
   return Status::Ok();
 }
 
@@ -307,7 +323,7 @@ Status WriteDepthGrid(const std::vector<float>& depth, int uavs, const CameraMod
     cv::putText(grid, std::to_string(i), {x + 4, y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255), 1,
                 cv::LINE_AA);
   }
-  if (!cv::imwrite(path, grid)) return InvalidArgument(path + ": cannot write PNG");
+  if (!cv::imwrite(path, grid, {cv::IMWRITE_PNG_COMPRESSION, 9})) return InvalidArgument(path + ": cannot write PNG");
   return Status::Ok();
 }
 
