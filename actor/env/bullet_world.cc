@@ -190,7 +190,7 @@ std::unique_ptr<BulletWorld::Object> BulletWorld::AddStatic(const Primitive& p) 
   o->object.setCollisionShape(o->own_shape.shape.get());
   // Terrain triangles are in world coordinates.
   o->object.setWorldTransform(p.kind == PrimitiveKind::kTerrain ? Pose(Eigen::Vector3d::Zero(), 0)
-                                                                 : Pose(p.center, p.yaw));
+                                                                : Pose(p.center, p.yaw));
   o->object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
   o->object.setActivationState(ISLAND_SLEEPING);  // its box is computed once, when added
   o->object.setUserIndex(static_cast<int>(KindOf(p.role)));

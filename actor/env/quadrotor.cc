@@ -21,14 +21,20 @@ Geometry QuadrotorParts(const Primitive& body) {
                            body.center.z() + height * z);
   };
   Geometry parts;
-  parts.push_back({PrimitiveKind::kBox, body.role, place(0, 0, -0.1), {0.28 * span, 0.28 * span, 0.6 * height},
-                   body.yaw});
+  parts.push_back(
+      {PrimitiveKind::kBox, body.role, place(0, 0, -0.1), {0.28 * span, 0.28 * span, 0.6 * height}, body.yaw});
   for (int k = 0; k < 4; ++k) {
     const double a = std::numbers::pi / 4 + k * std::numbers::pi / 2;
-    parts.push_back({PrimitiveKind::kBox, body.role, place(0.2 * std::cos(a), 0.2 * std::sin(a), 0.05),
-                     {0.42 * span, 0.07 * span, 0.3 * height}, body.yaw + a});
-    parts.push_back({PrimitiveKind::kCylinder, body.role, place(0.3 * std::cos(a), 0.3 * std::sin(a), 0.35),
-                     {0.38 * span, 0.38 * span, 0.3 * height}, 0});
+    parts.push_back({PrimitiveKind::kBox,
+                     body.role,
+                     place(0.2 * std::cos(a), 0.2 * std::sin(a), 0.05),
+                     {0.42 * span, 0.07 * span, 0.3 * height},
+                     body.yaw + a});
+    parts.push_back({PrimitiveKind::kCylinder,
+                     body.role,
+                     place(0.3 * std::cos(a), 0.3 * std::sin(a), 0.35),
+                     {0.38 * span, 0.38 * span, 0.3 * height},
+                     0});
   }
   return parts;
 }

@@ -224,7 +224,8 @@ Status EglDepthCameras::SetStatics(const env::Geometry& statics) {
       terrain = p.terrain;
       continue;
     }
-    statics_[MeshIndex(p, kKinds)].push_back({ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
+    statics_[MeshIndex(p, kKinds)].push_back(
+        {ModelMatrix(p), p.center.cast<float>(), static_cast<float>(0.5 * p.size.norm())});
   }
   UploadTerrain(terrain);
   return GlCheck("terrain upload");
@@ -259,8 +260,8 @@ Status EglDepthCameras::Render(const env::SwarmView& view, std::span<float> out)
   glUseProgram(program_);
   const Eigen::Matrix4f projection = ProjectionMatrix(model_);
   glUniformMatrix4fv(projection_loc_, 1, GL_FALSE, projection.data());
-  const int quadrotor =
-      MeshIndex(env::Quadrotor(Eigen::Vector3d::Zero(), 2.0 * view.uav_radius, 0.0, env::PrimitiveRole::kObstacle), kKinds);
+  const int quadrotor = MeshIndex(
+      env::Quadrotor(Eigen::Vector3d::Zero(), 2.0 * view.uav_radius, 0.0, env::PrimitiveRole::kObstacle), kKinds);
   triangles_drawn_ = 0;
   for (int i = 0; i < n; ++i) {
     const env::CameraPose& cam = view.cameras[i];
