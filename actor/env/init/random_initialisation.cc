@@ -27,7 +27,14 @@ Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env
   for (int i = 0; i < env.num_uavs(); ++i) {
     bool ok = false;
     for (int attempt = 0; attempt < kTries && !ok; ++attempt) {
-      Eigen::Vector3d s(ux(*rng), uy(*rng), uz(*rng)), g(ux(*rng), uy(*rng), uz(*rng));
+      // One draw after another, in a fixed order (z, y, x; start, then goal): arguments of one
+      // call are evaluated in an unspecified order, which gcc and clang resolve differently.
+      Eigen::Vector3d s, g;
+      for (Eigen::Vector3d* p : {&s, &g}) {
+        p->z() = uz(*rng);
+        p->y() = uy(*rng);
+        p->x() = ux(*rng);
+      }
       s.z() += terrain.HeightAt(s.x(), s.y());
       g.z() += terrain.HeightAt(g.x(), g.y());
       ok = (s - g).norm() >= env.min_start_goal_distance() && FarFromAll(s, out.starts, separation) &&

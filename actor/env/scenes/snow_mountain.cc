@@ -26,8 +26,9 @@ Geometry SnowMountainScene::Background(const ArenaSize& arena, const config::Sce
     if (unit(rng) < 0.5) {
       g.push_back(Standing(*terrain, PrimitiveKind::kSphere, x, y, {d, d, d}, 0, squash(rng) * 0.4 * d));
     } else {
-      g.push_back(
-          Standing(*terrain, PrimitiveKind::kBox, x, y, {d, squash(rng) * d, squash(rng) * d}, yaw(rng), 0.1 * d));
+      // Drawn in a fixed order (arguments of one call are evaluated in an unspecified order).
+      const double turn = yaw(rng), wide = squash(rng) * d, high = squash(rng) * d;
+      g.push_back(Standing(*terrain, PrimitiveKind::kBox, x, y, {d, wide, high}, turn, 0.1 * d));
     }
   };
   ScatterAlongEdges(arena, near, sc.edge_far_m(), EdgeCount(arena, sc, sc.edge_spacing_m()), &rng,
