@@ -103,8 +103,7 @@ bool SwarmEnv::OutsideVolume(const Eigen::Vector3d& p) const {
 Status SwarmEnv::Reset(uint64_t episode_seed) {
   std::mt19937_64 rng(episode_seed);
   Status drawn = Status::Ok();
-  rejected_draws_ = 0;
-  for (; rejected_draws_ < kResetDraws; ++rejected_draws_) {
+  for (int draw = 0; draw < kResetDraws; ++draw) {
     drawn = DrawEpisode(&rng);
     if (drawn.ok()) break;
     // A placement the config cannot satisfy at all is the config's error: say it at once.

@@ -99,9 +99,6 @@ class SwarmEnv {
   const std::vector<UavEpisode>& metrics() const { return metrics_; }
   const std::vector<char>& active() const { return active_; }
   int steps() const { return steps_; }
-  // Draws the latest Reset() rejected (scenery too near, a goal out of reach, obstacles that
-  // did not fit) before the one it kept.
-  int rejected_draws() const { return rejected_draws_; }
 
  private:
   explicit SwarmEnv(SwarmSpec spec);
@@ -125,7 +122,6 @@ class SwarmEnv {
   std::vector<char> active_, visible_;
   std::vector<UavEpisode> metrics_;
   int steps_ = 0;
-  int rejected_draws_ = 0;
   // Observation buffers, re-used across steps.
   std::vector<float> depth_, frames_, vector_obs_;
   std::vector<CameraPose> poses_;

@@ -41,6 +41,20 @@ std::string FailureCells(const env::MetricsSummary& m) {
   return cells;
 }
 
+namespace {
+
+// One row per policy that evaluated `column`: its label, then cells(summary).
+void PolicyRows(const EvalColumn& column, const std::vector<PolicyResults>& policies,
+                std::string (*cells)(const env::MetricsSummary&), std::ostringstream* out) {
+  for (const PolicyResults& p : policies) {
+    const auto it = p.by_scenario.find(column.scenario());
+    if (it == p.by_scenario.end()) continue;
+    *out << "| " << column.label() << " | " << p.label << " " << cells(it->second.summary) << "\n";
+  }
+}
+
+}  // namespace
+
 std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResults>& policies) {
   std::ostringstream out;
   for (const EvalTable& table : suite.table()) {
@@ -49,11 +63,7 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
     out << "| scenario | policy | success % | SPL % | extra distance (m) | average speed (m/s) |\n"
         << "|---|---|---|---|---|---|\n";
     for (const EvalColumn& column : table.column()) {
-      for (const PolicyResults& p : policies) {
-        const auto it = p.by_scenario.find(column.scenario());
-        if (it == p.by_scenario.end()) continue;
-        out << "| " << column.label() << " | " << p.label << " " << PaperCells(it->second.summary) << "\n";
-      }
+      PolicyRows(column, policies, PaperCells, &out);
       if (policies.size() == 2) {
         const auto a = policies[0].by_scenario.find(column.scenario()),
                    b = policies[1].by_scenario.find(column.scenario());
@@ -72,13 +82,7 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
         << "| scenario | policy | UAV collision | obstacle collision | scenery collision | ground contact | "
            "left the volume | time-out |\n"
         << "|---|---|---|---|---|---|---|---|\n";
-    for (const EvalColumn& column : table.column()) {
-      for (const PolicyResults& p : policies) {
-        const auto it = p.by_scenario.find(column.scenario());
-        if (it == p.by_scenario.end()) continue;
-        out << "| " << column.label() << " | " << p.label << " " << FailureCells(it->second.summary) << "\n";
-      }
-    }
+    for (const EvalColumn& column : table.column()) PolicyRows(column, policies, FailureCells, &out);
     out << "\n";
   }
   return out.str();
