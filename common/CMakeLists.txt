@@ -8,7 +8,8 @@ add_library(cfsnav_util STATIC
   util/stop_signal.cc
   util/run_dir_lock.cc
   util/json.cc
-  util/subprocess.cc)
+  util/subprocess.cc
+  util/atomic_file.cc)
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 

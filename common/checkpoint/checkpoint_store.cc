@@ -1,41 +1,20 @@
 #include "common/checkpoint/checkpoint_store.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
 
+#include "common/util/atomic_file.h"
 #include "common/util/crc32.h"
 
 namespace cfsnav::checkpoint {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ErrnoText(const std::string& what, const std::string& path) {
-  return what + " " + path + ": " + std::strerror(errno);
-}
-
-Status WriteAll(int fd, const std::string& bytes, const std::string& path) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return ResourceExhausted(ErrnoText("cannot write", path));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  return Status::Ok();
-}
 
 bool IsCheckpointName(const std::string& name) {
   return name.size() == 20 && name.rfind("ckpt-", 0) == 0 && name.substr(17) == ".pb";
@@ -68,26 +47,7 @@ Status CheckpointStore::Write(const Payload& payload) {
 
   char name[32];
   std::snprintf(name, sizeof(name), "ckpt-%012lld.pb", static_cast<long long>(payload.updates()));
-  const std::string final_path = (fs::path(dir_) / name).string();
-  const std::string tmp_path = final_path + ".tmp";
-  const int fd = ::open(tmp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return ResourceExhausted(ErrnoText("cannot create", tmp_path));
-  Status s = WriteAll(fd, bytes, tmp_path);
-  if (s.ok() && ::fsync(fd) != 0) s = ResourceExhausted(ErrnoText("cannot fsync", tmp_path));
-  if (::close(fd) != 0 && s.ok()) s = ResourceExhausted(ErrnoText("cannot close", tmp_path));
-  if (!s.ok()) {
-    ::unlink(tmp_path.c_str());  // the earlier checkpoints stay as they were
-    return s;
-  }
-  if (::rename(tmp_path.c_str(), final_path.c_str()) != 0) {
-    const Status r = Internal(ErrnoText("cannot rename into", final_path));
-    ::unlink(tmp_path.c_str());
-    return r;
-  }
-  if (const int dfd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
-    ::fsync(dfd);  // the rename itself survives a crash
-    ::close(dfd);
-  }
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((fs::path(dir_) / name).string(), bytes));
   const auto files = List();
   for (std::size_t i = 0; i + keep_last_ < files.size(); ++i) fs::remove(files[i], ec);
   return Status::Ok();

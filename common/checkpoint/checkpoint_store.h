@@ -1,7 +1,7 @@
 // Checkpoints of one run directory: <run_dir>/checkpoints/ckpt-<updates, 12 digits>.pb.
-// Write() serialises, adds a CRC32 of the payload, writes a temporary file, fsyncs it, renames
-// it into place and fsyncs the directory, so that a crash leaves either the old or the new file
-// whole; then it deletes all but the newest keep_last. A failed write (a full disk) leaves every
+// Write() serialises, adds a CRC32 of the payload, and commits the file by the run directory's
+// rule (common/util/atomic_file.h: a crash leaves either the old or the new file whole); then it
+// deletes all but the newest keep_last. A failed write (a full disk) leaves every
 // earlier checkpoint as it was. LoadNewestValid() returns the newest file that parses and whose
 // CRC matches, skipping corrupt ones with a warning naming each.
 // Thread-compatible: one checkpointer thread per run directory.
