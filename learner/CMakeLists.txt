@@ -9,8 +9,10 @@ cfsnav_add_scalar_library(NAME cfsnav_sac
 
 add_library(cfsnav_replay STATIC
   replay/rate_limiter.cc
-  replay/replay_buffer.cc)
-target_link_libraries(cfsnav_replay PUBLIC cfsnav_obs cfsnav_util cfsnav_eigen)
+  replay/replay_buffer.cc
+  replay/replay_files.cc
+  replay/replay_store.cc)
+target_link_libraries(cfsnav_replay PUBLIC cfsnav_obs cfsnav_util cfsnav_eigen cfsnav_proto PRIVATE ZLIB::ZLIB)
 
 add_library(cfsnav_ingest STATIC ingest/ingest.cc)
 target_link_libraries(cfsnav_ingest PUBLIC cfsnav_replay cfsnav_dds)

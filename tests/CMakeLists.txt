@@ -88,6 +88,7 @@ cfsnav_add_bench(NAME cfsnav-bench-env SOURCES bench/env_bench.cc
 
 cfsnav_add_test(NAME replay_test LABEL unit CONCURRENCY
   SOURCES unit/learner/replay/rate_limiter_test.cc unit/learner/replay/replay_buffer_test.cc
+          unit/learner/replay/replay_store_test.cc
   LIBS cfsnav_replay)
 
 cfsnav_add_test(NAME checkpoint_test LABEL unit

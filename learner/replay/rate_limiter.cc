@@ -1,5 +1,8 @@
 #include "learner/replay/rate_limiter.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace cfsnav::learner::replay {
 
 RateLimiter::RateLimiter(RateLimiterOptions o)
@@ -59,6 +62,20 @@ Status RateLimiter::AwaitAndSample(int64_t items, std::chrono::milliseconds time
   samples_ += items;
   cv_.NotifyAll();
   return Status::Ok();
+}
+
+void RateLimiter::Restore(int64_t held, int64_t saved_inserts, int64_t saved_samples, int64_t batch) {
+  MutexLock lock(&mu_);
+  inserts_ = held;
+  samples_ = 0;
+  if (held < options_.min_size_to_sample) return;
+  const double spi = options_.samples_per_insert;
+  // One sample short of the top: the rounding below may add up to one.
+  const double lowest = min_diff_ + static_cast<double>(batch), highest = max_diff_ - spi - 1;
+  const double saved = static_cast<double>(saved_inserts) * spi - static_cast<double>(saved_samples);
+  const double diff = lowest <= highest ? std::clamp(saved, lowest, highest) : (min_diff_ + max_diff_) / 2;
+  samples_ = static_cast<int64_t>(std::floor(static_cast<double>(held) * spi - diff));
+  cv_.NotifyAll();
 }
 
 void RateLimiter::Close() {

@@ -40,6 +40,14 @@ class RateLimiter {
   bool CanInsert(int64_t items) const;
   bool CanSample(int64_t items) const;
 
+  // Resumes with a restored buffer that holds `held` transitions, from the counters persisted
+  // beside it. Below min_size_to_sample it refills as a new limiter would. Otherwise the saved
+  // deviation from the ratio (saved_inserts * spi - saved_samples) is taken over, clamped into
+  // the range where an insert of one and a sample of `batch` may both proceed at once: whatever
+  // was saved, a restored limiter can neither block inserts nor samples for good (Reverb's users
+  // met a restored limiter that blocked every insert, reverb #103). Before any insert or sample.
+  void Restore(int64_t held, int64_t saved_inserts, int64_t saved_samples, int64_t batch);
+
   void Close();
 
   int64_t inserts() const;

@@ -39,6 +39,44 @@ TEST(RateLimiterTest, KeepsTheSamplesPerInsertRatioWithinTheErrorBuffer) {
   EXPECT_EQ(limiter.samples(), 12);
 }
 
+// Whatever counters were persisted, a restored limiter lets an insert and a sample of a batch
+// through at once (reverb #103: a restored limiter blocked every insert), and keeps the ratio
+// from there.
+TEST(RateLimiterTest, ARestoredLimiterCanNeitherBlockInsertsNorSamplesForGood) {
+  const RateLimiterOptions o{.samples_per_insert = 4, .min_size_to_sample = 10, .error_buffer = 40};
+  const int64_t batch = 8;
+  struct Saved {
+    const char* what;
+    int64_t inserts, samples;
+  };
+  for (const Saved saved : {Saved{"samples far behind (inserts would block)", 100000, 0},
+                            Saved{"samples far ahead (sampling would block)", 100, 1000000},
+                            Saved{"in range", 500, 1960}, Saved{"zeros", 0, 0}}) {
+    RateLimiter limiter(o);
+    limiter.Restore(/*held=*/300, saved.inserts, saved.samples, batch);
+    EXPECT_TRUE(limiter.CanInsert(1)) << saved.what;
+    EXPECT_TRUE(limiter.CanSample(batch)) << saved.what;
+    EXPECT_EQ(limiter.inserts(), 300) << saved.what;
+    // And it goes on as a limiter: samples and inserts in the ratio never stall.
+    for (int i = 0; i < 100; ++i) {
+      ASSERT_TRUE(limiter.AwaitAndSample(batch, 1ms).ok()) << saved.what << " at " << i;
+      ASSERT_TRUE(limiter.AwaitAndInsert(2, 1ms).ok()) << saved.what << " at " << i;
+    }
+  }
+  // The saved deviation is kept where it leaves room for both.
+  RateLimiter in_range(o);
+  in_range.Restore(300, 500, 1960, batch);  // saved diff 40 = spi * min_size: the middle
+  EXPECT_EQ(in_range.inserts() * 4 - in_range.samples(), 40);
+}
+
+TEST(RateLimiterTest, ARestoredBufferBelowTheMinimumRefillsItFirst) {
+  RateLimiter limiter(Options());
+  limiter.Restore(/*held=*/4, 1000, 100, 8);
+  EXPECT_FALSE(limiter.CanSample(1));
+  ASSERT_TRUE(limiter.AwaitAndInsert(6, 1ms).ok());
+  EXPECT_TRUE(limiter.CanSample(1));
+}
+
 TEST(RateLimiterTest, ASampleWaitingForDataProceedsWhenItArrives) {
   RateLimiter limiter(Options());
   ASSERT_TRUE(limiter.AwaitAndInsert(10, 1ms).ok());
