@@ -1,5 +1,6 @@
 #include "learner/learner.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -8,6 +9,7 @@
 #include "common/dds/wire.h"
 #include "common/metrics/metrics_record.h"
 #include "common/policy/policy_spec.h"
+#include "common/util/atomic_file.h"
 #include "common/util/memory.h"
 
 namespace cfsnav::learner {
@@ -27,6 +29,12 @@ Learner::~Learner() {
   ingest_stop_ = true;
   if (limiter_) limiter_->Close();
   if (ingest_thread_.joinable()) ingest_thread_.join();  // joins the ingest thread
+  {
+    MutexLock lock(&persist_mu_);
+    persist_stop_ = true;
+    persist_cv_.NotifyAll();
+  }
+  if (persist_thread_.joinable()) persist_thread_.join();
 }
 
 Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, const std::string& config_text) {
@@ -34,15 +42,38 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   l->config_text_ = config_text;
   const obs::ObservationSpec observation = obs::ObservationSpec::FromConfig(c.camera());
   const replay::ReplayOptions replay_options{.capacity = c.replay().capacity(), .observation = observation};
+  const replay::ReplayStoreOptions store_options{
+      .run_dir = c.learner().run_dir(),
+      .keep_manifests = c.checkpoint().keep_last(),
+      .disk_budget_bytes = int64_t{c.replay().persist_disk_budget_mb()} * 1000000};
+  const auto gib = [](int64_t b) { return std::to_string(static_cast<double>(b) / (1 << 30)).substr(0, 5) + " GiB"; };
   // A clear error now rather than an OOM kill hours in, when replay fills.
-  const int64_t need = replay::ReplayBuffer::BytesAtCapacity(replay_options), available = AvailableMemoryBytes();
+  const int64_t need = replay::ReplayBuffer::BytesAtCapacity(replay_options) +
+                       (c.replay().persist()
+                            ? replay::ReplayStore::WorkingBytes(replay_options, store_options.segment_transitions)
+                            : 0),
+                available = AvailableMemoryBytes();
   if (available > 0 && need > available) {
-    const auto gib = [](int64_t b) { return std::to_string(static_cast<double>(b) / (1 << 30)).substr(0, 5) + " GiB"; };
     return InvalidArgument("replay.capacity = " + std::to_string(c.replay().capacity()) + ": replay needs " +
                            gib(need) + " at capacity (" + std::to_string(observation.width) + "x" +
                            std::to_string(observation.height) + " frames of " + std::to_string(observation.depth_bits) +
                            " bits), only " + gib(available) +
                            " of memory is available; lower replay.capacity or the image size");
+  }
+  if (c.replay().persist()) {
+    l->replay_store_ = std::make_unique<replay::ReplayStore>(store_options);
+    // And a full disk now rather than a replay that stops persisting when it fills: the files
+    // hold at most the buffer's bytes (compression only makes them smaller), or the budget.
+    int64_t disk_need = replay::ReplayBuffer::BytesAtCapacity(replay_options);
+    if (store_options.disk_budget_bytes > 0) disk_need = std::min(disk_need, store_options.disk_budget_bytes);
+    disk_need -= l->replay_store_->DiskBytes();
+    const int64_t free_disk = FreeDiskBytes(c.learner().run_dir());
+    if (free_disk >= 0 && disk_need > free_disk) {
+      return InvalidArgument("replay.persist_disk_budget_mb = " + std::to_string(c.replay().persist_disk_budget_mb()) +
+                             ": the replay files may take " + gib(disk_need) + " more, only " + gib(free_disk) +
+                             " is free on " + c.learner().run_dir() +
+                             "; set a budget that fits, lower replay.capacity, or replay.persist: false");
+    }
   }
   l->agent_ = std::make_unique<sac::SacAgent>(policy::PolicySpecFromConfig(c), sac::SacOptionsFromConfig(c), c.seed());
   l->replay_ = std::make_unique<replay::ReplayBuffer>(replay_options);
@@ -61,6 +92,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   const auto timeout =
       std::chrono::milliseconds(static_cast<int64_t>(std::max(5.0, 3.0 * c.actor().status_period_s()) * 1000));
   l->telemetry_ = std::make_unique<Telemetry>(timeout, c.replay().capacity());
+  if (l->episodes_before_resume_ >= 0) l->telemetry_->ResumeEpisodes(l->episodes_before_resume_);
   if (c.dashboard().enabled()) {
     Telemetry* t = l->telemetry_.get();
     l->dashboard_ = std::make_unique<http::DashboardServer>(
@@ -81,14 +113,62 @@ Status Learner::Resume() {
   if (!payload.ok()) {
     if (payload.status().code() != StatusCode::kNotFound) return payload.status();
     spdlog::info("no checkpoint in {}: starting fresh", checkpoints_->directory());
+  } else {
+    CFSNAV_RETURN_IF_ERROR(agent_->LoadState(*payload).WithContext("resuming from " + checkpoints_->directory()));
+    policy_version_ = static_cast<uint64_t>(payload->policy_version());
+    env_steps_before_resume_ = static_cast<uint64_t>(payload->env_steps());
+    wall_time_before_resume_ = payload->wall_time_s();
+    episodes_before_resume_ = payload->episodes();
+    spdlog::info("resumed from checkpoint at update {} (policy version {}, env steps {})", agent_->updates(),
+                 policy_version_, env_steps_before_resume_);
+  }
+  CFSNAV_RETURN_IF_ERROR(ResumeReplay(payload.ok() ? payload->updates() : 0));
+  // The metrics log may have gone further than either before the crash: the totals never go back.
+  const auto last = metrics::ReadLastMetricsRecord((fs::path(config_.learner().run_dir()) / "metrics.jsonl").string());
+  if (last.ok()) {
+    const auto at_least = [&](const char* name, auto* total) {
+      const auto v = last->Get(name);
+      if (v && std::isfinite(*v)) *total = std::max(*total, static_cast<std::decay_t<decltype(*total)>>(*v));
+    };
+    at_least("env_steps", &env_steps_before_resume_);
+    at_least("wall_time", &wall_time_before_resume_);
+    episodes_before_resume_ = std::max<int64_t>(episodes_before_resume_, 0);
+    at_least("episodes", &episodes_before_resume_);
+  }
+  if (episodes_before_resume_ >= 0) {
+    spdlog::info("run totals go on from env steps {}, episodes {}, wall time {:.1f} s", env_steps_before_resume_,
+                 episodes_before_resume_, wall_time_before_resume_);
+  }
+  return Status::Ok();
+}
+
+Status Learner::ResumeReplay(int64_t checkpoint_updates) {
+  if (replay_store_ == nullptr) return Status::Ok();
+  auto restored = replay_store_->Restore(replay_.get());
+  if (!restored.ok()) {
+    if (restored.status().code() == StatusCode::kNotFound) {
+      spdlog::info("replay starts empty: {}", restored.status().message());
+    } else {
+      spdlog::warn("replay starts empty: {}", restored.status().message());
+    }
     return Status::Ok();
   }
-  CFSNAV_RETURN_IF_ERROR(agent_->LoadState(*payload).WithContext("resuming from " + checkpoints_->directory()));
-  policy_version_ = static_cast<uint64_t>(payload->policy_version());
-  env_steps_before_resume_ = static_cast<uint64_t>(payload->env_steps());
-  wall_time_before_resume_ = payload->wall_time_s();
-  spdlog::info("resumed from checkpoint at update {} (policy version {}, env steps {}); replay starts empty",
-               agent_->updates(), policy_version_, env_steps_before_resume_);
+  for (const std::string& problem : restored->problems) spdlog::warn("replay: {}", problem);
+  const replay::RunState& s = restored->state;
+  restored_transitions_ = restored->transitions;
+  limiter_->Restore(replay_->size(), s.limiter_inserts, s.limiter_samples, config_.sac().batch_size());
+  ingest_->ResumeSeqs(s.last_seq);
+  env_steps_before_resume_ =
+      std::max(env_steps_before_resume_, static_cast<uint64_t>(std::max<int64_t>(0, s.env_steps)));
+  wall_time_before_resume_ = std::max(wall_time_before_resume_, s.wall_time_s);
+  episodes_before_resume_ = std::max(episodes_before_resume_, s.episodes);
+  spdlog::info(
+      "replay restored from {} (written at update {}, the checkpoint's is {}): {} transitions, {} frames, {} open "
+      "episodes; sampling {}",
+      restored->manifest, restored->manifest_updates, checkpoint_updates, restored->transitions, restored->frames,
+      restored->open_episodes,
+      replay_->size() >= config_.replay().min_size_to_sample() ? "resumes at once"
+                                                               : "waits to refill min_size_to_sample");
   return Status::Ok();
 }
 
@@ -105,11 +185,50 @@ Status Learner::Checkpoint() {
   p.set_policy_version(static_cast<int64_t>(policy_version_));
   p.set_env_steps(static_cast<int64_t>(env_steps_before_resume_ + ingest_->counters().steps));
   p.set_wall_time_s(wall_time_before_resume_ + Seconds(std::chrono::steady_clock::now() - started_));
+  p.set_episodes(telemetry_->EpisodesTotal());
   p.set_config_text(config_text_);
   const Status s = checkpoints_->Write(p);
   // A full disk: the previous checkpoints are intact and training goes on.
   if (!s.ok()) spdlog::error("checkpoint at update {} failed: {}", agent_->updates(), s.message());
+  RequestPersist();
   return Status::Ok();
+}
+
+void Learner::RequestPersist() {
+  last_persist_request_ = std::chrono::steady_clock::now();
+  if (replay_store_ == nullptr) return;
+  replay::RunState state;
+  state.updates = agent_->updates();
+  state.env_steps = static_cast<int64_t>(env_steps_before_resume_ + ingest_->counters().steps);
+  state.episodes = telemetry_->EpisodesTotal();
+  state.wall_time_s = wall_time_before_resume_ + Seconds(last_persist_request_ - started_);
+  state.limiter_inserts = limiter_->inserts();
+  state.limiter_samples = limiter_->samples();
+  state.last_seq = ingest_->LastSeqs();
+  MutexLock lock(&persist_mu_);
+  persist_pending_ = std::move(state);  // a persist still running: the newest request replaces the waiting one
+  persist_cv_.NotifyAll();
+}
+
+void Learner::PersistLoop() {
+  for (;;) {
+    replay::RunState state;
+    {
+      MutexLock lock(&persist_mu_);
+      while (!persist_pending_ && !persist_stop_) persist_cv_.Wait(&persist_mu_);
+      if (!persist_pending_) return;
+      state = std::move(*persist_pending_);
+      persist_pending_.reset();
+    }
+    auto report = replay_store_->Persist(*replay_, state);
+    if (!report.ok()) {
+      // A full disk: the replay on disk stays as the last commit left it; training goes on.
+      spdlog::error("replay persist at update {} failed: {}", state.updates, report.status().message());
+      continue;
+    }
+    MutexLock lock(&persist_mu_);
+    persisted_ = *report;
+  }
 }
 
 void Learner::PollStatuses() {
@@ -125,7 +244,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   std::vector<std::pair<const char*, double>> endings = {{"uav_collision_rate", 0},     {"obstacle_collision_rate", 0},
                                                          {"scenery_collision_rate", 0}, {"ground_contact_rate", 0},
                                                          {"left_volume_rate", 0},       {"timeout_rate", 0}};
-  uint64_t episodes = 0;
+  const int64_t episodes = telemetry_->EpisodesTotal();
   for (const auto& [id, s] : actors) {
     const double share = 1.0 / static_cast<double>(actors.size());
     const double rates[] = {s.uav_collision_rate,  s.obstacle_collision_rate, s.scenery_collision_rate,
@@ -134,7 +253,6 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
     success += s.success_rate / static_cast<double>(actors.size());
     spl += s.spl / static_cast<double>(actors.size());
     episode_return += s.episode_return / static_cast<double>(actors.size());
-    episodes += s.episodes;
   }
   uint64_t refused = 0;
   for (uint64_t r : in.refused) refused += r;
@@ -152,6 +270,20 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   record.Set("policy_version", static_cast<double>(policy_version_));
   record.Set("replay_size", static_cast<double>(replay_->size()));
   record.Set("replay_capacity", static_cast<double>(config_.replay().capacity()));
+  record.Set("replay_restored", static_cast<double>(restored_transitions_));
+  // Of the transitions sampled since the last line, the share restored from before a restart.
+  record.Set("sampled_restored_fraction",
+             sampled_ > 0 ? static_cast<double>(sampled_restored_) / static_cast<double>(sampled_) : 0.0);
+  sampled_ = sampled_restored_ = 0;
+  if (replay_store_ != nullptr) {
+    MutexLock lock(&persist_mu_);
+    if (persisted_) {
+      record.Set("replay_persisted", static_cast<double>(persisted_->transitions_on_disk));
+      record.Set("replay_disk_mb", static_cast<double>(persisted_->disk_bytes) / 1e6);
+      record.Set("replay_persist_seconds", persisted_->seconds);
+      record.Set("replay_persist_lock_ms", persisted_->longest_lock_ms);
+    }
+  }
   record.Set("refused", static_cast<double>(refused));
   record.Set("orphan_steps", static_cast<double>(in.orphan_steps));
   record.Set("seq_gaps", static_cast<double>(in.seq_gaps));
@@ -221,23 +353,30 @@ Status Learner::Run(const std::atomic<bool>& stop) {
       if (!s.ok() && s.code() != StatusCode::kCancelled) spdlog::error("ingest: {}", s.message());
     }
   });
+  if (replay_store_ != nullptr) persist_thread_ = std::thread([this] { PersistLoop(); });
+  last_persist_request_ = started_;
+  const auto persist_period = std::chrono::duration<double>(config_.replay().persist_period_s());
   std::mt19937_64 rng(config_.seed() ^ 0x5eed);
   const int batch = config_.sac().batch_size();
   const int64_t max_updates = config_.learner().max_updates();
   sac::UpdateMetrics last;
   while (!stop && (max_updates == 0 || agent_->updates() < max_updates)) {
     PollStatuses();
+    if (std::chrono::steady_clock::now() - last_persist_request_ > persist_period) RequestPersist();
     const Status admitted = limiter_->AwaitAndSample(batch, 200ms);
     if (!admitted.ok()) {
       if (admitted.code() != StatusCode::kDeadlineExceeded) break;
       if (Seconds(std::chrono::steady_clock::now() - last_progress_) > 5.0) Report(last, true);
       continue;
     }
-    auto sampled = replay_->Sample(batch, &rng);
+    int restored = 0;
+    auto sampled = replay_->Sample(batch, &rng, &restored);
     if (!sampled.ok()) {
       spdlog::warn("replay: {}", sampled.status().message());
       continue;
     }
+    sampled_ += batch;
+    sampled_restored_ += restored;
     const auto update_started = std::chrono::steady_clock::now();
     const sac::UpdateMetrics m = agent_->Update(*sampled);
     telemetry_->OnUpdate(Seconds(std::chrono::steady_clock::now() - update_started));
@@ -259,7 +398,13 @@ Status Learner::Run(const std::atomic<bool>& stop) {
   limiter_->Close();
   ingest_thread_.join();
   CFSNAV_RETURN_IF_ERROR(Broadcast());
-  CFSNAV_RETURN_IF_ERROR(Checkpoint());
+  CFSNAV_RETURN_IF_ERROR(Checkpoint());  // and the last persist, which the persister finishes before it stops
+  {
+    MutexLock lock(&persist_mu_);
+    persist_stop_ = true;
+    persist_cv_.NotifyAll();
+  }
+  if (persist_thread_.joinable()) persist_thread_.join();
   spdlog::info("learner done at update {} (policy version {})", agent_->updates(), policy_version_);
   return Status::Ok();
 }

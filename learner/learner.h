@@ -4,19 +4,27 @@
 //   trainer (the calling thread): rate limiter admits batch_size samples --> Sample -->
 //     SacAgent::Update --> every broadcast_every_updates: policy topic (transient-local)
 //                      --> every checkpoint.every_updates and at shutdown: CheckpointStore
+//                      --> with each checkpoint and every replay.persist_period_s: the run
+//                          state handed to the persister thread, which writes what replay
+//                          gained to <run_dir>/replay (ReplayStore; ingest and training go on)
 //                      --> every metrics_every_updates: <run_dir>/metrics.jsonl line
 //   DDS actor_status --> Telemetry (latest per actor, last seen), folded into the metrics lines
 //   HTTP (dashboard.*): the dashboard page, /metrics, /api/status, /api/history (telemetry.h)
 //
 // Started on a run directory that holds checkpoints, it resumes from the newest valid one
-// (weights, optimisers, update count, policy version, counters). Run() returns when `stop` is
-// set or learner.max_updates is reached, after joining the ingest thread and checkpointing.
+// (weights, optimisers, update count, policy version) and from the newest replay on disk
+// (transitions, open episodes, the rate limiter's counters, the last batch per actor). The run
+// totals env_steps, episodes and wall_time go on from the largest of the checkpoint's, the
+// replay's and the metrics log's last line, so they never go back; `update` goes back to the
+// checkpoint's (the weights after it are lost). Run() returns when `stop` is set or
+// learner.max_updates is reached, after joining the ingest thread, checkpointing and persisting.
 #pragma once
 
 #include <atomic>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "common/checkpoint/checkpoint_store.h"
@@ -26,6 +34,7 @@
 #include "learner/ingest/ingest.h"
 #include "learner/replay/rate_limiter.h"
 #include "learner/replay/replay_buffer.h"
+#include "learner/replay/replay_store.h"
 #include "learner/sac/sac_agent.h"
 #include "learner/telemetry.h"
 
@@ -47,7 +56,11 @@ class Learner {
   Status Resume();
   Status Broadcast();
   Status Checkpoint();
+  Status ResumeReplay(int64_t checkpoint_updates);
   void PollStatuses();
+  // The run state now, handed to the persister (trainer thread).
+  void RequestPersist();
+  void PersistLoop();  // the persister thread
   void Report(const sac::UpdateMetrics& m, bool progress_line);
 
   config::Config config_;
@@ -61,12 +74,22 @@ class Learner {
   std::unique_ptr<dds::Subscriber<dds::ActorStatusMsg>> statuses_;
   std::unique_ptr<ingest::Ingest> ingest_;
   std::unique_ptr<checkpoint::CheckpointStore> checkpoints_;
-  std::thread ingest_thread_;
+  std::unique_ptr<replay::ReplayStore> replay_store_;  // null when replay.persist is off
+  std::thread ingest_thread_, persist_thread_;
   std::atomic<bool> ingest_stop_{false};
   std::vector<float> flat_;  // broadcast buffer, re-used
   uint64_t policy_version_ = 0;
   uint64_t env_steps_before_resume_ = 0;  // env_steps stays a run total across restarts
   double wall_time_before_resume_ = 0;    // seconds; wall_time too
+  int64_t episodes_before_resume_ = -1;   // and episodes; -1: a fresh run
+  int64_t restored_transitions_ = 0;
+  int64_t sampled_ = 0, sampled_restored_ = 0;  // since the last metrics line
+  Mutex persist_mu_;
+  CondVar persist_cv_;
+  std::optional<replay::RunState> persist_pending_ CFSNAV_GUARDED_BY(persist_mu_);
+  bool persist_stop_ CFSNAV_GUARDED_BY(persist_mu_) = false;
+  std::optional<replay::PersistReport> persisted_ CFSNAV_GUARDED_BY(persist_mu_);  // the latest that committed
+  std::chrono::steady_clock::time_point last_persist_request_;
   std::unique_ptr<Telemetry> telemetry_;
   std::unique_ptr<http::DashboardServer> dashboard_;  // after telemetry_: stops before it goes
   std::ofstream metrics_log_;

@@ -23,7 +23,25 @@ Telemetry::Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_cap
 
 void Telemetry::OnActorStatus(const dds::ActorStatusMsg& status) {
   MutexLock lock(&mu_);
+  const auto it = actors_.find(status.actor_id);
+  if (it != actors_.end()) {
+    const uint64_t before = it->second.status.episodes;
+    episodes_total_ += static_cast<int64_t>(status.episodes >= before ? status.episodes - before : status.episodes);
+  } else if (!resumed_) {
+    episodes_total_ += static_cast<int64_t>(status.episodes);
+  }
   actors_[status.actor_id] = {status, std::chrono::steady_clock::now()};
+}
+
+void Telemetry::ResumeEpisodes(int64_t before) {
+  MutexLock lock(&mu_);
+  episodes_total_ = before;
+  resumed_ = true;
+}
+
+int64_t Telemetry::EpisodesTotal() const {
+  MutexLock lock(&mu_);
+  return episodes_total_;
 }
 
 void Telemetry::OnUpdate(double seconds) { update_seconds_->Observe(seconds); }

@@ -45,6 +45,14 @@ class Telemetry {
   // `record` is kept as its JSON line (valid JSON whatever its values: common/metrics).
   void OnReport(const metrics::MetricsRecord& record, const ReportValues& values);
 
+  // Episodes the actors finished over the run, all learner sessions together: `before` (what
+  // earlier sessions counted, from the checkpoint or replay) plus what each actor's own count
+  // grew by while this learner heard from it (an actor that restarted counts from 0 again). In
+  // a resumed run an actor's first status only sets where its count starts: what it had done
+  // was counted before. Call before the first status.
+  void ResumeEpisodes(int64_t before);
+  int64_t EpisodesTotal() const;
+
   // The latest status of every actor heard from (live or not); how many are live.
   std::map<uint32_t, dds::ActorStatusMsg> Actors() const;
   int LiveActors() const;
@@ -70,6 +78,8 @@ class Telemetry {
   metrics::Histogram* update_seconds_;
   mutable Mutex mu_;
   std::map<uint32_t, Seen> actors_ CFSNAV_GUARDED_BY(mu_);
+  int64_t episodes_total_ CFSNAV_GUARDED_BY(mu_) = 0;
+  bool resumed_ CFSNAV_GUARDED_BY(mu_) = false;
   std::deque<std::pair<int64_t, std::string>> history_ CFSNAV_GUARDED_BY(mu_);  // (update, line)
   struct Point {
     double seconds = 0, update = 0, env_steps = 0;

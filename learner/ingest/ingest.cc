@@ -15,6 +15,16 @@ IngestCounters Ingest::counters() const {
   return counters_;
 }
 
+std::map<uint32_t, uint64_t> Ingest::LastSeqs() const {
+  MutexLock lock(&mu_);
+  return last_seq_;
+}
+
+void Ingest::ResumeSeqs(std::map<uint32_t, uint64_t> last_seq) {
+  MutexLock lock(&mu_);
+  last_seq_ = std::move(last_seq);
+}
+
 Status Ingest::PollOnce(std::chrono::milliseconds timeout, const std::atomic<bool>& stop) {
   Status admitted;
   auto taken = input_->Take(timeout, 1, [&](const dds::TransitionBatchMsg& b) { admitted = Admit(b, stop); });
@@ -25,18 +35,21 @@ Status Ingest::PollOnce(std::chrono::milliseconds timeout, const std::atomic<boo
 Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& stop) {
   // Sequence accounting first: a refused batch still arrived, so it leaves no gap.
   uint64_t gaps = 0, restarts = 0;
-  if (auto it = last_seq_.find(b.actor_id); it != last_seq_.end()) {
-    if (b.seq > it->second) {
-      gaps = b.seq - it->second - 1;
-    } else {
-      restarts = 1;
-    }
-  }
-  last_seq_[b.actor_id] = b.seq;
   {
     MutexLock lock(&mu_);
+    if (auto it = last_seq_.find(b.actor_id); it != last_seq_.end()) {
+      if (b.seq > it->second) {
+        gaps = b.seq - it->second - 1;
+      } else {
+        restarts = 1;
+      }
+    }
+    last_seq_[b.actor_id] = b.seq;
     counters_.seq_gaps += gaps;
     counters_.actor_restarts += restarts;
+  }
+  if (gaps > 0 || restarts > 0) {
+    replay_->EndEpisodes(static_cast<uint64_t>(b.actor_id) << 16, (static_cast<uint64_t>(b.actor_id) + 1) << 16);
   }
   const dds::Rejection why = dds::CheckTransitions(b, expect_);
   if (why != dds::Rejection::kNone) {

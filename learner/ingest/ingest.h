@@ -7,7 +7,12 @@
 //         reader's resource limits fill and the actors' reliable writes block = backpressure)
 //     --> ReplayBuffer::StartEpisode / Add per UAV step (stream = actor_id << 16 | uav)
 //
-// PollOnce() is called by the ingest thread only; counters() is thread-safe.
+// An actor whose batches arrive with a gap (steps lost on the way, or sent while this learner was
+// down) has its open episodes ended in replay: their frame stacks would join steps that are not
+// consecutive; its next steps are orphans until an episode start.
+//
+// PollOnce() is called by the ingest thread only; counters() and LastSeqs() are thread-safe;
+// ResumeSeqs() before the ingest thread starts.
 #pragma once
 
 #include <array>
@@ -44,6 +49,9 @@ class Ingest {
   Status PollOnce(std::chrono::milliseconds timeout, const std::atomic<bool>& stop);
 
   IngestCounters counters() const;
+  // The last batch seq taken per actor (persisted with replay), and taking them over on resume.
+  std::map<uint32_t, uint64_t> LastSeqs() const;
+  void ResumeSeqs(std::map<uint32_t, uint64_t> last_seq);
 
  private:
   Status Admit(const dds::TransitionBatchMsg& batch, const std::atomic<bool>& stop);
@@ -52,8 +60,8 @@ class Ingest {
   replay::ReplayBuffer* replay_;
   replay::RateLimiter* limiter_;
   dds::BatchExpectation expect_;
-  std::map<uint32_t, uint64_t> last_seq_;  // per actor
   mutable Mutex mu_;
+  std::map<uint32_t, uint64_t> last_seq_ CFSNAV_GUARDED_BY(mu_);  // per actor
   IngestCounters counters_ CFSNAV_GUARDED_BY(mu_);
 };
 

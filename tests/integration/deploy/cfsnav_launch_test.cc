@@ -89,7 +89,12 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   const std::regex resume_line(
       "resumed from checkpoint at update (\\d+) \\(policy version (\\d+), env steps (\\d+)\\)");
   ASSERT_TRUE(std::regex_search(log, m, resume_line)) << log;
-  const double resumed = std::stod(m[1]), version_at_resume = std::stod(m[2]), steps_at_resume = std::stod(m[3]);
+  const double resumed = std::stod(m[1]), version_at_resume = std::stod(m[2]);
+  // The replay came back with it, and the run totals went on from where they had got to.
+  EXPECT_NE(log.find("replay restored from"), std::string::npos) << log;
+  const std::regex totals_line("run totals go on from env steps (\\d+)");
+  ASSERT_TRUE(std::regex_search(log, m, totals_line)) << log;
+  const double steps_at_resume = std::stod(m[1]);
   EXPECT_GE(version_at_resume, resumed / 10);  // broadcast every 10 updates, and it continued
   EXPECT_GE(resumed, 100);
   EXPECT_LE(resumed, before_kill);
@@ -115,12 +120,13 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   EXPECT_GE(times[resume].second, before) << "wall_time restarted at the resume";
   // The update-to-data ratio held since the resume: with 8 samples per inserted step, minimum
   // size 200 and error buffer 1024, the rate limiter keeps 8 x inserted - sampled within
-  // 1600 +- 1024 (inserted: steps accepted since; those of episodes begun before the restart
-  // are orphans, neither inserted nor counted). env_steps is the run's total.
+  // 1600 +- 1024, and the restored limiter started inside that range, so what changed since
+  // is within +-2048 (inserted: steps accepted since; those of episodes whose steps were lost
+  // during the restart are orphans, neither inserted nor counted). env_steps is the run's total.
   const double inserted = Field(LastLine(metrics), "env_steps") - steps_at_resume;
   EXPECT_GT(steps_at_resume, 0);
   const double since = 1200 - resumed;
-  EXPECT_NEAR(8 * inserted - 32 * since, 1600, 1024) << "updates since resume " << since << ", inserted " << inserted;
+  EXPECT_NEAR(8 * inserted - 32 * since, 0, 2048) << "updates since resume " << since << ", inserted " << inserted;
 
   const auto eval = [&](std::vector<std::string> args, const fs::path& log) {
     for (const char* a : {"--scenario", "playground/cube:1", "--episodes", "2", "--jobs", "2"}) args.push_back(a);

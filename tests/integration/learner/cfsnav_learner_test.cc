@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iostream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -190,6 +192,75 @@ TEST_F(CfsnavLearnerTest, ResumesFromThePreviousCheckpointWhenTheNewestIsCorrupt
   EXPECT_NE(log.find(newest.filename().string()), std::string::npos) << log;
   EXPECT_NE(log.find("resumed from checkpoint at update 100 (policy version"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(newest) && fs::file_size(newest) == corrupt_size);  // kept for inspection
+}
+
+// kill -9 of the learner mid-run: the restarted learner restores the replay it had persisted
+// (at least as much as the last commit before the kill held), samples from it at once (the
+// restored transitions are tagged: sampled_restored_fraction), and env_steps, episodes and
+// wall_time go on from where they were; `update` from the checkpoint's.
+TEST_F(CfsnavLearnerTest, AfterKill9TheReplayIsRestoredAndTrainingResumesAtOnce) {
+  overrides_ = {"--set", "replay.persist_period_s=1"};
+  const pid_t learner = StartLearner(1000000, "first.log");
+  const pid_t actor = StartActor();
+  ASSERT_TRUE(learner > 0 && actor > 0);
+  const fs::path metrics = run_ / "metrics.jsonl";
+  // Past two checkpoints, with a persisted replay above min_size_to_sample.
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        const std::string l = LastLine(metrics);
+        return Field(l, "update") >= 250 && Field(l, "replay_persisted") >= 300;
+      },
+      120s))
+      << ReadFile(dir_ / "first.log");
+  const std::string before = LastLine(metrics);
+  ::kill(learner, SIGKILL);
+  ASSERT_EQ(WaitExit(learner, 30s), -2);
+  const double persisted = Field(before, "replay_persisted");
+  const auto restart = std::chrono::steady_clock::now();
+  const pid_t again = StartLearner(1000000, "second.log");
+  ASSERT_GT(again, 0);
+  const auto lines_since_restart = [&] {
+    std::vector<metrics::MetricsRecord> out;
+    std::istringstream in(ReadFile(metrics));
+    bool after = false;
+    for (std::string line; std::getline(in, line);) {
+      auto r = metrics::MetricsRecord::Parse(line);
+      if (!r.ok()) continue;
+      if (r->Get("replay_restored").value_or(0) > 0) after = true;
+      if (after) out.push_back(*r);
+    }
+    return out;
+  };
+  // Training resumed: a line with an update done after the restart.
+  ASSERT_TRUE(WaitFor([&] { return lines_since_restart().size() >= 3; }, 60s)) << ReadFile(dir_ / "second.log");
+  const double resumed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - restart).count();
+  ::kill(again, SIGTERM);
+  ::kill(actor, SIGTERM);
+  EXPECT_EQ(WaitExit(again, 60s), 0) << ReadFile(dir_ / "second.log");
+  EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
+  const std::string log = ReadFile(dir_ / "second.log");
+  EXPECT_NE(log.find("replay restored from"), std::string::npos) << log;
+  EXPECT_NE(log.find("sampling resumes at once"), std::string::npos) << log;
+  // Updates within a few seconds of the restart (process start, DDS discovery and the restore
+  // included), with no refill wait.
+  EXPECT_LT(resumed_s, 20) << log;
+  std::cout << "updates resumed " << resumed_s << " s after the restart; the learner said:\n"
+            << log.substr(log.find("replay restored from"), 300) << "\n";
+  const auto after = lines_since_restart();
+  ASSERT_FALSE(after.empty());
+  EXPECT_GE(*after[0].Get("replay_restored"), persisted) << log;
+  EXPECT_GT(*after[0].Get("sampled_restored_fraction"), 0.5);  // the first batches are mostly old
+  const double checkpoint_before = std::floor(Field(before, "update") / 100) * 100;
+  double steps = Field(before, "env_steps"), episodes = Field(before, "episodes"), wall = Field(before, "wall_time");
+  for (const metrics::MetricsRecord& r : after) {
+    EXPECT_GE(*r.Get("update"), checkpoint_before);
+    EXPECT_GE(*r.Get("env_steps"), steps);
+    EXPECT_GE(*r.Get("episodes"), episodes);
+    EXPECT_GE(*r.Get("wall_time"), wall);
+    steps = *r.Get("env_steps");
+    episodes = *r.Get("episodes");
+    wall = *r.Get("wall_time");
+  }
 }
 
 // One learner per run directory (a second would interleave checkpoints and metrics), and a

@@ -89,7 +89,7 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   auto bounds = Batch(1, 5, 2, false);
   steps_[0].action[2] = 7.0f;
   Send(bounds);                           // action out of bounds
-  Send(Batch(1, 9, 2, false));            // valid, after a gap of 3 valid seq numbers
+  Send(Batch(1, 9, 2, false));            // valid, after a gap of 3: its episode lost steps, orphans
   Send(Batch(2, 0, 2, false));            // valid, but its episode start was never seen
   Send(Batch(1, 0, 1, true));             // actor 1 restarted
   auto rejoined = Batch(3, 0, 3, false);  // an unseen episode ends, the next is seen whole
@@ -108,9 +108,9 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kActionBounds)], 1u);
   EXPECT_EQ(c.seq_gaps, 3u);  // 6, 7, 8: refused batches arrived, so they are no gap
   EXPECT_EQ(c.actor_restarts, 1u);
-  EXPECT_EQ(c.orphan_steps, 2u + 1u);     // actor 2's steps, actor 3's first
-  EXPECT_EQ(c.steps, 3u + 2u + 1u + 2u);  // actor 1: 3, 2, 1; actor 3: 2
-  EXPECT_EQ(replay.size(), 8);
+  EXPECT_EQ(c.orphan_steps, 2u + 2u + 1u);  // actor 1's after the gap, actor 2's, actor 3's first
+  EXPECT_EQ(c.steps, 3u + 1u + 2u);         // actor 1: 3, then 1 after its restart; actor 3: 2
+  EXPECT_EQ(replay.size(), 6);
   // Orphans never reach replay, so they are not inserts: the limiter cannot admit samples of
   // an empty buffer after a learner restart.
   EXPECT_EQ(limiter.inserts(), replay.size());
