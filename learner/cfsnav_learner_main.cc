@@ -1,6 +1,7 @@
 // cfsnav-learner: replay, SAC+RAE+CFS training and policy broadcast for a fleet of actors
 // (learner/learner.h). SIGTERM or SIGINT: checkpoint and exit 0.
 //   build/bin/cfsnav-learner --config C [--run-dir DIR]
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "common/config/config_cli.h"
 #include "common/config/config_text.h"
 #include "common/nn/tensor.h"
+#include "common/util/atomic_file.h"
 #include "common/util/run_dir_lock.h"
 #include "common/util/stop_signal.h"
 #include "learner/learner.h"
@@ -32,7 +34,14 @@ int main(int argc, char** argv) {
                   // Before anything in the run directory is touched.
                   CFSNAV_ASSIGN_OR_RETURN(const auto lock, RunDirLock::Acquire(cfg.learner().run_dir(), "learner"));
                   const std::string text = EffectiveConfigText(cfg);
-                  std::ofstream(std::filesystem::path(cfg.learner().run_dir()) / "config.pbtxt") << text;
+                  // A file-size limit (RLIMIT_FSIZE) makes writes fail with EFBIG, handled as a
+                  // full disk is, instead of killing the learner.
+                  std::signal(SIGXFSZ, SIG_IGN);
+                  if (const Status s = WriteFileAtomically(
+                          (std::filesystem::path(cfg.learner().run_dir()) / "config.pbtxt").string(), text);
+                      !s.ok()) {
+                    spdlog::warn("{} (the run goes on; its config is in every checkpoint)", s.message());
+                  }
                   const std::atomic<bool>& stop = InstallStopSignal();
                   nn::SetThreads(cfg.sac().num_threads());
                   CFSNAV_ASSIGN_OR_RETURN(auto learner, learner::Learner::Create(cfg, text));

@@ -103,8 +103,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
                  l->dashboard_->port());
   }
   const std::string metrics = (fs::path(c.learner().run_dir()) / "metrics.jsonl").string();
-  l->metrics_log_.open(metrics, std::ios::app);
-  if (!l->metrics_log_) return InvalidArgument("learner.run_dir: cannot append to " + metrics);
+  CFSNAV_ASSIGN_OR_RETURN(l->metrics_log_, metrics::MetricsLog::Open(metrics));
   return l;
 }
 
@@ -309,8 +308,16 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
     record.Set(std::string("cfs_zero_fraction_") + m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
   }
-  metrics_log_ << record.ToJson() << "\n";
-  metrics_log_.flush();
+  // A full disk: the line is lost, the file stays whole, training goes on (said once).
+  const Status appended = metrics_log_->Append(record);
+  if (appended.ok() != metrics_log_ok_) {
+    if (appended.ok()) {
+      spdlog::info("metrics.jsonl: appending again");
+    } else {
+      spdlog::error("{} (lines are dropped until it can)", appended.message());
+    }
+    metrics_log_ok_ = appended.ok();
+  }
   ReportValues values{m.update + 1,
                       env_steps_before_resume_ + in.steps,
                       policy_version_,

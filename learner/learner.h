@@ -21,7 +21,6 @@
 #pragma once
 
 #include <atomic>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -29,6 +28,7 @@
 
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/dds/topics.h"
+#include "common/metrics/metrics_log.h"
 #include "config.pb.h"
 #include "learner/http/dashboard_server.h"
 #include "learner/ingest/ingest.h"
@@ -92,7 +92,8 @@ class Learner {
   std::chrono::steady_clock::time_point last_persist_request_;
   std::unique_ptr<Telemetry> telemetry_;
   std::unique_ptr<http::DashboardServer> dashboard_;  // after telemetry_: stops before it goes
-  std::ofstream metrics_log_;
+  std::optional<metrics::MetricsLog> metrics_log_;
+  bool metrics_log_ok_ = true;
   std::chrono::steady_clock::time_point started_, last_progress_;
   int64_t updates_at_progress_ = 0;
   uint64_t steps_at_progress_ = 0;

@@ -166,6 +166,7 @@ cfsnav_add_test(NAME telemetry_test LABEL unit CONCURRENCY
 
 cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
   SOURCES unit/common/metrics/registry_test.cc unit/common/metrics/metrics_record_test.cc
+          unit/common/metrics/metrics_log_test.cc
   LIBS cfsnav_metrics protobuf::libprotobuf)
 
 # The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).
@@ -190,5 +191,6 @@ if(CFSNAV_FUZZ)
   cfsnav_add_fuzzer(NAME checkpoint_fuzz SOURCES fuzz/checkpoint_fuzz.cc LIBS cfsnav_checkpoint cfsnav_sac cfsnav_config)
   cfsnav_add_fuzzer(NAME transitions_fuzz SOURCES fuzz/transitions_fuzz.cc LIBS cfsnav_ingest)
   cfsnav_add_fuzzer(NAME policy_fuzz SOURCES fuzz/policy_fuzz.cc LIBS cfsnav_dds cfsnav_policy cfsnav_config)
-  add_custom_target(fuzzers DEPENDS config_fuzz checkpoint_fuzz transitions_fuzz policy_fuzz)
+  cfsnav_add_fuzzer(NAME replay_fuzz SOURCES fuzz/replay_fuzz.cc LIBS cfsnav_replay)
+  add_custom_target(fuzzers DEPENDS config_fuzz checkpoint_fuzz transitions_fuzz policy_fuzz replay_fuzz)
 endif()

@@ -156,10 +156,12 @@ Expected<ReplayChunk> ChunkFromSegment(const pb::Segment& s, std::size_t frame_b
     return bad("action", static_cast<std::size_t>(s.action_size()), n * obs::kActionDim);
   }
   if (static_cast<std::size_t>(s.terminal_size()) != n) return bad("terminal", s.terminal_size(), n);
-  if (s.first_seq() < 0) return DataLoss(name + ": first_seq " + std::to_string(s.first_seq()) + " < 0");
+  if (s.first_seq() < 0 || s.first_seq() > kMaxCount) {
+    return DataLoss(name + ": first_seq " + std::to_string(s.first_seq()) + " is out of range");
+  }
   for (int i = 0; i < s.frame_ids_size(); ++i) {
-    if (s.frame_ids(i) == 0 || (i > 0 && s.frame_ids(i) <= s.frame_ids(i - 1))) {
-      return DataLoss(name + ": frame_ids are not ascending and non-zero at " + std::to_string(i));
+    if (s.frame_ids(i) == 0 || s.frame_ids(i) > kMaxCount || (i > 0 && s.frame_ids(i) <= s.frame_ids(i - 1))) {
+      return DataLoss(name + ": frame_ids are not ascending, non-zero and in range at " + std::to_string(i));
     }
   }
   ReplayChunk c;

@@ -20,6 +20,10 @@ namespace cfsnav::learner::replay {
 
 enum class FileKind { kSegment, kManifest };
 
+// Frame ids and seqs above this are corrupt (a learner adds a few thousand a second: 2^62 is
+// millions of years), so counting on from any accepted value cannot overflow.
+constexpr int64_t kMaxCount = int64_t{1} << 62;
+
 std::string EncodeSegment(const cfsnav::replay::Segment& segment);
 std::string EncodeManifest(const cfsnav::replay::Manifest& manifest);
 // kDataLoss naming `name` and what is wrong (truncated, CRC, does not parse).

@@ -152,6 +152,11 @@ Expected<RestoreReport> ReplayStore::Restore(ReplayBuffer* buffer) {
                                 "; this config has " + std::to_string(buffer->frame_bytes()) + " and " +
                                 std::to_string(stack) + ": replay starts empty");
     }
+    if (manifest->next_frame_id() > static_cast<uint64_t>(kMaxCount) || manifest->inserted() < 0 ||
+        manifest->inserted() > kMaxCount) {
+      report.problems.push_back("skipping " + it->second + ": next_frame_id or inserted out of range (corrupt)");
+      continue;
+    }
     report.manifest = it->second;
     report.manifest_updates = manifest->updates();
     report.state = RunStateOf(*manifest);
