@@ -155,6 +155,7 @@ Status Learner::ResumeReplay(int64_t checkpoint_updates) {
   for (const std::string& problem : restored->problems) spdlog::warn("replay: {}", problem);
   const replay::RunState& s = restored->state;
   restored_transitions_ = restored->transitions;
+  restored_at_env_steps_ = s.env_steps;
   limiter_->Restore(replay_->size(), s.limiter_inserts, s.limiter_samples, config_.sac().batch_size());
   ingest_->ResumeSeqs(s.last_seq);
   env_steps_before_resume_ =
@@ -270,6 +271,9 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   record.Set("replay_size", static_cast<double>(replay_->size()));
   record.Set("replay_capacity", static_cast<double>(config_.replay().capacity()));
   record.Set("replay_restored", static_cast<double>(restored_transitions_));
+  // The run's env_steps when the restored replay was written: what came after it was lost.
+  if (restored_transitions_ > 0)
+    record.Set("replay_restored_at_env_steps", static_cast<double>(restored_at_env_steps_));
   // Of the transitions sampled since the last line, the share restored from before a restart.
   record.Set("sampled_restored_fraction",
              sampled_ > 0 ? static_cast<double>(sampled_restored_) / static_cast<double>(sampled_) : 0.0);

@@ -82,7 +82,7 @@ class Learner {
   uint64_t env_steps_before_resume_ = 0;  // env_steps stays a run total across restarts
   double wall_time_before_resume_ = 0;    // seconds; wall_time too
   int64_t episodes_before_resume_ = -1;   // and episodes; -1: a fresh run
-  int64_t restored_transitions_ = 0;
+  int64_t restored_transitions_ = 0, restored_at_env_steps_ = 0;
   int64_t sampled_ = 0, sampled_restored_ = 0;  // since the last metrics line
   Mutex persist_mu_;
   CondVar persist_cv_;

@@ -136,6 +136,10 @@ cfsnav_add_bench(NAME cfsnav-bench-transport SOURCES bench/transport_bench.cc
   LIBS cfsnav_ingest cfsnav_policy cfsnav_config ARGS --smoke)
 add_dependencies(cfsnav-bench-transport cfsnav-actor)
 
+cfsnav_add_bench(NAME cfsnav-bench-load SOURCES bench/load_bench.cc
+  LIBS cfsnav_config cfsnav_metrics cfsnav_obs PkgConfig::HTTPLIB ARGS --publishers 2 --minutes 0.5 --out runs/load-smoke)
+add_dependencies(cfsnav-bench-load cfsnav-learner cfsnav-bench-transport)
+
 cfsnav_add_test(NAME plot_test LABEL unit
   SOURCES unit/common/plot/chart_test.cc unit/common/plot/intervals_test.cc unit/common/plot/curves_plot_test.cc
           unit/common/plot/study_plots_test.cc
@@ -182,6 +186,18 @@ add_test(NAME LayoutCheckSelfTest COMMAND Python3::Interpreter ${PROJECT_SOURCE_
 set_tests_properties(LayoutCheck LayoutCheckSelfTest PROPERTIES LABELS unit)
 
 cfsnav_add_test_groups()
+
+# The chaos soak (tests/chaos/chaos_soak.cc): 30 minutes of random faults on a local cluster, in
+# a configuration of its own so that `ctest` and CI skip it: `ctest -C chaos -L chaos`, or run
+# build/tests/chaos_soak --minutes N --seed S directly.
+add_executable(chaos_soak chaos/chaos_soak.cc)
+set_target_properties(chaos_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(chaos_soak PRIVATE cfsnav_checkpoint cfsnav_replay cfsnav_metrics cfsnav_config cfsnav_dds
+                      PkgConfig::HTTPLIB)
+target_compile_definitions(chaos_soak PRIVATE CFSNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(chaos_soak cfsnav-launch cfsnav-learner cfsnav-actor)
+add_test(NAME chaos_soak COMMAND chaos_soak --minutes 30 CONFIGURATIONS chaos WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(chaos_soak PROPERTIES LABELS chaos TIMEOUT 2700)
 
 # libFuzzer targets: a clang tree with -DCFSNAV_FUZZ=ON (-DCFSNAV_SANITIZE=address,undefined),
 # see .ci/run. Each feeds its input through the code a process runs on it.

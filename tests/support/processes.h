@@ -118,18 +118,19 @@ class ScopedChild {
 inline void KillMatching(const std::string& pattern) { std::system(("pkill -9 -f -- '" + pattern + "'").c_str()); }
 
 // Processes other than this one whose command line (arguments joined by spaces) contains `text`.
-inline int CountMatching(const std::string& text) {
-  int n = 0;
+inline std::vector<pid_t> PidsMatching(const std::string& text) {
+  std::vector<pid_t> pids;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
     const std::string pid = e.path().filename().string();
     if (pid.find_first_not_of("0123456789") != std::string::npos || pid == std::to_string(::getpid())) continue;
     std::string cmdline = ReadFile(e.path() / "cmdline");
     std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
-    n += cmdline.find(text) != std::string::npos;
+    if (cmdline.find(text) != std::string::npos) pids.push_back(static_cast<pid_t>(std::stoi(pid)));
   }
-  return n;
+  return pids;
 }
+inline int CountMatching(const std::string& text) { return static_cast<int>(PidsMatching(text).size()); }
 
 inline std::string LastLine(const std::filesystem::path& file) {
   std::ifstream in(file);

@@ -21,6 +21,7 @@
 #include "common/dds/topics.h"
 #include "common/util/stop_signal.h"
 #include "tests/support/processes.h"
+#include "tests/support/rogue_publisher.h"
 
 namespace cfsnav::testing {
 namespace {
@@ -69,71 +70,12 @@ class CfsnavLearnerTest : public ::testing::Test {
   std::vector<std::string> overrides_;  // --set flags of every process started
 };
 
-// A child process's connection: the test's config with `overrides`, as `identity`.
-Expected<std::unique_ptr<dds::Connection>> ConnectAs(const fs::path& config_path,
-                                                     const std::vector<std::string>& overrides,
-                                                     const std::string& identity) {
-  CFSNAV_ASSIGN_OR_RETURN(config::Config cfg, LoadConfigFile(config_path.string()));
-  CFSNAV_RETURN_IF_ERROR(ApplyOverrides(overrides, &cfg));
-  return dds::Connection::Open(cfg.transport(), identity);
-}
-
-// The rogue publisher, in a child process: rounds of each kind of bad batch, every 50 ms, from
-// when the learner's reader is there until SIGTERM. (Counts are not exact: a volatile reader
-// misses what a writer sends before both sides have discovered each other.) Returns the
-// child's exit code.
-int PublishRogueBatches(const fs::path& config_path) {
-  auto connection = ConnectAs(config_path, {}, "rogue");
-  if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
-  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
-  if (!out.ok()) return 12;
-  if (!WaitFor(
-          [&] {
-            auto m = (*out)->Matched();
-            return m.ok() && *m > 0;
-          },
-          60s))
-    return 13;
-  const std::vector<uint8_t> frame(kSide * kSide, 100), short_frame(kSide * kSide - 1, 100);
-  dds::UavStepMsg good;
-  good.next_frame = frame;
-  good.action = {0.1f, 0.2f, 0.3f};
-  std::vector<std::vector<dds::UavStepMsg>> storage;  // what the batches' step spans point to
-  storage.reserve(6);
-  std::vector<dds::TransitionBatchMsg> rogue;
-  const auto add = [&](int steps,
-                       const std::function<void(dds::TransitionBatchMsg&, std::vector<dds::UavStepMsg>&)>& spoil) {
-    std::vector<dds::UavStepMsg>& s = storage.emplace_back(steps, good);
-    dds::TransitionBatchMsg b;
-    b.actor_id = 77;
-    b.height = b.width = kSide;
-    spoil(b, s);
-    b.steps = s;
-    rogue.push_back(b);
-  };
-  add(2, [](auto&, auto& s) { s[1].reward = std::nanf(""); });
-  add(2, [](auto&, auto& s) { s[0].action[1] = -3.0f; });
-  add(2, [&](auto&, auto& s) { s[0].next_frame = short_frame; });
-  add(2, [](auto& b, auto&) { b.width = kSide + 1; });
-  add(2, [](auto& b, auto&) { b.schema_version = 99; });
-  add(kUavs * kStepsPerBatch + 1, [](auto&, auto&) {});  // more steps than any actor sends
-  const std::atomic<bool>& stop = InstallStopSignal();
-  for (uint64_t seq = 0; !stop;) {
-    for (dds::TransitionBatchMsg& b : rogue) {
-      b.seq = seq++;
-      if (!(*out)->Write(b).ok()) return 14;
-    }
-    std::this_thread::sleep_for(50ms);
-  }
-  return 0;
-}
-
 TEST_F(CfsnavLearnerTest, RefusesEveryRogueBatchByReasonAndTrainsOn) {
   const pid_t learner = StartLearner(1000000, "learner.log");
   const pid_t actor = StartActor();
   const pid_t rogue = ::fork();
   ASSERT_TRUE(learner > 0 && actor > 0 && rogue >= 0);
-  if (rogue == 0) ::_exit(PublishRogueBatches(config_));
+  if (rogue == 0) ::_exit(PublishRogueBatches(config_, kSide, kUavs * kStepsPerBatch));
   const fs::path metrics = run_ / "metrics.jsonl";
   const auto refused = [&](const std::string& line, const char* reason) {
     return Field(line, std::string("refused_") + reason);

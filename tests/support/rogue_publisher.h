@@ -1,0 +1,81 @@
+// What the learner's integration test and the chaos soak share: a DDS connection as a given
+// identity of a test's config, and a rogue publisher that sends every kind of bad transition
+// batch into the learner's topic (NaN, an action out of bounds, a short frame, a wrong image
+// size, a wrong schema, more steps than any actor sends). Header-only; for tests only.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/config/config_loader.h"
+#include "common/config/config_override.h"
+#include "common/dds/topics.h"
+#include "common/util/stop_signal.h"
+#include "tests/support/processes.h"
+
+namespace cfsnav::testing {
+
+// A child process's connection: the test's config with `overrides`, as `identity`.
+inline Expected<std::unique_ptr<dds::Connection>> ConnectAs(const std::filesystem::path& config_path,
+                                                            const std::vector<std::string>& overrides,
+                                                            const std::string& identity) {
+  CFSNAV_ASSIGN_OR_RETURN(config::Config cfg, LoadConfigFile(config_path.string()));
+  CFSNAV_RETURN_IF_ERROR(ApplyOverrides(overrides, &cfg));
+  return dds::Connection::Open(cfg.transport(), identity);
+}
+
+// The rogue publisher, in a child process: rounds of each kind of bad batch, every 50 ms, from
+// when the learner's reader is there until SIGTERM. (Counts are not exact: a volatile reader
+// misses what a writer sends before both sides have discovered each other.) Returns the
+// child's exit code.
+inline int PublishRogueBatches(const std::filesystem::path& config_path, int side, int most_steps) {
+  auto connection = ConnectAs(config_path, {}, "rogue");
+  if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
+  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
+  if (!out.ok()) return 12;
+  if (!WaitFor(
+          [&] {
+            auto m = (*out)->Matched();
+            return m.ok() && *m > 0;
+          },
+          std::chrono::seconds(60)))
+    return 13;
+  const std::vector<uint8_t> frame(side * side, 100), short_frame(side * side - 1, 100);
+  dds::UavStepMsg good;
+  good.next_frame = frame;
+  good.action = {0.1f, 0.2f, 0.3f};
+  std::vector<std::vector<dds::UavStepMsg>> storage;  // what the batches' step spans point to
+  storage.reserve(6);
+  std::vector<dds::TransitionBatchMsg> rogue;
+  const auto add = [&](int steps,
+                       const std::function<void(dds::TransitionBatchMsg&, std::vector<dds::UavStepMsg>&)>& spoil) {
+    std::vector<dds::UavStepMsg>& s = storage.emplace_back(steps, good);
+    dds::TransitionBatchMsg b;
+    b.actor_id = 77;
+    b.height = b.width = side;
+    spoil(b, s);
+    b.steps = s;
+    rogue.push_back(b);
+  };
+  add(2, [](auto&, auto& s) { s[1].reward = std::nanf(""); });
+  add(2, [](auto&, auto& s) { s[0].action[1] = -3.0f; });
+  add(2, [&](auto&, auto& s) { s[0].next_frame = short_frame; });
+  add(2, [side](auto& b, auto&) { b.width = side + 1; });
+  add(2, [](auto& b, auto&) { b.schema_version = 99; });
+  add(most_steps + 1, [](auto&, auto&) {});  // more steps than any actor sends
+  const std::atomic<bool>& stop = InstallStopSignal();
+  for (uint64_t seq = 0; !stop;) {
+    for (dds::TransitionBatchMsg& b : rogue) {
+      b.seq = seq++;
+      if (!(*out)->Write(b).ok()) return 14;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return 0;
+}
+
+}  // namespace cfsnav::testing
