@@ -3,10 +3,13 @@
 // out-of-bounds batches into the same topic: every one is refused and counted by reason and
 // training goes on. A corrupt newest checkpoint: the learner says which one it skips
 // and resumes from the one before, keeping the corrupt file. A second learner on the same run
-// directory, and a replay too big for memory, are refused with a clear error. A stopped, then
+// directory, and a replay too big for memory or for the disk, are refused with a clear error.
+// kill -9 mid-run: the restarted learner restores its replay and trains at once. A stopped, then
 // dead, actor holds back neither the learner nor the other actor. With DDS Security on, the
 // authorised actor trains; a participant with another CA's certificate, or none, gets nothing in
 // or out, and an actor's identity may not publish policies.
+#include <sys/mount.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -226,6 +229,31 @@ TEST_F(CfsnavLearnerTest, ASecondLearnerOnItsRunDirectoryAndAnOversizedReplayAre
   EXPECT_EQ(WaitExit(huge, 60s), 2);
   const std::string log = ReadFile(dir_ / "huge.log");
   EXPECT_NE(log.find("replay.capacity = 100000000: replay needs"), std::string::npos) << log;
+}
+
+// A replay whose files could outgrow the disk is refused at start-up, naming the field; a disk
+// budget that fits is accepted. The run directory is an 8 MB tmpfs (root only: skipped without).
+TEST_F(CfsnavLearnerTest, AReplayThatCouldOutgrowTheDiskIsRefusedAndABudgetThatFitsIsNot) {
+  const fs::path small = dir_ / "small";
+  fs::create_directories(small);
+  if (::mount("tmpfs", small.c_str(), "tmpfs", 0, "size=8m") != 0) GTEST_SKIP() << "no tmpfs can be mounted here";
+  const auto start = [&](const std::vector<std::string>& more, const std::string& log) {
+    std::vector<std::string> args = {"--config", config_, "--run-dir", small / "run", "--set", "replay.capacity=20000"};
+    args.insert(args.end(), more.begin(), more.end());
+    return Spawn("cfsnav-learner", args, dir_ / log);
+  };
+  const int refused_exit = WaitExit(start({}, "refused.log"), 60s);
+  const std::string refused = ReadFile(dir_ / "refused.log");
+  const pid_t fits = start({"--set", "replay.persist_disk_budget_mb=4"}, "fits.log");
+  const bool started =
+      WaitFor([&] { return ReadFile(dir_ / "fits.log").find("learner on") != std::string::npos; }, 60s);
+  ::kill(fits, SIGTERM);
+  const int fits_exit = WaitExit(fits, 60s);
+  ::umount2(small.c_str(), MNT_DETACH);
+  EXPECT_EQ(refused_exit, 2) << refused;
+  EXPECT_NE(refused.find("replay.persist_disk_budget_mb = 0: the replay files may take"), std::string::npos) << refused;
+  EXPECT_TRUE(started) << ReadFile(dir_ / "fits.log");
+  EXPECT_EQ(fits_exit, 0) << ReadFile(dir_ / "fits.log");
 }
 
 // Stops (SIGSTOP: alive but silent, its DDS acks and all) then kills actor 1 while actor 0 goes

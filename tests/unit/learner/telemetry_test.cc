@@ -52,6 +52,29 @@ TEST(TelemetryTest, ActorsAreLiveUntilTheyGoSilentForTheTimeout) {
   EXPECT_NE(status.find("\"state\":\"live\""), std::string::npos) << status;
 }
 
+// The run's episode total: each actor's count as it grows; an actor that restarts counts from 0
+// again without taking the total back; in a resumed run, an actor's first status only marks
+// where its count starts.
+TEST(TelemetryTest, EpisodesAreARunTotalThroughActorRestartsAndResumes) {
+  const auto with_episodes = [](uint32_t id, uint64_t episodes) {
+    dds::ActorStatusMsg s = Status(id, 1);
+    s.episodes = episodes;
+    return s;
+  };
+  Telemetry fresh(1s, 100);
+  fresh.OnActorStatus(with_episodes(0, 4));
+  fresh.OnActorStatus(with_episodes(1, 2));
+  fresh.OnActorStatus(with_episodes(0, 7));  // +3
+  fresh.OnActorStatus(with_episodes(1, 1));  // restarted: +1
+  fresh.OnActorStatus(with_episodes(1, 3));  // +2
+  EXPECT_EQ(fresh.EpisodesTotal(), 4 + 2 + 3 + 1 + 2);
+  Telemetry resumed(1s, 100);
+  resumed.ResumeEpisodes(50);
+  resumed.OnActorStatus(with_episodes(0, 9));   // counted before the restart
+  resumed.OnActorStatus(with_episodes(0, 12));  // +3
+  EXPECT_EQ(resumed.EpisodesTotal(), 53);
+}
+
 TEST(TelemetryTest, HistoryKeepsTheLast2000LinesAndFiltersBySince) {
   Telemetry t(1s, 1000);
   for (int64_t u = 1; u <= 2500; ++u) t.OnReport(Record(u), Values(u));
