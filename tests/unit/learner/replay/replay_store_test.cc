@@ -2,10 +2,12 @@
 
 #include <sys/resource.h>
 
+#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -352,6 +354,36 @@ TEST_F(ReplayStoreTest, AFullDiskLeavesTheLastCommitWhole) {
   auto restored = ReplayStore(Options()).Restore(&after);
   ASSERT_TRUE(restored.ok());
   EXPECT_EQ(restored->transitions, 80);
+}
+
+// Persists run beside ingest and sampling (the learner's three threads); every commit restores to
+// a consistent buffer.
+TEST_F(ReplayStoreTest, PersistsWhileIngestAndSamplingGoOnRestoreConsistently) {
+  ReplayBuffer buffer(Small(400, 480));
+  AddSteps(&buffer, 2, 0, 20, 12);
+  std::atomic<bool> done{false};
+  std::thread ingest([&] {
+    AddSteps(&buffer, 2, 20, 4000, 12);
+    done = true;
+  });
+  std::thread sampler([&] {
+    std::mt19937_64 rng(9);
+    while (!done) ASSERT_TRUE(buffer.Sample(16, &rng).ok());
+  });
+  ReplayStore store(Options(100));
+  int persists = 0;
+  while (!done) {
+    ASSERT_TRUE(store.Persist(buffer, {.updates = persists++}).ok());
+  }
+  ingest.join();
+  sampler.join();
+  ASSERT_TRUE(store.Persist(buffer, {.updates = persists}).ok());
+  ReplayBuffer after(Small(400, 480));
+  auto restored = ReplayStore(Options(100)).Restore(&after);
+  ASSERT_TRUE(restored.ok()) << restored.status().message();
+  EXPECT_EQ(restored->transitions, 400);
+  EXPECT_EQ(after.inserted(), buffer.inserted());
+  ExpectConsistentSamples(after, 400, 12);
 }
 
 }  // namespace
