@@ -102,7 +102,9 @@ struct BatchBuilder {
   dds::TransitionBatchMsg batch;
 };
 
-// Child mode: once matched, publish for `seconds`; writes "sent failed" to `result`.
+// Child mode: once matched, publish for `seconds`; writes "sent failed" to `result` (failed:
+// writes held back past transport.max_blocking_time_ms, then retried with the same seq as an
+// actor retries them; a seq gap would end the stream's episode at the learner).
 int Publish(const config::Config& c, uint32_t actor_id, double seconds, const fs::path& result) {
   auto connection = dds::Connection::Open(c.transport(), "actor-" + std::to_string(actor_id));
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 3;
@@ -120,7 +122,7 @@ int Publish(const config::Config& c, uint32_t actor_id, double seconds, const fs
   const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   while (Clock::now() < end) {
     b.OpenEpisodes(sent == 0);
-    b.batch.seq = sent + failed;
+    b.batch.seq = sent;  // as an actor does, a batch held back is sent again, not skipped
     if ((*out)->Write(b.batch).ok()) {
       ++sent;
     } else {
