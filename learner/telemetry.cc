@@ -1,6 +1,7 @@
 #include "learner/telemetry.h"
 
 #include <sstream>
+#include <tuple>
 
 #include "common/dds/wire.h"
 #include "common/util/json.h"
@@ -72,6 +73,16 @@ void Telemetry::OnReport(const metrics::MetricsRecord& record, const ReportValue
   r.GetCounter("cfsnav_ingest_seq_gaps_total", "Batches missing between an actor's consecutive ones.")
       ->SetTotal(v.ingest.seq_gaps);
   r.GetGauge("cfsnav_replay_size", "Transitions in replay.")->Set(static_cast<double>(v.replay_size));
+  // The replay on disk, as the newest persist committed it (absent before the first).
+  const std::tuple<const char*, const char*, const char*, double> on_disk[] = {
+      {"replay_persisted", "cfsnav_replay_persisted", "Transitions the newest replay commit on disk holds.", 1},
+      {"replay_disk_mb", "cfsnav_replay_disk_bytes", "Bytes the replay files take.", 1e6},
+      {"replay_persist_seconds", "cfsnav_replay_persist_seconds", "Seconds the newest replay persist took.", 1},
+      {"replay_persist_lock_ms", "cfsnav_replay_persist_lock_seconds",
+       "Longest hold of the replay lock in the newest persist, seconds.", 1e-3}};
+  for (const auto& [field, name, help, scale] : on_disk) {
+    if (const auto value = record.Get(field)) r.GetGauge(name, help)->Set(*value * scale);
+  }
   r.GetGauge("cfsnav_policy_version", "Newest policy version broadcast.")->Set(static_cast<double>(v.policy_version));
   const std::pair<const char*, double> losses[] = {
       {"critic", v.critic_loss}, {"actor", v.actor_loss}, {"reconstruction", v.reconstruction_loss}};
