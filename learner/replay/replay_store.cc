@@ -76,6 +76,15 @@ Expected<std::string> ReadSegmentFile(const std::string& dir, const pb::SegmentR
   return bytes;
 }
 
+// A segment's frames and transitions, checked against the buffer's shape.
+Expected<ReplayChunk> ReadChunk(const std::string& dir, const pb::SegmentRef& ref, std::size_t frame_bytes, int stack) {
+  const std::string name = Numbered(kSegmentPrefix, ref.id(), kSegmentSuffix);
+  CFSNAV_ASSIGN_OR_RETURN(const std::string bytes, ReadSegmentFile(dir, ref));
+  CFSNAV_ASSIGN_OR_RETURN(const pb::Segment segment, DecodeSegment(bytes, name));
+  if (segment.id() != ref.id()) return DataLoss(name + ": holds segment " + std::to_string(segment.id()));
+  return ChunkFromSegment(segment, frame_bytes, stack, name);
+}
+
 RunState RunStateOf(const pb::Manifest& m) {
   RunState s;
   s.updates = m.updates();
@@ -161,21 +170,14 @@ Expected<RestoreReport> ReplayStore::Restore(ReplayBuffer* buffer) {
     report.manifest_updates = manifest->updates();
     report.state = RunStateOf(*manifest);
     for (const pb::SegmentRef& ref : manifest->segments()) {
-      auto bytes = ReadSegmentFile(dir_, ref);
-      Expected<ReplayChunk> chunk = bytes.ok() ? [&]() -> Expected<ReplayChunk> {
-        CFSNAV_ASSIGN_OR_RETURN(const pb::Segment segment,
-                                DecodeSegment(*bytes, Numbered(kSegmentPrefix, ref.id(), kSegmentSuffix)));
-        return ChunkFromSegment(segment, buffer->frame_bytes(), stack,
-                                Numbered(kSegmentPrefix, ref.id(), kSegmentSuffix));
-      }()
-          : Expected<ReplayChunk>(bytes.status());
-      if (!chunk.ok()) {
-        report.problems.push_back(chunk.status().message() + ": the transitions before it are not restored");
+      auto chunk = ReadChunk(dir_, ref, buffer->frame_bytes(), stack);
+      // A gap before this segment (one that did not read) starts the buffer anew from here.
+      if (chunk.ok() && chunk->transitions() > 0 && chunk->first_seq != buffer->inserted()) segments_.clear();
+      const Status restored = chunk.ok() ? buffer->RestoreChunk(*chunk) : chunk.status();
+      if (!restored.ok()) {
+        report.problems.push_back("skipping " + restored.message());
         continue;
       }
-      // A gap before this segment (one that did not read) starts the buffer anew from here.
-      if (chunk->transitions() > 0 && chunk->first_seq != buffer->inserted()) segments_.clear();
-      CFSNAV_RETURN_IF_ERROR(buffer->RestoreChunk(*chunk));
       segments_.push_back(ref);
     }
     report.open_episodes = buffer->FinishRestore(MarkOf(*manifest));
@@ -339,17 +341,10 @@ Status VerifyReplayDirectory(const std::string& run_dir) {
     }
     if (n != manifests.back().first) continue;
     for (const pb::SegmentRef& ref : m->segments()) {
-      auto bytes = ReadSegmentFile(dir, ref);
-      if (bytes.ok()) {
-        CFSNAV_ASSIGN_OR_RETURN(const pb::Segment s,
-                                DecodeSegment(*bytes, Numbered(kSegmentPrefix, ref.id(), kSegmentSuffix)));
-        if (s.id() != ref.id())
-          return DataLoss(Numbered(kSegmentPrefix, ref.id(), kSegmentSuffix) + ": holds segment " +
-                          std::to_string(s.id()));
-        continue;
-      }
-      if (bytes.status().code() == StatusCode::kNotFound && !fs::exists(path)) continue;  // superseded meanwhile
-      return bytes.status();
+      auto chunk = ReadChunk(dir, ref, m->frame_bytes(), static_cast<int>(m->stack_frames()));
+      if (chunk.ok()) continue;
+      if (chunk.status().code() == StatusCode::kNotFound && !fs::exists(path)) continue;  // superseded meanwhile
+      return chunk.status();
     }
   }
   return Status::Ok();

@@ -103,7 +103,8 @@ class ReplayStore {
 };
 
 // Reads every manifest in `run_dir`/replay and every segment the newest names, checking each
-// file whole (the chaos soak's invariant): kDataLoss naming the first that does not read.
+// file whole and each segment's columns (the chaos soak's invariant): kDataLoss naming the first
+// that does not read.
 // Segments the newest manifest names but that a later commit deleted while this ran are no loss.
 Status VerifyReplayDirectory(const std::string& run_dir);
 
