@@ -6,7 +6,6 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -37,7 +36,9 @@ void AddSteps(ReplayBuffer* buffer, int streams, int from_step, int steps, int l
   for (int step = from_step; step < from_step + steps; ++step) {
     for (int s = 0; s < streams; ++s) {
       const int in_episode = step % length;
-      if (in_episode == 0) ASSERT_TRUE(buffer->StartEpisode(s, Frame(s, step), Vec(s, step)).ok());
+      if (in_episode == 0) {
+        ASSERT_TRUE(buffer->StartEpisode(s, Frame(s, step), Vec(s, step)).ok());
+      }
       const std::vector<float> action = {float(s), float(step), 0};
       ASSERT_TRUE(
           buffer->Add(s, action, float(step), in_episode == length - 1, false, Frame(s, step + 1), Vec(s, step + 1))
@@ -65,13 +66,6 @@ void ExpectConsistentSamples(const ReplayBuffer& buffer, int n, int length) {
   }
 }
 
-std::string ReadBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class ReplayStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -94,6 +88,13 @@ class ReplayStoreTest : public ::testing::Test {
   }
   fs::path dir_;
 };
+
+// The run state a learner at update `u` persists (the rest zero).
+RunState AtUpdate(int64_t u) {
+  RunState s;
+  s.updates = u;
+  return s;
+}
 
 ReplayChunk Everything(const ReplayBuffer& b) {
   const ReplayMark m = b.Mark();
@@ -221,7 +222,7 @@ TEST_F(ReplayStoreTest, AsTheBufferWrapsOverwrittenSegmentsAreDeletedAndARestore
   std::size_t most_segments = 0;
   for (int round = 0; round < 40; ++round) {
     AddSteps(&buffer, 2, round * 37, 37, 9);
-    auto report = store.Persist(buffer, {.updates = round});
+    auto report = store.Persist(buffer, AtUpdate(round));
     ASSERT_TRUE(report.ok()) << report.status().message();
     most_segments = std::max(most_segments, Segments().size());
   }
@@ -265,9 +266,9 @@ TEST_F(ReplayStoreTest, ACorruptNewestManifestFallsBackToTheOneBefore) {
   ReplayBuffer buffer(Small(1000));
   ReplayStore store(Options());
   AddSteps(&buffer, 2, 0, 30, 10);
-  ASSERT_TRUE(store.Persist(buffer, {.updates = 1}).ok());
+  ASSERT_TRUE(store.Persist(buffer, AtUpdate(1)).ok());
   AddSteps(&buffer, 2, 30, 30, 10);
-  ASSERT_TRUE(store.Persist(buffer, {.updates = 2}).ok());
+  ASSERT_TRUE(store.Persist(buffer, AtUpdate(2)).ok());
   const auto manifests = store.Manifests();
   ASSERT_EQ(manifests.size(), 2u);
   fs::resize_file(manifests.back(), fs::file_size(manifests.back()) - 3);
@@ -313,7 +314,9 @@ TEST_F(ReplayStoreTest, ADiskBudgetKeepsTheNewestSegmentsThatFit) {
     auto report = store.Persist(buffer, {});
     ASSERT_TRUE(report.ok());
     on_disk = report->transitions_on_disk;
-    if (round == 9) EXPECT_TRUE(report->over_budget);
+    if (round == 9) {
+      EXPECT_TRUE(report->over_budget);
+    }
   }
   EXPECT_LE(store.DiskBytes(), o.disk_budget_bytes + 1024);  // and the manifest
   ReplayBuffer after(Small(5000));
@@ -331,7 +334,7 @@ TEST_F(ReplayStoreTest, AFullDiskLeavesTheLastCommitWhole) {
   ReplayBuffer buffer(Small(1000));
   ReplayStore store(Options());
   AddSteps(&buffer, 2, 0, 20, 10);
-  ASSERT_TRUE(store.Persist(buffer, {.updates = 1}).ok());
+  ASSERT_TRUE(store.Persist(buffer, AtUpdate(1)).ok());
   AddSteps(&buffer, 2, 20, 20, 10);
   struct rlimit before {};
   ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &before), 0);
@@ -339,7 +342,7 @@ TEST_F(ReplayStoreTest, AFullDiskLeavesTheLastCommitWhole) {
   struct rlimit limited = before;
   limited.rlim_cur = 100;
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
-  auto failed = store.Persist(buffer, {.updates = 2});
+  auto failed = store.Persist(buffer, AtUpdate(2));
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &before), 0);
   ::signal(SIGXFSZ, previous_handler);
   EXPECT_EQ(failed.status().code(), StatusCode::kResourceExhausted);
@@ -349,7 +352,7 @@ TEST_F(ReplayStoreTest, AFullDiskLeavesTheLastCommitWhole) {
   ASSERT_TRUE(old.ok());
   EXPECT_EQ(old->transitions, 40);
   // Once there is room again the next persist commits everything.
-  ASSERT_TRUE(store.Persist(buffer, {.updates = 3}).ok());
+  ASSERT_TRUE(store.Persist(buffer, AtUpdate(3)).ok());
   ReplayBuffer after(Small(1000));
   auto restored = ReplayStore(Options()).Restore(&after);
   ASSERT_TRUE(restored.ok());
@@ -373,11 +376,11 @@ TEST_F(ReplayStoreTest, PersistsWhileIngestAndSamplingGoOnRestoreConsistently) {
   ReplayStore store(Options(100));
   int persists = 0;
   while (!done) {
-    ASSERT_TRUE(store.Persist(buffer, {.updates = persists++}).ok());
+    ASSERT_TRUE(store.Persist(buffer, AtUpdate(persists++)).ok());
   }
   ingest.join();
   sampler.join();
-  ASSERT_TRUE(store.Persist(buffer, {.updates = persists}).ok());
+  ASSERT_TRUE(store.Persist(buffer, AtUpdate(persists)).ok());
   ReplayBuffer after(Small(400, 480));
   auto restored = ReplayStore(Options(100)).Restore(&after);
   ASSERT_TRUE(restored.ok()) << restored.status().message();
