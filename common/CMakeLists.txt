@@ -13,7 +13,8 @@ add_library(cfsnav_util STATIC
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 
-add_library(cfsnav_metrics STATIC metrics/registry.cc metrics/metrics_record.cc metrics/metrics_log.cc)
+add_library(cfsnav_metrics STATIC metrics/registry.cc metrics/metrics_record.cc metrics/metrics_log.cc
+  metrics/validation_log.cc)
 target_link_libraries(cfsnav_metrics PUBLIC cfsnav_util)
 
 add_library(cfsnav_config STATIC

@@ -3,7 +3,9 @@
 // actor or learner (which resumes from its checkpoint) with exponential backoff, prints a
 // progress line every 5 s from the learner's metrics log, and on SIGINT/SIGTERM stops
 // everything cleanly (SIGTERM to the actors, then to the learner, SIGKILL after --stop-timeout;
-// deploy/supervisor.h). --duration and --max-updates end the run by themselves. Exit code: 0
+// deploy/supervisor.h). --duration and --max-updates end the run by themselves. With
+// eval.every_updates it validates checkpoints as they come (deploy/validation_runner.h:
+// eval.jsonl, best.pb). Exit code: 0
 // when every process ended well, 1 when one failed for good (more than --max-restarts
 // crashes), 2 for bad input.
 //   build/bin/cfsnav-launch --config configs/quickstart.pbtxt [--actors N] [--run-dir DIR]
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
                   o.max_updates = max_updates;
                   o.duration_s = duration;
                   o.supervisor.max_restarts = static_cast<int>(max_restarts);
+                  o.validation.every_updates = cfg.eval().every_updates();
+                  o.validation.niceness = cfg.eval().niceness();
                   o.supervisor.stop_timeout = std::chrono::milliseconds(static_cast<int64_t>(stop_timeout * 1000));
                   return deploy::RunLocalCluster(o, InstallStopSignal());
                 }};

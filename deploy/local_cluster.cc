@@ -94,6 +94,12 @@ Status RunLocalCluster(const ClusterOptions& o, const std::atomic<bool>& stop) {
   std::vector<std::string> names;
   for (const Child& c : children) names.push_back(c.name);
   Supervisor supervisor(names, o.supervisor);
+  ValidationOptions v = o.validation;
+  v.eval_binary = o.bin_dir + "/cfsnav-eval";
+  v.shared_args = o.shared_args;
+  v.run_dir = o.run_dir;
+  ValidationRunner validation(std::move(v));
+  CFSNAV_RETURN_IF_ERROR(validation.Check());
   const auto started = Clock::now();
   auto last_progress = started;
   bool announced = false;
@@ -102,6 +108,7 @@ Status RunLocalCluster(const ClusterOptions& o, const std::atomic<bool>& stop) {
     for (Child& c : children) {
       if (c.process) reading.push_back(&*c.process);
     }
+    if (Subprocess* eval = validation.running()) reading.push_back(eval);
     WaitForOutput(reading, std::chrono::milliseconds(200));
     const auto now = Clock::now();
     for (std::size_t i = 0; i < children.size(); ++i) Drain(&children[i], static_cast<int>(i), &supervisor, now);
@@ -110,6 +117,7 @@ Status RunLocalCluster(const ClusterOptions& o, const std::atomic<bool>& stop) {
     if (o.duration_s && seconds >= *o.duration_s) supervisor.RequestStop("duration", now);
     for (const SupervisorAction& a : supervisor.Step(now)) Perform(a, &children, &supervisor, now);
     for (const std::string& line : supervisor.TakeLog()) std::cout << "cfsnav-launch: " << line << "\n";
+    validation.Poll(!supervisor.stopping());
     if (!announced) {
       std::cout << "cfsnav-launch: learner + " << o.actors << " actors, run directory " << o.run_dir << "\n";
       announced = true;
@@ -120,6 +128,7 @@ Status RunLocalCluster(const ClusterOptions& o, const std::atomic<bool>& stop) {
       PrintProgress(o, seconds, supervisor, static_cast<int>(children.size()));
     }
   }
+  validation.Finish(!stop);
   std::cout << "cfsnav-launch: done" << (supervisor.failed() ? " (a process failed)" : "") << "\n";
   return supervisor.failed() ? Internal("a process failed for good") : Status::Ok();
 }

@@ -5,8 +5,11 @@
 //                   --Exec--> cfsnav-actor --config C --actor-id K   (K = 0..N-1)
 //                   <--pipes-- their stdout and stderr, printed line by line as "[name] line"
 //   every 200 ms: reap exits, ask for a stop (`stop` set, --duration reached), perform the
-//   supervisor's actions; every progress_period: one progress line from the learner's metrics
-//   log (common/metrics/metrics_record.h)
+//   supervisor's actions, start a validation when a checkpoint is due (deploy/validation_runner.h:
+//   cfsnav-eval --validate, niced); every progress_period: one progress line from the learner's
+//   metrics log (common/metrics/metrics_record.h)
+//   at the end: a run that ended by itself (its updates, --duration) waits for the validation of
+//   its last checkpoint; a stop by signal ends the running validation
 //
 // Call from one thread (the main thread: the children's parent-death signal follows it).
 #pragma once
@@ -20,6 +23,7 @@
 
 #include "common/util/status.h"
 #include "deploy/supervisor.h"
+#include "deploy/validation_runner.h"
 
 namespace cfsnav::deploy {
 
@@ -31,11 +35,13 @@ struct ClusterOptions {
   std::optional<int64_t> max_updates;  // the learner's learner.max_updates
   std::optional<double> duration_s;    // stop after this long; else when the learner ends or `stop`
   SupervisorOptions supervisor;
+  ValidationOptions validation;  // its run_dir, binary and args are filled from the above
   std::chrono::milliseconds progress_period{5000};
 };
 
 // Runs until every process has ended after a stop. OK when every one ended well; Internal when
-// one failed for good (the launcher's exit 1).
+// one failed for good (the launcher's exit 1); InvalidArgument, before anything starts, when the
+// validation's scenarios are refused.
 Status RunLocalCluster(const ClusterOptions& options, const std::atomic<bool>& stop);
 
 }  // namespace cfsnav::deploy

@@ -104,6 +104,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   }
   const std::string metrics = (fs::path(c.learner().run_dir()) / "metrics.jsonl").string();
   CFSNAV_ASSIGN_OR_RETURN(l->metrics_log_, metrics::MetricsLog::Open(metrics));
+  l->validation_log_.emplace((fs::path(c.learner().run_dir()) / "eval.jsonl").string());
   return l;
 }
 
@@ -311,6 +312,14 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   }
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
     record.Set(std::string("cfs_zero_fraction_") + m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
+  }
+  // The launcher's newest validation of a checkpoint (eval.jsonl), on every line once there is one.
+  if (const auto v = validation_log_->Latest()) {
+    record.Set("validation_update", static_cast<double>(v->update));
+    record.Set("validation_success_rate", v->success_rate);
+    record.Set("validation_spl", v->spl);
+    record.Set("best_update", static_cast<double>(v->best_update));
+    record.Set("best_success_rate", v->best_success_rate);
   }
   // A full disk: the line is lost, the file stays whole, training goes on (said once).
   const Status appended = metrics_log_->Append(record);

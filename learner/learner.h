@@ -29,6 +29,7 @@
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/dds/topics.h"
 #include "common/metrics/metrics_log.h"
+#include "common/metrics/validation_log.h"
 #include "config.pb.h"
 #include "learner/http/dashboard_server.h"
 #include "learner/ingest/ingest.h"
@@ -94,6 +95,7 @@ class Learner {
   std::unique_ptr<http::DashboardServer> dashboard_;  // after telemetry_: stops before it goes
   std::optional<metrics::MetricsLog> metrics_log_;
   bool metrics_log_ok_ = true;
+  std::optional<metrics::ValidationLogWatch> validation_log_;  // <run_dir>/eval.jsonl
   std::chrono::steady_clock::time_point started_, last_progress_;
   int64_t updates_at_progress_ = 0;
   uint64_t steps_at_progress_ = 0;

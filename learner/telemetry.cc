@@ -73,14 +73,21 @@ void Telemetry::OnReport(const metrics::MetricsRecord& record, const ReportValue
   r.GetCounter("cfsnav_ingest_seq_gaps_total", "Batches missing between an actor's consecutive ones.")
       ->SetTotal(v.ingest.seq_gaps);
   r.GetGauge("cfsnav_replay_size", "Transitions in replay.")->Set(static_cast<double>(v.replay_size));
-  // The replay on disk, as the newest persist committed it (absent before the first).
-  const std::tuple<const char*, const char*, const char*, double> on_disk[] = {
+  // The replay on disk, as the newest persist committed it (absent before the first), and the
+  // newest validation of a checkpoint (absent before the first).
+  const std::tuple<const char*, const char*, const char*, double> when_present[] = {
       {"replay_persisted", "cfsnav_replay_persisted", "Transitions the newest replay commit on disk holds.", 1},
       {"replay_disk_mb", "cfsnav_replay_disk_bytes", "Bytes the replay files take.", 1e6},
       {"replay_persist_seconds", "cfsnav_replay_persist_seconds", "Seconds the newest replay persist took.", 1},
       {"replay_persist_lock_ms", "cfsnav_replay_persist_lock_seconds",
-       "Longest hold of the replay lock in the newest persist, seconds.", 1e-3}};
-  for (const auto& [field, name, help, scale] : on_disk) {
+       "Longest hold of the replay lock in the newest persist, seconds.", 1e-3},
+      {"validation_update", "cfsnav_validation_update", "Update count of the newest validated checkpoint.", 1},
+      {"validation_success_rate", "cfsnav_validation_success_rate",
+       "Success rate of the newest validation (deterministic policy, validation episodes).", 1},
+      {"validation_spl", "cfsnav_validation_spl", "SPL of the newest validation.", 1},
+      {"best_update", "cfsnav_best_checkpoint_update", "Update count of the checkpoint kept as best.pb.", 1},
+      {"best_success_rate", "cfsnav_best_validation_success_rate", "Validation success rate of best.pb.", 1}};
+  for (const auto& [field, name, help, scale] : when_present) {
     if (const auto value = record.Get(field)) r.GetGauge(name, help)->Set(*value * scale);
   }
   r.GetGauge("cfsnav_policy_version", "Newest policy version broadcast.")->Set(static_cast<double>(v.policy_version));

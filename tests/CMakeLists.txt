@@ -170,7 +170,7 @@ cfsnav_add_test(NAME telemetry_test LABEL unit CONCURRENCY
 
 cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
   SOURCES unit/common/metrics/registry_test.cc unit/common/metrics/metrics_record_test.cc
-          unit/common/metrics/metrics_log_test.cc
+          unit/common/metrics/metrics_log_test.cc unit/common/metrics/validation_log_test.cc
   LIBS cfsnav_metrics protobuf::libprotobuf)
 
 # The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).

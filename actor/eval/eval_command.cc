@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <thread>
 
@@ -14,15 +15,18 @@
 #include "actor/eval/report.h"
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_loader.h"
+#include "common/metrics/validation_log.h"
 #include "common/plot/chart.h"
 #include "common/plot/intervals.h"
+#include "common/util/atomic_file.h"
 
 namespace cfsnav::actor::eval {
 namespace {
 
 namespace fs = std::filesystem;
 
-// "paper" is configs/paper/suite.pbtxt; anything else is a file.
+}  // namespace
+
 Expected<EvalSuite> LoadSuite(const std::string& name) {
   const std::string path = name == "paper" ? "configs/paper/suite.pbtxt" : name;
   EvalSuite suite;
@@ -36,6 +40,8 @@ Expected<EvalSuite> LoadSuite(const std::string& name) {
   }
   return suite;
 }
+
+namespace {
 
 void DrawProgress(const std::string& what, int done, int total) {
   constexpr int kWidth = 30;
@@ -216,6 +222,12 @@ Expected<config::Config> ConfigOf(const CommonFlags& common, const CheckpointPol
 
 }  // namespace
 
+Expected<PolicyResults> EvaluateOnSuite(const EvalSuite& suite, const CheckpointPolicy& policy,
+                                        const config::Config& config, const std::string& label, int jobs) {
+  const EvalSettings settings{&suite, jobs, 0, false, {}};
+  return EvaluateCheckpoint(settings, policy, config, label);
+}
+
 void AddEvalFlags(FlagParser* flags, EvalCommand* c) {
   c->jobs = std::max(1u, std::thread::hardware_concurrency());
   flags->AddString("checkpoint", &c->checkpoint, "checkpoint file or run directory (its newest valid checkpoint)");
@@ -231,12 +243,21 @@ void AddEvalFlags(FlagParser* flags, EvalCommand* c) {
   flags->AddBool("stochastic", &c->stochastic, "sample actions as in training instead of taking the mean action");
   flags->AddBool("every-checkpoint", &c->every_checkpoint,
                  "every checkpoint of the run directories given, on one scenario, drawn in checkpoints.png");
+  flags->AddString("validate", &c->validate,
+                   "run directory: validate its newest checkpoint (or --checkpoint's) on the config's eval "
+                   "section, append to eval.jsonl, keep the best as best.pb");
+  flags->AddBool("dry-run", &c->dry_run, "with --validate: only check the eval section's scenarios");
   flags->AddRepeated("label", &c->labels, "names of the policies in the tables, in order (default: checkpoint names)");
 }
 
 Expected<config::Config> EvalCommandConfig(const EvalCommand& c, const CommonFlags& common) {
-  if (c.checkpoint.empty()) return InvalidArgument("--checkpoint is required (see --help)");
-  CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p, LoadCheckpointPolicy(c.checkpoint));
+  if (!c.validate.empty() && c.dry_run) {
+    if (common.config_path.empty()) return InvalidArgument("--validate --dry-run needs --config");
+    return LoadConfigFile(common.config_path);
+  }
+  if (c.checkpoint.empty() && c.validate.empty()) return InvalidArgument("--checkpoint is required (see --help)");
+  CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p,
+                          LoadCheckpointPolicy(c.checkpoint.empty() ? c.validate : c.checkpoint));
   return ConfigOf(common, p);
 }
 
@@ -264,9 +285,94 @@ Expected<EvalSuite> SuiteOf(const EvalCommand& c) {
   return suite;
 }
 
+// The validation scenarios of `eval` as a one-table suite.
+EvalSuite ValidationSuite(const config::EvalConfig& eval) {
+  EvalSuite suite;
+  suite.set_episodes(eval.episodes());
+  suite.set_seed(eval.seed());
+  auto* table = suite.add_table();
+  table->set_title("Validation");
+  const std::vector<std::string> scenarios =
+      eval.scenarios().empty() ? std::vector<std::string>{"playground"}
+                               : std::vector<std::string>(eval.scenarios().begin(), eval.scenarios().end());
+  for (const std::string& name : scenarios) {
+    auto* column = table->add_column();
+    column->set_label(name);
+    column->set_scenario(name);
+  }
+  return suite;
+}
+
+Status RunValidation(const EvalCommand& c, const CommonFlags& common) {
+  if (!c.compare.empty() || !c.scenario.empty() || !c.suite_name.empty() || c.every_checkpoint) {
+    return InvalidArgument(
+        "--validate takes its scenarios from the config's eval section: drop --compare, "
+        "--scenario, --suite and --every-checkpoint");
+  }
+  if (c.dry_run) {
+    CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg, ResolveConfig(common));
+    const EvalSuite suite = ValidationSuite(cfg.eval());
+    for (const auto& column : suite.table(0).column()) {
+      const auto applied = ScenarioConfig(cfg, column.scenario());
+      if (!applied.ok()) return InvalidArgument("eval.scenarios: " + applied.status().message());
+    }
+    std::printf("validation: %d scenario(s), %d episodes each, seed %llu\n", suite.table(0).column_size(),
+                suite.episodes(), static_cast<unsigned long long>(suite.seed()));
+    return Status::Ok();
+  }
+  CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p,
+                          LoadCheckpointPolicy(c.checkpoint.empty() ? c.validate : c.checkpoint));
+  const std::string log_path = (fs::path(c.validate) / "eval.jsonl").string();
+  const std::vector<metrics::ValidationResult> log = metrics::ReadValidationLog(log_path);
+  const metrics::ValidationResult* best = nullptr;
+  for (const metrics::ValidationResult& v : log) {
+    if (v.update == p.updates) {
+      std::printf("validation: %s (%lld updates) is in %s already\n", p.source.c_str(),
+                  static_cast<long long>(p.updates), log_path.c_str());
+      return Status::Ok();
+    }
+    if (best == nullptr || metrics::BetterValidation(v, *best)) best = &v;
+  }
+  CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg, ResolveConfig(common, [&] { return ConfigOf(common, p); }));
+  const EvalSuite suite = ValidationSuite(cfg.eval());
+  const EvalSettings settings{&suite, cfg.eval().jobs(), 0, false, c.out_dir};
+  CFSNAV_ASSIGN_OR_RETURN(const PolicyResults r, EvaluateCheckpoint(settings, p, cfg, "validation"));
+  std::vector<env::UavEpisode> all;
+  metrics::ValidationResult v;
+  for (const auto& [name, result] : r.by_scenario) {
+    all.insert(all.end(), result.uavs.begin(), result.uavs.end());
+    v.seconds += result.seconds;
+  }
+  const env::MetricsSummary m = env::Summarise(all);
+  v.update = p.updates;
+  v.success_rate = m.success_rate;
+  v.spl = m.spl;
+  v.extra_distance = m.success_rate > 0 ? m.extra_distance_mean : std::numeric_limits<double>::quiet_NaN();
+  v.speed = m.speed_mean;
+  v.uav_episodes = m.uavs;
+  const checkpoint::CheckpointStore store(c.validate, 1);
+  if (best == nullptr || metrics::BetterValidation(v, *best) || !fs::exists(store.BestPath())) {
+    CFSNAV_ASSIGN_OR_RETURN(const std::string bytes, ReadWholeFile(p.source));
+    CFSNAV_RETURN_IF_ERROR(store.WriteBest(bytes));
+    v.best_update = v.update;
+    v.best_success_rate = v.success_rate;
+  } else {
+    v.best_update = best->update;
+    v.best_success_rate = best->success_rate;
+  }
+  CFSNAV_RETURN_IF_ERROR(metrics::AppendValidation(log_path, v));
+  std::printf(
+      "validation: %lld updates: success %.1f %%, SPL %.1f %% over %lld UAV-episodes (%.0f s); best: %lld "
+      "updates (%.1f %%)\n",
+      static_cast<long long>(v.update), 100 * v.success_rate, 100 * v.spl, static_cast<long long>(v.uav_episodes),
+      v.seconds, static_cast<long long>(v.best_update), 100 * v.best_success_rate);
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status RunEvalCommand(const EvalCommand& c, const CommonFlags& common) {
+  if (!c.validate.empty()) return RunValidation(c, common);
   if (!c.scenario.empty() && !c.suite_name.empty()) return InvalidArgument("--scenario and --suite: give one");
   if (c.every_checkpoint && !c.suite_name.empty()) {
     return InvalidArgument("--every-checkpoint and --suite: give --scenario (one scenario per checkpoint)");

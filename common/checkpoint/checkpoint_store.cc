@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <spdlog/spdlog.h>
 
@@ -53,6 +51,24 @@ Status CheckpointStore::Write(const Payload& payload) {
   return Status::Ok();
 }
 
+std::string CheckpointStore::BestPath() const { return (fs::path(dir_) / "best.pb").string(); }
+
+Status CheckpointStore::WriteBest(std::string_view checkpoint_bytes) const {
+  CFSNAV_RETURN_IF_ERROR(ParseCheckpoint(checkpoint_bytes, "the best checkpoint").status());
+  return WriteFileAtomically(BestPath(), checkpoint_bytes);
+}
+
+std::optional<int64_t> CheckpointStore::UpdatesOfName(const std::string& path) {
+  const std::string name = fs::path(path).filename().string();
+  if (!IsCheckpointName(name)) return std::nullopt;
+  int64_t updates = 0;
+  for (char c : name.substr(5, 12)) {
+    if (c < '0' || c > '9') return std::nullopt;
+    updates = updates * 10 + (c - '0');
+  }
+  return updates;
+}
+
 Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& name) {
   Checkpoint file;
   if (!file.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) || !file.has_payload() || !file.has_crc32()) {
@@ -66,11 +82,8 @@ Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& nam
 }
 
 Expected<Payload> ReadCheckpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFound(path + ": cannot open checkpoint");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseCheckpoint(buffer.str(), path);
+  CFSNAV_ASSIGN_OR_RETURN(const std::string bytes, ReadWholeFile(path));
+  return ParseCheckpoint(bytes, path);
 }
 
 Expected<Payload> CheckpointStore::LoadNewestValid(std::string* loaded_path) const {

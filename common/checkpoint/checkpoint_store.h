@@ -3,10 +3,14 @@
 // rule (common/util/atomic_file.h: a crash leaves either the old or the new file whole); then it
 // deletes all but the newest keep_last. A failed write (a full disk) leaves every
 // earlier checkpoint as it was. LoadNewestValid() returns the newest file that parses and whose
-// CRC matches, skipping corrupt ones with a warning naming each.
+// CRC matches, skipping corrupt ones with a warning naming each. <run_dir>/checkpoints/best.pb
+// is the one the run's validation chose (cfsnav-eval --validate, WriteBest): not a ckpt- name,
+// so neither List() nor the keep-last rule sees it.
 // Thread-compatible: one checkpointer thread per run directory.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +31,12 @@ class CheckpointStore {
   // Checkpoint files present, oldest first.
   std::vector<std::string> List() const;
   const std::string& directory() const { return dir_; }
+
+  std::string BestPath() const;
+  // Commits a checkpoint file's bytes (checked to parse and verify first) as best.pb.
+  Status WriteBest(std::string_view checkpoint_bytes) const;
+  // The update count a checkpoint file's name carries; nullopt for a name that is not one.
+  static std::optional<int64_t> UpdatesOfName(const std::string& path);
 
  private:
   std::string dir_;

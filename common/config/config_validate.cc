@@ -182,6 +182,11 @@ Status CheckRest(const config::Config& c) {
                            ": must be >= sac.batch_size (" + std::to_string(c.sac().batch_size()) + ")");
   }
   if (c.learner().run_dir().empty()) return InvalidArgument("learner.run_dir = \"\": must not be empty");
+  if (c.eval().every_updates() % c.checkpoint().every_updates() != 0) {
+    return InvalidArgument("eval.every_updates = " + std::to_string(c.eval().every_updates()) +
+                           ": must be a multiple of checkpoint.every_updates (" +
+                           std::to_string(c.checkpoint().every_updates()) + "): it evaluates checkpoints");
+  }
   const std::string& prefix = c.transport().topic_prefix();
   if (prefix.empty() || prefix.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_/") !=
                             std::string::npos) {

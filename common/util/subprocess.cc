@@ -4,9 +4,11 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -17,9 +19,9 @@
 namespace cfsnav {
 namespace {
 
-// In the child, before it runs anything else: the parent-death signal, the environment and,
-// with `redirect`, its stdout and stderr (into the file, else the pipe). The child is
-// single-threaded after fork, so setenv is safe there.
+// In the child, before it runs anything else: the parent-death signal, the environment, the
+// nice value and, with `redirect`, its stdout and stderr (into the file, else the pipe). The
+// child is single-threaded after fork, so setenv is safe there.
 void PrepareChild(const ChildOptions& options, pid_t parent, int pipe_write, bool redirect) {
   if (options.stop_with_parent) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
@@ -35,6 +37,7 @@ void PrepareChild(const ChildOptions& options, pid_t parent, int pipe_write, boo
     ::dup2(out, STDERR_FILENO);
   }
   for (const auto& [name, value] : options.environment) ::setenv(name.c_str(), value.c_str(), 1);
+  if (options.niceness > 0) ::setpriority(PRIO_PROCESS, 0, std::min(options.niceness, 19));
 }
 
 // Forks with the output set up; in the child runs child(pipe write end) (which does not

@@ -10,6 +10,7 @@
 //           line (the default), or into options.output_file; a forked worker keeps this
 //           process's stdout and stderr (its logs go where ours go) and writes its results to
 //           the pipe it is given
+//   niceness: the child lowers its own priority first (the launcher's validation runs)
 //   stop_with_parent: the child gets SIGTERM when the thread that started it dies (a launcher
 //           killed with -9 takes its cluster along; PR_SET_PDEATHSIG)
 //
@@ -46,6 +47,7 @@ struct ChildOptions {
   std::string output_file;                         // Exec: empty for a pipe (ReadLines); else truncated and written
   std::map<std::string, std::string> environment;  // set on top of this process's
   bool stop_with_parent = true;
+  int niceness = 0;  // > 0: the child runs at this nice value (lower priority), at most 19
 };
 
 class Subprocess {

@@ -4,10 +4,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include <spdlog/spdlog.h>
 
@@ -52,23 +50,15 @@ std::vector<std::pair<uint64_t, std::string>> Listed(const std::string& dir, con
   return files;
 }
 
-Expected<std::string> ReadWhole(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFound(path + ": missing");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 Expected<pb::Manifest> ReadManifest(const std::string& path) {
-  CFSNAV_ASSIGN_OR_RETURN(const std::string bytes, ReadWhole(path));
+  CFSNAV_ASSIGN_OR_RETURN(const std::string bytes, ReadWholeFile(path));
   return DecodeManifest(bytes, path);
 }
 
 // A segment file as its manifest describes it: whole, of the recorded size and CRC.
 Expected<std::string> ReadSegmentFile(const std::string& dir, const pb::SegmentRef& ref) {
   const std::string path = (fs::path(dir) / Numbered(kSegmentPrefix, ref.id(), kSegmentSuffix)).string();
-  CFSNAV_ASSIGN_OR_RETURN(std::string bytes, ReadWhole(path));
+  CFSNAV_ASSIGN_OR_RETURN(std::string bytes, ReadWholeFile(path));
   CFSNAV_RETURN_IF_ERROR(CheckSealed(FileKind::kSegment, bytes, path));
   if (static_cast<int64_t>(bytes.size()) != ref.file_bytes() || SealedCrc(bytes) != ref.crc32()) {
     return DataLoss(path + ": not the segment its manifest names (size or CRC differ)");

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "common/checkpoint/checkpoint_store.h"
+#include "common/metrics/validation_log.h"
 #include "tests/support/processes.h"
 
 namespace cfsnav::testing {
@@ -22,9 +23,10 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 // A small cluster's config: it trains in seconds, checkpoints every 100 updates, on a DDS
-// domain of this test process's own.
-void WriteClusterConfig(const fs::path& config) {
+// domain of this test process's own; `extra` is appended.
+void WriteClusterConfig(const fs::path& config, const std::string& extra) {
   std::ofstream(config)
+      << extra
       << "env { num_uavs: 4 max_episode_steps: 60 }\n"
          "camera { width: 32 height: 32 frame_stack: 2 }\n"
          "network { hidden_dim: 64 num_filters: 8 cfs { mlp_hidden: 16 } }\n"
@@ -43,9 +45,9 @@ void WriteClusterConfig(const fs::path& config) {
 struct Cluster {
   fs::path dir, config, run, out;
 };
-Cluster MakeCluster(const std::string& prefix) {
+Cluster MakeCluster(const std::string& prefix, const std::string& extra = "") {
   const fs::path dir = FreshTempDir(prefix);
-  WriteClusterConfig(dir / "cluster.pbtxt");
+  WriteClusterConfig(dir / "cluster.pbtxt", extra);
   return {dir, dir / "cluster.pbtxt", dir / "run", dir / "launch.log"};
 }
 
@@ -160,6 +162,57 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   EXPECT_NE(ReadFile(dir / "bad.log").find("--every-checkpoint takes run directories"), std::string::npos)
       << ReadFile(dir / "bad.log");
   fs::remove_all(dir);
+}
+
+// eval.every_updates: the launcher validates checkpoints as they come, one line each in
+// eval.jsonl, the last one after the learner finished; the best is kept as best.pb although
+// keep_last 1 deleted its ckpt- file; the learner's metrics lines and /metrics carry it.
+TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
+  const Cluster cluster = MakeCluster("cfsnav_launch_validation_", "eval { every_updates: 200 episodes: 1 }\n");
+  const fs::path &dir = cluster.dir, &run = cluster.run, &out = cluster.out;
+  ScopedChild launcher(Spawn("cfsnav-launch",
+                             {"--config", cluster.config, "--run-dir", run, "--actors", "1", "--max-updates", "600",
+                              "--set", "checkpoint.keep_last=1", "--log-level", "info"},
+                             out));
+  ASSERT_GE(launcher.pid(), 0);
+  ASSERT_EQ(launcher.Wait(240s), 0) << ReadFile(out);
+  const std::string log = ReadFile(out);
+  EXPECT_NE(log.find("validating " + (run / "checkpoints" / "ckpt-000000000200.pb").string() + " (nice 19)"),
+            std::string::npos)
+      << log;
+  const std::vector<metrics::ValidationResult> lines = metrics::ReadValidationLog((run / "eval.jsonl").string());
+  ASSERT_FALSE(lines.empty()) << log;
+  std::vector<int64_t> updates;
+  for (const auto& v : lines) {
+    updates.push_back(v.update);
+    EXPECT_EQ(v.uav_episodes, 4);  // 1 episode of the config's 4 UAVs
+    EXPECT_GE(v.best_success_rate, v.success_rate);
+  }
+  // Every 200 updates or later (one runs at a time), and always the final checkpoint.
+  EXPECT_EQ(updates.front(), 200) << log;
+  EXPECT_EQ(updates.back(), 600) << log;
+  for (std::size_t i = 1; i < updates.size(); ++i) EXPECT_GE(updates[i] - updates[i - 1], 200);
+  const auto best = checkpoint::ReadCheckpoint((run / "checkpoints" / "best.pb").string());
+  ASSERT_TRUE(best.ok()) << best.status().message();
+  EXPECT_EQ(best->updates(), lines.back().best_update);
+  EXPECT_EQ(checkpoint::CheckpointStore(run.string(), 1).List().size(), 1u);
+  // The learner took the validations into its metrics lines (all but the final one, which
+  // came after it stopped).
+  EXPECT_GE(Field(LastLine(run / "metrics.jsonl"), "validation_update"), 200) << LastLine(run / "metrics.jsonl");
+  fs::remove_all(dir);
+}
+
+// A validation scenario that does not exist is refused before anything starts: one line, exit 2.
+TEST(CfsnavLaunchTest, ABadValidationScenarioIsRefusedBeforeTheRunStarts) {
+  const Cluster cluster =
+      MakeCluster("cfsnav_launch_bad_validation_", "eval { every_updates: 100 scenarios: \"moon/cube:2\" }\n");
+  const pid_t launcher = Spawn("cfsnav-launch", {"--config", cluster.config, "--run-dir", cluster.run}, cluster.out);
+  EXPECT_EQ(WaitExit(launcher, 60s), 2) << ReadFile(cluster.out);
+  const std::string log = ReadFile(cluster.out);
+  EXPECT_NE(log.find("eval.scenarios"), std::string::npos) << log;
+  EXPECT_NE(log.find("moon"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(cluster.run / "metrics.jsonl")) << log;
+  fs::remove_all(cluster.dir);
 }
 
 // kill -9 the launcher itself: the learner and the actors it started stop too (a clean stop:

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/util/atomic_file.h"
+
 namespace cfsnav::checkpoint {
 namespace {
 
@@ -51,6 +53,37 @@ TEST_F(CheckpointStoreTest, WritesAtomicallyAndKeepsTheNewestThree) {
   ASSERT_TRUE(newest.ok());
   EXPECT_EQ(newest->updates(), 500);
   EXPECT_EQ(newest->parameters(0).values(2), 500.0f);
+}
+
+TEST_F(CheckpointStoreTest, TheBestCheckpointIsNeitherListedNorDeletedByKeepLast) {
+  CheckpointStore store(dir_.string(), 2);
+  ASSERT_TRUE(store.Write(Payload(100)).ok());
+  const auto bytes = ReadWholeFile(store.List().front());
+  ASSERT_TRUE(bytes.ok());
+  ASSERT_TRUE(store.WriteBest(*bytes).ok());
+  for (int u = 200; u <= 600; u += 100) ASSERT_TRUE(store.Write(Payload(u)).ok());
+  EXPECT_EQ(store.List().size(), 2u);
+  const auto best = ReadCheckpoint(store.BestPath());
+  ASSERT_TRUE(best.ok()) << best.status().message();
+  EXPECT_EQ(best->updates(), 100);
+  EXPECT_EQ(store.LoadNewestValid()->updates(), 600);
+}
+
+TEST_F(CheckpointStoreTest, BytesThatAreNotACheckpointAreNotKeptAsBest) {
+  CheckpointStore store(dir_.string(), 2);
+  ASSERT_TRUE(store.Write(Payload(100)).ok());
+  const auto bytes = ReadWholeFile(store.List().front());
+  ASSERT_TRUE(store.WriteBest(*bytes).ok());
+  EXPECT_EQ(store.WriteBest(bytes->substr(0, bytes->size() / 2)).code(), StatusCode::kDataLoss);
+  EXPECT_EQ(ReadCheckpoint(store.BestPath())->updates(), 100);  // the earlier best stays
+}
+
+TEST_F(CheckpointStoreTest, TheUpdateCountIsReadFromACheckpointsName) {
+  EXPECT_EQ(CheckpointStore::UpdatesOfName("runs/x/checkpoints/ckpt-000000012500.pb"), 12500);
+  EXPECT_EQ(CheckpointStore::UpdatesOfName("ckpt-000000000000.pb"), 0);
+  EXPECT_EQ(CheckpointStore::UpdatesOfName("runs/x/checkpoints/best.pb"), std::nullopt);
+  EXPECT_EQ(CheckpointStore::UpdatesOfName("ckpt-00000001250x.pb"), std::nullopt);
+  EXPECT_EQ(CheckpointStore::UpdatesOfName("ckpt-000000012500.pb.tmp"), std::nullopt);
 }
 
 TEST_F(CheckpointStoreTest, ACorruptNewestIsSkippedForThePreviousOne) {

@@ -51,6 +51,14 @@ TEST(SubprocessTest, TheEnvironmentIsAddedAndOutputCanGoToAFile) {
   std::filesystem::remove(file);
 }
 
+TEST(SubprocessTest, AChildRunsAtTheNiceValueAsked) {
+  auto child =
+      Subprocess::Exec({"nice"}, {.output_file = "", .environment = {}, .stop_with_parent = true, .niceness = 7});
+  ASSERT_TRUE(child.ok());
+  EXPECT_EQ(AllLines(&*child), (std::vector<std::string>{"7"}));
+  ASSERT_TRUE(child->Wait(30s).ok());
+}
+
 TEST(SubprocessTest, AProgramThatCannotStartExits127SayingWhy) {
   auto child = Subprocess::Exec({"/nonexistent/cfsnav-program"});
   ASSERT_TRUE(child.ok());
