@@ -108,6 +108,15 @@ cfsnav_add_test(NAME actor_integration_test LABEL integration
   LIBS cfsnav_dds cfsnav_policy cfsnav_config)
 add_dependencies(actor_integration_test cfsnav-actor)
 
+cfsnav_add_test(NAME study_integration_test LABEL integration
+  SOURCES integration/actor/cfsnav_study_test.cc
+  LIBS cfsnav_util)
+add_dependencies(study_integration_test cfsnav-study cfsnav-launch cfsnav-eval cfsnav-learner cfsnav-actor)
+
+cfsnav_add_test(NAME study_test LABEL unit
+  SOURCES unit/actor/eval/study_test.cc
+  LIBS cfsnav_study)
+
 cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
   SOURCES unit/learner/ingest/ingest_test.cc
   LIBS cfsnav_ingest)
@@ -156,7 +165,7 @@ cfsnav_add_test(NAME eval_test LABEL unit
 
 cfsnav_add_test(NAME configs_test LABEL unit
   SOURCES unit/configs/configs_test.cc
-  LIBS cfsnav_config cfsnav_env)
+  LIBS cfsnav_config cfsnav_env cfsnav_study)
 
 cfsnav_add_test(NAME dashboard_integration_test LABEL integration
   SOURCES integration/learner/dashboard_test.cc
@@ -208,5 +217,6 @@ if(CFSNAV_FUZZ)
   cfsnav_add_fuzzer(NAME transitions_fuzz SOURCES fuzz/transitions_fuzz.cc LIBS cfsnav_ingest)
   cfsnav_add_fuzzer(NAME policy_fuzz SOURCES fuzz/policy_fuzz.cc LIBS cfsnav_dds cfsnav_policy cfsnav_config)
   cfsnav_add_fuzzer(NAME replay_fuzz SOURCES fuzz/replay_fuzz.cc LIBS cfsnav_replay)
-  add_custom_target(fuzzers DEPENDS config_fuzz checkpoint_fuzz transitions_fuzz policy_fuzz replay_fuzz)
+  cfsnav_add_fuzzer(NAME study_fuzz SOURCES fuzz/study_fuzz.cc LIBS cfsnav_study cfsnav_metrics)
+  add_custom_target(fuzzers DEPENDS config_fuzz checkpoint_fuzz transitions_fuzz policy_fuzz replay_fuzz study_fuzz)
 endif()

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "actor/env/scenario.h"
+#include "actor/eval/study.h"
 #include "common/config/config_loader.h"
+#include "common/config/config_override.h"
 #include "common/config/config_validate.h"
 #include "eval_suite.pb.h"
 
@@ -15,12 +17,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool IsSuite(const fs::path& p) { return p.filename() == "suite.pbtxt"; }
+bool IsSuite(const fs::path& p) { return p.filename().string().ends_with("suite.pbtxt"); }
+bool IsStudy(const fs::path& p) { return p.parent_path().filename() == "study" && !IsSuite(p); }
 
 TEST(ConfigsTest, EveryShippedConfigLoadsAndValidates) {
   int seen = 0;
   for (const auto& entry : fs::recursive_directory_iterator("configs")) {
-    if (entry.path().extension() != ".pbtxt" || IsSuite(entry.path())) continue;
+    if (entry.path().extension() != ".pbtxt" || IsSuite(entry.path()) || IsStudy(entry.path())) continue;
     auto cfg = LoadConfigFile(entry.path().string());
     ASSERT_TRUE(cfg.ok()) << cfg.status().message();
     EXPECT_TRUE(Validate(*cfg).ok()) << entry.path() << ": " << Validate(*cfg).message();
@@ -39,6 +42,36 @@ TEST(ConfigsTest, ThePaperSuiteNamesOnlyScenariosThatExist) {
       EXPECT_TRUE(actor::env::ApplyScenario(column.scenario(), &env).ok()) << column.scenario();
     }
   }
+}
+
+// Every shipped study loads, its suite names scenarios that exist, and each of its methods'
+// configs validates with the study's and the method's overrides.
+TEST(ConfigsTest, EveryShippedStudyLoadsWithValidMethodsAndSuite) {
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator("configs/study")) {
+    if (!IsStudy(entry.path())) continue;
+    const auto study = actor::eval::LoadStudy(entry.path().string());
+    ASSERT_TRUE(study.ok()) << study.status().message();
+    actor::eval::EvalSuite suite;
+    const std::string suite_path = study->suite() == "paper" ? "configs/paper/suite.pbtxt" : study->suite();
+    ASSERT_TRUE(LoadTextProtoFile(suite_path, "suite", &suite).ok()) << suite_path;
+    for (const auto& table : suite.table()) {
+      for (const auto& column : table.column()) {
+        config::EnvConfig env;
+        EXPECT_TRUE(actor::env::ApplyScenario(column.scenario(), &env).ok()) << column.scenario();
+      }
+    }
+    for (const auto& method : study->method()) {
+      auto cfg = LoadConfigFile(method.config());
+      ASSERT_TRUE(cfg.ok()) << cfg.status().message();
+      std::vector<std::string> sets(study->set().begin(), study->set().end());
+      sets.insert(sets.end(), method.set().begin(), method.set().end());
+      ASSERT_TRUE(ApplyOverrides(sets, &*cfg).ok()) << entry.path();
+      EXPECT_TRUE(Validate(*cfg).ok()) << entry.path() << " " << method.label() << ": " << Validate(*cfg).message();
+    }
+    ++seen;
+  }
+  EXPECT_GE(seen, 1);
 }
 
 TEST(ConfigsTest, EachBaselineIsItsCfsConfigWithCfsOff) {

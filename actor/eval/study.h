@@ -1,0 +1,66 @@
+// A study's spec and its arithmetic (idl/study.proto; cfsnav-study runs it: study_command.h).
+//   LoadStudy     the file parsed and checked: every error names the field and the value
+//   StudyLayout   where its runs and results live under out_dir:
+//                   <out_dir>/study.pbtxt                 the study that owns the directory
+//                   <out_dir>/runs/<label>/seed<S>/        a training run (cfsnav-launch's run dir)
+//                   <out_dir>/eval/<label>/seed<S>.pbtxt   its chosen checkpoint on the suite
+//   Aggregate     per scenario and method, the mean over seeds with its 95 % t interval of
+//                 success, SPL, extra distance and speed; and per method against the baseline,
+//                 the paired difference (same training seed, same evaluation episodes) with a
+//                 percentile bootstrap 95 % interval over seeds
+// Pure functions; thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/plot/intervals.h"
+#include "common/util/status.h"
+#include "eval_suite.pb.h"
+#include "study.pb.h"
+
+namespace cfsnav::actor::eval {
+
+Expected<Study> LoadStudy(const std::string& path);
+// The same on a study's text (LoadStudy after reading; the fuzzer's entry): `source` names it.
+Expected<Study> ParseStudy(std::string_view text, const std::string& source);
+
+struct StudyLayout {
+  std::string out_dir;
+  std::string StudyFile() const;
+  std::string RunDir(const std::string& label, uint64_t seed) const;
+  std::string ResultFile(const std::string& label, uint64_t seed) const;
+};
+StudyLayout LayoutOf(const Study& study);
+
+// What makes two study files the same study: its name and methods (seeds, budget, suite and
+// the rest may change between reruns: runs are added or continued).
+std::string StudyIdentity(const Study& study);
+
+// The percentile bootstrap 95 % interval of the mean of `samples` (resampled `draws` times with
+// a fixed seed: the same samples give the same interval); n = 0: NaNs.
+plot::MeanInterval BootstrapMean(const std::vector<double>& samples, int draws, uint64_t seed = 1);
+
+struct MethodAggregate {
+  std::string method;
+  int seeds = 0;
+  plot::MeanInterval success, spl, extra_distance, speed;  // %, %, m, m/s
+  // Against the baseline, paired by seed (empty for the baseline itself): success and SPL in
+  // percentage points, with the seeds both have.
+  bool compared = false;
+  plot::MeanInterval success_difference, spl_difference;
+};
+
+struct ScenarioAggregate {
+  std::string scenario;
+  std::vector<MethodAggregate> methods;  // in the study's order
+};
+
+// Every scenario of `suite` (once each, in table order) over `results` (any order; those of
+// methods or seeds outside the study are left out).
+std::vector<ScenarioAggregate> Aggregate(const Study& study, const EvalSuite& suite,
+                                         const std::vector<StudyRunResult>& results);
+
+}  // namespace cfsnav::actor::eval

@@ -1,0 +1,542 @@
+#include "actor/eval/study_command.h"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <google/protobuf/text_format.h>
+#include <spdlog/spdlog.h>
+
+#include "actor/eval/eval_command.h"
+#include "actor/eval/study.h"
+#include "common/checkpoint/checkpoint_store.h"
+#include "common/config/config_loader.h"
+#include "common/config/config_override.h"
+#include "common/config/config_validate.h"
+#include "common/metrics/metrics_record.h"
+#include "common/metrics/validation_log.h"
+#include "common/plot/study_plots.h"
+#include "common/util/atomic_file.h"
+#include "common/util/crc32.h"
+#include "common/util/json.h"
+#include "common/util/stop_signal.h"
+#include "common/util/subprocess.h"
+
+namespace cfsnav::actor::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct Run {
+  const StudyMethod* method;
+  uint64_t seed;
+  std::string dir;
+  config::Config config;  // the method's, with the study's, its own and the seed's overrides
+  std::string name() const { return method->label() + "/seed" + std::to_string(seed); }
+};
+
+std::vector<std::string> RunOverrides(const Study& study, const StudyMethod& method, uint64_t seed) {
+  std::vector<std::string> sets(study.set().begin(), study.set().end());
+  sets.insert(sets.end(), method.set().begin(), method.set().end());
+  sets.push_back("seed=" + std::to_string(seed));
+  return sets;
+}
+
+Expected<std::vector<Run>> PlanRuns(const Study& study, const StudyLayout& layout, const EvalSuite& suite) {
+  std::vector<Run> runs;
+  for (const StudyMethod& method : study.method()) {
+    for (uint64_t seed : study.seeds()) {
+      Run run{&method, seed, layout.RunDir(method.label(), seed), {}};
+      auto loaded = LoadConfigFile(method.config());
+      if (!loaded.ok()) return InvalidArgument("method \"" + method.label() + "\": " + loaded.status().message());
+      run.config = *loaded;
+      for (const std::string& set : RunOverrides(study, method, seed)) {
+        if (Status s = ApplyOverride(set, &run.config); !s.ok()) {
+          return InvalidArgument("method \"" + method.label() + "\": --set " + set + ": " + s.message());
+        }
+      }
+      if (Status s = Validate(run.config); !s.ok()) {
+        return InvalidArgument("method \"" + method.label() + "\" (" + method.config() + "): " + s.message());
+      }
+      if (run.config.eval().every_updates() > 0 && run.config.eval().seed() == suite.seed()) {
+        return InvalidArgument("method \"" + method.label() +
+                               "\": eval.seed = " + std::to_string(run.config.eval().seed()) +
+                               ": the suite's seed; validation episodes must not be the test episodes");
+      }
+      runs.push_back(std::move(run));
+    }
+  }
+  return runs;
+}
+
+// The study that owns out_dir: this one, or a refusal naming the other.
+Status ClaimOutDir(const Study& study, const StudyLayout& layout) {
+  if (fs::exists(layout.StudyFile())) {
+    Study owner;
+    CFSNAV_RETURN_IF_ERROR(LoadTextProtoFile(layout.StudyFile(), "study", &owner));
+    if (StudyIdentity(owner) != StudyIdentity(study)) {
+      return InvalidArgument(layout.out_dir + ": holds the runs of another study (\"" + owner.name() +
+                             "\", other methods or overrides; " + layout.StudyFile() +
+                             "): give this study another out_dir");
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(layout.out_dir, ec);
+  if (ec) return InvalidArgument("out_dir = " + layout.out_dir + ": " + ec.message());
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(study, &text);
+  return WriteFileAtomically(layout.StudyFile(), text);
+}
+
+int64_t NewestUpdates(const std::string& run_dir) {
+  const auto files = checkpoint::CheckpointStore(run_dir, 1).List();
+  if (files.empty()) return 0;
+  return checkpoint::CheckpointStore::UpdatesOfName(files.back()).value_or(0);
+}
+
+int64_t LoggedUpdates(const std::string& run_dir) {
+  const auto m = metrics::ReadLastMetricsRecord(run_dir + "/metrics.jsonl");
+  return m.ok() ? static_cast<int64_t>(m->Get("update").value_or(0)) : 0;
+}
+
+std::string Duration(double seconds) {
+  const int64_t s = static_cast<int64_t>(seconds);
+  char text[32];
+  std::snprintf(text, sizeof(text), "%lld:%02lld:%02lld", static_cast<long long>(s / 3600),
+                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
+  return text;
+}
+
+// Step 2: the trainings, K at a time.
+Status Train(const Study& study, std::vector<Run>* runs, int parallel, const std::string& bin_dir) {
+  const std::atomic<bool>& stop = InstallStopSignal();
+  std::vector<Run*> pending;
+  int finished = 0;
+  for (Run& run : *runs) {
+    if (NewestUpdates(run.dir) >= study.max_updates()) {
+      ++finished;
+    } else {
+      pending.push_back(&run);
+    }
+  }
+  const int total = static_cast<int>(runs->size());
+  std::printf("cfsnav-study: %d of %d trainings finished, %zu to run, %d at a time\n", finished, total, pending.size(),
+              parallel);
+  std::fflush(stdout);
+  struct Running {
+    Run* run;
+    int slot;
+    Subprocess process;
+  };
+  std::vector<Running> running;
+  std::vector<std::string> failed;
+  std::map<Run*, int64_t> at_start;  // updates when this invocation started the run
+  const auto began = Clock::now();
+  auto last_progress = began;
+  std::size_t next = 0;
+  while (next < pending.size() || !running.empty()) {
+    while (!stop && next < pending.size() && static_cast<int>(running.size()) < parallel) {
+      Run* run = pending[next++];
+      std::vector<bool> used(static_cast<std::size_t>(parallel), false);
+      for (const Running& r : running) used[static_cast<std::size_t>(r.slot)] = true;
+      const int slot = static_cast<int>(std::find(used.begin(), used.end(), false) - used.begin());
+      std::error_code ec;
+      fs::create_directories(run->dir, ec);
+      std::vector<std::string> argv = {
+          bin_dir + "/cfsnav-launch",         "--config", run->method->config(), "--run-dir", run->dir, "--max-updates",
+          std::to_string(study.max_updates())};
+      for (const std::string& set : RunOverrides(study, *run->method, run->seed)) {
+        argv.insert(argv.end(), {"--set", set});
+      }
+      argv.insert(argv.end(), {"--set", "transport.domain_id=" + std::to_string(study.domain_base() + slot), "--set",
+                               "dashboard.port=0"});
+      auto started = Subprocess::Exec(argv, {.output_file = run->dir + "/launch.log", .environment = {}});
+      if (!started.ok()) return Internal("cannot start cfsnav-launch: " + started.status().message());
+      at_start[run] = LoggedUpdates(run->dir);
+      std::printf("cfsnav-study: training %s (from %lld updates, DDS domain %d; log %s/launch.log)\n",
+                  run->name().c_str(), static_cast<long long>(NewestUpdates(run->dir)), study.domain_base() + slot,
+                  run->dir.c_str());
+      std::fflush(stdout);
+      running.push_back({run, slot, std::move(*started)});
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    if (stop) {
+      for (Running& r : running) r.process.Signal(SIGTERM);
+    }
+    for (auto it = running.begin(); it != running.end();) {
+      const auto exit = it->process.TryWait();
+      if (!exit) {
+        ++it;
+        continue;
+      }
+      if (exit->clean() && NewestUpdates(it->run->dir) >= study.max_updates()) {
+        ++finished;
+        std::printf("cfsnav-study: %s finished\n", it->run->name().c_str());
+      } else if (!stop) {
+        failed.push_back(it->run->name());
+        std::printf("cfsnav-study: %s ended with %s before its budget (see %s/launch.log)\n", it->run->name().c_str(),
+                    exit->ToString().c_str(), it->run->dir.c_str());
+      }
+      std::fflush(stdout);
+      it = running.erase(it);
+    }
+    const auto now = Clock::now();
+    if (now - last_progress >= std::chrono::seconds(10) && !running.empty()) {
+      last_progress = now;
+      int64_t gained = 0, remaining = 0;
+      std::string states;
+      for (Run* run : pending) {
+        const int64_t updates = LoggedUpdates(run->dir);
+        if (at_start.contains(run)) gained += std::max<int64_t>(0, updates - at_start[run]);
+        remaining += std::max<int64_t>(0, study.max_updates() - std::max(updates, NewestUpdates(run->dir)));
+      }
+      for (const Running& r : running) {
+        states += " | " + r.run->name() + " " + std::to_string(LoggedUpdates(r.run->dir)) + "/" +
+                  std::to_string(study.max_updates());
+      }
+      const double seconds = std::chrono::duration<double>(now - began).count();
+      const double rate = gained / std::max(seconds, 1e-9);
+      std::printf("cfsnav-study: %s | trainings %d/%d done, %zu running%s | %.1f updates/s | ETA %s\n",
+                  Duration(seconds).c_str(), finished, total, running.size(), states.c_str(), rate,
+                  rate > 0 ? Duration(static_cast<double>(remaining) / rate).c_str() : "-");
+      std::fflush(stdout);
+    }
+  }
+  if (stop) return Internal("stopped: rerun the study to continue its trainings");
+  if (!failed.empty()) {
+    std::string names;
+    for (const std::string& n : failed) names += (names.empty() ? "" : ", ") + n;
+    return Internal("trainings that did not finish: " + names + " (rerun the study to continue them)");
+  }
+  return Status::Ok();
+}
+
+std::string SuiteFingerprint(const EvalSuite& suite) {
+  const std::string bytes = suite.SerializeAsString();
+  char hex[16];
+  std::snprintf(hex, sizeof(hex), "%08x", Crc32(std::as_bytes(std::span(bytes.data(), bytes.size()))));
+  return hex;
+}
+
+// Step 3 for one run: its chosen checkpoint on the suite (or the result a run before kept).
+Expected<StudyRunResult> EvaluateRun(const Run& run, const StudyLayout& layout, const EvalSuite& suite, int jobs,
+                                     const std::string& bin_dir) {
+  if (run.config.eval().every_updates() > 0) {
+    // The launcher validates the final checkpoint before it ends; one stopped before that left
+    // it to here (a validated checkpoint is not evaluated again).
+    auto validate = Subprocess::Exec({bin_dir + "/cfsnav-eval", "--validate", run.dir},
+                                     {.output_file = run.dir + "/validate.log", .environment = {}});
+    if (validate.ok()) (void)validate->Wait(std::chrono::hours(24));
+  }
+  const checkpoint::CheckpointStore store(run.dir, 1);
+  const std::string chosen = fs::exists(store.BestPath()) ? store.BestPath() : run.dir;
+  CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p, LoadCheckpointPolicy(chosen));
+  const std::string fingerprint = SuiteFingerprint(suite);
+  const std::string file = layout.ResultFile(run.method->label(), run.seed);
+  StudyRunResult kept;
+  if (fs::exists(file) && LoadTextProtoFile(file, "study result", &kept).ok() && kept.checkpoint() == p.source &&
+      kept.updates() == p.updates && kept.suite_fingerprint() == fingerprint) {
+    std::printf("cfsnav-study: %s: evaluated before (%s, %lld updates)\n", run.name().c_str(), p.source.c_str(),
+                static_cast<long long>(p.updates));
+    return kept;
+  }
+  std::printf("cfsnav-study: evaluating %s: %s (%lld updates)\n", run.name().c_str(), p.source.c_str(),
+              static_cast<long long>(p.updates));
+  std::fflush(stdout);
+  CFSNAV_ASSIGN_OR_RETURN(const PolicyResults r, EvaluateOnSuite(suite, p, p.config, run.name(), jobs));
+  StudyRunResult out;
+  out.set_method(run.method->label());
+  out.set_seed(run.seed);
+  out.set_checkpoint(p.source);
+  out.set_updates(p.updates);
+  out.set_suite_fingerprint(fingerprint);
+  for (const auto& [name, result] : r.by_scenario) {
+    StudyScenarioResult* s = out.add_scenario();
+    s->set_scenario(name);
+    s->set_uav_episodes(result.summary.uavs);
+    s->set_success(result.summary.success_rate);
+    s->set_spl(result.summary.spl);
+    // Extra distance is over the arrived: none arrived, none to average (NaN, left out over seeds).
+    s->set_extra_distance(result.summary.success_rate > 0 ? result.summary.extra_distance_mean
+                                                          : std::numeric_limits<double>::quiet_NaN());
+    s->set_speed(result.summary.speed_mean);
+  }
+  std::error_code ec;
+  fs::create_directories(fs::path(file).parent_path(), ec);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(out, &text);
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically(file, text));
+  return out;
+}
+
+std::string Cell(const plot::MeanInterval& m, int digits) {
+  if (m.n == 0) return "-";
+  char text[96];
+  if (m.n == 1) {
+    std::snprintf(text, sizeof(text), "%.*f", digits, m.mean);
+  } else {
+    std::snprintf(text, sizeof(text), "%.*f [%.*f, %.*f]", digits, m.mean, digits, m.low, digits, m.high);
+  }
+  return text;
+}
+
+const PaperResult* PaperOf(const EvalColumn& column, const StudyMethod& method) {
+  for (const PaperResult& p : column.paper()) {
+    if (!method.paper().empty() && p.method() == method.paper()) return &p;
+  }
+  return nullptr;
+}
+
+std::string Verdict(const plot::MeanInterval& d) {
+  if (d.n < 2) return "too few seeds";
+  if (d.low > 0) return "ahead beyond the CI";
+  if (d.high < 0) return "behind beyond the CI";
+  return "no difference beyond the CI";
+}
+
+std::string BaselineOf(const Study& study) {
+  return study.baseline().empty() ? study.method(study.method_size() - 1).label() : study.baseline();
+}
+
+std::string Markdown(const Study& study, const EvalSuite& suite, const std::vector<ScenarioAggregate>& aggregates) {
+  std::map<std::string, const ScenarioAggregate*> by_scenario;
+  for (const ScenarioAggregate& a : aggregates) by_scenario[a.scenario] = &a;
+  std::ostringstream md;
+  md << "# Study \"" << study.name() << "\"\n\n"
+     << study.seeds_size() << " training seeds per method, " << study.max_updates() << " updates each; "
+     << suite.episodes() << " episode(s) per scenario, evaluation seed " << suite.seed()
+     << ". Cells: mean over seeds [95 % t interval]; differences: paired by seed, [95 % bootstrap interval]; "
+        "paper: the paper's value.\n";
+  const std::string baseline = BaselineOf(study);
+  for (const auto& table : suite.table()) {
+    md << "\n## " << table.title() << "\n\n"
+       << "| Scenario | Method | Seeds | Success (%) | SPL (%) | Extra distance (m) | Average speed (m/s) | Paper "
+          "success (%) | Paper SPL (%) |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& column : table.column()) {
+      const ScenarioAggregate& a = *by_scenario.at(column.scenario());
+      for (std::size_t k = 0; k < a.methods.size(); ++k) {
+        const MethodAggregate& m = a.methods[k];
+        const PaperResult* paper = PaperOf(column, study.method(static_cast<int>(k)));
+        char paper_cells[64] = "| - | - |";
+        if (paper != nullptr)
+          std::snprintf(paper_cells, sizeof(paper_cells), "| %.1f | %.1f |", paper->success(), paper->spl());
+        md << "| " << column.label() << " | " << m.method << " | " << m.seeds << " | " << Cell(m.success, 1) << " | "
+           << Cell(m.spl, 1) << " | " << Cell(m.extra_distance, 2) << " | " << Cell(m.speed, 2) << " " << paper_cells
+           << "\n";
+      }
+      for (const MethodAggregate& m : a.methods) {
+        if (!m.compared) continue;
+        md << "| " << column.label() << " | " << m.method << " - " << baseline << " | " << m.success_difference.n
+           << " | " << Cell(m.success_difference, 1) << " | " << Cell(m.spl_difference, 1) << " | | | "
+           << Verdict(m.success_difference) << " | |\n";
+      }
+    }
+  }
+  return md.str();
+}
+
+std::string IntervalJson(const plot::MeanInterval& m) {
+  return "{\"mean\":" + JsonNumber(m.mean) + ",\"low\":" + JsonNumber(m.low) + ",\"high\":" + JsonNumber(m.high) +
+         ",\"n\":" + std::to_string(m.n) + "}";
+}
+
+std::string Json(const Study& study, const std::vector<StudyRunResult>& results,
+                 const std::vector<ScenarioAggregate>& aggregates) {
+  std::ostringstream j;
+  j << "{\"study\":" << JsonQuote(study.name()) << ",\"baseline\":" << JsonQuote(BaselineOf(study))
+    << ",\"max_updates\":" << study.max_updates() << ",\"runs\":[";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const StudyRunResult& r = results[i];
+    j << (i ? "," : "") << "{\"method\":" << JsonQuote(r.method()) << ",\"seed\":" << r.seed()
+      << ",\"checkpoint\":" << JsonQuote(r.checkpoint()) << ",\"updates\":" << r.updates() << ",\"scenarios\":{";
+    for (int k = 0; k < r.scenario_size(); ++k) {
+      const StudyScenarioResult& s = r.scenario(k);
+      j << (k ? "," : "") << JsonQuote(s.scenario()) << ":{\"uav_episodes\":" << s.uav_episodes()
+        << ",\"success\":" << JsonNumber(s.success()) << ",\"spl\":" << JsonNumber(s.spl())
+        << ",\"extra_distance\":" << JsonNumber(s.extra_distance()) << ",\"speed\":" << JsonNumber(s.speed()) << "}";
+    }
+    j << "}}";
+  }
+  j << "],\"scenarios\":[";
+  for (std::size_t i = 0; i < aggregates.size(); ++i) {
+    j << (i ? "," : "") << "{\"scenario\":" << JsonQuote(aggregates[i].scenario) << ",\"methods\":[";
+    for (std::size_t k = 0; k < aggregates[i].methods.size(); ++k) {
+      const MethodAggregate& m = aggregates[i].methods[k];
+      j << (k ? "," : "") << "{\"method\":" << JsonQuote(m.method) << ",\"seeds\":" << m.seeds
+        << ",\"success\":" << IntervalJson(m.success) << ",\"spl\":" << IntervalJson(m.spl)
+        << ",\"extra_distance\":" << IntervalJson(m.extra_distance) << ",\"speed\":" << IntervalJson(m.speed);
+      if (m.compared) {
+        j << ",\"success_difference\":" << IntervalJson(m.success_difference)
+          << ",\"spl_difference\":" << IntervalJson(m.spl_difference);
+      }
+      j << "}";
+    }
+    j << "]}";
+  }
+  j << "]}\n";
+  return j.str();
+}
+
+std::string Csv(const std::vector<ScenarioAggregate>& aggregates) {
+  std::ostringstream c;
+  c << "scenario,method,seeds";
+  for (const char* name : {"success", "spl", "extra_distance", "speed", "success_difference", "spl_difference"}) {
+    c << "," << name << "_mean," << name << "_low," << name << "_high";
+  }
+  c << "\n";
+  const auto cells = [&c](const plot::MeanInterval& m) {
+    c << "," << JsonNumber(m.mean) << "," << JsonNumber(m.low) << "," << JsonNumber(m.high);
+  };
+  for (const ScenarioAggregate& a : aggregates) {
+    for (const MethodAggregate& m : a.methods) {
+      c << "\"" << a.scenario << "\"," << m.method << "," << m.seeds;
+      for (const auto* v : {&m.success, &m.spl, &m.extra_distance, &m.speed}) cells(*v);
+      if (m.compared) {
+        cells(m.success_difference);
+        cells(m.spl_difference);
+      } else {
+        c << ",,,,,,";
+      }
+      c << "\n";
+    }
+  }
+  return c.str();
+}
+
+// (update, value) per line of a log, later lines replacing earlier ones at the same update (a
+// resumed run goes back to its checkpoint's update).
+template <typename Lines, typename Value>
+std::vector<std::pair<double, double>> Curve(const Lines& lines, const Value& value) {
+  std::map<double, double> points;
+  for (const auto& line : lines) {
+    const auto p = value(line);
+    if (p) points[p->first] = p->second;
+  }
+  return {points.begin(), points.end()};
+}
+
+Status WritePlots(const Study& study, const EvalSuite& suite, const std::vector<Run>& runs,
+                  const std::vector<StudyRunResult>& results, const StudyLayout& layout) {
+  std::vector<plot::SeedCurves> validation, training;
+  for (const StudyMethod& method : study.method()) {
+    plot::SeedCurves v{method.label(), {}}, t{method.label(), {}};
+    for (const Run& run : runs) {
+      if (run.method != &method) continue;
+      const auto log = metrics::ReadValidationLog(run.dir + "/eval.jsonl");
+      v.seeds.push_back(Curve(log, [](const metrics::ValidationResult& r) {
+        return std::optional<std::pair<double, double>>({static_cast<double>(r.update), 100 * r.success_rate});
+      }));
+      std::vector<metrics::MetricsRecord> lines;
+      const Expected<std::string> log_text = ReadWholeFile(run.dir + "/metrics.jsonl");
+      std::istringstream text(log_text.ok() ? *log_text : std::string());
+      for (std::string line; std::getline(text, line);) {
+        if (auto r = metrics::MetricsRecord::Parse(line); r.ok()) lines.push_back(*r);
+      }
+      // Every 100 updates: the seeds' lines meet there (metrics_every_updates divides it).
+      t.seeds.push_back(Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
+        const auto update = r.Get("update"), success = r.Get("success_rate");
+        if (!update || !success || static_cast<int64_t>(*update) % 100 != 0) return std::nullopt;
+        return std::pair<double, double>{*update, 100 * *success};
+      }));
+    }
+    validation.push_back(std::move(v));
+    training.push_back(std::move(t));
+  }
+  const plot::Axis updates{"updates"};
+  plot::Axis success{"success (%)"};
+  success.fixed = true;
+  success.lo = 0;
+  success.hi = 100;
+  plot::Figure curves;
+  curves.title = "study " + study.name() + ": mean over seeds, 95 % band";
+  curves.columns = 2;
+  curves.panels = {
+      plot::MeanOverSeedsPanel("validation success (mean action, validation seeds)", updates, success, validation),
+      plot::MeanOverSeedsPanel("training success (the actors' recent episodes)", updates, success, training)};
+  CFSNAV_RETURN_IF_ERROR(plot::WriteFigure(curves, (fs::path(layout.out_dir) / "curves.png").string()));
+
+  plot::Figure bars;
+  bars.title = "success per scenario (95 % whiskers; markers: the paper)";
+  bars.columns = 2;
+  for (const auto& table : suite.table()) {
+    std::vector<std::string> labels;
+    std::vector<plot::CategorySamples> methods;
+    for (const auto& column : table.column()) labels.push_back(column.label());
+    for (const StudyMethod& method : study.method()) {
+      plot::CategorySamples c{method.label(), {}, {}};
+      bool any_paper = false;
+      for (const auto& column : table.column()) {
+        std::vector<double> samples;
+        for (const StudyRunResult& r : results) {
+          if (r.method() != method.label()) continue;
+          for (const StudyScenarioResult& s : r.scenario()) {
+            if (s.scenario() == column.scenario()) samples.push_back(100 * s.success());
+          }
+        }
+        c.per_category.push_back(std::move(samples));
+        const PaperResult* paper = PaperOf(column, method);
+        c.paper.push_back(paper != nullptr ? paper->success() : std::numeric_limits<double>::quiet_NaN());
+        any_paper = any_paper || paper != nullptr;
+      }
+      if (!any_paper) c.paper.clear();
+      methods.push_back(std::move(c));
+    }
+    bars.panels.push_back(plot::GroupedBarsPanel(table.title(), success, labels, methods));
+  }
+  return plot::WriteFigure(bars, (fs::path(layout.out_dir) / "bars.png").string());
+}
+
+}  // namespace
+
+Status RunStudyCommand(const StudyCommand& c) {
+  if (c.study_file.empty()) return InvalidArgument("--study is required (see --help)");
+  CFSNAV_ASSIGN_OR_RETURN(Study study, LoadStudy(c.study_file));
+  if (c.parallel_runs) study.set_parallel_runs(static_cast<int>(*c.parallel_runs));
+  if (c.domain_base) study.set_domain_base(static_cast<int>(*c.domain_base));
+  if (!c.out_dir.empty()) study.set_out_dir(c.out_dir);
+  CFSNAV_ASSIGN_OR_RETURN(EvalSuite suite, LoadSuite(study.suite()));
+  if (study.has_episodes()) suite.set_episodes(study.episodes());
+  const StudyLayout layout = LayoutOf(study);
+  CFSNAV_ASSIGN_OR_RETURN(std::vector<Run> runs, PlanRuns(study, layout, suite));
+  CFSNAV_RETURN_IF_ERROR(ClaimOutDir(study, layout));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int parallel = study.parallel_runs() > 0 ? study.parallel_runs() : std::max(1, cores / 2);
+  if (study.domain_base() + parallel > 230) {
+    return InvalidArgument("parallel_runs = " + std::to_string(parallel) + ": DDS domains from domain_base (" +
+                           std::to_string(study.domain_base()) + ") would pass 230");
+  }
+  const std::string bin_dir = fs::canonical("/proc/self/exe").parent_path().string();
+  if (!c.report_only) CFSNAV_RETURN_IF_ERROR(Train(study, &runs, parallel, bin_dir));
+
+  const int jobs = study.eval_jobs() > 0 ? study.eval_jobs() : cores;
+  std::vector<StudyRunResult> results;
+  for (const Run& run : runs) {
+    if (NewestUpdates(run.dir) < study.max_updates()) {
+      std::printf("cfsnav-study: %s has not finished its training: left out\n", run.name().c_str());
+      continue;
+    }
+    CFSNAV_ASSIGN_OR_RETURN(StudyRunResult r, EvaluateRun(run, layout, suite, jobs, bin_dir));
+    results.push_back(std::move(r));
+  }
+  if (results.empty()) return FailedPrecondition("no finished training to evaluate in " + layout.out_dir);
+  const std::vector<ScenarioAggregate> aggregates = Aggregate(study, suite, results);
+  const fs::path out(layout.out_dir);
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.json").string(), Json(study, results, aggregates)));
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.csv").string(), Csv(aggregates)));
+  const std::string md = Markdown(study, suite, aggregates);
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.md").string(), md));
+  CFSNAV_RETURN_IF_ERROR(WritePlots(study, suite, runs, results, layout));
+  std::printf("\n%s\ncfsnav-study: wrote %s/study.json, study.csv, study.md, curves.png and bars.png\n", md.c_str(),
+              layout.out_dir.c_str());
+  return Status::Ok();
+}
+
+}  // namespace cfsnav::actor::eval
