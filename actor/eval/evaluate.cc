@@ -11,6 +11,7 @@
 #include "actor/env/render/cameras_for_config.h"
 #include "actor/env/scenario.h"
 #include "actor/env/swarm_env.h"
+#include "common/nn/tensor.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
 #include "common/util/subprocess.h"
@@ -43,6 +44,10 @@ class Pipe {
 };
 
 Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pipe* pipe) {
+  // As an actor's inference: the workers are the parallelism. Eigen's default (OpenMP on every
+  // core) in each of `jobs` workers oversubscribes the cores, and beside a training its
+  // threads spin at each product's barrier: a validation took minutes instead of seconds.
+  nn::SetThreads(cfg.actor().num_threads());
   CFSNAV_ASSIGN_OR_RETURN(auto env, env::SwarmEnv::Create(cfg, r.seed, env::render::CamerasForConfig(cfg)));
   policy::Policy policy(policy::PolicySpecFromConfig(cfg));
   CFSNAV_RETURN_IF_ERROR(policy.LoadFlat(r.policy, r.fingerprint));
