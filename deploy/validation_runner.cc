@@ -48,14 +48,18 @@ std::optional<std::string> ValidationRunner::Due() const {
 
 void ValidationRunner::Start(const std::string& checkpoint, int64_t updates) {
   last_validated_ = updates;  // tried: a validation that fails is not retried on the same one
-  std::vector<std::string> argv = {options_.eval_binary, "--validate", options_.run_dir, "--checkpoint", checkpoint};
+  const Expected<std::string> pinned = checkpoint::CheckpointStore(options_.run_dir, 1).Pin(checkpoint);
+  if (!pinned.ok()) return;  // deleted since it was listed: a newer one is due
+  std::vector<std::string> argv = {options_.eval_binary, "--validate", options_.run_dir, "--checkpoint", *pinned};
   argv.insert(argv.end(), options_.shared_args.begin(), options_.shared_args.end());
   auto started = Subprocess::Exec(
       argv, {.output_file = "", .environment = {}, .stop_with_parent = true, .niceness = options_.niceness});
   if (!started.ok()) {
     std::cout << "cfsnav-launch: cannot start the validation: " << started.status().message() << "\n";
+    checkpoint::CheckpointStore::Unpin(*pinned);
     return;
   }
+  pinned_ = *pinned;
   std::cout << "cfsnav-launch: validating " << checkpoint << " (nice " << options_.niceness << ")\n";
   process_ = std::move(*started);
 }
@@ -72,6 +76,7 @@ void ValidationRunner::Drain() {
     print();
     if (!exit->clean()) std::cout << "cfsnav-launch: the validation ended with " << exit->ToString() << "\n";
     process_.reset();
+    checkpoint::CheckpointStore::Unpin(pinned_);
   }
 }
 

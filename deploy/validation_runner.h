@@ -1,7 +1,9 @@
 // The launcher's validation during training (config `eval`): when the run's newest checkpoint is
 // eval.every_updates past the last one validated, it runs
-//   cfsnav-eval --validate RUN_DIR --checkpoint <that file> <the shared args>
-// as a child at nice eval.niceness, one at a time, its output printed as "[eval] line". What
+//   cfsnav-eval --validate RUN_DIR --checkpoint <that file, pinned> <the shared args>
+// as a child at nice eval.niceness, one at a time, its output printed as "[eval] line". The
+// file is pinned (CheckpointStore::Pin) until the child ends: a niced child on a busy machine
+// may start after the learner's keep-last rule deleted the checkpoint's own name. What
 // was validated is read back from RUN_DIR/eval.jsonl (common/metrics/validation_log.h), so a
 // restarted launcher goes on where the last one was. cfsnav-eval owns the evaluation, the log
 // and best.pb; this only decides when.
@@ -53,6 +55,7 @@ class ValidationRunner {
   ValidationOptions options_;
   int64_t last_validated_ = 0;  // update count of the last checkpoint validated or tried
   std::optional<Subprocess> process_;
+  std::string pinned_;  // the running validation's checkpoint
 };
 
 }  // namespace cfsnav::deploy

@@ -58,6 +58,24 @@ Status CheckpointStore::WriteBest(std::string_view checkpoint_bytes) const {
   return WriteFileAtomically(BestPath(), checkpoint_bytes);
 }
 
+Expected<std::string> CheckpointStore::Pin(const std::string& checkpoint_file) const {
+  const std::optional<int64_t> updates = UpdatesOfName(checkpoint_file);
+  if (!updates) return InvalidArgument(checkpoint_file + ": not a checkpoint file's name");
+  char name[40];
+  std::snprintf(name, sizeof(name), "pinned-%012lld.pb", static_cast<long long>(*updates));
+  const std::string pinned = (fs::path(dir_) / name).string();
+  std::error_code ec;
+  fs::remove(pinned, ec);
+  fs::create_hard_link(checkpoint_file, pinned, ec);
+  if (ec) return NotFound("cannot pin " + checkpoint_file + ": " + ec.message());
+  return pinned;
+}
+
+void CheckpointStore::Unpin(const std::string& pinned) {
+  std::error_code ec;
+  fs::remove(pinned, ec);
+}
+
 std::optional<int64_t> CheckpointStore::UpdatesOfName(const std::string& path) {
   const std::string name = fs::path(path).filename().string();
   if (!IsCheckpointName(name)) return std::nullopt;

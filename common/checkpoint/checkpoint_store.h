@@ -5,7 +5,7 @@
 // earlier checkpoint as it was. LoadNewestValid() returns the newest file that parses and whose
 // CRC matches, skipping corrupt ones with a warning naming each. <run_dir>/checkpoints/best.pb
 // is the one the run's validation chose (cfsnav-eval --validate, WriteBest): not a ckpt- name,
-// so neither List() nor the keep-last rule sees it.
+// so neither List() nor the keep-last rule sees it; nor a pinned-*.pb (Pin).
 // Thread-compatible: one checkpointer thread per run directory.
 #pragma once
 
@@ -35,6 +35,11 @@ class CheckpointStore {
   std::string BestPath() const;
   // Commits a checkpoint file's bytes (checked to parse and verify first) as best.pb.
   Status WriteBest(std::string_view checkpoint_bytes) const;
+  // A second name for a checkpoint file, <dir>/pinned-<updates>.pb (a hard link), that the
+  // keep-last rule neither lists nor deletes: a reader that starts later (the launcher's
+  // validation) still finds it. kNotFound when the file is gone already. Unpin removes it.
+  Expected<std::string> Pin(const std::string& checkpoint_file) const;
+  static void Unpin(const std::string& pinned);
   // The update count a checkpoint file's name carries; nullopt for a name that is not one.
   static std::optional<int64_t> UpdatesOfName(const std::string& path);
 

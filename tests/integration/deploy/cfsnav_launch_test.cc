@@ -166,7 +166,8 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
 
 // eval.every_updates: the launcher validates checkpoints as they come, one line each in
 // eval.jsonl, the last one after the learner finished; the best is kept as best.pb although
-// keep_last 1 deleted its ckpt- file; the learner's metrics lines and /metrics carry it.
+// keep_last 1 deleted its ckpt- file (each validation pins its checkpoint while it runs).
+// (When the learner sees a validation depends on timing: telemetry_test checks its gauges.)
 TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
   const Cluster cluster = MakeCluster("cfsnav_launch_validation_", "eval { every_updates: 200 episodes: 1 }\n");
   const fs::path &dir = cluster.dir, &run = cluster.run, &out = cluster.out;
@@ -196,9 +197,6 @@ TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
   ASSERT_TRUE(best.ok()) << best.status().message();
   EXPECT_EQ(best->updates(), lines.back().best_update);
   EXPECT_EQ(checkpoint::CheckpointStore(run.string(), 1).List().size(), 1u);
-  // The learner took the validations into its metrics lines (all but the final one, which
-  // came after it stopped).
-  EXPECT_GE(Field(LastLine(run / "metrics.jsonl"), "validation_update"), 200) << LastLine(run / "metrics.jsonl");
   fs::remove_all(dir);
 }
 

@@ -106,6 +106,26 @@ TEST(TelemetryTest, ANaNLossLeavesTheHistoryAndTheStatusValidJson) {
   EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(t.StatusJson(), &status).ok()) << t.StatusJson();
 }
 
+// A metrics line with the newest validation (the learner copies it from eval.jsonl) sets the
+// validation and best-checkpoint gauges; a line without one leaves them as they were.
+TEST(TelemetryTest, TheNewestValidationIsExportedOnMetrics) {
+  Telemetry t(1s, 1000);
+  metrics::MetricsRecord r = Record(2000);
+  r.Set("validation_update", 2000);
+  r.Set("validation_success_rate", 0.875);
+  r.Set("validation_spl", 0.75);
+  r.Set("best_update", 1000);
+  r.Set("best_success_rate", 0.9);
+  t.OnReport(r, Values(2000));
+  t.OnReport(Record(2010), Values(2010));
+  const std::string text = t.registry().Text();
+  for (const char* line :
+       {"cfsnav_validation_update 2000", "cfsnav_validation_success_rate 0.875", "cfsnav_validation_spl 0.75",
+        "cfsnav_best_checkpoint_update 1000", "cfsnav_best_validation_success_rate 0.9"}) {
+    EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
+  }
+}
+
 // The trainer thread reports while HTTP threads read: every reader sees whole lines, counts only
 // grow, and nothing races (the TSan tree runs this: label concurrency).
 TEST(TelemetryTest, ReportsAndReadsFromSeveralThreadsAtOnce) {

@@ -78,6 +78,20 @@ TEST_F(CheckpointStoreTest, BytesThatAreNotACheckpointAreNotKeptAsBest) {
   EXPECT_EQ(ReadCheckpoint(store.BestPath())->updates(), 100);  // the earlier best stays
 }
 
+TEST_F(CheckpointStoreTest, APinnedCheckpointOutlivesKeepLastUntilUnpinned) {
+  CheckpointStore store(dir_.string(), 1);
+  ASSERT_TRUE(store.Write(Payload(100)).ok());
+  const auto pinned = store.Pin(store.List().front());
+  ASSERT_TRUE(pinned.ok()) << pinned.status().message();
+  ASSERT_TRUE(store.Write(Payload(200)).ok());  // keep_last 1 deletes ckpt-...100
+  EXPECT_EQ(store.List().size(), 1u);
+  EXPECT_EQ(ReadCheckpoint(*pinned)->updates(), 100);
+  CheckpointStore::Unpin(*pinned);
+  EXPECT_FALSE(fs::exists(*pinned));
+  EXPECT_EQ(store.Pin((fs::path(store.directory()) / "ckpt-000000000100.pb").string()).status().code(),
+            StatusCode::kNotFound);
+}
+
 TEST_F(CheckpointStoreTest, TheUpdateCountIsReadFromACheckpointsName) {
   EXPECT_EQ(CheckpointStore::UpdatesOfName("runs/x/checkpoints/ckpt-000000012500.pb"), 12500);
   EXPECT_EQ(CheckpointStore::UpdatesOfName("ckpt-000000000000.pb"), 0);
