@@ -313,6 +313,13 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
     record.Set(std::string("cfs_zero_fraction_") + m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
   }
+  // The actor's Gaussian (its latest update): log-std, tanh saturation and the mean action.
+  if (!m.actor.mean_action.empty()) {
+    record.Set("actor_log_std", m.actor.log_std_mean);
+    record.Set("actor_saturated", m.actor.saturated_fraction);
+    const char* names[] = {"actor_mean_forward", "actor_mean_climb", "actor_mean_yaw"};
+    for (std::size_t a = 0; a < m.actor.mean_action.size() && a < 3; ++a) record.Set(names[a], m.actor.mean_action[a]);
+  }
   // The launcher's newest validation of a checkpoint (eval.jsonl), on every line once there is one.
   if (const auto v = validation_log_->Latest()) {
     record.Set("validation_update", static_cast<double>(v->update));

@@ -136,7 +136,7 @@ void SacAgent::Encode(const nn::Mat& frames, SharedEncoding* enc) const {
 }
 
 double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, const nn::Mat& noise, double* log_pi_mean,
-                                  policy::MaskZeroFractions* zero_fraction) {
+                                  policy::MaskZeroFractions* zero_fraction, ActorDiagnostics* diagnostics) {
   nn::ZeroGrad(actor_adam_.parameters());
   policy::GaussianActorActivations act;
   actor_.Forward(enc.conv.features(), b.vec, &noise, &act);
@@ -148,6 +148,15 @@ double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, con
   const double loss = (alpha * act.log_pi - min_q).cast<double>().sum() / n;
   *log_pi_mean = act.log_pi.cast<double>().mean();
   if (zero_fraction != nullptr) *zero_fraction = actor_.ZeroFractions(act);
+  if (diagnostics != nullptr) {
+    diagnostics->log_std_mean = act.log_std.cast<double>().mean();
+    diagnostics->saturated_fraction = static_cast<double>((act.mean_tanh.array().abs() > Scalar(0.99)).count()) /
+                                      static_cast<double>(act.mean_tanh.size());
+    diagnostics->mean_action.resize(static_cast<std::size_t>(act.mean_tanh.cols()));
+    for (Eigen::Index a = 0; a < act.mean_tanh.cols(); ++a) {
+      diagnostics->mean_action[static_cast<std::size_t>(a)] = act.mean_tanh.col(a).cast<double>().mean();
+    }
+  }
   // d(-min Q)/dQ_i goes to whichever Q is smaller, row by row. Only the action's gradient is
   // used: the critic's own gradients from this pass are discarded (zeroed before its next
   // loss), as SAC-AE's critic is not trained by the actor loss.
@@ -209,7 +218,7 @@ double SacAgent::ReconstructionLossAndGrad(const SharedEncoding& enc, const Batc
 void SacAgent::ActorAndTemperatureStep(const SharedEncoding& enc, const Batch& b, UpdateMetrics* m) {
   if (updates_ % options_.actor_update_every != 0) return;
   double log_pi_mean = 0;
-  m->actor_loss = ActorLossAndGrad(enc, b, DrawNoise(b.size()), &log_pi_mean, &last_zero_fraction_);
+  m->actor_loss = ActorLossAndGrad(enc, b, DrawNoise(b.size()), &log_pi_mean, &last_zero_fraction_, &last_actor_);
   actor_adam_.Step();
   m->alpha_loss = TemperatureLossAndGrad(log_pi_mean);
   alpha_adam_.Step();
@@ -255,6 +264,7 @@ UpdateMetrics SacAgent::Update(const Batch& b) {
   }
   m.alpha = alpha();
   m.cfs_zero_fraction = last_zero_fraction_;
+  m.actor = last_actor_;
   ++updates_;
   return m;
 }

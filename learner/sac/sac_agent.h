@@ -61,6 +61,11 @@ double LearningRateScale(const SacOptions& options, int64_t update);
 
 SacOptions SacOptionsFromConfig(const config::Config& config);
 
+struct ActorDiagnostics {
+  double log_std_mean = 0, saturated_fraction = 0;
+  std::vector<double> mean_action;  // per action dimension
+};
+
 struct UpdateMetrics {
   int64_t update = 0;
   double critic_loss = 0, q_mean = 0, target_q_mean = 0;
@@ -69,6 +74,10 @@ struct UpdateMetrics {
   double reconstruction_loss = 0;
   double lr_scale = 1;  // LearningRateScale of this update
   policy::MaskZeroFractions cfs_zero_fraction;
+  // What the actor's Gaussian does on this batch (at its update): the mean log-std, the share of
+  // mean-action components tanh-saturated (|tanh(mean)| > 0.99), and the mean of each action's
+  // squashed mean (forward, climb, yaw: a policy that slows to a stall shows in the first).
+  ActorDiagnostics actor;
 };
 
 // s encoded by the online trunk and critic head (after the critic step).
@@ -96,7 +105,7 @@ class SacAgent {
                                                                const nn::Mat& target_q, double* q_mean);
   // Returns the actor loss; *log_pi_mean gets mean log pi (for the temperature loss).
   double ActorLossAndGrad(const SharedEncoding& enc, const Batch& batch, const nn::Mat& noise, double* log_pi_mean,
-                          policy::MaskZeroFractions* zero_fraction);
+                          policy::MaskZeroFractions* zero_fraction, ActorDiagnostics* diagnostics = nullptr);
   // Temperature loss mean(alpha * (-log pi - target_entropy)); its gradient in log_alpha.grad.
   double TemperatureLossAndGrad(double log_pi_mean);
   double ReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& batch);
@@ -144,7 +153,8 @@ class SacAgent {
   nn::Parameter log_alpha_{"log_alpha", 1, 1};
   nn::Adam critic_adam_, actor_adam_, alpha_adam_, encoder_adam_, decoder_adam_;
   int64_t updates_ = 0;
-  policy::MaskZeroFractions last_zero_fraction_;
+  policy::MaskZeroFractions last_zero_fraction_;  // of the latest actor update
+  ActorDiagnostics last_actor_;                   // of the latest actor update
 };
 
 }  // namespace cfsnav::learner::sac

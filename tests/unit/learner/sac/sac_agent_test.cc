@@ -96,6 +96,32 @@ TEST(SacAgentTest, ActorLossWithCfsGradientsMatchFiniteDifferences) {
       1e-3, "actor");
 }
 
+// The actor's diagnostics are what its activations say: a mean action per dimension inside
+// [-1, 1], the saturated share a fraction, the log-std inside its bounds; and what the last
+// actor update saw is carried on the next updates' metrics.
+TEST(SacAgentTest, ActorDiagnosticsDescribeTheGaussianOnTheBatch) {
+  const auto spec = SmallSpec();
+  SacAgent agent(spec, SacOptions{}, 4);
+  const Batch b = RandomBatch(spec, 4, 5);
+  SharedEncoding enc;
+  agent.Encode(b.frames, &enc);
+  double log_pi = 0;
+  ActorDiagnostics d;
+  agent.ActorLossAndGrad(enc, b, Noise(4, 6), &log_pi, nullptr, &d);
+  ASSERT_EQ(d.mean_action.size(), 3u);
+  for (double a : d.mean_action) {
+    EXPECT_GE(a, -1);
+    EXPECT_LE(a, 1);
+  }
+  EXPECT_GE(d.saturated_fraction, 0);
+  EXPECT_LE(d.saturated_fraction, 1);
+  EXPECT_GE(d.log_std_mean, spec.log_std_min);
+  EXPECT_LE(d.log_std_mean, spec.log_std_max);
+  const UpdateMetrics first = agent.Update(b), second = agent.Update(b);  // actor every 2nd update
+  EXPECT_EQ(first.actor.mean_action.size(), 3u);
+  EXPECT_EQ(second.actor.mean_action, first.actor.mean_action);
+}
+
 TEST(SacAgentTest, TemperatureGradientMatchesFiniteDifferences) {
   const auto spec = SmallSpec();
   SacAgent agent(spec, SacOptions{.init_temperature = 0.3f}, 7);
