@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -107,6 +108,34 @@ plot::MeanInterval BootstrapMean(const std::vector<double>& samples, int draws, 
   out.low = at(0.025);
   out.high = at(0.975);
   return out;
+}
+
+RunQuality Quality(const std::vector<std::pair<int64_t, double>>& validations, double target,
+                   const std::function<double(int64_t)>& wall_time_at) {
+  RunQuality q;
+  for (const auto& [update, success] : validations) {
+    if (!q.reached) {
+      if (success >= target) {
+        q.reached = true;
+        q.updates = update;
+        q.seconds = wall_time_at(update);
+        q.worst_after = success;
+        q.validated_to = update;
+      }
+    } else if (update <= 3 * q.updates) {
+      q.worst_after = std::min(q.worst_after, success);
+      q.validated_to = update;
+    }
+  }
+  return q;
+}
+
+double Median(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 std::vector<ScenarioAggregate> Aggregate(const Study& study, const EvalSuite& suite,

@@ -4,6 +4,9 @@
 //                   <out_dir>/study.pbtxt                 the study that owns the directory
 //                   <out_dir>/runs/<label>/seed<S>/        a training run (cfsnav-launch's run dir)
 //                   <out_dir>/eval/<label>/seed<S>.pbtxt   its chosen checkpoint on the suite
+//   Quality       per run, from its validations: when the deterministic validation success
+//                 first reached the target (updates, wall time) and the worst validation after
+//                 it up to 3x that update count (the stability target)
 //   Aggregate     per scenario and method, the mean over seeds with its 95 % t interval of
 //                 success, SPL, extra distance and speed; and per method against the baseline,
 //                 the paired difference (same training seed, same evaluation episodes) with a
@@ -12,8 +15,10 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "common/plot/intervals.h"
@@ -42,6 +47,24 @@ std::string StudyIdentity(const Study& study);
 // The percentile bootstrap 95 % interval of the mean of `samples` (resampled `draws` times with
 // a fixed seed: the same samples give the same interval); n = 0: NaNs.
 plot::MeanInterval BootstrapMean(const std::vector<double>& samples, int draws, uint64_t seed = 1);
+
+// One run's validations against a success target (a fraction, 0.9 for the target).
+struct RunQuality {
+  bool reached = false;
+  int64_t updates = 0;  // of the first validation at or above the target
+  double seconds = 0;   // the run's wall time then (NaN when no metrics line says)
+  // The lowest validation success after it, up to 3 x `updates`, and the last update that
+  // window saw validated (the window is covered when it is >= 3 x `updates`).
+  double worst_after = 0;
+  int64_t validated_to = 0;
+};
+// `validations` in update order (eval.jsonl); `wall_time_at(u)`: the run's wall time when it
+// reached update u (NaN when unknown).
+RunQuality Quality(const std::vector<std::pair<int64_t, double>>& validations, double target,
+                   const std::function<double(int64_t)>& wall_time_at);
+
+// The median of the finite values; NaN for none.
+double Median(std::vector<double> values);
 
 struct MethodAggregate {
   std::string method;

@@ -158,7 +158,11 @@ Status Train(const Study& study, std::vector<Run>* runs, int parallel, const std
       }
       argv.insert(argv.end(), {"--set", "transport.domain_id=" + std::to_string(study.domain_base() + slot), "--set",
                                "dashboard.port=0"});
-      auto started = Subprocess::Exec(argv, {.output_file = run->dir + "/launch.log", .environment = {}});
+      auto started = Subprocess::Exec(argv, {.output_file = run->dir + "/launch.log",
+                                             .environment = {},
+                                             .stop_with_parent = true,
+                                             .niceness = 0,
+                                             .append_output = true});
       if (!started.ok()) return Internal("cannot start cfsnav-launch: " + started.status().message());
       at_start[run] = LoggedUpdates(run->dir);
       std::printf("cfsnav-study: training %s (from %lld updates, DDS domain %d; log %s/launch.log)\n",
@@ -423,29 +427,106 @@ std::vector<std::pair<double, double>> Curve(const Lines& lines, const Value& va
   return {points.begin(), points.end()};
 }
 
+// A run's curves over updates: its validations (success, %), the actors' training success (%,
+// every 100 updates: the seeds' lines meet there, metrics_every_updates divides it) and its wall
+// time (s).
+struct RunCurves {
+  std::vector<std::pair<double, double>> validation, training, wall_time;
+};
+
+RunCurves ReadRunCurves(const Run& run) {
+  RunCurves c;
+  c.validation = Curve(metrics::ReadValidationLog(run.dir + "/eval.jsonl"), [](const metrics::ValidationResult& r) {
+    return std::optional<std::pair<double, double>>({static_cast<double>(r.update), 100 * r.success_rate});
+  });
+  std::vector<metrics::MetricsRecord> lines;
+  const Expected<std::string> log_text = ReadWholeFile(run.dir + "/metrics.jsonl");
+  std::istringstream text(log_text.ok() ? *log_text : std::string());
+  for (std::string line; std::getline(text, line);) {
+    if (auto r = metrics::MetricsRecord::Parse(line); r.ok()) lines.push_back(*r);
+  }
+  c.training = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
+    const auto update = r.Get("update"), success = r.Get("success_rate");
+    if (!update || !success || static_cast<int64_t>(*update) % 100 != 0) return std::nullopt;
+    return std::pair<double, double>{*update, 100 * *success};
+  });
+  c.wall_time = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
+    const auto update = r.Get("update"), wall = r.Get("wall_time");
+    if (!update || !wall) return std::nullopt;
+    return std::pair<double, double>{*update, *wall};
+  });
+  return c;
+}
+
+// The target: the deterministic (validation) success first at 90 %, and never below
+// 85 % after it up to 3x that update count.
+constexpr double kQualityTarget = 0.9, kStableFloor = 0.85;
+
+RunQuality QualityOf(const RunCurves& c) {
+  std::vector<std::pair<int64_t, double>> validations;
+  for (const auto& [update, success] : c.validation)
+    validations.emplace_back(static_cast<int64_t>(update), success / 100);
+  return Quality(validations, kQualityTarget, [&c](int64_t update) {
+    const auto at = std::lower_bound(c.wall_time.begin(), c.wall_time.end(),
+                                     std::pair<double, double>{static_cast<double>(update), -1e300});
+    return at == c.wall_time.end() ? std::numeric_limits<double>::quiet_NaN() : at->second;
+  });
+}
+
+std::string QualityMarkdown(const Study& study, const std::vector<Run>& runs, const std::vector<RunCurves>& curves) {
+  std::ostringstream md;
+  md << "\n## Time to 90 % and stability\n\n"
+     << "Validation (the mean action on the validation seeds) of every run: the first checkpoint at >= 90 % "
+        "success, the run's wall time then, and the lowest validation success after it up to 3x that update "
+        "count (the target: never below 85 %; 'open' while validations do not reach 3x yet).\n\n"
+     << "| Method | Seed | Updates to 90 % | Wall time (s) | Lowest after (%) | Validated up to | Holds |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  std::string summary;
+  for (const StudyMethod& method : study.method()) {
+    std::vector<double> updates, seconds;
+    int reached = 0, n = 0;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].method != &method) continue;
+      ++n;
+      const RunQuality q = QualityOf(curves[k]);
+      if (!q.reached) {
+        md << "| " << method.label() << " | " << runs[k].seed << " | not reached | | | | |\n";
+        continue;
+      }
+      ++reached;
+      updates.push_back(static_cast<double>(q.updates));
+      seconds.push_back(q.seconds);
+      const bool covered = q.validated_to >= 3 * q.updates;
+      const char* holds = q.worst_after < kStableFloor ? "no" : (covered ? "yes" : "open");
+      char row[256];
+      std::snprintf(row, sizeof(row), "| %s | %llu | %lld | %.0f | %.1f | %lld | %s |\n", method.label().c_str(),
+                    static_cast<unsigned long long>(runs[k].seed), static_cast<long long>(q.updates), q.seconds,
+                    100 * q.worst_after, static_cast<long long>(q.validated_to), holds);
+      md << row;
+    }
+    char line[256];
+    if (reached > 0) {
+      std::snprintf(line, sizeof(line), "- %s: %d of %d seeds reached 90 %%; median %.0f updates, %.0f s.\n",
+                    method.label().c_str(), reached, n, Median(updates), Median(seconds));
+    } else {
+      std::snprintf(line, sizeof(line), "- %s: none of %d seeds reached 90 %%.\n", method.label().c_str(), n);
+    }
+    summary += line;
+  }
+  md << "\n" << summary;
+  return md.str();
+}
+
 Status WritePlots(const Study& study, const EvalSuite& suite, const std::vector<Run>& runs,
-                  const std::vector<StudyRunResult>& results, const StudyLayout& layout) {
+                  const std::vector<RunCurves>& run_curves, const std::vector<StudyRunResult>& results,
+                  const StudyLayout& layout) {
   std::vector<plot::SeedCurves> validation, training;
   for (const StudyMethod& method : study.method()) {
     plot::SeedCurves v{method.label(), {}}, t{method.label(), {}};
-    for (const Run& run : runs) {
-      if (run.method != &method) continue;
-      const auto log = metrics::ReadValidationLog(run.dir + "/eval.jsonl");
-      v.seeds.push_back(Curve(log, [](const metrics::ValidationResult& r) {
-        return std::optional<std::pair<double, double>>({static_cast<double>(r.update), 100 * r.success_rate});
-      }));
-      std::vector<metrics::MetricsRecord> lines;
-      const Expected<std::string> log_text = ReadWholeFile(run.dir + "/metrics.jsonl");
-      std::istringstream text(log_text.ok() ? *log_text : std::string());
-      for (std::string line; std::getline(text, line);) {
-        if (auto r = metrics::MetricsRecord::Parse(line); r.ok()) lines.push_back(*r);
-      }
-      // Every 100 updates: the seeds' lines meet there (metrics_every_updates divides it).
-      t.seeds.push_back(Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
-        const auto update = r.Get("update"), success = r.Get("success_rate");
-        if (!update || !success || static_cast<int64_t>(*update) % 100 != 0) return std::nullopt;
-        return std::pair<double, double>{*update, 100 * *success};
-      }));
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].method != &method) continue;
+      v.seeds.push_back(run_curves[k].validation);
+      t.seeds.push_back(run_curves[k].training);
     }
     validation.push_back(std::move(v));
     training.push_back(std::move(t));
@@ -531,9 +612,11 @@ Status RunStudyCommand(const StudyCommand& c) {
   const fs::path out(layout.out_dir);
   CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.json").string(), Json(study, results, aggregates)));
   CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.csv").string(), Csv(aggregates)));
-  const std::string md = Markdown(study, suite, aggregates);
+  std::vector<RunCurves> curves;
+  for (const Run& run : runs) curves.push_back(ReadRunCurves(run));
+  const std::string md = Markdown(study, suite, aggregates) + QualityMarkdown(study, runs, curves);
   CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.md").string(), md));
-  CFSNAV_RETURN_IF_ERROR(WritePlots(study, suite, runs, results, layout));
+  CFSNAV_RETURN_IF_ERROR(WritePlots(study, suite, runs, curves, results, layout));
   std::printf("\n%s\ncfsnav-study: wrote %s/study.json, study.csv, study.md, curves.png and bars.png\n", md.c_str(),
               layout.out_dir.c_str());
   return Status::Ok();

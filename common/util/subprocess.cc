@@ -30,7 +30,8 @@ void PrepareChild(const ChildOptions& options, pid_t parent, int pipe_write, boo
   if (redirect) {
     int out = pipe_write;
     if (!options.output_file.empty()) {
-      out = ::open(options.output_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      out = ::open(options.output_file.c_str(),
+                   O_WRONLY | O_CREAT | O_CLOEXEC | (options.append_output ? O_APPEND : O_TRUNC), 0644);
       if (out < 0) ::_exit(127);
     }
     ::dup2(out, STDOUT_FILENO);

@@ -47,7 +47,8 @@ struct ChildOptions {
   std::string output_file;                         // Exec: empty for a pipe (ReadLines); else truncated and written
   std::map<std::string, std::string> environment;  // set on top of this process's
   bool stop_with_parent = true;
-  int niceness = 0;  // > 0: the child runs at this nice value (lower priority), at most 19
+  int niceness = 0;            // > 0: the child runs at this nice value (lower priority), at most 19
+  bool append_output = false;  // the output file is appended to instead of truncated
 };
 
 class Subprocess {

@@ -86,6 +86,25 @@ TEST(StudyTest, TheBootstrapIntervalHoldsTheMeanAndIsReproducible) {
   EXPECT_TRUE(std::isnan(BootstrapMean({}, 100).mean));
 }
 
+TEST(StudyTest, QualityIsTheFirstValidationAtTheTargetAndTheWorstUpToThreeTimesIt) {
+  const std::vector<std::pair<int64_t, double>> v = {{1000, 0.5},  {2000, 0.925}, {3000, 0.85},
+                                                     {4000, 0.95}, {6000, 0.875}, {7000, 0.1}};
+  const RunQuality q = Quality(v, 0.9, [](int64_t u) { return u / 10.0; });
+  ASSERT_TRUE(q.reached);
+  EXPECT_EQ(q.updates, 2000);
+  EXPECT_EQ(q.seconds, 200);
+  EXPECT_EQ(q.worst_after, 0.85);  // 7000 is past 3 x 2000
+  EXPECT_EQ(q.validated_to, 6000);
+  EXPECT_FALSE(Quality({{1000, 0.5}}, 0.9, [](int64_t) { return 0.0; }).reached);
+}
+
+TEST(StudyTest, TheMedianLeavesOutNonFiniteValues) {
+  EXPECT_EQ(Median({3, 1, 2}), 2);
+  EXPECT_EQ(Median({4, 1, 2, 3}), 2.5);
+  EXPECT_EQ(Median({1, std::nan(""), 5}), 3);
+  EXPECT_TRUE(std::isnan(Median({})));
+}
+
 TEST(StudyTest, TheIdentityIsTheNameMethodsAndOverridesOnly) {
   Study a = TwoMethods(), b = TwoMethods();
   b.add_seeds(4);

@@ -51,6 +51,22 @@ TEST(SubprocessTest, TheEnvironmentIsAddedAndOutputCanGoToAFile) {
   std::filesystem::remove(file);
 }
 
+TEST(SubprocessTest, AnOutputFileIsAppendedToWhenAsked) {
+  const auto file = std::filesystem::temp_directory_path() / ("cfsnav_subprocess_append_" + std::to_string(::getpid()));
+  std::ofstream(file) << "before\n";
+  auto child = Subprocess::Exec({"sh", "-c", "echo after"}, {.output_file = file.string(),
+                                                             .environment = {},
+                                                             .stop_with_parent = true,
+                                                             .niceness = 0,
+                                                             .append_output = true});
+  ASSERT_TRUE(child.ok());
+  ASSERT_TRUE(child->Wait(30s).ok());
+  std::stringstream text;
+  text << std::ifstream(file).rdbuf();
+  EXPECT_EQ(text.str(), "before\nafter\n");
+  std::filesystem::remove(file);
+}
+
 TEST(SubprocessTest, AChildRunsAtTheNiceValueAsked) {
   auto child =
       Subprocess::Exec({"nice"}, {.output_file = "", .environment = {}, .stop_with_parent = true, .niceness = 7});
