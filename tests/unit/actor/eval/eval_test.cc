@@ -178,7 +178,9 @@ TEST(EvaluateTest, EpisodesJsonlRecomputesEveryAggregateExactly) {
        {"uav_collision", "obstacle_collision", "scenery_collision", "ground_contact", "left_volume", "timeout"}) {
     EXPECT_EQ(Number(row, std::string(failure) + "_rate"), outcomes[failure] / 12.0) << failure;
   }
-  if (arrived > 0) EXPECT_DOUBLE_EQ(Number(row, "extra_distance_mean"), extra / arrived);
+  if (arrived > 0) {
+    EXPECT_DOUBLE_EQ(Number(row, "extra_distance_mean"), extra / arrived);
+  }
   double speed_sum = 0;
   for (const auto& [episode, sum_count] : speed_by_episode) speed_sum += sum_count.first / sum_count.second;
   EXPECT_EQ(Number(row, "episodes"), 4);
