@@ -47,9 +47,9 @@ std::optional<std::string> ValidationRunner::Due() const {
 }
 
 void ValidationRunner::Start(const std::string& checkpoint, int64_t updates) {
-  last_validated_ = updates;  // tried: a validation that fails is not retried on the same one
   const Expected<std::string> pinned = checkpoint::CheckpointStore(options_.run_dir, 1).Pin(checkpoint);
-  if (!pinned.ok()) return;  // deleted since it was listed: a newer one is due
+  if (!pinned.ok()) return;   // deleted since it was listed: the next Poll takes the newer one
+  last_validated_ = updates;  // tried: a validation that fails is not retried on the same one
   std::vector<std::string> argv = {options_.eval_binary, "--validate", options_.run_dir, "--checkpoint", *pinned};
   argv.insert(argv.end(), options_.shared_args.begin(), options_.shared_args.end());
   auto started = Subprocess::Exec(
