@@ -1,11 +1,17 @@
 #include "common/metrics/validation_log.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "common/metrics/metrics_log.h"
 
 namespace cfsnav::metrics {
+namespace {
+
+constexpr double kMaxCount = 4.0e18;  // below 2^63
+
+}  // namespace
 
 MetricsRecord ValidationResult::ToRecord() const {
   MetricsRecord r;
@@ -37,7 +43,12 @@ Expected<ValidationResult> ValidationResult::FromRecord(const MetricsRecord& rec
   for (const auto& [name, field] : std::initializer_list<std::pair<const char*, int64_t*>>{
            {"update", &v.update}, {"uav_episodes", &v.uav_episodes}, {"best_update", &v.best_update}}) {
     const auto value = record.Get(name);
-    if (!value || !(*value >= 0)) return InvalidArgument(std::string("validation line without \"") + name + "\"");
+    if (!value) return InvalidArgument(std::string("validation line without \"") + name + "\"");
+    // A count: whole, not negative, and inside int64 (inf or 1e300 must not reach the cast).
+    if (!(*value >= 0 && *value <= kMaxCount) || std::floor(*value) != *value) {
+      return InvalidArgument(std::string("validation line: \"") + name + "\" = " + std::to_string(*value) +
+                             " is not a count");
+    }
     *field = static_cast<int64_t>(*value);
   }
   return v;

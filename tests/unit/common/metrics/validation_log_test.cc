@@ -62,6 +62,19 @@ TEST(ValidationLogTest, AMissingFileIsAnEmptyLogAndALineWithoutAFieldIsRefusedNa
   EXPECT_NE(refused.status().message().find("\"spl\""), std::string::npos);
 }
 
+// Found by study_fuzz: an update of inf reached the cast to int64 (undefined behaviour).
+TEST(ValidationLogTest, ACountThatIsNotOneIsRefusedNamingIt) {
+  const std::string line = Result(500, 0.5, 0.5).ToRecord().ToJson();
+  for (const char* bad : {"inf", "1e300", "-1", "2.5"}) {
+    std::string text = line;
+    text.replace(text.find("500"), 3, bad);
+    const auto v = ParseValidationLine(text);
+    ASSERT_FALSE(v.ok()) << text;
+    EXPECT_NE(v.status().message().find("\"update\""), std::string::npos) << v.status().message();
+  }
+  EXPECT_TRUE(ParseValidationLine(line).ok());
+}
+
 TEST(ValidationLogTest, TheBestIsTheHighestSuccessThenTheHigherSplAndTiesKeepTheEarlier) {
   EXPECT_TRUE(BetterValidation(Result(2, 0.9, 0.1), Result(1, 0.8, 0.9)));
   EXPECT_TRUE(BetterValidation(Result(2, 0.9, 0.8), Result(1, 0.9, 0.7)));
