@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace cfsnav::actor::env {
@@ -65,6 +66,10 @@ MetricsSummary Summarise(const std::vector<UavEpisode>& uav_episodes) {
   MeanStd(extra, &s.extra_distance_mean, &s.extra_distance_std);
   MeanStd(speed, &s.speed_mean, &s.speed_std);
   return s;
+}
+
+double ExtraDistanceOfArrived(const MetricsSummary& m) {
+  return m.success_rate > 0 ? m.extra_distance_mean : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace cfsnav::actor::env

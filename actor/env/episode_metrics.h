@@ -71,4 +71,8 @@ struct MetricsSummary {
 
 MetricsSummary Summarise(const std::vector<UavEpisode>& uav_episodes);
 
+// The summary's mean extra distance, NaN when no UAV arrived (it is over the arrived; the
+// summary's 0 then stands for none, and a mean over runs must leave it out).
+double ExtraDistanceOfArrived(const MetricsSummary& m);
+
 }  // namespace cfsnav::actor::env

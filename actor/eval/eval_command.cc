@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <map>
 #include <thread>
 
@@ -347,7 +346,7 @@ Status RunValidation(const EvalCommand& c, const CommonFlags& common) {
   v.update = p.updates;
   v.success_rate = m.success_rate;
   v.spl = m.spl;
-  v.extra_distance = m.success_rate > 0 ? m.extra_distance_mean : std::numeric_limits<double>::quiet_NaN();
+  v.extra_distance = env::ExtraDistanceOfArrived(m);
   v.speed = m.speed_mean;
   v.uav_episodes = m.uavs;
   const checkpoint::CheckpointStore store(c.validate, 1);

@@ -80,6 +80,10 @@ StudyLayout LayoutOf(const Study& study) {
   return {study.out_dir().empty() ? (fs::path("runs/study") / study.name()).string() : study.out_dir()};
 }
 
+std::string BaselineOf(const Study& study) {
+  return study.baseline().empty() ? study.method(study.method_size() - 1).label() : study.baseline();
+}
+
 std::string StudyIdentity(const Study& study) {
   Study identity;
   identity.set_name(study.name());
@@ -145,8 +149,7 @@ std::vector<ScenarioAggregate> Aggregate(const Study& study, const EvalSuite& su
   for (const StudyRunResult& r : results) {
     for (const StudyScenarioResult& s : r.scenario()) by_run[{r.method(), r.seed()}][s.scenario()] = &s;
   }
-  const std::string baseline =
-      study.baseline().empty() ? study.method(study.method_size() - 1).label() : study.baseline();
+  const std::string baseline = BaselineOf(study);
   std::vector<ScenarioAggregate> out;
   std::set<std::string> seen;
   for (const auto& table : suite.table()) {

@@ -40,6 +40,9 @@ struct StudyLayout {
 };
 StudyLayout LayoutOf(const Study& study);
 
+// The method the others are compared with: `baseline`, else the last method.
+std::string BaselineOf(const Study& study);
+
 // What makes two study files the same study: its name and methods (seeds, budget, suite and
 // the rest may change between reruns: runs are added or continued).
 std::string StudyIdentity(const Study& study);

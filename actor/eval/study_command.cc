@@ -17,9 +17,8 @@
 #include "actor/eval/eval_command.h"
 #include "actor/eval/study.h"
 #include "common/checkpoint/checkpoint_store.h"
+#include "common/config/config_cli.h"
 #include "common/config/config_loader.h"
-#include "common/config/config_override.h"
-#include "common/config/config_validate.h"
 #include "common/metrics/metrics_record.h"
 #include "common/metrics/validation_log.h"
 #include "common/plot/study_plots.h"
@@ -55,17 +54,15 @@ Expected<std::vector<Run>> PlanRuns(const Study& study, const StudyLayout& layou
   for (const StudyMethod& method : study.method()) {
     for (uint64_t seed : study.seeds()) {
       Run run{&method, seed, layout.RunDir(method.label(), seed), {}};
-      auto loaded = LoadConfigFile(method.config());
-      if (!loaded.ok()) return InvalidArgument("method \"" + method.label() + "\": " + loaded.status().message());
-      run.config = *loaded;
-      for (const std::string& set : RunOverrides(study, method, seed)) {
-        if (Status s = ApplyOverride(set, &run.config); !s.ok()) {
-          return InvalidArgument("method \"" + method.label() + "\": --set " + set + ": " + s.message());
-        }
+      CommonFlags flags;
+      flags.config_path = method.config();
+      flags.overrides = RunOverrides(study, method, seed);
+      auto resolved = ResolveConfig(flags);
+      if (!resolved.ok()) {
+        return InvalidArgument("method \"" + method.label() + "\" (" + method.config() +
+                               "): " + resolved.status().message());
       }
-      if (Status s = Validate(run.config); !s.ok()) {
-        return InvalidArgument("method \"" + method.label() + "\" (" + method.config() + "): " + s.message());
-      }
+      run.config = std::move(*resolved);
       if (run.config.eval().every_updates() > 0 && run.config.eval().seed() == suite.seed()) {
         return InvalidArgument("method \"" + method.label() +
                                "\": eval.seed = " + std::to_string(run.config.eval().seed()) +
@@ -268,9 +265,7 @@ Expected<StudyRunResult> EvaluateRun(const Run& run, const StudyLayout& layout, 
     s->set_uav_episodes(result.summary.uavs);
     s->set_success(result.summary.success_rate);
     s->set_spl(result.summary.spl);
-    // Extra distance is over the arrived: none arrived, none to average (NaN, left out over seeds).
-    s->set_extra_distance(result.summary.success_rate > 0 ? result.summary.extra_distance_mean
-                                                          : std::numeric_limits<double>::quiet_NaN());
+    s->set_extra_distance(env::ExtraDistanceOfArrived(result.summary));
     s->set_speed(result.summary.speed_mean);
   }
   std::error_code ec;
@@ -304,10 +299,6 @@ std::string Verdict(const plot::MeanInterval& d) {
   if (d.low > 0) return "ahead beyond the CI";
   if (d.high < 0) return "behind beyond the CI";
   return "no difference beyond the CI";
-}
-
-std::string BaselineOf(const Study& study) {
-  return study.baseline().empty() ? study.method(study.method_size() - 1).label() : study.baseline();
 }
 
 std::string Markdown(const Study& study, const EvalSuite& suite, const std::vector<ScenarioAggregate>& aggregates) {
