@@ -51,7 +51,7 @@ Status ActorLoop::PollPolicy() {
         spdlog::warn("refused {}; keeping version {}", ok.message(), policy_version_);
       return;
     }
-    const Status loaded = policy_->LoadFlat(msg.data, msg.fingerprint);
+    const Status loaded = policy_->LoadFlat(msg.data, msg.fingerprint, static_cast<int64_t>(msg.learner_step));
     if (!loaded.ok()) {
       spdlog::warn("refused policy version {}: {}", msg.version, loaded.message());
       return;

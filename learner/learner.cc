@@ -267,6 +267,8 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   record.Set("entropy", m.entropy);
   record.Set("reconstruction_loss", m.reconstruction_loss);
   record.Set("q_mean", m.q_mean);
+  record.Set("target_q_mean", m.target_q_mean);
+  record.Set("critic_grad_norm", m.critic_grad_norm);
   record.Set("lr_scale", m.lr_scale);
   record.Set("policy_version", static_cast<double>(policy_version_));
   record.Set("replay_size", static_cast<double>(replay_->size()));
@@ -310,9 +312,20 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
     record.SetActor(id, "policy_latency_ms", s.policy_latency_ms);
     record.SetActor(id, "steps_per_second", s.steps_per_second);
   }
-  for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
-    record.Set(std::string("cfs_zero_fraction_") + m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
+  // Each CFS mask's learning dynamics (issue 18): the zero fraction (the paper's figure), the
+  // gate values' quantiles, the share of channels with a gradient, channels opened and closed
+  // since the start.
+  for (const policy::CfsMaskStats& s : m.cfs_masks) {
+    const std::string name = s.name;
+    record.Set("cfs_zero_fraction_" + name, s.zero_fraction);
+    record.Set("cfs_gate_p10_" + name, s.gate_p10);
+    record.Set("cfs_gate_p50_" + name, s.gate_p50);
+    record.Set("cfs_gate_p90_" + name, s.gate_p90);
+    record.Set("cfs_grad_fraction_" + name, s.grad_fraction);
+    record.Set("cfs_opened_" + name, s.opened);
+    record.Set("cfs_closed_" + name, s.closed);
   }
+  if (!m.cfs_masks.empty()) record.Set("cfs_eps", m.cfs_eps);
   // The actor's Gaussian (its latest update): log-std, tanh saturation and the mean action.
   if (!m.actor.mean_action.empty()) {
     record.Set("actor_log_std", m.actor.log_std_mean);
@@ -353,9 +366,7 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
                       episode_return,
                       {},
                       in};
-  for (std::size_t i = 0; i < m.cfs_zero_fraction.names.size(); ++i) {
-    values.cfs_zero_fraction.emplace_back(m.cfs_zero_fraction.names[i], m.cfs_zero_fraction.values[i]);
-  }
+  for (const policy::CfsMaskStats& s : m.cfs_masks) values.cfs_zero_fraction.emplace_back(s.name, s.zero_fraction);
   telemetry_->OnReport(record, values);
   if (!progress_line) return;
   const double dt = Seconds(now - last_progress_);

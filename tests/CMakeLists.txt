@@ -62,7 +62,7 @@ cfsnav_add_bench(NAME cfsnav-bench-learner SOURCES bench/learner_bench.cc
   LIBS cfsnav_sac benchmark::benchmark ARGS --smoke --steps 2)
 
 cfsnav_add_bench(NAME cfsnav-causal-check SOURCES bench/causal_check.cc
-  LIBS cfsnav_sac ARGS --seeds 1 --updates 50)
+  LIBS cfsnav_sac cfsnav_plot ARGS --seeds 1 --updates 50)
 
 cfsnav_add_test(NAME env_test LABEL unit
   SOURCES unit/actor/env/uav_dynamics_test.cc unit/actor/env/bullet_world_test.cc

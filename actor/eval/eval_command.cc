@@ -113,9 +113,9 @@ Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const Checkpoi
         r.by_scenario[column.scenario()] = r.by_scenario[same->second];
         continue;
       }
-      const EvalRequest request{cfg,           column.scenario(),   p.policy,
-                                p.fingerprint, s.suite->episodes(), s.suite->seed(),
-                                s.jobs,        s.trajectories,      s.stochastic};
+      const EvalRequest request{
+          cfg,    column.scenario(), p.policy,     p.fingerprint, s.suite->episodes(), s.suite->seed(),
+          s.jobs, s.trajectories,    s.stochastic, p.updates};
       CFSNAV_ASSIGN_OR_RETURN(ScenarioResult result, EvaluateScenario(request, [&](int done, int total) {
                                 DrawProgress(r.label + " " + column.scenario(), done, total);
                               }));

@@ -50,7 +50,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
   nn::SetThreads(cfg.actor().num_threads());
   CFSNAV_ASSIGN_OR_RETURN(auto env, env::SwarmEnv::Create(cfg, r.seed, env::render::CamerasForConfig(cfg)));
   policy::Policy policy(policy::PolicySpecFromConfig(cfg));
-  CFSNAV_RETURN_IF_ERROR(policy.LoadFlat(r.policy, r.fingerprint));
+  CFSNAV_RETURN_IF_ERROR(policy.LoadFlat(r.policy, r.fingerprint, r.learner_step));
   const int n = env->num_uavs();
   std::mt19937_64 action_rng;  // drawn from only by a stochastic evaluation
   std::vector<float> actions;

@@ -37,8 +37,9 @@ struct EvalRequest {
   int episodes = 20;
   uint64_t seed = 1;
   int jobs = 1;
-  int record_episodes = 0;  // episodes whose trajectories are kept (the first ones)
-  bool stochastic = false;  // sample actions (seeded per episode) instead of the mean action
+  int record_episodes = 0;   // episodes whose trajectories are kept (the first ones)
+  bool stochastic = false;   // sample actions (seeded per episode) instead of the mean action
+  int64_t learner_step = 0;  // the updates behind `policy` (a CFS eps schedule follows them)
 };
 
 // One UAV's flight in one episode: where it started, where its goal was, and where it was

@@ -145,6 +145,24 @@ Status CheckNetwork(const config::Config& c) {
         "network.cfs.enabled = true: at least one of on_visual_latent, "
         "on_actor_input, on_hidden1, on_hidden2 must be true");
   }
+  if (cfs.eps_start() > 0) {
+    if (cfs.gate() == config::CfsConfig::HARD_CONCRETE) {
+      return InvalidArgument("network.cfs.eps_start = " + Num(cfs.eps_start()) +
+                             ": the HARD_CONCRETE gate has no eps to schedule");
+    }
+    if (cfs.eps_start() <= cfs.eps()) {
+      return InvalidArgument("network.cfs.eps_start = " + Num(cfs.eps_start()) + ": must be above network.cfs.eps (" +
+                             Num(cfs.eps()) + "), the value it anneals to");
+    }
+    if (cfs.eps_anneal_updates() < 1) {
+      return InvalidArgument("network.cfs.eps_anneal_updates = " + std::to_string(cfs.eps_anneal_updates()) +
+                             ": must be >= 1 with network.cfs.eps_start set");
+    }
+  }
+  if (cfs.l0_weight() > 0 && cfs.gate() != config::CfsConfig::HARD_CONCRETE) {
+    return InvalidArgument("network.cfs.l0_weight = " + Num(cfs.l0_weight()) +
+                           ": only the HARD_CONCRETE gate has an L0 penalty (network.cfs.gate)");
+  }
   // The decoder's last transposed conv restores both sides with one output padding.
   if (c.camera().width() % 2 != c.camera().height() % 2) {
     return InvalidArgument("camera.width = " + std::to_string(c.camera().width()) +

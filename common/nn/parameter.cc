@@ -1,6 +1,7 @@
 #include "common/nn/parameter.h"
 
 #include <cassert>
+#include <cmath>
 #include <sstream>
 
 namespace cfsnav::nn {
@@ -31,6 +32,16 @@ ParameterList Concat(ParameterList a, const ParameterList& b) {
 
 void ZeroGrad(const ParameterList& params) {
   for (Parameter* p : params) p->grad.setZero();
+}
+
+double GradNorm(const ParameterList& params) {
+  double sum = 0;
+  for (const Parameter* p : params) sum += p->grad.cast<double>().squaredNorm();
+  return std::sqrt(sum);
+}
+
+void ScaleGrads(const ParameterList& params, Scalar factor) {
+  for (Parameter* p : params) p->grad *= factor;
 }
 
 int64_t ParameterCount(const ParameterList& params) {

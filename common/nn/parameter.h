@@ -29,6 +29,9 @@ void Append(const ParameterList& more, ParameterList* list);
 ParameterList Concat(ParameterList a, const ParameterList& b);
 
 void ZeroGrad(const ParameterList& params);
+// The L2 norm of all the gradients together (double accumulation), and grad *= factor for each.
+double GradNorm(const ParameterList& params);
+void ScaleGrads(const ParameterList& params, Scalar factor);
 int64_t ParameterCount(const ParameterList& params);
 
 // FNV-1a over names and shapes, in order.

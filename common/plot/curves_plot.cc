@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <optional>
+#include <string_view>
 
 #include "common/plot/intervals.h"
 
@@ -28,6 +29,8 @@ const PanelSpec kTrainingPanels[] = {
     {"policy entropy", "entropy (nats)", "entropy"},
     {"mean Q", "Q", "q_mean"},
     {"CFS masks: features off", "features off (%)", "cfs_zero_fraction_*", 100},
+    {"CFS masks: channels with a gradient", "channels (%)", "cfs_grad_fraction_*", 100},
+    {"critic gradient norm (before any clip)", "L2 norm", "critic_grad_norm"},
 };
 
 // The names `series` stands for in `runs` (a prefix: every match, in order of appearance).
@@ -117,7 +120,10 @@ Figure TrainingFigure(const std::vector<RunLog>& runs, const CurveOptions& o) {
 Figure MaskFigure(const std::vector<RunLog>& runs, const CurveOptions& o) {
   Figure f;
   f.title = "CFS masks: the fraction of features switched off";
-  Panel p = MakePanel(runs, kTrainingPanels[std::size(kTrainingPanels) - 1], o);
+  const PanelSpec* zero_fraction =
+      std::find_if(std::begin(kTrainingPanels), std::end(kTrainingPanels),
+                   [](const PanelSpec& s) { return std::string_view(s.series) == "cfs_zero_fraction_*"; });
+  Panel p = MakePanel(runs, *zero_fraction, o);
   p.y.log = false;
   p.y.fixed = true;
   p.y.lo = 0;

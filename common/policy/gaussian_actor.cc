@@ -11,16 +11,17 @@ namespace {
 
 std::optional<CfsMask> MaybeMask(const PolicySpec& spec, bool here, const char* name, int channels) {
   if (!spec.cfs.enabled || !here) return std::nullopt;
-  return CfsMask(name, channels, spec.cfs.mlp_hidden, spec.cfs.eps, spec.cfs.init_weight, spec.cfs.all_open_start);
+  return CfsMask(name, channels, spec.cfs);
 }
 
 // out = x masked when the module exists, else x.
-void ForwardMask(const std::optional<CfsMask>& mask, const nn::Mat& x, CfsMaskCache* cache, nn::Mat* out) {
+void ForwardMask(const std::optional<CfsMask>& mask, const nn::Mat& x, CfsMaskCache* cache, nn::Mat* out,
+                 std::mt19937_64* gate_rng) {
   if (!mask) {
     *out = x;
     return;
   }
-  mask->ComputeMask(cache);
+  mask->ComputeMask(cache, gate_rng);
   mask->Apply(*cache, x, out);
 }
 
@@ -46,18 +47,18 @@ GaussianActor::GaussianActor(const PolicySpec& spec, int feature_size)
       fc3_("actor.fc3", spec.hidden_dim, 2 * kActionDim) {}
 
 void GaussianActor::Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise,
-                            GaussianActorActivations* a) const {
+                            GaussianActorActivations* a, std::mt19937_64* gate_rng) const {
   head_.Forward(features, &a->head);
-  ForwardMask(latent_mask_, a->head.latent, &a->latent_mask, &a->latent_out);
+  ForwardMask(latent_mask_, a->head.latent, &a->latent_mask, &a->latent_out, gate_rng);
   a->input.resize(features.rows(), spec_.latent_dim + kVectorObsDim);
   a->input << a->latent_out, vec;
-  ForwardMask(input_mask_, a->input, &a->input_mask, &a->input_out);
+  ForwardMask(input_mask_, a->input, &a->input_mask, &a->input_out, gate_rng);
   fc1_.Forward(a->input_out, &a->hidden1);
   nn::ReluInPlace(&a->hidden1);
-  ForwardMask(hidden1_mask_, a->hidden1, &a->hidden1_mask, &a->hidden1_out);
+  ForwardMask(hidden1_mask_, a->hidden1, &a->hidden1_mask, &a->hidden1_out, gate_rng);
   fc2_.Forward(a->hidden1_out, &a->hidden2);
   nn::ReluInPlace(&a->hidden2);
-  ForwardMask(hidden2_mask_, a->hidden2, &a->hidden2_mask, &a->hidden2_out);
+  ForwardMask(hidden2_mask_, a->hidden2, &a->hidden2_mask, &a->hidden2_out, gate_rng);
   fc3_.Forward(a->hidden2_out, &a->head_out);
 
   const auto mean = a->head_out.leftCols(kActionDim);
@@ -110,12 +111,28 @@ void GaussianActor::Backward(const nn::Mat& features, const nn::Mat& vec, const 
   head_.Backward(features, a.head, d_latent, nullptr);
 }
 
-MaskZeroFractions GaussianActor::ZeroFractions(const GaussianActorActivations& a) const {
-  MaskZeroFractions out;
+Scalar GaussianActor::SparsityPenalty(const GaussianActorActivations& a) const {
+  Scalar total = 0;
+  const auto add = [&](const std::optional<CfsMask>& m, const CfsMaskCache& c) {
+    if (m) total += m->SparsityPenalty(c);
+  };
+  add(latent_mask_, a.latent_mask);
+  add(input_mask_, a.input_mask);
+  add(hidden1_mask_, a.hidden1_mask);
+  add(hidden2_mask_, a.hidden2_mask);
+  return total;
+}
+
+void GaussianActor::SetUpdate(int64_t update) {
+  for (auto* m : {&latent_mask_, &input_mask_, &hidden1_mask_, &hidden2_mask_}) {
+    if (*m) (*m)->SetUpdate(update);
+  }
+}
+
+std::vector<CfsMaskStats> GaussianActor::MaskStats(const GaussianActorActivations& a) const {
+  std::vector<CfsMaskStats> out;
   const auto add = [&](const std::optional<CfsMask>& m, const CfsMaskCache& c, const char* name) {
-    if (!m) return;
-    out.names.push_back(name);
-    out.values.push_back(CfsMask::ZeroFraction(c));
+    if (m) out.push_back(m->Stats(name, c));
   };
   add(latent_mask_, a.latent_mask, "latent");
   add(input_mask_, a.input_mask, "input");

@@ -6,6 +6,7 @@
 // Forward is const and thread-safe; Backward accumulates gradients (one thread at a time).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <random>
 #include <vector>
@@ -29,26 +30,30 @@ struct GaussianActorActivations {
   nn::Mat log_pi;              // [N, 1], log-prob of pi_tanh
 };
 
-// Per-module zero fractions of the CFS masks, in the order latent, input, hidden1, hidden2
-// (absent modules omitted), with their names.
-struct MaskZeroFractions {
-  std::vector<const char*> names;
-  std::vector<float> values;
-};
-
 class GaussianActor {
  public:
   GaussianActor(const PolicySpec& spec, int feature_size);
 
   // features: conv trunk output; vec: [N, 6]; noise: [N, 3] standard normal draws, or null for
-  // the deterministic policy (pi = mean, log_pi not computed).
-  void Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise, GaussianActorActivations* acts) const;
+  // the deterministic policy (pi = mean, log_pi not computed). gate_rng: the noise of
+  // hard-concrete CFS gates (the actor loss); null gives their deterministic masks.
+  void Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise, GaussianActorActivations* acts,
+               std::mt19937_64* gate_rng = nullptr) const;
   // From dL/d(pi_tanh) [N, 3] and dL/d(log_pi) [N, 1]: accumulates the actor's gradients
-  // (encoder head, MLP, CFS). The conv features get none: SAC-AE detaches them for the actor.
+  // (encoder head, MLP, CFS, with the gradient of SparsityPenalty). The conv features get none:
+  // SAC-AE detaches them for the actor.
   void Backward(const nn::Mat& features, const nn::Mat& vec, const GaussianActorActivations& acts,
                 const nn::Mat& d_pi_tanh, const nn::Mat& d_log_pi);
+  // The CFS modules' L0 penalties (hard-concrete gates with l0_weight), summed: part of the
+  // actor loss.
+  Scalar SparsityPenalty(const GaussianActorActivations& acts) const;
+  // The eps schedule's update count for the coming forwards (CfsEpsAt); not concurrently with
+  // Forward.
+  void SetUpdate(int64_t update);
 
-  MaskZeroFractions ZeroFractions(const GaussianActorActivations& acts) const;
+  // Per CFS module, in the order latent, input, hidden1, hidden2 (absent ones omitted): its
+  // statistics from this forward and the latest Backward.
+  std::vector<CfsMaskStats> MaskStats(const GaussianActorActivations& acts) const;
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
 

@@ -49,8 +49,10 @@ void Policy::ActOnSwarm(std::span<const float> frames, std::span<const float> ve
   Eigen::Map<RowMajor>(actions->data(), n, kActionDim) = act.cast<float>();
 }
 
-Status Policy::LoadFlat(std::span<const float> flat, uint64_t fingerprint) {
-  return nn::LoadFlatValues(Parameters(), flat, fingerprint);
+Status Policy::LoadFlat(std::span<const float> flat, uint64_t fingerprint, int64_t learner_step) {
+  CFSNAV_RETURN_IF_ERROR(nn::LoadFlatValues(Parameters(), flat, fingerprint));
+  actor_.SetUpdate(learner_step);
+  return Status::Ok();
 }
 
 }  // namespace cfsnav::policy

@@ -33,7 +33,9 @@ class Policy {
   void ActOnSwarm(std::span<const float> frames, std::span<const float> vector_obs, int uavs, bool deterministic,
                   std::mt19937_64* rng, std::vector<float>* actions) const;
 
-  Status LoadFlat(std::span<const float> flat, uint64_t fingerprint);
+  // Weights in broadcast order, taken from the learner after `learner_step` updates (what an
+  // eps schedule of the CFS masks follows: CfsEpsAt).
+  Status LoadFlat(std::span<const float> flat, uint64_t fingerprint, int64_t learner_step);
   nn::ParameterList Parameters() { return PolicyParameters(&trunk_, &actor_); }
   uint64_t fingerprint() { return nn::Fingerprint(Parameters()); }
   const PolicySpec& spec() const { return spec_; }

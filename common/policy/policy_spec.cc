@@ -14,6 +14,20 @@ PolicySpec PolicySpecFromConfig(const config::Config& c) {
   const auto& cfs = c.network().cfs();
   s.cfs = {cfs.enabled(),        cfs.eps(),        cfs.mlp_hidden(), cfs.init_weight(),   cfs.on_visual_latent(),
            cfs.on_actor_input(), cfs.on_hidden1(), cfs.on_hidden2(), cfs.all_open_start()};
+  switch (cfs.gate()) {
+    case config::CfsConfig::STRAIGHT_THROUGH:
+      s.cfs.gate = CfsGate::kStraightThrough;
+      break;
+    case config::CfsConfig::HARD_CONCRETE:
+      s.cfs.gate = CfsGate::kHardConcrete;
+      break;
+    default:
+      s.cfs.gate = CfsGate::kPaper;
+      break;
+  }
+  s.cfs.eps_start = cfs.eps_start();
+  s.cfs.eps_anneal_updates = cfs.eps_anneal_updates();
+  s.cfs.l0_weight = cfs.l0_weight();
   return s;
 }
 

@@ -11,6 +11,9 @@ namespace cfsnav::policy {
 using obs::kActionDim;
 using obs::kVectorObsDim;
 
+// The gate a CFS module computes its mask with (config.proto, CfsConfig.Gate).
+enum class CfsGate { kPaper, kStraightThrough, kHardConcrete };
+
 struct CfsSpec {
   bool enabled = true;
   float eps = 1e-8f;
@@ -21,6 +24,10 @@ struct CfsSpec {
   bool on_hidden1 = true;
   bool on_hidden2 = false;
   bool all_open_start = false;  // every channel starts open (config.proto, CfsConfig)
+  CfsGate gate = CfsGate::kPaper;
+  float eps_start = 0.0f;  // 0: no eps schedule
+  int eps_anneal_updates = 0;
+  float l0_weight = 0.0f;  // kHardConcrete's sparsity penalty
 };
 
 struct PolicySpec {

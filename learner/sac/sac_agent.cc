@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -33,6 +34,9 @@ SacOptions SacOptionsFromConfig(const config::Config& c) {
   o.fused_encoder_update = s.fused_encoder_update();
   o.lr_decay_updates = s.lr_decay_updates();
   o.final_lr_fraction = s.final_lr_fraction();
+  o.huber_critic_loss = s.critic_loss() == config::SacConfig::HUBER;
+  o.huber_delta = s.huber_delta();
+  o.critic_grad_clip_norm = s.critic_grad_clip_norm();
   return o;
 }
 
@@ -99,8 +103,31 @@ double SacAgent::CriticTerm(const SharedEncoding& enc, const Batch& b, const nn:
   const nn::Mat e1 = q.q1() - target_q, e2 = q.q2() - target_q;
   const double n = b.size();
   if (q_mean != nullptr) *q_mean = q.q1().cast<double>().mean();
-  critic_.BackwardQ(q, (2.0 / n) * e1, (2.0 / n) * e2, d_latent, nullptr);
-  return (e1.cast<double>().squaredNorm() + e2.cast<double>().squaredNorm()) / n;
+  if (!options_.huber_critic_loss) {
+    critic_.BackwardQ(q, (2.0 / n) * e1, (2.0 / n) * e2, d_latent, nullptr);
+    return (e1.cast<double>().squaredNorm() + e2.cast<double>().squaredNorm()) / n;
+  }
+  // 2 x Huber: e^2 within delta (the MSE's value and gradient), 2 delta |e| - delta^2 beyond.
+  const Scalar delta = options_.huber_delta;
+  const auto clipped = [&](const nn::Mat& e) -> nn::Mat { return e.cwiseMax(-delta).cwiseMin(delta); };
+  const auto loss = [&](const nn::Mat& e) {
+    const double d = delta;
+    double sum = 0;
+    for (Eigen::Index i = 0; i < e.size(); ++i) {
+      const double a = std::abs(static_cast<double>(e.data()[i]));
+      sum += a <= d ? a * a : 2.0 * d * a - d * d;
+    }
+    return sum;
+  };
+  critic_.BackwardQ(q, (2.0 / n) * clipped(e1), (2.0 / n) * clipped(e2), d_latent, nullptr);
+  return (loss(e1) + loss(e2)) / n;
+}
+
+double SacAgent::ClipCriticGradient() {
+  const double norm = nn::GradNorm(critic_adam_.parameters());
+  const double max_norm = options_.critic_grad_clip_norm;
+  if (max_norm > 0 && norm > max_norm) nn::ScaleGrads(critic_adam_.parameters(), static_cast<Scalar>(max_norm / norm));
+  return norm;
 }
 
 void SacAgent::BackwardEncoder(const SharedEncoding& enc, const Batch& b, const nn::Mat& d_latent) {
@@ -136,18 +163,18 @@ void SacAgent::Encode(const nn::Mat& frames, SharedEncoding* enc) const {
 }
 
 double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, const nn::Mat& noise, double* log_pi_mean,
-                                  policy::MaskZeroFractions* zero_fraction, ActorDiagnostics* diagnostics) {
+                                  std::vector<policy::CfsMaskStats>* mask_stats, ActorDiagnostics* diagnostics,
+                                  std::mt19937_64* gate_rng) {
   nn::ZeroGrad(actor_adam_.parameters());
   policy::GaussianActorActivations act;
-  actor_.Forward(enc.conv.features(), b.vec, &noise, &act);
+  actor_.Forward(enc.conv.features(), b.vec, &noise, &act, gate_rng);
   CriticActivations q;
   critic_.ForwardQ(enc.head.latent, b.vec, act.pi_tanh, &q);
   const auto alpha = static_cast<Scalar>(this->alpha());
   const double n = b.size();
   const nn::Mat min_q = q.q1().cwiseMin(q.q2());
-  const double loss = (alpha * act.log_pi - min_q).cast<double>().sum() / n;
+  const double loss = (alpha * act.log_pi - min_q).cast<double>().sum() / n + actor_.SparsityPenalty(act);
   *log_pi_mean = act.log_pi.cast<double>().mean();
-  if (zero_fraction != nullptr) *zero_fraction = actor_.ZeroFractions(act);
   if (diagnostics != nullptr) {
     diagnostics->log_std_mean = act.log_std.cast<double>().mean();
     diagnostics->saturated_fraction = static_cast<double>((act.mean_tanh.array().abs() > Scalar(0.99)).count()) /
@@ -168,6 +195,7 @@ double SacAgent::ActorLossAndGrad(const SharedEncoding& enc, const Batch& b, con
   critic_.BackwardQ(q, dq1, dq2, nullptr, &d_action);
   const nn::Mat d_log_pi = nn::Mat::Constant(b.size(), 1, static_cast<Scalar>(alpha / n));
   actor_.Backward(enc.conv.features(), b.vec, act, d_action, d_log_pi);
+  if (mask_stats != nullptr) *mask_stats = actor_.MaskStats(act);
   return loss;
 }
 
@@ -218,7 +246,12 @@ double SacAgent::ReconstructionLossAndGrad(const SharedEncoding& enc, const Batc
 void SacAgent::ActorAndTemperatureStep(const SharedEncoding& enc, const Batch& b, UpdateMetrics* m) {
   if (updates_ % options_.actor_update_every != 0) return;
   double log_pi_mean = 0;
-  m->actor_loss = ActorLossAndGrad(enc, b, DrawNoise(b.size()), &log_pi_mean, &last_zero_fraction_, &last_actor_);
+  // The hard-concrete gates' noise comes from a generator of its own, seeded from the agent's:
+  // the other gates draw nothing, and their runs stay as they were.
+  std::optional<std::mt19937_64> gate_rng;
+  if (spec_.cfs.enabled && spec_.cfs.gate == policy::CfsGate::kHardConcrete) gate_rng.emplace(rng_());
+  m->actor_loss = ActorLossAndGrad(enc, b, DrawNoise(b.size()), &log_pi_mean, &last_masks_, &last_actor_,
+                                   gate_rng ? &*gate_rng : nullptr);
   actor_adam_.Step();
   m->alpha_loss = TemperatureLossAndGrad(log_pi_mean);
   alpha_adam_.Step();
@@ -242,18 +275,21 @@ UpdateMetrics SacAgent::Update(const Batch& b) {
   actor_adam_.set_lr(scaled(options_.actor_lr));
   encoder_adam_.set_lr(scaled(options_.encoder_lr));
   decoder_adam_.set_lr(scaled(options_.decoder_lr));
+  actor_.SetUpdate(updates_);  // the CFS eps schedule
   const nn::Mat target_q = TargetQ(b, DrawNoise(b.size()));
   m.target_q_mean = target_q.cast<double>().mean();
   SharedEncoding enc;
   if (options_.fused_encoder_update) {
     Encode(b.frames, &enc);
     std::tie(m.critic_loss, m.reconstruction_loss) = CriticAndReconstructionLossAndGrad(enc, b, target_q, &m.q_mean);
+    m.critic_grad_norm = ClipCriticGradient();
     critic_adam_.Step();
     decoder_adam_.Step();
     ActorAndTemperatureStep(enc, b, &m);
     TargetStep();
   } else {
     m.critic_loss = CriticLossAndGrad(b, target_q, &m.q_mean);
+    m.critic_grad_norm = ClipCriticGradient();
     critic_adam_.Step();
     Encode(b.frames, &enc);
     ActorAndTemperatureStep(enc, b, &m);
@@ -263,7 +299,8 @@ UpdateMetrics SacAgent::Update(const Batch& b) {
     decoder_adam_.Step();
   }
   m.alpha = alpha();
-  m.cfs_zero_fraction = last_zero_fraction_;
+  m.cfs_masks = last_masks_;
+  m.cfs_eps = spec_.cfs.enabled ? policy::CfsEpsAt(spec_.cfs, updates_) : 0.0;
   m.actor = last_actor_;
   ++updates_;
   return m;

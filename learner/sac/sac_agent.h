@@ -1,7 +1,8 @@
 // The learner's model and its SAC+RAE+CFS update (SAC-AE structure):
 //
 //   batch --> critic:  target = r + gamma * not_done * (min Q_targ(s', a') - alpha log pi(a'|s'))
-//         |            loss (Q1 - target)^2 + (Q2 - target)^2 trains conv trunk + critic
+//         |            loss (Q1 - target)^2 + (Q2 - target)^2 (or 2 x Huber) trains conv
+//         |            trunk + critic; its gradient optionally clipped to a global norm
 //         |   [trunk + critic head re-encode s once; shared by the two losses below]
 //         +-> actor:   every actor_update_every: alpha log pi - min Q (conv features detached)
 //         |            trains the actor's head, MLP and CFS masks; then the temperature
@@ -53,6 +54,9 @@ struct SacOptions {
   bool fused_encoder_update = false;  // see config.proto, sac.fused_encoder_update
   int lr_decay_updates = 0;           // see config.proto: 0 = constant learning rates
   float final_lr_fraction = 0.1f;
+  bool huber_critic_loss = false;  // see config.proto, sac.critic_loss: false = MSE
+  float huber_delta = 1.0f;
+  float critic_grad_clip_norm = 0.0f;  // 0 = no clip
 };
 
 // The factor on the configured learning rates before update `update` (counted from 0): 1
@@ -69,11 +73,16 @@ struct ActorDiagnostics {
 struct UpdateMetrics {
   int64_t update = 0;
   double critic_loss = 0, q_mean = 0, target_q_mean = 0;
+  // Global L2 norm of the critic optimiser's gradient before any clip (sac.critic_grad_clip_norm).
+  double critic_grad_norm = 0;
   bool actor_updated = false;
   double actor_loss = 0, alpha_loss = 0, alpha = 0, entropy = 0;
   double reconstruction_loss = 0;
   double lr_scale = 1;  // LearningRateScale of this update
-  policy::MaskZeroFractions cfs_zero_fraction;
+  // Each CFS module's statistics at the latest actor update (zero fraction, gate quantiles,
+  // channels with a gradient, opened and closed since the start), and the eps in force.
+  std::vector<policy::CfsMaskStats> cfs_masks;
+  double cfs_eps = 0;
   // What the actor's Gaussian does on this batch (at its update): the mean log-std, the share of
   // mean-action components tanh-saturated (|tanh(mean)| > 0.99), and the mean of each action's
   // squashed mean (forward, climb, yaw: a policy that slows to a stall shows in the first).
@@ -100,12 +109,18 @@ class SacAgent {
   nn::Mat TargetQ(const Batch& batch, const nn::Mat& noise) const;
   void Encode(const nn::Mat& frames, SharedEncoding* enc) const;
   double CriticLossAndGrad(const Batch& batch, const nn::Mat& target_q, double* q_mean);
+  // Scales the gradients in the critic optimiser's parameters down to sac.critic_grad_clip_norm
+  // when their global L2 norm is above it (no clip at 0); returns the norm before.
+  double ClipCriticGradient();
   // The fused form: critic loss + RAE loss from one encoding; returns both.
   std::pair<double, double> CriticAndReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& batch,
                                                                const nn::Mat& target_q, double* q_mean);
   // Returns the actor loss; *log_pi_mean gets mean log pi (for the temperature loss).
+  // The loss includes the CFS modules' L0 penalties (hard-concrete gates). gate_rng: the
+  // hard-concrete gates' noise; null gives their deterministic masks.
   double ActorLossAndGrad(const SharedEncoding& enc, const Batch& batch, const nn::Mat& noise, double* log_pi_mean,
-                          policy::MaskZeroFractions* zero_fraction, ActorDiagnostics* diagnostics = nullptr);
+                          std::vector<policy::CfsMaskStats>* mask_stats, ActorDiagnostics* diagnostics = nullptr,
+                          std::mt19937_64* gate_rng = nullptr);
   // Temperature loss mean(alpha * (-log pi - target_entropy)); its gradient in log_alpha.grad.
   double TemperatureLossAndGrad(double log_pi_mean);
   double ReconstructionLossAndGrad(const SharedEncoding& enc, const Batch& batch);
@@ -153,7 +168,7 @@ class SacAgent {
   nn::Parameter log_alpha_{"log_alpha", 1, 1};
   nn::Adam critic_adam_, actor_adam_, alpha_adam_, encoder_adam_, decoder_adam_;
   int64_t updates_ = 0;
-  policy::MaskZeroFractions last_zero_fraction_;  // of the latest actor update
+  std::vector<policy::CfsMaskStats> last_masks_;  // of the latest actor update
   ActorDiagnostics last_actor_;                   // of the latest actor update
 };
 

@@ -1,18 +1,26 @@
 // cfsnav-causal-check: the paper's claim in miniature, reported whatever it shows.
 //
-// One-step episodes. The actor's input is [z (image latent), c, s, 0, 0, 0, 0]: the image is
+// One-step episodes. The actor's input is [z (image latent), c, s1, s2, 0, 0, 0]: the image is
 // uninformative noise, c in [-0.8, 0.8] is the cause of the right action (reward 1 - |a0 - c|),
-// and s is a spurious correlate: s = c + N(0, 0.05) in training, independent of c at test.
-// A CFS module sits on the actor input (channels 50 = c, 51 = s), another after the first
-// hidden layer. For CFS off, on with the paper's eps = 1e-8, and on with eps = 1e-2, over
-// several seeds, it prints: the input mask on c and on s (before and after training), the zero fraction of the input
-// mask over the latent and the empty channels, and the greedy reward in training conditions and at test (s randomised).
+// and s1, s2 are spurious correlates of two strengths: s1 = c + N(0, 0.05) and s2 = c +
+// N(0, 0.2) in training, both independent of c at test. A CFS module sits on the actor input
+// (channels 16 = c, 17 = s1, 18 = s2), another after the first hidden layer. For CFS off and for
+// each mask variant (the paper's, an all-open start, an eps schedule, straight-through, hard
+// concrete), over --seeds seeds, it prints per variant: the share of seeds that select (c open,
+// m > 0.5, and both correlates closed, m < 0.05), the mean masks, the mean greedy reward in
+// training conditions and at test (the correlates randomised) with 95 % t intervals over seeds;
+// with --per-seed also each seed's row.
 //
-//   build/bin/cfsnav-causal-check [--seeds N] [--updates N]
+//   build/bin/cfsnav-causal-check [--seeds N] [--updates N] [--per-seed]
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <iostream>
+#include <random>
+#include <string>
 #include <vector>
 
+#include "common/plot/intervals.h"
 #include "common/util/flags.h"
 #include "common/util/memory.h"
 #include "learner/sac/sac_agent.h"
@@ -23,19 +31,26 @@ using namespace cfsnav;
 
 constexpr int kSize = 20;
 constexpr int kLatent = 16;
+constexpr int kCause = kLatent, kStrong = kLatent + 1, kWeak = kLatent + 2;  // input mask channels
+constexpr float kStrongNoise = 0.05f, kWeakNoise = 0.2f;
 
 struct Variant {
   const char* name;
-  bool cfs;
-  float eps;
+  bool cfs = true;
+  float eps = 1e-8f;
+  policy::CfsGate gate = policy::CfsGate::kPaper;
+  bool all_open = false;
+  float eps_start = 0;  // the schedule: eps_start -> eps over the first two thirds of the updates
+  float l0_weight = 0;
 };
 
 struct Outcome {
-  double init_c = 0, init_s = 0, mask_c = 0, mask_s = 0, latent_zero = 0, empty_zero = 0, train_reward = 0,
+  double init_c = 0, init_s1 = 0, init_s2 = 0, mask_c = 0, mask_s1 = 0, mask_s2 = 0, latent_zero = 0, train_reward = 0,
          test_reward = 0;
+  bool selects() const { return mask_c > 0.5 && mask_s1 < 0.05 && mask_s2 < 0.05; }
 };
 
-policy::PolicySpec Spec(const Variant& v) {
+policy::PolicySpec Spec(const Variant& v, int updates) {
   policy::PolicySpec s;
   s.observation = {.frames = 1, .height = kSize, .width = kSize, .depth_bits = 8};
   s.num_filters = 8;
@@ -47,6 +62,11 @@ policy::PolicySpec Spec(const Variant& v) {
   s.cfs.on_visual_latent = false;
   s.cfs.on_actor_input = true;
   s.cfs.on_hidden1 = true;
+  s.cfs.gate = v.gate;
+  s.cfs.all_open_start = v.all_open;
+  s.cfs.eps_start = v.eps_start;
+  s.cfs.eps_anneal_updates = v.eps_start > 0 ? std::max(1, 2 * updates / 3) : 0;
+  s.cfs.l0_weight = v.l0_weight;
   return s;
 }
 
@@ -57,7 +77,7 @@ struct Episodes {
 
 Episodes Draw(int n, bool test, std::mt19937_64* rng) {
   std::uniform_real_distribution<float> pos(-0.8f, 0.8f), pixel(0.0f, 1.0f);
-  std::normal_distribution<float> jitter(0.0f, 0.05f);
+  std::normal_distribution<float> strong(0.0f, kStrongNoise), weak(0.0f, kWeakNoise);
   Episodes e;
   e.frames.resize(n, kSize * kSize);
   e.vec = nn::Mat::Zero(n, policy::kVectorObsDim);
@@ -66,7 +86,8 @@ Episodes Draw(int n, bool test, std::mt19937_64* rng) {
     const float c = pos(*rng);
     e.cause.push_back(c);
     e.vec(i, 0) = c;
-    e.vec(i, 1) = test ? pos(*rng) : c + jitter(*rng);
+    e.vec(i, 1) = test ? pos(*rng) : c + strong(*rng);
+    e.vec(i, 2) = test ? pos(*rng) : c + weak(*rng);
   }
   return e;
 }
@@ -81,7 +102,7 @@ double GreedyReward(learner::sac::SacAgent* agent, const Episodes& e, policy::Ga
 }
 
 Outcome Run(const Variant& v, uint64_t seed, int updates) {
-  learner::sac::SacAgent agent(Spec(v), learner::sac::SacOptions{.batch_size = 32}, seed);
+  learner::sac::SacAgent agent(Spec(v, updates), learner::sac::SacOptions{.batch_size = 32}, seed);
   std::mt19937_64 rng(seed + 1000);
   std::normal_distribution<float> normal(0.0f, 1.0f);
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
@@ -90,8 +111,9 @@ Outcome Run(const Variant& v, uint64_t seed, int updates) {
     policy::GaussianActorActivations acts;
     std::mt19937_64 probe_rng(seed + 3000);
     GreedyReward(&agent, Draw(1, false, &probe_rng), &acts);
-    o.init_c = acts.input_mask.mask(0, kLatent);
-    o.init_s = acts.input_mask.mask(0, kLatent + 1);
+    o.init_c = acts.input_mask.mask(0, kCause);
+    o.init_s1 = acts.input_mask.mask(0, kStrong);
+    o.init_s2 = acts.input_mask.mask(0, kWeak);
   }
   std::vector<nn::RowVec> frames, vecs;
   std::vector<std::array<float, 3>> actions;
@@ -141,52 +163,91 @@ Outcome Run(const Variant& v, uint64_t seed, int updates) {
   o.test_reward = GreedyReward(&agent, Draw(500, true, &eval_rng), &acts);
   if (v.cfs) {
     const nn::Mat& m = acts.input_mask.mask;
-    o.mask_c = m(0, kLatent);
-    o.mask_s = m(0, kLatent + 1);
+    o.mask_c = m(0, kCause);
+    o.mask_s1 = m(0, kStrong);
+    o.mask_s2 = m(0, kWeak);
     o.latent_zero = static_cast<double>((m.leftCols(kLatent).array() == 0).count()) / kLatent;
-    o.empty_zero = static_cast<double>((m.rightCols(4).array() == 0).count()) / 4.0;
   } else {
-    o.init_c = o.init_s = o.mask_c = o.mask_s = 1;
+    o.init_c = o.init_s1 = o.init_s2 = o.mask_c = o.mask_s1 = o.mask_s2 = 1;
   }
   return o;
 }
+
+std::string WithInterval(const std::vector<double>& samples) {
+  const plot::MeanInterval m = plot::MeanWithInterval(samples);
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f [%.3f, %.3f]", m.mean, m.low, m.high);
+  return text;
+}
+
+double Mean(const std::vector<double>& v) { return plot::MeanWithInterval(v).mean; }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   KeepFreedMemory();
   nn::SetThreads(1);
-  FlagParser flags("cfsnav-causal-check", "CFS on a cause vs a spurious correlate, in miniature.");
-  int64_t seeds = 5, updates = 1500;
-  flags.AddInt("seeds", &seeds, {1, 1000}, "seeds per variant (default 5)");
+  FlagParser flags("cfsnav-causal-check", "CFS on a cause vs two spurious correlates, in miniature.");
+  int64_t seeds = 10, updates = 1500;
+  bool per_seed = false;
+  flags.AddInt("seeds", &seeds, {1, 1000}, "seeds per variant (default 10)");
   flags.AddInt("updates", &updates, {1, 10000000}, "updates per run (default 1500)");
+  flags.AddBool("per-seed", &per_seed, "also print each seed's row");
   if (Status s = flags.Parse(argc, argv); !s.ok() || flags.help_requested()) {
     std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
     return s.ok() ? 0 : 2;
   }
+  using policy::CfsGate;
   const Variant variants[] = {
-      {"CFS off (SAC+RAE)", false, 1e-8f}, {"CFS on, eps 1e-8", true, 1e-8f}, {"CFS on, eps 1e-2", true, 1e-2f}};
+      {.name = "CFS off (SAC+RAE)", .cfs = false},
+      {.name = "paper, eps 1e-8"},
+      {.name = "paper, eps 1e-2", .eps = 1e-2f},
+      {.name = "paper, all open", .all_open = true},
+      {.name = "eps 1e-2 -> 1e-8", .eps_start = 1e-2f},
+      {.name = "eps 1e-2 -> 1e-8, all open", .all_open = true, .eps_start = 1e-2f},
+      {.name = "straight-through", .gate = CfsGate::kStraightThrough},
+      {.name = "straight-through, all open", .gate = CfsGate::kStraightThrough, .all_open = true},
+      {.name = "hard concrete, L0 0", .gate = CfsGate::kHardConcrete},
+      {.name = "hard concrete, L0 0.01", .gate = CfsGate::kHardConcrete, .l0_weight = 0.01f},
+      {.name = "hard concrete, L0 0.01, all open",
+       .gate = CfsGate::kHardConcrete,
+       .all_open = true,
+       .l0_weight = 0.01f},
+  };
   std::printf(
-      "| variant | seed | mask on c (init -> end) | mask on s (init -> end) | zero frac. latent | zero frac. empty | "
-      "reward train | reward test |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+      "| variant | selects (seeds) | mask c | mask s1 | mask s2 | zero frac. latent | reward train | reward test "
+      "(95 %% CI) |\n|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  std::vector<std::string> seed_rows;
   for (const Variant& v : variants) {
-    Outcome mean;
+    std::vector<double> c, s1, s2, latent, train, test;
+    int selecting = 0;
     for (int64_t k = 0; k < seeds; ++k) {
       const Outcome o = Run(v, static_cast<uint64_t>(k + 1), static_cast<int>(updates));
-      std::printf("| %s | %ld | %.3g -> %.3g | %.3g -> %.3g | %.2f | %.2f | %.3f | %.3f |\n", v.name,
-                  static_cast<long>(k + 1), o.init_c, o.mask_c, o.init_s, o.mask_s, o.latent_zero, o.empty_zero,
-                  o.train_reward, o.test_reward);
-      std::fflush(stdout);
-      mean.mask_c += o.mask_c / seeds;
-      mean.mask_s += o.mask_s / seeds;
-      mean.latent_zero += o.latent_zero / seeds;
-      mean.empty_zero += o.empty_zero / seeds;
-      mean.train_reward += o.train_reward / seeds;
-      mean.test_reward += o.test_reward / seeds;
+      c.push_back(o.mask_c);
+      s1.push_back(o.mask_s1);
+      s2.push_back(o.mask_s2);
+      latent.push_back(o.latent_zero);
+      train.push_back(o.train_reward);
+      test.push_back(o.test_reward);
+      selecting += o.selects();
+      char row[256];
+      std::snprintf(row, sizeof row, "| %s | %ld | %.3g -> %.3g | %.3g -> %.3g | %.3g -> %.3g | %.2f | %.3f | %.3f |",
+                    v.name, static_cast<long>(k + 1), o.init_c, o.mask_c, o.init_s1, o.mask_s1, o.init_s2, o.mask_s2,
+                    o.latent_zero, o.train_reward, o.test_reward);
+      seed_rows.push_back(row);
     }
-    std::printf("| **%s mean** | | %.3g | %.3g | %.2f | %.2f | %.3f | %.3f |\n", v.name, mean.mask_c, mean.mask_s,
-                mean.latent_zero, mean.empty_zero, mean.train_reward, mean.test_reward);
+    std::printf("| %s | %d / %ld | %.3f | %.3f | %.3f | %.2f | %s | %s |\n", v.name, selecting,
+                static_cast<long>(seeds), Mean(c), Mean(s1), Mean(s2), Mean(latent), WithInterval(train).c_str(),
+                WithInterval(test).c_str());
+    std::fflush(stdout);
+  }
+  if (per_seed) {
+    std::printf(
+        "\n| variant | seed | mask c (init -> end) | mask s1 | mask s2 | zero frac. latent | reward train | reward "
+        "test "
+        "|\n|---|---|---|---|---|---|---|---|\n");
+    for (const std::string& row : seed_rows) std::printf("%s\n", row.c_str());
   }
   return 0;
 }

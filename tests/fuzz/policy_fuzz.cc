@@ -65,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   cfsnav::dds::PolicyTopic codec;
   const cfsnav::dds::PolicyMsg msg = codec.FromWire(wire);
   if (!cfsnav::dds::CheckPolicy(msg, fixture->fingerprint, fixture->good.size(), 0).ok()) return 0;
-  if (!fixture->policy->LoadFlat(msg.data, msg.fingerprint).ok()) return 0;
+  if (!fixture->policy->LoadFlat(msg.data, msg.fingerprint, static_cast<int64_t>(msg.learner_step)).ok()) return 0;
   for (float v : msg.data) {
     if (!std::isfinite(v)) std::abort();  // an actor would act on NaN weights
   }

@@ -67,6 +67,20 @@ TEST(ConfigValidateTest, CrossFieldRules) {
   EXPECT_EQ(
       ErrorWith({"network.cfs.enabled=false", "network.cfs.on_visual_latent=false", "network.cfs.on_hidden1=false"}),
       "OK");
+  // The CFS variants (issue 18): a schedule needs a larger start and a length; L0 only with
+  // the hard concrete, which has no eps.
+  EXPECT_EQ(ErrorWith({"network.cfs.eps_start=1e-2", "network.cfs.eps_anneal_updates=1000"}), "OK");
+  EXPECT_EQ(ErrorWith({"network.cfs.eps_start=1e-9", "network.cfs.eps_anneal_updates=1000"}),
+            "network.cfs.eps_start = 1e-09: must be above network.cfs.eps (1e-08), the value it anneals to");
+  EXPECT_EQ(ErrorWith({"network.cfs.eps_start=1e-2"}),
+            "network.cfs.eps_anneal_updates = 0: must be >= 1 with network.cfs.eps_start set");
+  EXPECT_EQ(ErrorWith({"network.cfs.gate=HARD_CONCRETE", "network.cfs.eps_start=1e-2",
+                       "network.cfs.eps_anneal_updates=1000"}),
+            "network.cfs.eps_start = 0.01: the HARD_CONCRETE gate has no eps to schedule");
+  EXPECT_EQ(ErrorWith({"network.cfs.l0_weight=0.01"}),
+            "network.cfs.l0_weight = 0.01: only the HARD_CONCRETE gate has an L0 penalty (network.cfs.gate)");
+  EXPECT_EQ(ErrorWith({"network.cfs.gate=HARD_CONCRETE", "network.cfs.l0_weight=0.01"}), "OK");
+  EXPECT_EQ(ErrorWith({"network.cfs.gate=STRAIGHT_THROUGH"}), "OK");
   EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0"}),
             "dashboard.bind_address = \"0.0.0.0\": a non-loopback address needs dashboard.access_token");
   EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0", "dashboard.access_token=s3cret"}), "OK");

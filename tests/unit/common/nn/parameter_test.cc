@@ -50,5 +50,16 @@ TEST(ParameterTest, SoftUpdateInterpolates) {
   EXPECT_FLOAT_EQ(t.value(0, 1), 1.75f);
 }
 
+TEST(ParameterTest, GradNormIsOverAllTensorsAndScaleGradsScalesEach) {
+  Parameter a("a", 1, 2), b("b", 2, 1);
+  a.grad << 3, 0;
+  b.grad << 0, 4;
+  EXPECT_DOUBLE_EQ(GradNorm({&a, &b}), 5.0);
+  ScaleGrads({&a, &b}, 0.5f);
+  EXPECT_FLOAT_EQ(a.grad(0, 0), 1.5f);
+  EXPECT_FLOAT_EQ(b.grad(1, 0), 2.0f);
+  EXPECT_EQ(a.value(0, 0), 0);  // values untouched
+}
+
 }  // namespace
 }  // namespace cfsnav::nn

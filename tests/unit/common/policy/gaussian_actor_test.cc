@@ -85,7 +85,7 @@ TEST(ActorTest, CfsOffHasNoMaskParametersAndTheSameTrunk) {
   GaussianActorActivations a;
   without.Init(&rng);
   without.Forward(Normal(2, 10, &rng), Normal(2, kVectorObsDim, &rng), nullptr, &a);
-  EXPECT_TRUE(without.ZeroFractions(a).values.empty());
+  EXPECT_TRUE(without.MaskStats(a).empty());
 }
 
 }  // namespace

@@ -30,12 +30,34 @@ TEST(PolicyTest, SerialisationRoundTripsToIdenticalActions) {
   b.Init(2);
   std::vector<float> flat;
   nn::FlattenValues(a.Parameters(), &flat);
-  ASSERT_TRUE(b.LoadFlat(flat, a.fingerprint()).ok());
+  ASSERT_TRUE(b.LoadFlat(flat, a.fingerprint(), 0).ok());
   const nn::Mat frames = Frames(3, a.spec(), 3), vec = nn::Mat::Random(3, kVectorObsDim);
   nn::Mat act_a, act_b;
   a.Act(frames, vec, true, nullptr, &act_a);
   b.Act(frames, vec, true, nullptr, &act_b);
   EXPECT_EQ(act_a, act_b);
+}
+
+// An eps schedule of the masks follows the learner step the weights came with: the same
+// weights act differently at the schedule's start and end, and alike at the same step.
+TEST(PolicyTest, TheMasksEpsFollowsTheLearnerStepOfTheWeights) {
+  PolicySpec spec = Spec(true);
+  spec.cfs.eps_start = 0.9f;
+  spec.cfs.eps_anneal_updates = 100;
+  Policy a(spec), b(spec);
+  a.Init(1);
+  std::vector<float> flat;
+  nn::FlattenValues(a.Parameters(), &flat);
+  const nn::Mat frames = Frames(3, spec, 3), vec = nn::Mat::Random(3, kVectorObsDim);
+  nn::Mat start, end, same;
+  ASSERT_TRUE(a.LoadFlat(flat, a.fingerprint(), 0).ok());
+  a.Act(frames, vec, true, nullptr, &start);
+  ASSERT_TRUE(a.LoadFlat(flat, a.fingerprint(), 100).ok());
+  a.Act(frames, vec, true, nullptr, &end);
+  ASSERT_TRUE(b.LoadFlat(flat, a.fingerprint(), 100).ok());
+  b.Act(frames, vec, true, nullptr, &same);
+  EXPECT_NE(start, end);
+  EXPECT_EQ(end, same);
 }
 
 TEST(PolicyTest, WeightsOfAnotherArchitectureAreRefused) {
@@ -45,7 +67,7 @@ TEST(PolicyTest, WeightsOfAnotherArchitectureAreRefused) {
   EXPECT_NE(cfs.fingerprint(), plain.fingerprint());
   std::vector<float> flat;
   nn::FlattenValues(cfs.Parameters(), &flat);
-  const Status s = plain.LoadFlat(flat, cfs.fingerprint());
+  const Status s = plain.LoadFlat(flat, cfs.fingerprint(), 0);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(s.message().find("fingerprint"), std::string::npos);
 }

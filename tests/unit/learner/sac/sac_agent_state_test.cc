@@ -49,7 +49,7 @@ TEST(SacAgentStateTest, TheSavedPolicyLoadsIntoAnActorsPolicy) {
   policy::Policy policy(Spec());
   EXPECT_TRUE(policy
                   .LoadFlat({state.policy().data(), static_cast<std::size_t>(state.policy_size())},
-                            state.architecture_fingerprint())
+                            state.architecture_fingerprint(), state.updates())
                   .ok());
 }
 

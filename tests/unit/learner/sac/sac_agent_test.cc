@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
+#include <vector>
+
 #include "common/nn/gradcheck.h"
 #include "tests/support/random_batch.h"
 
@@ -76,24 +80,113 @@ TEST(SacAgentTest, CriticLossGradientsMatchFiniteDifferences) {
       params, [&] { return agent.CriticLossAndGrad(b, target, nullptr); }, 1e-3, "critic");
 }
 
-TEST(SacAgentTest, ActorLossWithCfsGradientsMatchFiniteDifferences) {
-  auto spec = SmallSpec();
-  spec.cfs.on_actor_input = spec.cfs.on_hidden2 = true;
-  SacAgent agent(spec, SacOptions{}, 4);
-  Jitter(agent.actor().Parameters(), 22);
-  const Batch b = RandomBatch(spec, 4, 5);
-  const nn::Mat noise = Noise(4, 6);
+// The Huber TD loss: delta at the median |TD error| of the batch, so that both of its pieces
+// (quadratic within delta, linear beyond) are checked.
+TEST(SacAgentTest, HuberCriticLossGradientsMatchFiniteDifferences) {
+  const auto spec = SmallSpec();
+  const Batch b = RandomBatch(spec, 8, 2);
+  const auto jittered = [&](const SacOptions& options) {
+    auto agent = std::make_unique<SacAgent>(spec, options, 1);
+    Jitter(Concat(agent->trunk().Parameters(), agent->critic().Parameters()), 21);
+    return agent;
+  };
+  auto mse = jittered(SacOptions{});
+  const nn::Mat target = mse->TargetQ(b, Noise(8, 3));
   SharedEncoding enc;
-  agent.Encode(b.frames, &enc);
-  double log_pi = 0;
-  agent.ActorLossAndGrad(enc, b, noise, &log_pi, nullptr);
+  mse->Encode(b.frames, &enc);
+  CriticActivations q;
+  mse->critic().ForwardQ(enc.head.latent, b.vec, b.action, &q);
+  std::vector<double> errors;
+  for (const nn::Mat* qi : {&q.q1(), &q.q2()}) {
+    for (Eigen::Index i = 0; i < qi->rows(); ++i) errors.push_back(std::abs(double((*qi)(i, 0) - target(i, 0))));
+  }
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  const auto delta = static_cast<float>(errors[errors.size() / 2]);
+  ASSERT_GT(delta, 0.0f);
+  auto huber = jittered(SacOptions{.huber_critic_loss = true, .huber_delta = delta});
+  const double huber_loss = huber->CriticLossAndGrad(b, target, nullptr);
+  EXPECT_LT(huber_loss, mse->CriticLossAndGrad(b, target, nullptr));  // linear beyond delta: below the square
+  const auto params = Concat(huber->trunk().Parameters(), huber->critic().Parameters());
   ExpectGradientsMatch(
-      agent.actor().Parameters(),
-      [&] {
-        double unused = 0;
-        return agent.ActorLossAndGrad(enc, b, noise, &unused, nullptr);
-      },
-      1e-3, "actor");
+      params, [&] { return huber->CriticLossAndGrad(b, target, nullptr); }, 1e-3, "huber critic");
+}
+
+// Within delta the Huber loss is the MSE, value and gradient.
+TEST(SacAgentTest, HuberCriticLossIsTheMseWithinDelta) {
+  const auto spec = SmallSpec();
+  const Batch b = RandomBatch(spec, 4, 2);
+  SacAgent mse(spec, SacOptions{}, 1), huber(spec, SacOptions{.huber_critic_loss = true, .huber_delta = 1e6f}, 1);
+  const nn::Mat target = mse.TargetQ(b, Noise(4, 3));
+  EXPECT_DOUBLE_EQ(huber.CriticLossAndGrad(b, target, nullptr), mse.CriticLossAndGrad(b, target, nullptr));
+  const auto pm = Concat(mse.trunk().Parameters(), mse.critic().Parameters());
+  const auto ph = Concat(huber.trunk().Parameters(), huber.critic().Parameters());
+  for (std::size_t i = 0; i < pm.size(); ++i) EXPECT_EQ(pm[i]->grad, ph[i]->grad) << pm[i]->name;
+}
+
+// The clip scales the critic optimiser's whole gradient (conv trunk and critic) to the norm
+// asked for, keeping its direction; without a clip, or under it, nothing changes.
+TEST(SacAgentTest, CriticGradientClipScalesTheGlobalNormDown) {
+  const auto spec = SmallSpec();
+  const Batch b = RandomBatch(spec, 4, 2);
+  SacAgent free(spec, SacOptions{}, 1);
+  const nn::Mat target = free.TargetQ(b, Noise(4, 3));
+  free.CriticLossAndGrad(b, target, nullptr);
+  const auto free_params = Concat(free.trunk().Parameters(), free.critic().Parameters());
+  const double norm = nn::GradNorm(free_params);
+  ASSERT_GT(norm, 0.0);
+  EXPECT_DOUBLE_EQ(free.ClipCriticGradient(), norm);
+  EXPECT_DOUBLE_EQ(nn::GradNorm(free_params), norm);  // clip 0: untouched
+
+  SacAgent above(spec, SacOptions{.critic_grad_clip_norm = static_cast<float>(2 * norm)}, 1);
+  above.CriticLossAndGrad(b, target, nullptr);
+  EXPECT_DOUBLE_EQ(above.ClipCriticGradient(), norm);
+  const auto above_params = Concat(above.trunk().Parameters(), above.critic().Parameters());
+  for (std::size_t i = 0; i < free_params.size(); ++i) EXPECT_EQ(above_params[i]->grad, free_params[i]->grad);
+
+  SacAgent clipped(spec, SacOptions{.critic_grad_clip_norm = static_cast<float>(norm / 4)}, 1);
+  clipped.CriticLossAndGrad(b, target, nullptr);
+  EXPECT_DOUBLE_EQ(clipped.ClipCriticGradient(), norm);
+  const auto params = Concat(clipped.trunk().Parameters(), clipped.critic().Parameters());
+  EXPECT_NEAR(nn::GradNorm(params), norm / 4, 1e-5 * norm);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    EXPECT_LT((params[i]->grad - free_params[i]->grad / 4).norm(), 1e-5 * norm) << params[i]->name;
+  }
+}
+
+// The paper's mask, the same at an eps of a schedule, and the hard-concrete gate with its L0
+// penalty in the loss and its noise fixed (a generator seeded alike for every evaluation).
+TEST(SacAgentTest, ActorLossWithCfsGradientsMatchFiniteDifferences) {
+  enum Variant { kPaper, kScheduledEps, kHardConcrete };
+  for (const Variant variant : {kPaper, kScheduledEps, kHardConcrete}) {
+    auto spec = SmallSpec();
+    spec.cfs.on_actor_input = spec.cfs.on_hidden2 = true;
+    if (variant == kScheduledEps) {
+      spec.cfs.eps_start = 1.0f;
+      spec.cfs.eps_anneal_updates = 10;
+    }
+    if (variant == kHardConcrete) {
+      spec.cfs.gate = policy::CfsGate::kHardConcrete;
+      spec.cfs.l0_weight = 0.1f;
+    }
+    SacAgent agent(spec, SacOptions{}, 4);
+    agent.actor().SetUpdate(3);  // eps 10^(-0.3 * 0.7) with the schedule
+    Jitter(agent.actor().Parameters(), 22);
+    const Batch b = RandomBatch(spec, 4, 5);
+    const nn::Mat noise = Noise(4, 6);
+    SharedEncoding enc;
+    agent.Encode(b.frames, &enc);
+    const auto loss = [&] {
+      double unused = 0;
+      std::mt19937_64 gate_rng(8);
+      return agent.ActorLossAndGrad(enc, b, noise, &unused, nullptr, nullptr,
+                                    variant == kHardConcrete ? &gate_rng : nullptr);
+    };
+    loss();
+    ExpectGradientsMatch(agent.actor().Parameters(), loss, 1e-3,
+                         variant == kPaper          ? "actor"
+                         : variant == kScheduledEps ? "actor, eps scheduled"
+                                                    : "actor, hard concrete");
+  }
 }
 
 // The actor's diagnostics are what its activations say: a mean action per dimension inside
@@ -197,9 +290,10 @@ TEST_P(SacAgentUpdateTest, UpdateIsDeterministicForASeedAndReportsMetrics) {
   EXPECT_EQ(ma.critic_loss, mc.critic_loss);
   EXPECT_EQ(ma.reconstruction_loss, mc.reconstruction_loss);
   EXPECT_EQ(a.updates(), 3);
-  EXPECT_TRUE(ma.actor_updated);                     // updates 0 and 2 are actor steps (actor_update_every 2)
-  EXPECT_EQ(ma.cfs_zero_fraction.names.size(), 2u);  // latent and hidden1 by default
+  EXPECT_TRUE(ma.actor_updated);       // updates 0 and 2 are actor steps (actor_update_every 2)
+  EXPECT_EQ(ma.cfs_masks.size(), 2u);  // latent and hidden1 by default
   EXPECT_TRUE(std::isfinite(ma.actor_loss) && std::isfinite(ma.alpha) && std::isfinite(ma.q_mean));
+  EXPECT_GT(ma.critic_grad_norm, 0.0);
   EXPECT_GT(ma.reconstruction_loss, 0.0);
 }
 
