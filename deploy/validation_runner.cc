@@ -38,11 +38,12 @@ Status ValidationRunner::Check() const {
   return InvalidArgument("the eval section is refused (" + exit->ToString() + "): " + said);
 }
 
-std::optional<std::string> ValidationRunner::Due() const {
+std::optional<std::string> ValidationRunner::Due(bool run_ended) const {
   const std::vector<std::string> files = checkpoint::CheckpointStore(options_.run_dir, 1).List();
   if (files.empty()) return std::nullopt;
   const std::optional<int64_t> updates = checkpoint::CheckpointStore::UpdatesOfName(files.back());
-  if (!updates || *updates < last_validated_ + options_.every_updates) return std::nullopt;
+  const int64_t due_at = last_validated_ + (run_ended ? 1 : options_.every_updates);
+  if (!updates || *updates < due_at) return std::nullopt;
   return files.back();
 }
 
@@ -84,7 +85,7 @@ void ValidationRunner::Poll(bool may_start) {
   if (!enabled()) return;
   Drain();
   if (process_ || !may_start) return;
-  if (const auto due = Due()) Start(*due, *checkpoint::CheckpointStore::UpdatesOfName(*due));
+  if (const auto due = Due(/*run_ended=*/false)) Start(*due, *checkpoint::CheckpointStore::UpdatesOfName(*due));
 }
 
 void ValidationRunner::Finish(bool validate_last) {
@@ -99,7 +100,7 @@ void ValidationRunner::Finish(bool validate_last) {
   };
   wait();
   if (!validate_last) return;
-  if (const auto due = Due()) {
+  if (const auto due = Due(/*run_ended=*/true)) {
     Start(*due, *checkpoint::CheckpointStore::UpdatesOfName(*due));
     wait();
   }

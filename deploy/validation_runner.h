@@ -41,14 +41,17 @@ class ValidationRunner {
   void Poll(bool may_start);
   // The running validation, for the launcher's wait on output; nullptr when none runs.
   Subprocess* running() { return process_ ? &*process_ : nullptr; }
-  // At the end of the run: with `validate_last`, lets the running validation finish and runs
-  // the one the final checkpoint is due for; without, stops the running one (SIGTERM). Returns
-  // when none runs.
+  // At the end of the run: with `validate_last`, lets the running validation finish and then
+  // validates the final checkpoint if it is newer than the last one validated (also when it is
+  // less than every_updates past it, as after a resume off the schedule: the budget's last
+  // checkpoint is what a stability check reads); without, stops the running one (SIGTERM).
+  // Returns when none runs.
   void Finish(bool validate_last);
 
  private:
-  // The newest checkpoint when it is due for validation.
-  std::optional<std::string> Due() const;
+  // The newest checkpoint when it is due for validation: every_updates past the last one
+  // validated, or (once the run has ended) any newer.
+  std::optional<std::string> Due(bool run_ended) const;
   void Start(const std::string& checkpoint, int64_t updates);
   void Drain();
 

@@ -197,6 +197,17 @@ TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
   ASSERT_TRUE(best.ok()) << best.status().message();
   EXPECT_EQ(best->updates(), lines.back().best_update);
   EXPECT_EQ(checkpoint::CheckpointStore(run.string(), 1).List().size(), 1u);
+  // Resumed for 100 more updates, less than every_updates: its final checkpoint is validated
+  // all the same, and nothing before it again.
+  ScopedChild resumed(Spawn("cfsnav-launch",
+                            {"--config", cluster.config, "--run-dir", run, "--actors", "1", "--max-updates", "700",
+                             "--set", "checkpoint.keep_last=1", "--log-level", "info"},
+                            out));
+  ASSERT_GE(resumed.pid(), 0);
+  ASSERT_EQ(resumed.Wait(240s), 0) << ReadFile(out);
+  const std::vector<metrics::ValidationResult> after = metrics::ReadValidationLog((run / "eval.jsonl").string());
+  ASSERT_EQ(after.size(), lines.size() + 1) << ReadFile(out);
+  EXPECT_EQ(after.back().update, 700) << ReadFile(out);
   fs::remove_all(dir);
 }
 
