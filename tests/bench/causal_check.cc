@@ -11,13 +11,14 @@
 // training conditions and at test (the correlates randomised) with 95 % t intervals over seeds;
 // with --per-seed also each seed's row.
 //
-//   build/bin/cfsnav-causal-check [--seeds N] [--updates N] [--per-seed]
+//   build/bin/cfsnav-causal-check [--seeds N] [--updates N] [--per-seed] [--only NAME-PART]
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <iostream>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/plot/intervals.h"
@@ -193,6 +194,8 @@ int main(int argc, char** argv) {
   flags.AddInt("seeds", &seeds, {1, 1000}, "seeds per variant (default 10)");
   flags.AddInt("updates", &updates, {1, 10000000}, "updates per run (default 1500)");
   flags.AddBool("per-seed", &per_seed, "also print each seed's row");
+  std::string only;
+  flags.AddString("only", &only, "run only the variants whose name contains this (default all)");
   if (Status s = flags.Parse(argc, argv); !s.ok() || flags.help_requested()) {
     std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
     return s.ok() ? 0 : 2;
@@ -213,6 +216,11 @@ int main(int argc, char** argv) {
        .gate = CfsGate::kHardConcrete,
        .all_open = true,
        .l0_weight = 0.01f},
+      {.name = "hard concrete, L0 0.1, all open", .gate = CfsGate::kHardConcrete, .all_open = true, .l0_weight = 0.1f},
+      {.name = "hard concrete, L0 0.3, all open", .gate = CfsGate::kHardConcrete, .all_open = true, .l0_weight = 0.3f},
+      {.name = "hard concrete, L0 1, all open", .gate = CfsGate::kHardConcrete, .all_open = true, .l0_weight = 1.0f},
+      {.name = "hard concrete, L0 3, all open", .gate = CfsGate::kHardConcrete, .all_open = true, .l0_weight = 3.0f},
+      {.name = "hard concrete, L0 10, all open", .gate = CfsGate::kHardConcrete, .all_open = true, .l0_weight = 10.0f},
   };
   std::printf(
       "| variant | selects (seeds) | mask c | mask s1 | mask s2 | zero frac. latent | reward train | reward test "
@@ -220,6 +228,7 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   std::vector<std::string> seed_rows;
   for (const Variant& v : variants) {
+    if (std::string_view(v.name).find(only) == std::string_view::npos) continue;
     std::vector<double> c, s1, s2, latent, train, test;
     int selecting = 0;
     for (int64_t k = 0; k < seeds; ++k) {
