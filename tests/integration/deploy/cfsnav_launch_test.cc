@@ -171,12 +171,15 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
 TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
   const Cluster cluster = MakeCluster("cfsnav_launch_validation_", "eval { every_updates: 200 episodes: 1 }\n");
   const fs::path &dir = cluster.dir, &run = cluster.run, &out = cluster.out;
-  ScopedChild launcher(Spawn("cfsnav-launch",
-                             {"--config", cluster.config, "--run-dir", run, "--actors", "1", "--max-updates", "600",
-                              "--set", "checkpoint.keep_last=1", "--log-level", "info"},
-                             out));
-  ASSERT_GE(launcher.pid(), 0);
-  ASSERT_EQ(launcher.Wait(240s), 0) << ReadFile(out);
+  // Runs the launcher until the learner has `updates` updates; its exit status.
+  const auto launch_until = [&](const char* updates) {
+    ScopedChild launcher(Spawn("cfsnav-launch",
+                               {"--config", cluster.config, "--run-dir", run, "--actors", "1", "--max-updates", updates,
+                                "--set", "checkpoint.keep_last=1", "--log-level", "info"},
+                               out));
+    return launcher.pid() < 0 ? -1 : launcher.Wait(240s);
+  };
+  ASSERT_EQ(launch_until("600"), 0) << ReadFile(out);
   const std::string log = ReadFile(out);
   EXPECT_NE(log.find("validating " + (run / "checkpoints" / "ckpt-000000000200.pb").string() + " (nice 19)"),
             std::string::npos)
@@ -199,12 +202,7 @@ TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
   EXPECT_EQ(checkpoint::CheckpointStore(run.string(), 1).List().size(), 1u);
   // Resumed for 100 more updates, less than every_updates: its final checkpoint is validated
   // all the same, and nothing before it again.
-  ScopedChild resumed(Spawn("cfsnav-launch",
-                            {"--config", cluster.config, "--run-dir", run, "--actors", "1", "--max-updates", "700",
-                             "--set", "checkpoint.keep_last=1", "--log-level", "info"},
-                            out));
-  ASSERT_GE(resumed.pid(), 0);
-  ASSERT_EQ(resumed.Wait(240s), 0) << ReadFile(out);
+  ASSERT_EQ(launch_until("700"), 0) << ReadFile(out);
   const std::vector<metrics::ValidationResult> after = metrics::ReadValidationLog((run / "eval.jsonl").string());
   ASSERT_EQ(after.size(), lines.size() + 1) << ReadFile(out);
   EXPECT_EQ(after.back().update, 700) << ReadFile(out);

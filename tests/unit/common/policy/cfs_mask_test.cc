@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -19,6 +20,40 @@ CfsSpec Spec(float eps, int mlp_hidden, float init_weight, bool all_open_start =
   s.all_open_start = all_open_start;
   s.gate = gate;
   return s;
+}
+
+// Checks the mask's gradients for the loss sum(x' .* r) + its L0 penalty by finite differences
+// (relative 3e-2, step 1e-3), the hard concrete's noise fixed: every evaluation draws from a
+// generator seeded with gate_seed (none: the deterministic mask). Returns the cache of the
+// analytic pass and dL/dx.
+CfsMaskCache ExpectMaskGradientsMatch(CfsMask* mask, std::optional<uint64_t> gate_seed, nn::Mat* dx) {
+  std::mt19937_64 rng(3);
+  const nn::Mat x = nn::Mat::Random(4, mask->channels()), r = nn::Mat::Random(4, mask->channels());
+  const auto forward = [&](CfsMaskCache* c) {
+    std::mt19937_64 gate_rng(gate_seed.value_or(0));
+    mask->ComputeMask(c, gate_seed ? &gate_rng : nullptr);
+  };
+  const auto loss = [&] {
+    CfsMaskCache c;
+    forward(&c);
+    nn::Mat y;
+    mask->Apply(c, x, &y);
+    return (y.cast<double>().array() * r.cast<double>().array()).sum() + mask->SparsityPenalty(c);
+  };
+  nn::ZeroGrad(mask->Parameters());
+  CfsMaskCache cache;
+  forward(&cache);
+  EXPECT_GT((cache.slope.array() > 0).count(), 2) << "channels where the gradient is";
+  mask->Backward(cache, x, r, dx);
+  for (nn::Parameter* p : mask->Parameters()) {
+    const nn::Mat analytic = p->grad;
+    const auto res = nn::CheckGradient(&p->value, analytic, loss, 1e-3, 60, &rng, 1e-2);
+    EXPECT_LT(res.max_rel_error, 3e-2) << p->name << ": " << res.worst;
+  }
+  if (dx != nullptr) {
+    EXPECT_LT((*dx - (r.array().rowwise() * nn::RowVec(cache.mask).array()).matrix()).cwiseAbs().maxCoeff(), 1e-6f);
+  }
+  return cache;
 }
 
 TEST(CfsMaskTest, MaskIsExactlyZeroWhereWHatIsZeroAndNearOneElsewhere) {
@@ -88,30 +123,13 @@ TEST(CfsMaskTest, ApplyScalesEachChannel) {
 }
 
 // With a large eps the mask is a smooth function of w and the MLP (with the paper's 1e-8 it
-// is flat almost everywhere, so nothing could be checked). Tolerance: relative 3e-2, step 1e-3.
+// is flat almost everywhere, so nothing could be checked).
 TEST(CfsMaskTest, GradientsMatchFiniteDifferences) {
   std::mt19937_64 rng(3);
   CfsMask mask("cfs", 6, Spec(0.3f, 5, 0.7f));
   mask.Init(&rng);
-  const nn::Mat x = nn::Mat::Random(4, 6), r = nn::Mat::Random(4, 6);
-  const auto loss = [&] {
-    CfsMaskCache c;
-    mask.ComputeMask(&c);
-    nn::Mat y;
-    mask.Apply(c, x, &y);
-    return (y.cast<double>().array() * r.cast<double>().array()).sum();
-  };
-  nn::ZeroGrad(mask.Parameters());
-  CfsMaskCache cache;
-  mask.ComputeMask(&cache);
   nn::Mat dx;
-  mask.Backward(cache, x, r, &dx);
-  for (nn::Parameter* p : mask.Parameters()) {
-    const nn::Mat analytic = p->grad;
-    const auto res = nn::CheckGradient(&p->value, analytic, loss, 1e-3, 60, &rng, 1e-2);
-    EXPECT_LT(res.max_rel_error, 3e-2) << p->name << ": " << res.worst;
-  }
-  EXPECT_LT((dx - (r.array().rowwise() * nn::RowVec(cache.mask).array()).matrix()).cwiseAbs().maxCoeff(), 1e-6f);
+  ExpectMaskGradientsMatch(&mask, std::nullopt, &dx);
 }
 
 // The eps schedule: log-linear from eps_start to eps over eps_anneal_updates, eps after it and
@@ -151,23 +169,7 @@ TEST(CfsMaskTest, ScheduledEpsGradientsMatchFiniteDifferences) {
   mask.Init(&rng);
   mask.SetUpdate(40);  // eps = 10^(-0.8) = 0.158
   EXPECT_NEAR(mask.eps(), std::pow(10.0f, -0.8f), 1e-5f);
-  const nn::Mat x = nn::Mat::Random(4, 6), r = nn::Mat::Random(4, 6);
-  const auto loss = [&] {
-    CfsMaskCache c;
-    mask.ComputeMask(&c);
-    nn::Mat y;
-    mask.Apply(c, x, &y);
-    return (y.cast<double>().array() * r.cast<double>().array()).sum();
-  };
-  nn::ZeroGrad(mask.Parameters());
-  CfsMaskCache cache;
-  mask.ComputeMask(&cache);
-  mask.Backward(cache, x, r, nullptr);
-  for (nn::Parameter* p : mask.Parameters()) {
-    const nn::Mat analytic = p->grad;
-    const auto res = nn::CheckGradient(&p->value, analytic, loss, 1e-3, 60, &rng, 1e-2);
-    EXPECT_LT(res.max_rel_error, 3e-2) << p->name << ": " << res.worst;
-  }
+  ExpectMaskGradientsMatch(&mask, std::nullopt, nullptr);
 }
 
 // Straight-through: the paper's mask forward, and backward the surrogate dm/dh = 1, so that
@@ -234,33 +236,14 @@ TEST(CfsMaskTest, HardConcreteGateAndItsPenalty) {
 }
 
 // The hard concrete's gradients, noise fixed (the same draws for every evaluation) and the L0
-// penalty in the loss. Tolerance as the paper's mask above.
+// penalty in the loss.
 TEST(CfsMaskTest, HardConcreteGradientsMatchFiniteDifferences) {
   CfsSpec spec = Spec(1e-8f, 5, 0.7f, false, CfsGate::kHardConcrete);
   spec.l0_weight = 0.3f;
   std::mt19937_64 rng(3);
   CfsMask mask("cfs", 6, spec);
   mask.Init(&rng);
-  const nn::Mat x = nn::Mat::Random(4, 6), r = nn::Mat::Random(4, 6);
-  const auto loss = [&] {
-    std::mt19937_64 gate_rng(17);
-    CfsMaskCache c;
-    mask.ComputeMask(&c, &gate_rng);
-    nn::Mat y;
-    mask.Apply(c, x, &y);
-    return (y.cast<double>().array() * r.cast<double>().array()).sum() + mask.SparsityPenalty(c);
-  };
-  nn::ZeroGrad(mask.Parameters());
-  std::mt19937_64 gate_rng(17);
-  CfsMaskCache cache;
-  mask.ComputeMask(&cache, &gate_rng);
-  ASSERT_GT((cache.slope.array() > 0).count(), 2) << "most channels inside the clamp, where the gradient is";
-  mask.Backward(cache, x, r, nullptr);
-  for (nn::Parameter* p : mask.Parameters()) {
-    const nn::Mat analytic = p->grad;
-    const auto res = nn::CheckGradient(&p->value, analytic, loss, 1e-3, 60, &rng, 1e-2);
-    EXPECT_LT(res.max_rel_error, 3e-2) << p->name << ": " << res.worst;
-  }
+  ExpectMaskGradientsMatch(&mask, 17, nullptr);
 }
 
 // All open for the hard concrete: every deterministic mask exactly 1.
