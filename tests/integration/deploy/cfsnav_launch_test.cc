@@ -192,10 +192,12 @@ TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
     EXPECT_EQ(v.uav_episodes, 4);  // 1 episode of the config's 4 UAVs
     EXPECT_GE(v.best_success_rate, v.success_rate);
   }
-  // Every 200 updates or later (one runs at a time), and always the final checkpoint.
+  // Every 200 updates or later (one runs at a time), and always the final checkpoint, which
+  // may come sooner than 200 after the one before it (a validation that started late, at 500).
   EXPECT_EQ(updates.front(), 200) << log;
   EXPECT_EQ(updates.back(), 600) << log;
-  for (std::size_t i = 1; i < updates.size(); ++i) EXPECT_GE(updates[i] - updates[i - 1], 200);
+  for (std::size_t i = 1; i + 1 < updates.size(); ++i) EXPECT_GE(updates[i] - updates[i - 1], 200) << log;
+  if (updates.size() > 1) EXPECT_GT(updates.back(), updates[updates.size() - 2]) << log;
   const auto best = checkpoint::ReadCheckpoint((run / "checkpoints" / "best.pb").string());
   ASSERT_TRUE(best.ok()) << best.status().message();
   EXPECT_EQ(best->updates(), lines.back().best_update);
