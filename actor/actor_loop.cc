@@ -26,6 +26,9 @@ Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& con
   CFSNAV_ASSIGN_OR_RETURN(a->env_, env::SwarmEnv::Create(config, config.seed(), env::render::CamerasForConfig(config)));
   a->policy_ = std::make_unique<policy::Policy>(policy::PolicySpecFromConfig(config));
   a->policy_->Init(config.seed() + static_cast<uint64_t>(actor_id));
+  const nn::PrecisionChoice precision =
+      a->policy_->SetPrecision(policy::PrecisionFromConfig(config.actor().precision()));
+  if (!precision.fallback.empty()) spdlog::warn("actor.precision: {}", precision.fallback);
   a->fingerprint_ = a->policy_->fingerprint();
   a->policy_size_ = static_cast<std::size_t>(nn::ParameterCount(a->policy_->Parameters()));
   CFSNAV_ASSIGN_OR_RETURN(a->connection_,

@@ -1,12 +1,14 @@
 # The two helpers every test and benchmark goes through.
 #
 # cfsnav_add_test(NAME <name> SOURCES <files...> [LIBS <targets...>] LABEL unit|integration|docker
-#                 [CONCURRENCY] [ENVIRONMENT_MODIFICATION <CTest's VAR=op:value...>])
+#                 [CONCURRENCY] [ENVIRONMENT_MODIFICATION <CTest's VAR=op:value...>] [TEST_PREFIX <p>])
 #   A GoogleTest executable whose cases are discovered into CTest, each labelled LABEL
 #   (LABEL-concurrency when CONCURRENCY is given: the TSan run selects -L concurrency). The target
 #   tests-<label> builds every test executable of a label (cfsnav_add_test_groups). Under
 #   CFSNAV_SANITIZE=thread it carries TSan's suppressions (tests/support/tsan_suppressions.cc).
 #   Tests and benchmarks know build/bin as CFSNAV_BIN_DIR (tests/support/processes.h's Spawn).
+#   TEST_PREFIX names the cases <p><suite>.<case>: needed when another executable holds the same
+#   cases (CTest would apply one's properties to both).
 #
 # cfsnav_add_bench(NAME <name> SOURCES <files...> [LIBS <targets...>] [ARGS <smoke args...>])
 #   A Google Benchmark (or end-to-end throughput) executable in build/bin, registered with CTest
@@ -14,7 +16,7 @@
 #   `ctest -C bench -L bench` runs it.
 
 function(cfsnav_add_test)
-  cmake_parse_arguments(T "CONCURRENCY" "NAME;LABEL" "SOURCES;LIBS;ENVIRONMENT_MODIFICATION" ${ARGN})
+  cmake_parse_arguments(T "CONCURRENCY" "NAME;LABEL;TEST_PREFIX" "SOURCES;LIBS;ENVIRONMENT_MODIFICATION" ${ARGN})
   if(NOT T_LABEL MATCHES "^(unit|integration|docker)$")
     message(FATAL_ERROR "cfsnav_add_test(${T_NAME}): LABEL must be unit, integration or docker")
   endif()
@@ -43,6 +45,7 @@ function(cfsnav_add_test)
   # "pretty values" would append gtest's byte dump of the parameter to those names.
   gtest_discover_tests(${T_NAME}
     NO_PRETTY_VALUES
+    TEST_PREFIX "${T_TEST_PREFIX}"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES ${properties}
     DISCOVERY_TIMEOUT 60)

@@ -31,6 +31,13 @@ target_link_libraries(cfsnav-config PRIVATE cfsnav_config)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # OpenMP only so that Eigen can use more than one thread when a config asks for it (default 1).
 find_package(OpenMP REQUIRED)
+# oneDNN: the bf16 precision mode's convolutions and products (nn/bf16.h). Found by hand:
+# Debian's dnnl-config.cmake insists on OpenCL's headers for its GPU runtime, which cfsnav never uses.
+find_library(CFSNAV_DNNL_LIBRARY dnnl REQUIRED)
+find_path(CFSNAV_DNNL_INCLUDE_DIR oneapi/dnnl/dnnl.hpp REQUIRED)
+add_library(cfsnav_dnnl INTERFACE)
+target_link_libraries(cfsnav_dnnl INTERFACE ${CFSNAV_DNNL_LIBRARY})
+target_include_directories(cfsnav_dnnl SYSTEM INTERFACE ${CFSNAV_DNNL_INCLUDE_DIR})
 # GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when Eigen inlines them
 # (GCC bug 105593: _mm512_undefined_*); not ours to fix, and it drowns real warnings.
 add_library(cfsnav_eigen INTERFACE)
@@ -54,7 +61,9 @@ cfsnav_add_scalar_library(NAME cfsnav_nn
     nn/init.cc
     nn/adam.cc
     nn/gradcheck.cc
-  PUBLIC_LIBS cfsnav_util cfsnav_eigen)
+    nn/bf16.cc
+    nn/layer_profile.cc
+  PUBLIC_LIBS cfsnav_util cfsnav_eigen cfsnav_dnnl)
 
 cfsnav_add_scalar_library(NAME cfsnav_policy
   SOURCES

@@ -35,6 +35,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # images and plots
   libprotobuf-dev protobuf-compiler                      # configs, checkpoints
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
+  libdnnl-dev                                            # oneDNN: the bf16 precision mode (sac.precision)
   libgtest-dev libgmock-dev libbenchmark-dev             # tests and benchmarks
   libcpp-httplib-dev libjs-chart.js                      # the learner's dashboard and /metrics
   gnuplot-nox                                            # charts (common/plot: cfsnav-plot, eval)

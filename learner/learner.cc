@@ -76,6 +76,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
     }
   }
   l->agent_ = std::make_unique<sac::SacAgent>(policy::PolicySpecFromConfig(c), sac::SacOptionsFromConfig(c), c.seed());
+  if (const auto& p = l->agent_->precision(); !p.fallback.empty()) spdlog::warn("sac.precision: {}", p.fallback);
   l->replay_ = std::make_unique<replay::ReplayBuffer>(replay_options);
   l->limiter_ = std::make_unique<replay::RateLimiter>(replay::RateLimiterOptions{
       c.replay().samples_per_insert(), c.replay().min_size_to_sample(), c.replay().error_buffer()});

@@ -35,7 +35,8 @@ cfsnav_add_test(NAME obs_test LABEL unit
 cfsnav_add_test(NAME nn_test LABEL unit
   SOURCES unit/common/nn/conv2d_test.cc unit/common/nn/conv_transpose2d_test.cc
           unit/common/nn/linear_test.cc unit/common/nn/layer_norm_test.cc
-          unit/common/nn/adam_test.cc unit/common/nn/parameter_test.cc
+          unit/common/nn/adam_test.cc unit/common/nn/parameter_test.cc unit/common/nn/bf16_test.cc
+          unit/common/nn/layer_profile_test.cc
   LIBS cfsnav_nn)
 
 cfsnav_add_test(NAME policy_test LABEL unit
@@ -56,7 +57,15 @@ cfsnav_add_test(NAME sac_test LABEL unit
 # float32, as the learner trains and saves.
 cfsnav_add_test(NAME sac_float_test LABEL unit
   SOURCES unit/learner/sac/sac_agent_learning_test.cc unit/learner/sac/sac_agent_state_test.cc
+          unit/learner/sac/sac_agent_bf16_test.cc
   LIBS cfsnav_sac)
+
+# The bf16 fallback, forced: oneDNN's ISA capped below AVX-512 BF16 on whatever CPU runs it.
+cfsnav_add_test(NAME sac_bf16_fallback_test LABEL unit
+  SOURCES unit/learner/sac/sac_agent_bf16_test.cc
+  LIBS cfsnav_sac
+  ENVIRONMENT_MODIFICATION "DNNL_MAX_CPU_ISA=set:AVX512_CORE"
+  TEST_PREFIX "CappedIsa.")
 
 cfsnav_add_bench(NAME cfsnav-bench-learner SOURCES bench/learner_bench.cc
   LIBS cfsnav_sac benchmark::benchmark ARGS --smoke --steps 2)

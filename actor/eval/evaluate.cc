@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <mutex>
 #include <random>
 #include <sstream>
 
@@ -50,6 +51,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
   nn::SetThreads(cfg.actor().num_threads());
   CFSNAV_ASSIGN_OR_RETURN(auto env, env::SwarmEnv::Create(cfg, r.seed, env::render::CamerasForConfig(cfg)));
   policy::Policy policy(policy::PolicySpecFromConfig(cfg));
+  policy.SetPrecision(policy::PrecisionFromConfig(cfg.actor().precision()));  // EvaluateScenario says any fallback
   CFSNAV_RETURN_IF_ERROR(policy.LoadFlat(r.policy, r.fingerprint, r.learner_step));
   const int n = env->num_uavs();
   std::mt19937_64 action_rng;  // drawn from only by a stochastic evaluation
@@ -151,6 +153,12 @@ Expected<ScenarioResult> EvaluateScenario(const EvalRequest& r, const std::funct
                              ") does not match the config's network (" + std::to_string(check.fingerprint()) +
                              "): evaluate with the config it was trained with");
     }
+  }
+  static std::once_flag said_fallback;
+  if (const nn::PrecisionChoice p = nn::ChoosePrecision(policy::PrecisionFromConfig(cfg.actor().precision()));
+      !p.fallback.empty()) {
+    std::call_once(said_fallback,
+                   [&] { std::fprintf(stderr, "cfsnav-eval: actor.precision: %s\n", p.fallback.c_str()); });
   }
   const auto started = std::chrono::steady_clock::now();
   const int jobs = std::min(r.jobs, r.episodes);

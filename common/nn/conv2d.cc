@@ -3,6 +3,8 @@
 #include <cassert>
 #include <cstring>
 
+#include "common/nn/layer_profile.h"
+
 namespace cfsnav::nn {
 
 Mat TransformTaps(const Mat& weight, int in_channels, bool rotate, bool transpose) {
@@ -31,15 +33,27 @@ Conv2d::Conv2d(std::string name, int in_channels, int out_channels, int stride, 
   assert(stride >= 1);
 }
 
+bf16::ConvShape Conv2d::Bf16Shape(ImageShape in, int batch) const {
+  return {.batch = batch, .in = in, .out_c = out_c_, .stride = stride_, .in_layout = layout_};
+}
+
 ImageShape Conv2d::OutputShape(ImageShape in) const {
   return {(in.h - 3) / stride_ + 1, (in.w - 3) / stride_ + 1, out_c_};
 }
 
 void Conv2d::Forward(const Mat& x, ImageShape in, Mat* y) const {
+  const LayerProfile::Scope timed(weight_.name, LayerProfile::kForward);
   assert(in.c == in_c_ && x.cols() == in.size());
   const ImageShape out = OutputShape(in);
   const auto n = x.rows();
   y->resize(n, out.size());
+#ifndef CFSNAV_NN_DOUBLE
+  if (precision_ == Precision::kBf16 && n > 0) {
+    bf16::ConvForward(Bf16Shape(in, static_cast<int>(n)), x.data(), weight_.value.data(), bias_.value.data(),
+                      y->data());
+    return;
+  }
+#endif
   const RowVec bias = bias_.value;
   if (FastPath()) {
     Scalar* ext = Scratch(0, static_cast<std::size_t>(ExtendedRows(in.h, in.w)) * out_c_);
@@ -62,6 +76,7 @@ void Conv2d::Forward(const Mat& x, ImageShape in, Mat* y) const {
 }
 
 void Conv2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* dx) {
+  const LayerProfile::Scope timed(weight_.name, LayerProfile::kBackward);
   assert(dx == nullptr || layout_ == Layout::kNHWC);
   const ImageShape out = OutputShape(in);
   const auto n = x.rows();
@@ -71,6 +86,14 @@ void Conv2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* dx) {
   for (Eigen::Index i = 0; i < n; ++i) {
     bias_.grad += Eigen::Map<const Mat>(dy.row(i).data(), pixels, out_c_).colwise().sum();
   }
+#ifndef CFSNAV_NN_DOUBLE
+  if (precision_ == Precision::kBf16 && n > 0) {
+    const bf16::ConvShape shape = Bf16Shape(in, static_cast<int>(n));
+    bf16::ConvBackwardWeights(shape, x.data(), dy.data(), weight_.grad.data());
+    if (dx != nullptr) bf16::ConvBackwardData(shape, dy.data(), weight_.value.data(), dx->data());
+    return;
+  }
+#endif
   if (FastPath()) {
     Scalar* g_ext = Scratch(1, static_cast<std::size_t>(ExtendedRows(in.h, in.w)) * out_c_);
     const Mat w_rt = dx != nullptr ? TransformTaps(weight_.value, in_c_, true, true) : Mat();

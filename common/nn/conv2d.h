@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "common/nn/bf16.h"
 #include "common/nn/conv_kernels.h"
 #include "common/nn/parameter.h"
 
@@ -23,6 +24,8 @@ class Conv2d {
   void Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* dx);
 
   ParameterList Parameters() { return {&weight_, &bias_}; }
+  // kBf16: the products in bf16 with float32 accumulation (bf16.h); ask nn::ChoosePrecision first.
+  void set_precision(Precision p) { precision_ = p; }
   Parameter& weight() { return weight_; }
   Parameter& bias() { return bias_; }
   int in_channels() const { return in_c_; }
@@ -30,11 +33,13 @@ class Conv2d {
 
  private:
   bool FastPath() const { return stride_ == 1 && layout_ == Layout::kNHWC; }
+  bf16::ConvShape Bf16Shape(ImageShape in, int batch) const;
 
   int in_c_, out_c_, stride_;
   Layout layout_;
   Parameter weight_;
   Parameter bias_;
+  Precision precision_ = Precision::kFp32;
 };
 
 // Tap re-arrangements of a [9*C_in, C_out] kernel used to express gradients and transposed

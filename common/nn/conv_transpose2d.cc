@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "common/nn/conv2d.h"
+#include "common/nn/layer_profile.h"
 
 namespace cfsnav::nn {
 
@@ -21,6 +22,10 @@ ImageShape ConvTranspose2d::OutputShape(ImageShape in) const {
   return {(in.h - 1) * stride_ + 3 + output_padding_, (in.w - 1) * stride_ + 3 + output_padding_, out_c_};
 }
 
+bf16::ConvShape ConvTranspose2d::Bf16Shape(ImageShape in, int batch) const {
+  return {.batch = batch, .in = OutputShape(in), .out_c = in_c_, .stride = stride_, .taps = bf16::TapOrder::kOutIn};
+}
+
 Mat ConvTranspose2d::FlatWeight() const {
   Mat flat(in_c_, 9 * out_c_);
   for (int k = 0; k < 9; ++k) flat.middleCols(k * out_c_, out_c_) = weight_.value.middleRows(k * in_c_, in_c_);
@@ -28,11 +33,19 @@ Mat ConvTranspose2d::FlatWeight() const {
 }
 
 void ConvTranspose2d::Forward(const Mat& x, ImageShape in, Mat* y) const {
+  const LayerProfile::Scope timed(weight_.name, LayerProfile::kForward);
   assert(in.c == in_c_ && x.cols() == in.size());
   const ImageShape out = OutputShape(in);
   const auto n = x.rows();
   y->resize(n, out.size());
   const RowVec bias = bias_.value;
+#ifndef CFSNAV_NN_DOUBLE
+  if (precision_ == Precision::kBf16 && n > 0) {
+    bf16::ConvBackwardData(Bf16Shape(in, static_cast<int>(n)), x.data(), weight_.value.data(), y->data());
+    Eigen::Map<Mat>(y->data(), n * out.h * out.w, out_c_).rowwise() += bias;
+    return;
+  }
+#endif
   if (stride_ == 1) {
     const Mat w_rot = TransformTaps(weight_.value, in_c_, true, false);
     Scalar* padded = Scratch(0, static_cast<std::size_t>(in.h + 4) * (in.w + 4) * in_c_);
@@ -58,6 +71,7 @@ void ConvTranspose2d::Forward(const Mat& x, ImageShape in, Mat* y) const {
 }
 
 void ConvTranspose2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* dx) {
+  const LayerProfile::Scope timed(weight_.name, LayerProfile::kBackward);
   const ImageShape out = OutputShape(in);
   const auto n = x.rows();
   assert(dy.rows() == n && dy.cols() == out.size());
@@ -65,6 +79,15 @@ void ConvTranspose2d::Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* 
   for (Eigen::Index i = 0; i < n; ++i) {
     bias_.grad += Eigen::Map<const Mat>(dy.row(i).data(), out.h * out.w, out_c_).colwise().sum();
   }
+#ifndef CFSNAV_NN_DOUBLE
+  if (precision_ == Precision::kBf16 && n > 0) {
+    // The transposed convolution's input is its convolution's output: roles swap.
+    const bf16::ConvShape shape = Bf16Shape(in, static_cast<int>(n));
+    bf16::ConvBackwardWeights(shape, dy.data(), x.data(), weight_.grad.data());
+    if (dx != nullptr) bf16::ConvForward(shape, dy.data(), weight_.value.data(), nullptr, dx->data());
+    return;
+  }
+#endif
   if (stride_ == 1) {
     // dW_k[ci, co] = sum_p x[p, ci] dy[p + k, co]: the conv weight gradient with the roles of
     // input and output swapped, hence accumulated as [9*C_out, C_in] and transposed per tap.

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "common/nn/bf16.h"
 #include "common/nn/conv_kernels.h"
 #include "common/nn/parameter.h"
 
@@ -23,16 +24,21 @@ class ConvTranspose2d {
   void Backward(const Mat& x, ImageShape in, const Mat& dy, Mat* dx);
 
   ParameterList Parameters() { return {&weight_, &bias_}; }
+  // kBf16: the products in bf16 with float32 accumulation (bf16.h); ask nn::ChoosePrecision first.
+  void set_precision(Precision p) { precision_ = p; }
   Parameter& weight() { return weight_; }
   Parameter& bias() { return bias_; }
 
  private:
   // [C_in, 9*C_out]: column k*C_out + co; the im2col-path view of the weight.
   Mat FlatWeight() const;
+  // The convolution this layer transposes, whose input is this layer's output (bf16 mode).
+  bf16::ConvShape Bf16Shape(ImageShape in, int batch) const;
 
   int in_c_, out_c_, stride_, output_padding_;
   Parameter weight_;
   Parameter bias_;
+  Precision precision_ = Precision::kFp32;
 };
 
 }  // namespace cfsnav::nn

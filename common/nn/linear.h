@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "common/nn/bf16.h"
 #include "common/nn/parameter.h"
 
 namespace cfsnav::nn {
@@ -17,14 +18,20 @@ class Linear {
   void Backward(const Mat& x, const Mat& dy, Mat* dx);
 
   ParameterList Parameters() { return {&weight_, &bias_}; }
+  // kBf16: the products in bf16 with float32 accumulation (bf16.h), on batches of 32 rows or
+  // more (smaller ones are bound by reading the weights); ask nn::ChoosePrecision first.
+  void set_precision(Precision p) { precision_ = p; }
   Parameter& weight() { return weight_; }
   Parameter& bias() { return bias_; }
   int in_features() const { return static_cast<int>(weight_.value.rows()); }
   int out_features() const { return static_cast<int>(weight_.value.cols()); }
 
  private:
+  bool UseBf16(Eigen::Index rows) const;
+
   Parameter weight_;
   Parameter bias_;
+  Precision precision_ = Precision::kFp32;
 };
 
 }  // namespace cfsnav::nn

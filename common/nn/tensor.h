@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include <omp.h>
 #include <Eigen/Core>
 
 namespace cfsnav::nn {
@@ -37,7 +38,11 @@ struct ImageShape {
 // Threads Eigen's GEMMs may use (process-wide). With OpenMP, Eigen otherwise takes every
 // core; cfsnav's default is 1 (sac.num_threads, actor.num_threads): a second vCPU here is often
 // not really free, and GEMM on two contended threads collapses to ~10 GFLOP/s.
-inline void SetThreads(int n) { Eigen::setNbThreads(n); }
+// oneDNN (the bf16 mode, bf16.h) takes its threads from OpenMP: set there too.
+inline void SetThreads(int n) {
+  Eigen::setNbThreads(n);
+  omp_set_num_threads(n);
+}
 
 // Floating-point operations of what the layers computed (a multiply-add counts 2), summed over
 // all threads, for the benchmarks' GFLOP/s. Relaxed atomics: one add per layer call.

@@ -47,6 +47,10 @@ void ConvTrunk::Init(std::mt19937_64* rng) {
   }
 }
 
+void ConvTrunk::SetPrecision(nn::Precision p) {
+  for (auto& conv : convs_) conv.set_precision(p);
+}
+
 nn::ParameterList ConvTrunk::Parameters() {
   nn::ParameterList out;
   for (auto& c : convs_) {

@@ -29,6 +29,8 @@ class ConvTrunk {
 
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
+  // The layers' precision (nn/bf16.h); ChoosePrecision has resolved it.
+  void SetPrecision(nn::Precision p);
   nn::ImageShape input_shape() const { return shapes_.front(); }
   nn::ImageShape output_shape() const { return shapes_.back(); }
   int feature_size() const { return shapes_.back().size(); }

@@ -25,6 +25,8 @@ void EncoderHead::Backward(const nn::Mat& features, const EncoderHeadActivations
 
 void EncoderHead::Init(std::mt19937_64* rng) { nn::InitOrthogonal(&fc_.weight(), &fc_.bias(), rng); }
 
+void EncoderHead::SetPrecision(nn::Precision p) { fc_.set_precision(p); }
+
 nn::ParameterList EncoderHead::Parameters() {
   nn::ParameterList out = fc_.Parameters();
   nn::Append(ln_.Parameters(), &out);

@@ -28,6 +28,8 @@ class EncoderHead {
 
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
+  // The layers' precision (nn/bf16.h); ChoosePrecision has resolved it.
+  void SetPrecision(nn::Precision p);
 
  private:
   nn::Linear fc_;

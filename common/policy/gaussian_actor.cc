@@ -149,6 +149,11 @@ void GaussianActor::Init(std::mt19937_64* rng) {
   for (auto* fc : {&fc1_, &fc2_, &fc3_}) nn::InitOrthogonal(&fc->weight(), &fc->bias(), rng);
 }
 
+void GaussianActor::SetPrecision(nn::Precision p) {
+  head_.SetPrecision(p);
+  for (nn::Linear* fc : {&fc1_, &fc2_, &fc3_}) fc->set_precision(p);
+}
+
 nn::ParameterList GaussianActor::Parameters() {
   nn::ParameterList out = head_.Parameters();
   for (auto* m : {&latent_mask_, &input_mask_, &hidden1_mask_, &hidden2_mask_}) {

@@ -14,6 +14,13 @@ Policy::Policy(const PolicySpec& spec)
              spec.num_filters),
       actor_(spec, trunk_.feature_size()) {}
 
+nn::PrecisionChoice Policy::SetPrecision(nn::Precision asked) {
+  nn::PrecisionChoice choice = nn::ChoosePrecision(asked);
+  trunk_.SetPrecision(choice.precision);
+  actor_.SetPrecision(choice.precision);
+  return choice;
+}
+
 void Policy::Init(uint64_t seed) {
   std::mt19937_64 rng(seed);
   trunk_.Init(&rng);

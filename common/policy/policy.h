@@ -39,6 +39,8 @@ class Policy {
   nn::ParameterList Parameters() { return PolicyParameters(&trunk_, &actor_); }
   uint64_t fingerprint() { return nn::Fingerprint(Parameters()); }
   const PolicySpec& spec() const { return spec_; }
+  // Inference in `asked` (actor.precision) where the CPU can; the choice, with any fallback.
+  nn::PrecisionChoice SetPrecision(nn::Precision asked);
 
  private:
   PolicySpec spec_;

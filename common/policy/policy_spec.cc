@@ -2,6 +2,10 @@
 
 namespace cfsnav::policy {
 
+nn::Precision PrecisionFromConfig(config::Precision precision) {
+  return precision == config::BF16 ? nn::Precision::kBf16 : nn::Precision::kFp32;
+}
+
 PolicySpec PolicySpecFromConfig(const config::Config& c) {
   PolicySpec s;
   s.observation = obs::ObservationSpec::FromConfig(c.camera());

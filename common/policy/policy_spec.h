@@ -3,6 +3,7 @@
 // A value type.
 #pragma once
 
+#include "common/nn/bf16.h"
 #include "common/obs/observation_spec.h"
 #include "config.pb.h"
 
@@ -42,5 +43,7 @@ struct PolicySpec {
 };
 
 PolicySpec PolicySpecFromConfig(const config::Config& config);
+// sac.precision's and actor.precision's value as the layers' enum.
+nn::Precision PrecisionFromConfig(config::Precision precision);
 
 }  // namespace cfsnav::policy

@@ -31,6 +31,12 @@ void Critic::Init(std::mt19937_64* rng) {
   q2_.Init(rng);
 }
 
+void Critic::SetPrecision(nn::Precision p) {
+  head_.SetPrecision(p);
+  q1_.SetPrecision(p);
+  q2_.SetPrecision(p);
+}
+
 nn::ParameterList Critic::Parameters() {
   nn::ParameterList out = head_.Parameters();
   nn::Append(QParameters(), &out);

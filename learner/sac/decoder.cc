@@ -56,6 +56,11 @@ void Decoder::Init(std::mt19937_64* rng) {
   }
 }
 
+void Decoder::SetPrecision(nn::Precision p) {
+  fc_.set_precision(p);
+  for (auto& deconv : deconvs_) deconv.set_precision(p);
+}
+
 nn::ParameterList Decoder::Parameters() {
   nn::ParameterList out = fc_.Parameters();
   for (auto& d : deconvs_) {

@@ -31,6 +31,10 @@ void QNetwork::Init(std::mt19937_64* rng) {
   for (auto* fc : {&fc1_, &fc2_, &fc3_}) nn::InitOrthogonal(&fc->weight(), &fc->bias(), rng);
 }
 
+void QNetwork::SetPrecision(nn::Precision p) {
+  for (nn::Linear* fc : {&fc1_, &fc2_, &fc3_}) fc->set_precision(p);
+}
+
 nn::ParameterList QNetwork::Parameters() {
   nn::ParameterList out;
   for (auto* fc : {&fc1_, &fc2_, &fc3_}) {

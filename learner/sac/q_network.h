@@ -24,6 +24,8 @@ class QNetwork {
 
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
+  // The layers' precision (nn/bf16.h); ChoosePrecision has resolved it.
+  void SetPrecision(nn::Precision p);
 
  private:
   nn::Linear fc1_, fc2_, fc3_;

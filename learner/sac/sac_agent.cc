@@ -37,6 +37,7 @@ SacOptions SacOptionsFromConfig(const config::Config& c) {
   o.huber_critic_loss = s.critic_loss() == config::SacConfig::HUBER;
   o.huber_delta = s.huber_delta();
   o.critic_grad_clip_norm = s.critic_grad_clip_norm();
+  o.precision = policy::PrecisionFromConfig(s.precision());
   return o;
 }
 
@@ -49,6 +50,7 @@ double LearningRateScale(const SacOptions& o, int64_t update) {
 SacAgent::SacAgent(const policy::PolicySpec& spec, const SacOptions& o, uint64_t seed)
     : spec_(spec),
       options_(o),
+      precision_(nn::ChoosePrecision(o.precision)),
       rng_(seed),
       trunk_("encoder", spec.observation.frames, spec.observation.height, spec.observation.width, spec.num_conv_layers,
              spec.num_filters),
@@ -70,6 +72,10 @@ SacAgent::SacAgent(const policy::PolicySpec& spec, const SacOptions& o, uint64_t
   nn::CopyValues(trunk_.Parameters(), target_trunk_.Parameters());
   nn::CopyValues(critic_.Parameters(), target_critic_.Parameters());
   log_alpha_.value(0, 0) = std::log(o.init_temperature);
+  for (policy::ConvTrunk* trunk : {&trunk_, &target_trunk_}) trunk->SetPrecision(precision_.precision);
+  for (Critic* critic : {&critic_, &target_critic_}) critic->SetPrecision(precision_.precision);
+  actor_.SetPrecision(precision_.precision);
+  decoder_.SetPrecision(precision_.precision);
 }
 
 double SacAgent::alpha() const { return std::exp(static_cast<double>(log_alpha_.value(0, 0))); }

@@ -56,7 +56,8 @@ struct SacOptions {
   float final_lr_fraction = 0.1f;
   bool huber_critic_loss = false;  // see config.proto, sac.critic_loss: false = MSE
   float huber_delta = 1.0f;
-  float critic_grad_clip_norm = 0.0f;  // 0 = no clip
+  float critic_grad_clip_norm = 0.0f;              // 0 = no clip
+  nn::Precision precision = nn::Precision::kFp32;  // asked for: SacAgent::precision() says what runs
 };
 
 // The factor on the configured learning rates before update `update` (counted from 0): 1
@@ -144,6 +145,8 @@ class SacAgent {
   double alpha() const;
   int64_t updates() const { return updates_; }
   const policy::PolicySpec& spec() const { return spec_; }
+  // The precision the networks compute in: options.precision, or float32 with the reason.
+  const nn::PrecisionChoice& precision() const { return precision_; }
 
  private:
   nn::Mat DrawNoise(int rows);
@@ -160,6 +163,7 @@ class SacAgent {
 
   policy::PolicySpec spec_;
   SacOptions options_;
+  nn::PrecisionChoice precision_;
   std::mt19937_64 rng_;
   policy::ConvTrunk trunk_, target_trunk_;
   Critic critic_, target_critic_;

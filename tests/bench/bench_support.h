@@ -57,13 +57,27 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   }
   // Its counter, or 0 when absent.
   double Counter(const std::string& prefix, const std::string& counter) const {
-    const Result* r = Find(prefix);
+    return CounterOf(Find(prefix), counter);
+  }
+  // The median over a benchmark's repetitions (Google Benchmark's "_median" aggregate), or
+  // its only run when it ran once.
+  const Result* Median(const std::string& prefix) const {
+    for (const auto& [name, r] : results_) {
+      if (name.rfind(prefix, 0) == 0 && name.ends_with("_median")) return &r;
+    }
+    return Find(prefix);
+  }
+  double MedianCounter(const std::string& prefix, const std::string& counter) const {
+    return CounterOf(Median(prefix), counter);
+  }
+
+ private:
+  static double CounterOf(const Result* r, const std::string& counter) {
     if (r == nullptr) return 0;
     const auto it = r->counters.find(counter);
     return it == r->counters.end() ? 0 : it->second;
   }
 
- private:
   std::map<std::string, Result> results_;
 };
 

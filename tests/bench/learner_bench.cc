@@ -2,7 +2,14 @@
 // SGEMM measured in the same run and, with --torch-ref, against PyTorch running the same
 // networks and update (../shared/reference/sac_rae_torch.py) in the same invocation.
 //
-//   build/bin/cfsnav-bench-learner [--torch-ref] [--steps N] [--threads T] [--smoke]
+//   build/bin/cfsnav-bench-learner [--torch-ref] [--steps N] [--threads T] [--smoke] [--profile]
+//
+// --profile prints, instead, where the fused update's and the 8-UAV inference's time goes,
+// layer by layer, forward and backward (nn::LayerProfile), in each precision.
+//
+// Each case runs in float32 and, where the CPU has AVX-512 BF16, in bf16 (sac.precision BF16,
+// common/nn/bf16.h), against a bf16 GEMM (oneDNN) measured in the same run. Times are the
+// median of 3 repetitions: single runs here move by about 20 %.
 //
 // One benchmark iteration of an update case is two updates, one with and one without the actor
 // and target step (actor_update_every = target_update_every = 2), so time per iteration / 2 is
@@ -12,6 +19,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,6 +27,8 @@
 #include <regex>
 #include <string>
 
+#include "common/nn/bf16.h"
+#include "common/nn/layer_profile.h"
 #include "common/policy/policy.h"
 #include "common/util/flags.h"
 #include "common/util/memory.h"
@@ -60,9 +70,22 @@ void BM_Sgemm(benchmark::State& state) {
   state.counters["GFLOP/s"] = benchmark::Counter(2.0 * n * n * n * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void BM_Update(benchmark::State& state, UpdateCase c, bool smoke, bool fused) {
+// The bf16 peak: what the bf16 mode's products can reach, rounding their operands included.
+void BM_GemmBf16(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const nn::Mat a = nn::Mat::Random(n, n), b = nn::Mat::Random(n, n);
+  nn::Mat c(n, n);
+  for (auto _ : state) {
+    nn::bf16::MatMul(a.data(), false, b.data(), false, n, n, n, c.data(), false);
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * n * n * n * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Update(benchmark::State& state, UpdateCase c, bool smoke, bool fused, nn::Precision precision) {
   const auto spec = PaperSpec(c, smoke);
-  learner::sac::SacAgent agent(spec, learner::sac::SacOptions{.fused_encoder_update = fused}, 1);
+  learner::sac::SacAgent agent(spec, learner::sac::SacOptions{.fused_encoder_update = fused, .precision = precision},
+                               1);
   const learner::sac::Batch batch = testing::RandomBatch(spec, smoke ? 16 : 128, 1);
   for (int i = 0; i < 2; ++i) agent.Update(batch);  // warm-up: buffers, page faults
   const uint64_t flops0 = nn::FlopCounter::Total();
@@ -76,10 +99,11 @@ void BM_Update(benchmark::State& state, UpdateCase c, bool smoke, bool fused) {
       benchmark::Counter(2.0 * flops_per_update * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void BM_Inference(benchmark::State& state, UpdateCase c, bool smoke) {
+void BM_Inference(benchmark::State& state, UpdateCase c, bool smoke, nn::Precision precision) {
   const auto spec = PaperSpec(c, smoke);
   policy::Policy policy(spec);
   policy.Init(1);
+  policy.SetPrecision(precision);
   const int uavs = static_cast<int>(state.range(0));
   const learner::sac::Batch batch = testing::RandomBatch(spec, uavs, 1);
   std::mt19937_64 rng(2);
@@ -121,61 +145,139 @@ TorchFigures RunTorch(const std::string& script, const UpdateCase& c, int steps,
   return f;
 }
 
-std::string Tag(const UpdateCase& c) {
-  return std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames);
+std::string Tag(const UpdateCase& c, nn::Precision p) {
+  return std::to_string(c.image) + "x" + std::to_string(c.image) + "_stack" + std::to_string(c.frames) +
+         (p == nn::Precision::kBf16 ? "_bf16" : "_fp32");
+}
+
+// The precisions this CPU runs: float32, and bf16 where it has it.
+std::vector<nn::Precision> Precisions() {
+  if (nn::bf16::Supported()) return {nn::Precision::kFp32, nn::Precision::kBf16};
+  std::printf("%s: bf16 rows left out\n", nn::ChoosePrecision(nn::Precision::kBf16).fallback.c_str());
+  return {nn::Precision::kFp32};
 }
 
 void RegisterBenchmarks(const std::vector<UpdateCase>& cases, bool smoke, int64_t iterations) {
-  benchmark::RegisterBenchmark("sgemm_1024", BM_Sgemm)
-      ->Arg(smoke ? 128 : 1024)
-      ->Repetitions(3)
-      ->ReportAggregatesOnly(false);
+  const int repetitions = smoke ? 1 : 3;
+  benchmark::RegisterBenchmark("sgemm_1024", BM_Sgemm)->Arg(smoke ? 128 : 1024)->Repetitions(repetitions);
+  if (nn::bf16::Supported()) {
+    benchmark::RegisterBenchmark("gemm_bf16_1024", BM_GemmBf16)->Arg(smoke ? 128 : 1024)->Repetitions(repetitions);
+  }
   for (const auto& c : cases) {
-    for (const bool fused : {false, true}) {
-      benchmark::RegisterBenchmark(((fused ? "update_fused_" : "update_") + Tag(c)).c_str(), BM_Update, c, smoke, fused)
-          ->Iterations(iterations)
+    for (const nn::Precision p : Precisions()) {
+      for (const bool fused : {false, true}) {
+        benchmark::RegisterBenchmark(((fused ? "update_fused_" : "update_") + Tag(c, p)).c_str(), BM_Update, c, smoke,
+                                     fused, p)
+            ->Iterations(iterations)
+            ->Repetitions(repetitions)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+      }
+      benchmark::RegisterBenchmark(("inference_" + Tag(c, p)).c_str(), BM_Inference, c, smoke, p)
+          ->Arg(8)
+          ->Arg(14)
+          ->Repetitions(repetitions)
           ->Unit(benchmark::kMillisecond)
-          ->UseRealTime();
+          ->UseRealTime()
+          ->MinTime(smoke ? 0.01 : 0.5);
     }
-    benchmark::RegisterBenchmark(("inference_" + Tag(c)).c_str(), BM_Inference, c, smoke)
-        ->Arg(8)
-        ->Arg(14)
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime()
-        ->MinTime(smoke ? 0.01 : 0.5);
   }
 }
 
-// One case's lines of the summary: ours against SGEMM, and with --torch-ref against PyTorch.
-void PrintCase(const bench::CapturingReporter& reporter, const UpdateCase& c, double sgemm, const std::string& torch,
-               int64_t steps) {
-  const std::string tag = Tag(c);
-  double update_ms[2] = {0, 0};
-  for (const bool fused : {false, true}) {
-    const std::string name = (fused ? "update_fused_" : "update_") + tag + "/";
-    update_ms[fused] = reporter.Find(name)->time / 2.0;
-    const double rate = reporter.Counter(name, "GFLOP/s");
-    std::printf("update %s (%s): %.1f ms (amortised), %.1f GFLOP/update, %.1f GFLOP/s = %.0f%% of SGEMM\n", tag.c_str(),
-                fused ? "fused encoder update" : "exact SAC-AE", update_ms[fused],
-                reporter.Counter(name, "GFLOP/update"), rate, 100.0 * rate / sgemm);
+// One case's lines of the summary: ours in each precision against its GEMM peak (SGEMM, the
+// bf16 GEMM), and with --torch-ref against PyTorch, with issue 19's targets for bf16.
+void PrintCase(const bench::CapturingReporter& reporter, const UpdateCase& c,
+               const std::map<nn::Precision, double>& peak, const std::string& torch, int64_t steps) {
+  std::map<nn::Precision, std::array<double, 2>> update_ms;  // [exact, fused]
+  std::map<nn::Precision, std::map<int, double>> inference_ms;
+  for (const nn::Precision p : Precisions()) {
+    const std::string tag = Tag(c, p);
+    for (const bool fused : {false, true}) {
+      const std::string name = (fused ? "update_fused_" : "update_") + tag + "/";
+      update_ms[p][fused] = reporter.Median(name)->time / 2.0;
+      const double rate = reporter.MedianCounter(name, "GFLOP/s");
+      std::printf("update %s (%s): %.1f ms (amortised), %.1f GFLOP/update, %.1f GFLOP/s = %.0f%% of the %s GEMM\n",
+                  tag.c_str(), fused ? "fused encoder update" : "exact SAC-AE", update_ms[p][fused],
+                  reporter.MedianCounter(name, "GFLOP/update"), rate, 100.0 * rate / peak.at(p),
+                  p == nn::Precision::kBf16 ? "bf16" : "fp32");
+    }
+    for (int uavs : {8, 14}) {
+      inference_ms[p][uavs] = reporter.Median("inference_" + tag + "/" + std::to_string(uavs) + "/")->time;
+      std::printf("  inference %d UAVs: %.2f ms\n", uavs, inference_ms[p][uavs]);
+    }
   }
-  const auto inference = [&](int uavs) {
-    return reporter.Find("inference_" + tag + "/" + std::to_string(uavs) + "/")->time;
-  };
-  for (int uavs : {8, 14}) std::printf("  inference %d UAVs: %.2f ms\n", uavs, inference(uavs));
   if (torch.empty()) return;
   const std::pair<const char*, const char*> envs[] = {
       {"as installed", ""}, {"malloc tuned", "MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776"}};
   for (const auto& [label, env] : envs) {
     const TorchFigures t = RunTorch(torch, c, std::max<int64_t>(4, steps), env);
     if (t.update_ms < 0) continue;
-    std::printf("  PyTorch (%s): update %.1f ms -> ours / PyTorch = %.2f exact, %.2f fused", label, t.update_ms,
-                update_ms[0] / t.update_ms, update_ms[1] / t.update_ms);
-    for (const auto& [uavs, ms] : t.inference_ms) {
-      std::printf("; inference %d UAVs %.2f ms -> %.2f", uavs, ms, inference(uavs) / ms);
+    for (const nn::Precision p : Precisions()) {
+      const bool bf16 = p == nn::Precision::kBf16;
+      std::printf("  PyTorch (%s): update %.1f ms -> ours %s / PyTorch = %.2f exact, %.2f fused", label, t.update_ms,
+                  bf16 ? "bf16" : "fp32", update_ms[p][0] / t.update_ms, update_ms[p][1] / t.update_ms);
+      for (const auto& [uavs, ms] : t.inference_ms) {
+        std::printf("; inference %d UAVs %.2f ms -> %.2f", uavs, ms, inference_ms[p][uavs] / ms);
+      }
+      std::printf("\n");
+      if (!bf16 || std::string(label) != "malloc tuned") continue;
+      // Issue 19's targets, against the malloc-tuned PyTorch.
+      const auto verdict = [](double ratio, double target) { return ratio <= target ? "met" : "NOT met"; };
+      std::printf("  targets (bf16 / malloc-tuned PyTorch): update exact %.2f <= 0.6 %s, fused %.2f <= 0.5 %s",
+                  update_ms[p][0] / t.update_ms, verdict(update_ms[p][0] / t.update_ms, 0.6),
+                  update_ms[p][1] / t.update_ms, verdict(update_ms[p][1] / t.update_ms, 0.5));
+      for (const auto& [uavs, ms] : t.inference_ms) {
+        std::printf("; inference %d UAVs %.2f <= 0.7 %s", uavs, inference_ms[p][uavs] / ms,
+                    verdict(inference_ms[p][uavs] / ms, 0.7));
+      }
+      std::printf("\n");
     }
-    std::printf("\n");
   }
+}
+
+// --profile: one case's fused update and 8-UAV inference, layer by layer.
+void PrintProfile(const UpdateCase& c, nn::Precision p, bool smoke, int updates) {
+  const auto spec = PaperSpec(c, smoke);
+  const auto per_update = [&](const std::vector<nn::LayerProfile::Row>& rows, double total_ms, int n) {
+    double layers_ms = 0;
+    std::printf("| layer | forward, ms | backward, ms | share |\n|---|---|---|---|\n");
+    for (const auto& r : rows) {
+      const double f = 1e3 * r.seconds[nn::LayerProfile::kForward] / n,
+                   b = 1e3 * r.seconds[nn::LayerProfile::kBackward] / n;
+      layers_ms += f + b;
+      std::printf("| %s | %.2f | %.2f | %.1f %% |\n", r.layer.c_str(), f, b, 100 * (f + b) / total_ms);
+    }
+    std::printf("| outside the layers | | | %.1f %% |\n\n", 100 * (total_ms - layers_ms) / total_ms);
+  };
+  learner::sac::SacAgent agent(spec, learner::sac::SacOptions{.fused_encoder_update = true, .precision = p}, 1);
+  const learner::sac::Batch batch = testing::RandomBatch(spec, smoke ? 16 : 128, 1);
+  for (int i = 0; i < 2; ++i) agent.Update(batch);
+  nn::LayerProfile::Take();
+  nn::LayerProfile::Enable(true);
+  auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < updates; ++i) agent.Update(batch);
+  double total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / updates;
+  nn::LayerProfile::Enable(false);
+  std::printf("\n### fused update %s: %.1f ms per update (%d updates, actor and targets every 2nd)\n\n",
+              Tag(c, p).c_str(), total_ms, updates);
+  per_update(nn::LayerProfile::Take(), total_ms, updates);
+
+  policy::Policy policy(spec);
+  policy.Init(1);
+  policy.SetPrecision(p);
+  const learner::sac::Batch swarm = testing::RandomBatch(spec, 8, 1);
+  std::mt19937_64 rng(2);
+  nn::Mat actions;
+  const int calls = smoke ? 2 : 200;
+  policy.Act(swarm.frames, swarm.vec, false, &rng, &actions);
+  nn::LayerProfile::Enable(true);
+  start = std::chrono::steady_clock::now();
+  for (int i = 0; i < calls; ++i) policy.Act(swarm.frames, swarm.vec, false, &rng, &actions);
+  total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / calls;
+  nn::LayerProfile::Enable(false);
+  std::printf("### inference %s, 8 UAVs: %.2f ms per call\n\n", Tag(c, p).c_str(), total_ms);
+  per_update(nn::LayerProfile::Take(), total_ms, calls);
 }
 
 }  // namespace
@@ -191,6 +293,8 @@ int main(int argc, char** argv) {
   flags.AddInt("steps", &steps, {2, 100000}, "timed updates per configuration (even; default 10)");
   flags.AddInt("threads", &threads, {1, 256}, "Eigen threads (default 1)");
   flags.AddBool("smoke", &smoke, "tiny networks, for a quick check that the benchmark runs");
+  bool profile = false;
+  flags.AddBool("profile", &profile, "print each layer's time instead of benchmarking");
   bench::SplitArgs args = bench::SplitBenchmarkFlags(argc, argv);
   if (Status s = flags.Parse(args.ours); !s.ok() || flags.help_requested()) {
     std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
@@ -202,20 +306,32 @@ int main(int argc, char** argv) {
   }
   nn::SetThreads(static_cast<int>(threads));
   const std::vector<UpdateCase> cases = {{64, 3}, {84, 4}};
+  if (profile) {
+    for (const auto& c : cases) {
+      for (const nn::Precision p : Precisions()) PrintProfile(c, p, smoke, static_cast<int>(steps));
+    }
+    return 0;
+  }
   RegisterBenchmarks(cases, smoke, std::max<int64_t>(1, steps / 2));
   int bench_argc = static_cast<int>(args.theirs.size());
   benchmark::Initialize(&bench_argc, args.theirs.data());
   bench::CapturingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   for (const auto& c : cases) {
-    for (const char* kind : {"update_", "update_fused_", "inference_"}) {
-      if (reporter.Find(kind + Tag(c) + "/") == nullptr) return 0;  // filtered: no summary
+    for (const nn::Precision p : Precisions()) {
+      for (const char* kind : {"update_", "update_fused_", "inference_"}) {
+        if (reporter.Find(kind + Tag(c, p) + "/") == nullptr) return 0;  // filtered: no summary
+      }
     }
   }
-  const double sgemm = reporter.Counter("sgemm", "GFLOP/s");
-  std::printf("\n== summary (Eigen threads %d; best single-thread SGEMM this run: %.1f GFLOP/s)\n",
-              static_cast<int>(threads), sgemm);
-  for (const auto& c : cases) PrintCase(reporter, c, sgemm, torch_ref ? script : "", steps);
+  std::map<nn::Precision, double> peak = {{nn::Precision::kFp32, reporter.MedianCounter("sgemm", "GFLOP/s")}};
+  if (nn::bf16::Supported()) peak[nn::Precision::kBf16] = reporter.MedianCounter("gemm_bf16", "GFLOP/s");
+  std::printf("\n== summary (Eigen threads %d; median of the repetitions; single-thread SGEMM this run: %.1f GFLOP/s",
+              static_cast<int>(threads), peak[nn::Precision::kFp32]);
+  if (peak.contains(nn::Precision::kBf16))
+    std::printf(", bf16 GEMM (oneDNN): %.1f GFLOP/s", peak[nn::Precision::kBf16]);
+  std::printf(")\n");
+  for (const auto& c : cases) PrintCase(reporter, c, peak, torch_ref ? script : "", steps);
   std::printf(
       "(exact: the encoding of s after the critic step is computed once for the actor and RAE losses,\n"
       " the reference computes it for each: same results, less work. fused: sac.fused_encoder_update,\n"
