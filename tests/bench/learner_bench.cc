@@ -10,6 +10,8 @@
 // Each case runs in float32 and, where the CPU has AVX-512 BF16, in bf16 (sac.precision BF16,
 // common/nn/bf16.h), against a bf16 GEMM (oneDNN) measured in the same run. Times are the
 // median of 3 repetitions: single runs here move by about 20 %.
+// PyTorch runs on whatever libblas.so.3 is: install libopenblas0-pthread first (with netlib's
+// reference BLAS, Debian's fallback, its update took 5-6x longer here).
 //
 // One benchmark iteration of an update case is two updates, one with and one without the actor
 // and target step (actor_update_every = target_update_every = 2), so time per iteration / 2 is
