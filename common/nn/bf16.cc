@@ -22,15 +22,24 @@ struct Converted {
   dn::memory memory;  // owns its buffer
 };
 
-Converted MakeConversion(const dn::engine& engine, const dn::memory::desc& from, const dn::memory::desc& to,
-                         bool accumulate = false) {
+// With accumulate, a primitive adds its result to what its destination holds.
+dn::primitive_attr Accumulating(bool accumulate) {
   dn::primitive_attr attr;
   if (accumulate) {
     dn::post_ops sum;
     sum.append_sum(1.f);
     attr.set_post_ops(sum);
   }
-  return {dn::reorder(dn::reorder::primitive_desc(engine, from, engine, to, attr)), dn::memory(to, engine)};
+  return attr;
+}
+
+dn::reorder MakeReorder(const dn::engine& engine, const dn::memory::desc& from, const dn::memory::desc& to,
+                        bool accumulate) {
+  return dn::reorder(dn::reorder::primitive_desc(engine, from, engine, to, Accumulating(accumulate)));
+}
+
+Converted MakeConversion(const dn::engine& engine, const dn::memory::desc& from, const dn::memory::desc& to) {
+  return {MakeReorder(engine, from, to, /*accumulate=*/false), dn::memory(to, engine)};
 }
 
 dn::memory::desc Image(int batch, ImageShape s, Layout layout, dt type) {
@@ -60,8 +69,9 @@ struct ConvPrimitives {
   };
   struct BackwardWeights {
     dn::convolution_backward_weights primitive;
-    Converted src, diff_dst, diff_weights;  // diff_weights: its layout -> the caller's, summed
-    dn::memory diff_weights_own;
+    Converted src, diff_dst;
+    dn::memory diff_weights;    // in the primitive's layout
+    dn::reorder add_to_caller;  // diff_weights, summed into the caller's gradient
   };
   std::optional<Forward> forward, forward_with_bias;
   std::optional<BackwardData> backward_data;
@@ -190,8 +200,8 @@ void ConvBackwardWeights(const ConvShape& s, const float* x, const float* dy, fl
         .primitive = dn::convolution_backward_weights(pd),
         .src = MakeConversion(c.engine, Image(s.batch, s.in, s.in_layout, dt::f32), pd.src_desc()),
         .diff_dst = MakeConversion(c.engine, Image(s.batch, out, Layout::kNHWC, dt::f32), pd.diff_dst_desc()),
-        .diff_weights = MakeConversion(c.engine, pd.diff_weights_desc(), UserWeights(s), /*accumulate=*/true),
-        .diff_weights_own = dn::memory(pd.diff_weights_desc(), c.engine)};
+        .diff_weights = dn::memory(pd.diff_weights_desc(), c.engine),
+        .add_to_caller = MakeReorder(c.engine, pd.diff_weights_desc(), UserWeights(s), /*accumulate=*/true)};
     p.backward_weights.emplace(std::move(pass));
   }
   auto& pass = *p.backward_weights;
@@ -202,8 +212,8 @@ void ConvBackwardWeights(const ConvShape& s, const float* x, const float* dy, fl
   pass.diff_dst.reorder.execute(c.stream, dy_user, pass.diff_dst.memory);
   pass.primitive.execute(c.stream, {{DNNL_ARG_SRC, pass.src.memory},
                                     {DNNL_ARG_DIFF_DST, pass.diff_dst.memory},
-                                    {DNNL_ARG_DIFF_WEIGHTS, pass.diff_weights_own}});
-  pass.diff_weights.reorder.execute(c.stream, pass.diff_weights_own, dw_user);
+                                    {DNNL_ARG_DIFF_WEIGHTS, pass.diff_weights}});
+  pass.add_to_caller.execute(c.stream, pass.diff_weights, dw_user);
   c.stream.wait();
   FlopCounter::Add(2.0 * s.batch * out.h * out.w * 9 * s.in.c * s.out_c);
 }
@@ -218,15 +228,9 @@ void MatMul(const float* a, bool transpose_a, const float* b, bool transpose_b, 
   const std::array<int, 6> key = {m, n, k, transpose_a, transpose_b, accumulate};
   auto it = ctx.matmuls.find(key);
   if (it == ctx.matmuls.end()) {
-    dn::primitive_attr attr;
-    if (accumulate) {
-      dn::post_ops sum;
-      sum.append_sum(1.f);
-      attr.set_post_ops(sum);
-    }
     const dn::matmul::primitive_desc pd(dn::matmul::desc(dn::memory::desc({mm, kk}, dt::bf16, tag::any),
                                                          dn::memory::desc({kk, nn}, dt::bf16, tag::any), c_desc),
-                                        attr, ctx.engine);
+                                        Accumulating(accumulate), ctx.engine);
     it = ctx.matmuls
              .emplace(key, MatMulPrimitive{.primitive = dn::matmul(pd),
                                            .a = MakeConversion(ctx.engine, a_user, pd.src_desc()),
