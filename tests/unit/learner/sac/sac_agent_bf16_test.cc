@@ -32,12 +32,21 @@ std::vector<float> Values(SacAgent* agent) {
   return out;
 }
 
-// Every trained network's gradients, concatenated.
-Eigen::VectorXd Gradients(SacAgent* agent) {
-  std::vector<double> out;
+// Every trained network's parameters: trunk, critic, actor, decoder.
+nn::ParameterList TrainedParameters(SacAgent* agent) {
+  nn::ParameterList out;
   for (const nn::ParameterList& list : {agent->trunk().Parameters(), agent->critic().Parameters(),
                                         agent->actor().Parameters(), agent->decoder().Parameters()}) {
-    for (const nn::Parameter* p : list) out.insert(out.end(), p->grad.data(), p->grad.data() + p->grad.size());
+    out.insert(out.end(), list.begin(), list.end());
+  }
+  return out;
+}
+
+// Their gradients, concatenated.
+Eigen::VectorXd Gradients(SacAgent* agent) {
+  std::vector<double> out;
+  for (const nn::Parameter* p : TrainedParameters(agent)) {
+    out.insert(out.end(), p->grad.data(), p->grad.data() + p->grad.size());
   }
   return Eigen::Map<Eigen::VectorXd>(out.data(), static_cast<Eigen::Index>(out.size()));
 }
@@ -53,12 +62,7 @@ struct LossGradients {
 };
 
 LossGradients Losses(SacAgent* agent, const Batch& batch, const nn::Mat& noise) {
-  const auto zero = [&] {
-    for (const nn::ParameterList& list : {agent->trunk().Parameters(), agent->critic().Parameters(),
-                                          agent->actor().Parameters(), agent->decoder().Parameters()}) {
-      nn::ZeroGrad(list);
-    }
-  };
+  const auto zero = [&] { nn::ZeroGrad(TrainedParameters(agent)); };
   LossGradients out;
   double q_mean = 0, log_pi = 0;
   zero();
@@ -90,11 +94,8 @@ TEST(SacAgentBf16Test, AWholeUpdateStaysWithinTheToleranceOfFloat32) {
   ASSERT_EQ(bf.precision().precision, nn::Precision::kBf16);
   std::mt19937_64 rng(8);
   std::normal_distribution<float> normal;
-  for (const nn::ParameterList& list : {perturbed.trunk().Parameters(), perturbed.critic().Parameters(),
-                                        perturbed.actor().Parameters(), perturbed.decoder().Parameters()}) {
-    for (nn::Parameter* p : list) {
-      for (Eigen::Index i = 0; i < p->value.size(); ++i) p->value.data()[i] *= 1.0f + 0.002f * normal(rng);
-    }
+  for (nn::Parameter* p : TrainedParameters(&perturbed)) {
+    for (Eigen::Index i = 0; i < p->value.size(); ++i) p->value.data()[i] *= 1.0f + 0.002f * normal(rng);
   }
   nn::Mat noise(32, policy::kActionDim);
   for (Eigen::Index i = 0; i < noise.size(); ++i) noise.data()[i] = normal(rng);
