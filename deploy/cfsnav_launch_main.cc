@@ -4,8 +4,8 @@
 // progress line every 5 s from the learner's metrics log, and on SIGINT/SIGTERM stops
 // everything cleanly (SIGTERM to the actors, then to the learner, SIGKILL after --stop-timeout;
 // deploy/supervisor.h). --duration and --max-updates end the run by themselves. With
-// eval.every_updates it validates checkpoints as they come (deploy/validation_runner.h:
-// eval.jsonl, best.pb). Exit code: 0
+// eval.every_updates it validates every checkpoint on that grid, in order, and the final one
+// (deploy/validation_runner.h: eval.jsonl, best.pb). Exit code: 0
 // when every process ended well, 1 when one failed for good (more than --max-restarts
 // crashes), 2 for bad input.
 //   build/bin/cfsnav-launch --config configs/quickstart.pbtxt [--actors N] [--run-dir DIR]

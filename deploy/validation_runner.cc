@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "common/checkpoint/checkpoint_store.h"
@@ -19,6 +21,19 @@ std::string EvalLog(const std::string& run_dir) { return run_dir + "/eval.jsonl"
 ValidationRunner::ValidationRunner(ValidationOptions options) : options_(std::move(options)) {
   for (const metrics::ValidationResult& v : metrics::ReadValidationLog(EvalLog(options_.run_dir))) {
     last_validated_ = std::max(last_validated_, v.update);
+  }
+  if (!enabled()) return;
+  // A stopped launcher's queue: its pins past the last validation; older ones are leftovers.
+  const checkpoint::CheckpointStore store(options_.run_dir, 1);
+  for (const std::string& pinned : store.ListPinned()) {
+    const int64_t updates = *checkpoint::CheckpointStore::UpdatesOfName(pinned);
+    if (updates <= last_validated_) {
+      checkpoint::CheckpointStore::Unpin(pinned);
+      continue;
+    }
+    char name[32];
+    std::snprintf(name, sizeof(name), "ckpt-%012lld.pb", static_cast<long long>(updates));
+    queue_.push_back({updates, (std::filesystem::path(store.directory()) / name).string(), pinned});
   }
 }
 
@@ -38,30 +53,46 @@ Status ValidationRunner::Check() const {
   return InvalidArgument("the eval section is refused (" + exit->ToString() + "): " + said);
 }
 
-std::optional<std::string> ValidationRunner::Due(bool run_ended) const {
-  const std::vector<std::string> files = checkpoint::CheckpointStore(options_.run_dir, 1).List();
-  if (files.empty()) return std::nullopt;
-  const std::optional<int64_t> updates = checkpoint::CheckpointStore::UpdatesOfName(files.back());
-  const int64_t due_at = last_validated_ + (run_ended ? 1 : options_.every_updates);
-  if (!updates || *updates < due_at) return std::nullopt;
-  return files.back();
+bool ValidationRunner::Enqueue(const std::string& checkpoint, int64_t updates) {
+  const Expected<std::string> pinned = checkpoint::CheckpointStore(options_.run_dir, 1).Pin(checkpoint);
+  if (!pinned.ok()) return false;  // deleted since it was listed
+  queue_.push_back({updates, checkpoint, *pinned});
+  return true;
 }
 
-void ValidationRunner::Start(const std::string& checkpoint, int64_t updates) {
-  const Expected<std::string> pinned = checkpoint::CheckpointStore(options_.run_dir, 1).Pin(checkpoint);
-  if (!pinned.ok()) return;   // deleted since it was listed: the next Poll takes the newer one
-  last_validated_ = updates;  // tried: a validation that fails is not retried on the same one
-  std::vector<std::string> argv = {options_.eval_binary, "--validate", options_.run_dir, "--checkpoint", *pinned};
+void ValidationRunner::QueueNew() {
+  const int64_t every = options_.every_updates;
+  for (const std::string& file : checkpoint::CheckpointStore(options_.run_dir, 1).List()) {
+    const int64_t updates = *checkpoint::CheckpointStore::UpdatesOfName(file);
+    const int64_t next = (QueueEnd() / every + 1) * every;  // the next grid point
+    if (updates < next) continue;
+    if (updates > next) {
+      std::cout << "cfsnav-launch: the checkpoint at " << next
+                << " updates was deleted before it could be pinned (checkpoint.keep_last); validating " << file
+                << " in its place\n";
+    }
+    Enqueue(file, updates);
+  }
+}
+
+void ValidationRunner::StartNext() {
+  if (queue_.empty()) return;
+  Queued next = std::move(queue_.front());
+  queue_.pop_front();
+  last_validated_ = next.updates;  // tried: a validation that fails is not retried on the same one
+  std::vector<std::string> argv = {options_.eval_binary, "--validate", options_.run_dir, "--checkpoint", next.pinned};
   argv.insert(argv.end(), options_.shared_args.begin(), options_.shared_args.end());
   auto started = Subprocess::Exec(
       argv, {.output_file = "", .environment = {}, .stop_with_parent = true, .niceness = options_.niceness});
   if (!started.ok()) {
     std::cout << "cfsnav-launch: cannot start the validation: " << started.status().message() << "\n";
-    checkpoint::CheckpointStore::Unpin(*pinned);
+    checkpoint::CheckpointStore::Unpin(next.pinned);
     return;
   }
-  pinned_ = *pinned;
-  std::cout << "cfsnav-launch: validating " << checkpoint << " (nice " << options_.niceness << ")\n";
+  std::cout << "cfsnav-launch: validating " << next.checkpoint << " (nice " << options_.niceness;
+  if (!queue_.empty()) std::cout << "; " << queue_.size() << " more queued";
+  std::cout << ")\n";
+  running_ = std::move(next);
   process_ = std::move(*started);
 }
 
@@ -77,32 +108,45 @@ void ValidationRunner::Drain() {
     print();
     if (!exit->clean()) std::cout << "cfsnav-launch: the validation ended with " << exit->ToString() << "\n";
     process_.reset();
-    checkpoint::CheckpointStore::Unpin(pinned_);
+    if (!keep_pinned_ || exit->clean()) checkpoint::CheckpointStore::Unpin(running_.pinned);
+  }
+}
+
+void ValidationRunner::WaitForRunning() {
+  while (process_) {
+    Subprocess* const one[] = {&*process_};
+    WaitForOutput(one, std::chrono::milliseconds(200));
+    Drain();
   }
 }
 
 void ValidationRunner::Poll(bool may_start) {
   if (!enabled()) return;
   Drain();
-  if (process_ || !may_start) return;
-  if (const auto due = Due(/*run_ended=*/false)) Start(*due, *checkpoint::CheckpointStore::UpdatesOfName(*due));
+  QueueNew();
+  if (!process_ && may_start) StartNext();
 }
 
 void ValidationRunner::Finish(bool validate_last) {
   if (!enabled()) return;
-  if (process_ && !validate_last) process_->Signal(SIGTERM);
-  const auto wait = [this] {
-    while (process_) {
-      Subprocess* const one[] = {&*process_};
-      WaitForOutput(one, std::chrono::milliseconds(200));
-      Drain();
-    }
-  };
-  wait();
-  if (!validate_last) return;
-  if (const auto due = Due(/*run_ended=*/true)) {
-    Start(*due, *checkpoint::CheckpointStore::UpdatesOfName(*due));
-    wait();
+  if (!validate_last) {
+    keep_pinned_ = true;  // the queue and a killed validation's checkpoint wait for the next launcher
+    if (process_) process_->Signal(SIGTERM);
+    WaitForRunning();
+    return;
+  }
+  WaitForRunning();
+  QueueNew();
+  while (!queue_.empty()) {
+    StartNext();
+    WaitForRunning();
+  }
+  const std::vector<std::string> files = checkpoint::CheckpointStore(options_.run_dir, 1).List();
+  if (files.empty()) return;
+  const int64_t updates = *checkpoint::CheckpointStore::UpdatesOfName(files.back());
+  if (updates > last_validated_ && Enqueue(files.back(), updates)) {
+    StartNext();
+    WaitForRunning();
   }
 }
 

@@ -14,8 +14,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool IsCheckpointName(const std::string& name) {
-  return name.size() == 20 && name.rfind("ckpt-", 0) == 0 && name.substr(17) == ".pb";
+constexpr std::string_view kCheckpointPrefix = "ckpt-";
+constexpr std::string_view kPinnedPrefix = "pinned-";
+constexpr std::size_t kUpdateDigits = 12;
+
+// <prefix><12 digits>.pb
+bool HasNameForm(const std::string& name, std::string_view prefix) {
+  return name.size() == prefix.size() + kUpdateDigits + 3 && name.starts_with(prefix) && name.ends_with(".pb");
+}
+
+bool IsCheckpointName(const std::string& name) { return HasNameForm(name, kCheckpointPrefix); }
+
+// The regular files of `dir` whose names have `prefix`'s form, oldest first.
+std::vector<std::string> ListNamed(const std::string& dir, std::string_view prefix) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file() && HasNameForm(e.path().filename().string(), prefix)) files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());  // zero-padded update counts sort by age
+  return files;
 }
 
 }  // namespace
@@ -23,15 +41,9 @@ bool IsCheckpointName(const std::string& name) {
 CheckpointStore::CheckpointStore(std::string run_dir, int keep_last)
     : dir_((fs::path(run_dir) / "checkpoints").string()), keep_last_(std::max(1, keep_last)) {}
 
-std::vector<std::string> CheckpointStore::List() const {
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir_, ec)) {
-    if (e.is_regular_file() && IsCheckpointName(e.path().filename().string())) files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());  // zero-padded update counts sort by age
-  return files;
-}
+std::vector<std::string> CheckpointStore::List() const { return ListNamed(dir_, kCheckpointPrefix); }
+
+std::vector<std::string> CheckpointStore::ListPinned() const { return ListNamed(dir_, kPinnedPrefix); }
 
 Status CheckpointStore::Write(const Payload& payload) {
   std::error_code ec;
@@ -60,7 +72,9 @@ Status CheckpointStore::WriteBest(std::string_view checkpoint_bytes) const {
 
 Expected<std::string> CheckpointStore::Pin(const std::string& checkpoint_file) const {
   const std::optional<int64_t> updates = UpdatesOfName(checkpoint_file);
-  if (!updates) return InvalidArgument(checkpoint_file + ": not a checkpoint file's name");
+  if (!updates || !IsCheckpointName(fs::path(checkpoint_file).filename().string())) {
+    return InvalidArgument(checkpoint_file + ": not a checkpoint file's name");
+  }
   char name[40];
   std::snprintf(name, sizeof(name), "pinned-%012lld.pb", static_cast<long long>(*updates));
   const std::string pinned = (fs::path(dir_) / name).string();
@@ -78,9 +92,12 @@ void CheckpointStore::Unpin(const std::string& pinned) {
 
 std::optional<int64_t> CheckpointStore::UpdatesOfName(const std::string& path) {
   const std::string name = fs::path(path).filename().string();
-  if (!IsCheckpointName(name)) return std::nullopt;
+  const std::size_t digits_at = IsCheckpointName(name)             ? kCheckpointPrefix.size()
+                                : HasNameForm(name, kPinnedPrefix) ? kPinnedPrefix.size()
+                                                                   : 0;
+  if (digits_at == 0) return std::nullopt;
   int64_t updates = 0;
-  for (char c : name.substr(5, 12)) {
+  for (char c : name.substr(digits_at, kUpdateDigits)) {
     if (c < '0' || c > '9') return std::nullopt;
     updates = updates * 10 + (c - '0');
   }

@@ -40,7 +40,10 @@ class CheckpointStore {
   // validation) still finds it. kNotFound when the file is gone already. Unpin removes it.
   Expected<std::string> Pin(const std::string& checkpoint_file) const;
   static void Unpin(const std::string& pinned);
-  // The update count a checkpoint file's name carries; nullopt for a name that is not one.
+  // Pinned files present (a launcher that stopped left them for its successor), oldest first.
+  std::vector<std::string> ListPinned() const;
+  // The update count a checkpoint file's name (ckpt- or pinned-) carries; nullopt for a name
+  // that is not one.
   static std::optional<int64_t> UpdatesOfName(const std::string& path);
 
  private:

@@ -164,11 +164,11 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   fs::remove_all(dir);
 }
 
-// eval.every_updates: the launcher validates checkpoints as they come, one line each in
-// eval.jsonl, the last one after the learner finished; the best is kept as best.pb although
-// keep_last 1 deleted its ckpt- file (each validation pins its checkpoint while it runs).
+// eval.every_updates: the launcher validates every checkpoint on that grid, one line each in
+// eval.jsonl, and the final one after the learner finished; the best is kept as best.pb although
+// keep_last 1 deleted its ckpt- file (each grid checkpoint is pinned until its validation ran).
 // (When the learner sees a validation depends on timing: telemetry_test checks its gauges.)
-TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
+TEST(CfsnavLaunchTest, ValidatesEveryCheckpointOnTheGridAndKeepsTheBest) {
   const Cluster cluster = MakeCluster("cfsnav_launch_validation_", "eval { every_updates: 200 episodes: 1 }\n");
   const fs::path &dir = cluster.dir, &run = cluster.run, &out = cluster.out;
   // Runs the launcher until the learner has `updates` updates; its exit status.
@@ -181,7 +181,7 @@ TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
   };
   ASSERT_EQ(launch_until("600"), 0) << ReadFile(out);
   const std::string log = ReadFile(out);
-  EXPECT_NE(log.find("validating " + (run / "checkpoints" / "ckpt-000000000200.pb").string() + " (nice 19)"),
+  EXPECT_NE(log.find("validating " + (run / "checkpoints" / "ckpt-000000000200.pb").string() + " (nice 19"),
             std::string::npos)
       << log;
   const std::vector<metrics::ValidationResult> lines = metrics::ReadValidationLog((run / "eval.jsonl").string());
@@ -192,12 +192,9 @@ TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
     EXPECT_EQ(v.uav_episodes, 4);  // 1 episode of the config's 4 UAVs
     EXPECT_GE(v.best_success_rate, v.success_rate);
   }
-  // Every 200 updates or later (one runs at a time), and always the final checkpoint, which
-  // may come sooner than 200 after the one before it (a validation that started late, at 500).
-  EXPECT_EQ(updates.front(), 200) << log;
-  EXPECT_EQ(updates.back(), 600) << log;
-  for (std::size_t i = 1; i + 1 < updates.size(); ++i) EXPECT_GE(updates[i] - updates[i - 1], 200) << log;
-  if (updates.size() > 1) EXPECT_GT(updates.back(), updates[updates.size() - 2]) << log;
+  // The grid, although the niced validations run behind the learner.
+  EXPECT_EQ(updates, (std::vector<int64_t>{200, 400, 600})) << log;
+  EXPECT_TRUE(checkpoint::CheckpointStore(run.string(), 1).ListPinned().empty()) << log;
   const auto best = checkpoint::ReadCheckpoint((run / "checkpoints" / "best.pb").string());
   ASSERT_TRUE(best.ok()) << best.status().message();
   EXPECT_EQ(best->updates(), lines.back().best_update);
@@ -208,6 +205,32 @@ TEST(CfsnavLaunchTest, ValidatesCheckpointsAsTheyComeAndKeepsTheBest) {
   const std::vector<metrics::ValidationResult> after = metrics::ReadValidationLog((run / "eval.jsonl").string());
   ASSERT_EQ(after.size(), lines.size() + 1) << ReadFile(out);
   EXPECT_EQ(after.back().update, 700) << ReadFile(out);
+  fs::remove_all(dir);
+}
+
+// The pins a stopped launcher left are the next one's queue: a run trained to 400 without
+// validation, whose 200 only a stopped launcher's pin still holds, is validated at 200 (the
+// pin), 400 (on the grid) and its final 500 when validation comes on.
+TEST(CfsnavLaunchTest, ARelaunchValidatesThePinsTheLastLauncherLeft) {
+  const Cluster cluster = MakeCluster("cfsnav_launch_pins_");
+  const fs::path &dir = cluster.dir, &run = cluster.run, &out = cluster.out;
+  const auto launch_until = [&](const char* updates, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"--config", cluster.config,  "--run-dir", run,     "--actors",
+                                     "1",        "--max-updates", updates,     "--set", "checkpoint.keep_last=3"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    ScopedChild launcher(Spawn("cfsnav-launch", args, out));
+    return launcher.pid() < 0 ? -1 : launcher.Wait(240s);
+  };
+  ASSERT_EQ(launch_until("400", {}), 0) << ReadFile(out);
+  const checkpoint::CheckpointStore store(run.string(), 3);
+  ASSERT_EQ(store.List().size(), 3u) << ReadFile(out);  // 200, 300, 400
+  ASSERT_TRUE(store.Pin(store.List().front()).ok());
+  fs::remove(store.List().front());  // as keep-last deletes it: only the pin has 200 now
+  ASSERT_EQ(launch_until("500", {"--set", "eval.every_updates=200", "--set", "eval.episodes=1"}), 0) << ReadFile(out);
+  std::vector<int64_t> updates;
+  for (const auto& v : metrics::ReadValidationLog((run / "eval.jsonl").string())) updates.push_back(v.update);
+  EXPECT_EQ(updates, (std::vector<int64_t>{200, 400, 500})) << ReadFile(out);
+  EXPECT_TRUE(store.ListPinned().empty()) << ReadFile(out);
   fs::remove_all(dir);
 }
 

@@ -86,7 +86,11 @@ TEST_F(CheckpointStoreTest, APinnedCheckpointOutlivesKeepLastUntilUnpinned) {
   ASSERT_TRUE(store.Write(Payload(200)).ok());  // keep_last 1 deletes ckpt-...100
   EXPECT_EQ(store.List().size(), 1u);
   EXPECT_EQ(ReadCheckpoint(*pinned)->updates(), 100);
+  EXPECT_EQ(store.ListPinned(), std::vector<std::string>{*pinned});
+  EXPECT_EQ(CheckpointStore::UpdatesOfName(*pinned), 100);
+  EXPECT_EQ(store.Pin(*pinned).status().code(), StatusCode::kInvalidArgument);  // a pin of a pin
   CheckpointStore::Unpin(*pinned);
+  EXPECT_TRUE(store.ListPinned().empty());
   EXPECT_FALSE(fs::exists(*pinned));
   EXPECT_EQ(store.Pin((fs::path(store.directory()) / "ckpt-000000000100.pb").string()).status().code(),
             StatusCode::kNotFound);
