@@ -14,7 +14,7 @@ target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 
 add_library(cfsnav_metrics STATIC metrics/registry.cc metrics/metrics_record.cc metrics/metrics_log.cc
-  metrics/validation_log.cc)
+  metrics/validation_log.cc metrics/mask_log.cc)
 target_link_libraries(cfsnav_metrics PUBLIC cfsnav_util)
 
 add_library(cfsnav_config STATIC
@@ -102,7 +102,7 @@ target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
 
 # Charts (gnuplot, run as a child process: gnuplot-nox from setup.sh) of the learner's metrics,
 # the evaluations' results and the study, and cfsnav-plot.
-add_library(cfsnav_plot STATIC plot/chart.cc plot/intervals.cc plot/curves_plot.cc plot/study_plots.cc)
+add_library(cfsnav_plot STATIC plot/chart.cc plot/intervals.cc plot/curves_plot.cc plot/mask_image.cc plot/study_plots.cc)
 target_link_libraries(cfsnav_plot PUBLIC cfsnav_metrics cfsnav_util)
 
 add_executable(cfsnav-plot plot/cfsnav_plot_main.cc)

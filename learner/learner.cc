@@ -98,7 +98,8 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
     Telemetry* t = l->telemetry_.get();
     l->dashboard_ = std::make_unique<http::DashboardServer>(
         http::DashboardSources{&t->registry(), [t] { t->RefreshActorGauges(); }, [t] { return t->StatusJson(); },
-                               [t](int64_t since) { return t->HistoryJson(since); }});
+                               [t](int64_t since) { return t->HistoryJson(since); },
+                               [t](int64_t since) { return t->MaskHistoryJson(since); }});
     CFSNAV_RETURN_IF_ERROR(l->dashboard_->Start(c.dashboard()));
     spdlog::info("dashboard at http://{}:{}/ (metrics at /metrics)", c.dashboard().bind_address(),
                  l->dashboard_->port());
@@ -106,7 +107,24 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   const std::string metrics = (fs::path(c.learner().run_dir()) / "metrics.jsonl").string();
   CFSNAV_ASSIGN_OR_RETURN(l->metrics_log_, metrics::MetricsLog::Open(metrics));
   l->validation_log_.emplace((fs::path(c.learner().run_dir()) / "eval.jsonl").string());
+  if (c.network().cfs().enabled() && c.learner().mask_every_updates() > 0) {
+    CFSNAV_ASSIGN_OR_RETURN(l->mask_log_, metrics::MetricsLog::Open(metrics::MaskLogPath(c.learner().run_dir())));
+  }
   return l;
+}
+
+void Learner::LogMasks(const sac::UpdateMetrics& m) {
+  metrics::MaskSnapshot snapshot{.update = m.update + 1, .masks = {}};
+  for (const policy::CfsMaskStats& s : m.cfs_masks) {
+    snapshot.masks.push_back({s.name, std::vector<double>(s.mask.begin(), s.mask.end())});
+  }
+  if (snapshot.masks.empty()) return;  // no actor update yet
+  const metrics::MetricsRecord record = metrics::MaskRecord(snapshot);
+  telemetry_->OnMasks(snapshot.update, record);
+  // A full disk: the line is lost and training goes on, as for metrics.jsonl (which says so).
+  if (const Status appended = mask_log_->Append(record); !appended.ok() && metrics_log_ok_) {
+    spdlog::warn("{}", appended.message());
+  }
 }
 
 Status Learner::Resume() {
@@ -432,6 +450,7 @@ Status Learner::Run(const std::atomic<bool>& stop) {
     if (u % config_.checkpoint().every_updates() == 0) CFSNAV_RETURN_IF_ERROR(Checkpoint());
     const bool progress = Seconds(std::chrono::steady_clock::now() - last_progress_) > 5.0;
     if (u % config_.learner().metrics_every_updates() == 0 || progress) Report(last, progress);
+    if (mask_log_ && u % config_.learner().mask_every_updates() == 0) LogMasks(last);
   }
   ingest_stop_ = true;
   limiter_->Close();

@@ -8,6 +8,7 @@
 //                          state handed to the persister thread, which writes what replay
 //                          gained to <run_dir>/replay (ReplayStore; ingest and training go on)
 //                      --> every metrics_every_updates: <run_dir>/metrics.jsonl line
+//                      --> with CFS, every mask_every_updates: <run_dir>/cfs_masks.jsonl line
 //   DDS actor_status --> Telemetry (latest per actor, last seen), folded into the metrics lines
 //   HTTP (dashboard.*): the dashboard page, /metrics, /api/status, /api/history (telemetry.h)
 //
@@ -28,6 +29,7 @@
 
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/dds/topics.h"
+#include "common/metrics/mask_log.h"
 #include "common/metrics/metrics_log.h"
 #include "common/metrics/validation_log.h"
 #include "config.pb.h"
@@ -63,6 +65,8 @@ class Learner {
   void RequestPersist();
   void PersistLoop();  // the persister thread
   void Report(const sac::UpdateMetrics& m, bool progress_line);
+  // The CFS masks' line (common/metrics/mask_log.h) into cfs_masks.jsonl and the dashboard.
+  void LogMasks(const sac::UpdateMetrics& m);
 
   config::Config config_;
   std::string config_text_;
@@ -95,6 +99,7 @@ class Learner {
   std::unique_ptr<http::DashboardServer> dashboard_;  // after telemetry_: stops before it goes
   std::optional<metrics::MetricsLog> metrics_log_;
   bool metrics_log_ok_ = true;
+  std::optional<metrics::MetricsLog> mask_log_;                // <run_dir>/cfs_masks.jsonl, with CFS
   std::optional<metrics::ValidationLogWatch> validation_log_;  // <run_dir>/eval.jsonl
   std::chrono::steady_clock::time_point started_, last_progress_;
   int64_t updates_at_progress_ = 0;

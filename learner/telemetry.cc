@@ -51,8 +51,7 @@ void Telemetry::OnReport(const metrics::MetricsRecord& record, const ReportValue
   std::string line = record.ToJson();
   {
     MutexLock lock(&mu_);
-    history_.emplace_back(v.update, std::move(line));
-    while (history_.size() > kHistory) history_.pop_front();
+    Keep(&history_, kHistory, v.update, std::move(line));
     previous_ = latest_;
     latest_ = {Seconds(std::chrono::steady_clock::now() - started_), static_cast<double>(v.update),
                static_cast<double>(v.env_steps)};
@@ -175,17 +174,37 @@ std::string Telemetry::StatusJson() const {
   return out.str();
 }
 
-std::string Telemetry::HistoryJson(int64_t since) const {
-  MutexLock lock(&mu_);
+void Telemetry::Keep(Lines* lines, std::size_t most, int64_t update, std::string line) {
+  lines->emplace_back(update, std::move(line));
+  while (lines->size() > most) lines->pop_front();
+}
+
+std::string Telemetry::LinesAfter(const Lines& lines, int64_t since) {
   std::string out = "[";
   bool first = true;
-  for (const auto& [update, line] : history_) {
+  for (const auto& [update, line] : lines) {
     if (update <= since) continue;
     if (!first) out += ",";
     out += line;
     first = false;
   }
   return out + "]";
+}
+
+void Telemetry::OnMasks(int64_t update, const metrics::MetricsRecord& record) {
+  std::string line = record.ToJson();
+  MutexLock lock(&mu_);
+  Keep(&mask_history_, kMaskHistory, update, std::move(line));
+}
+
+std::string Telemetry::HistoryJson(int64_t since) const {
+  MutexLock lock(&mu_);
+  return LinesAfter(history_, since);
+}
+
+std::string Telemetry::MaskHistoryJson(int64_t since) const {
+  MutexLock lock(&mu_);
+  return LinesAfter(mask_history_, since);
 }
 
 }  // namespace cfsnav::learner

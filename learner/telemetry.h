@@ -1,11 +1,12 @@
 // What the learner shows of itself while it runs: the actors it hears from (their latest
 // status and when it came: live while seen within actor_timeout, else lost), the metrics
-// lines it reported (the last 2000, for the dashboard's charts), and the Prometheus registry
-// (learner/http/dashboard_server.h serves all three).
+// lines it reported (the last 2000, for the dashboard's charts), the CFS mask lines (the last
+// 1000, for its mask image), and the Prometheus registry (learner/http/dashboard_server.h
+// serves them).
 //
 //   trainer thread: OnActorStatus (each status taken), OnUpdate (each update's duration),
-//                   OnReport (each metrics record and the values in it)
-//   HTTP threads:   StatusJson, HistoryJson, RefreshActorGauges, registry()
+//                   OnReport (each metrics record and the values in it), OnMasks
+//   HTTP threads:   StatusJson, HistoryJson, MaskHistoryJson, RefreshActorGauges, registry()
 // Thread-safe (one mutex for the actor table and the history; the registry's own atomics).
 #pragma once
 
@@ -44,6 +45,8 @@ class Telemetry {
   void OnUpdate(double seconds);
   // `record` is kept as its JSON line (valid JSON whatever its values: common/metrics).
   void OnReport(const metrics::MetricsRecord& record, const ReportValues& values);
+  // A line of the CFS masks' log (common/metrics/mask_log.h), kept as its JSON.
+  void OnMasks(int64_t update, const metrics::MetricsRecord& record);
 
   // Episodes the actors finished over the run, all learner sessions together: `before` (what
   // earlier sessions counted, from the checkpoint or replay) plus what each actor's own count
@@ -61,6 +64,8 @@ class Telemetry {
   std::string StatusJson() const;
   // The kept metrics lines with update > since, as a JSON list.
   std::string HistoryJson(int64_t since) const;
+  // The kept mask lines with update > since, as a JSON list.
+  std::string MaskHistoryJson(int64_t since) const;
   // Per-actor liveness and last-seen gauges, as of now (before a scrape).
   void RefreshActorGauges();
   const metrics::Registry& registry() const { return registry_; }
@@ -70,7 +75,10 @@ class Telemetry {
     dds::ActorStatusMsg status;
     std::chrono::steady_clock::time_point at;
   };
-  static constexpr std::size_t kHistory = 2000;
+  using Lines = std::deque<std::pair<int64_t, std::string>>;  // (update, line)
+  static constexpr std::size_t kHistory = 2000, kMaskHistory = 1000;
+  static void Keep(Lines* lines, std::size_t most, int64_t update, std::string line);
+  static std::string LinesAfter(const Lines& lines, int64_t since);
   bool Live(const Seen& seen, std::chrono::steady_clock::time_point now) const;  // seen within actor_timeout_
 
   const std::chrono::milliseconds actor_timeout_;
@@ -80,7 +88,8 @@ class Telemetry {
   std::map<uint32_t, Seen> actors_ CFSNAV_GUARDED_BY(mu_);
   int64_t episodes_total_ CFSNAV_GUARDED_BY(mu_) = 0;
   bool resumed_ CFSNAV_GUARDED_BY(mu_) = false;
-  std::deque<std::pair<int64_t, std::string>> history_ CFSNAV_GUARDED_BY(mu_);  // (update, line)
+  Lines history_ CFSNAV_GUARDED_BY(mu_);
+  Lines mask_history_ CFSNAV_GUARDED_BY(mu_);
   struct Point {
     double seconds = 0, update = 0, env_steps = 0;
   };

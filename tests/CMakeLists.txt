@@ -160,7 +160,7 @@ add_dependencies(cfsnav-bench-load cfsnav-learner cfsnav-bench-transport)
 
 cfsnav_add_test(NAME plot_test LABEL unit
   SOURCES unit/common/plot/chart_test.cc unit/common/plot/intervals_test.cc unit/common/plot/curves_plot_test.cc
-          unit/common/plot/study_plots_test.cc
+          unit/common/plot/study_plots_test.cc unit/common/plot/mask_image_test.cc
   LIBS cfsnav_plot ${OPENCV_LIBRARIES})
 target_include_directories(plot_test SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 
@@ -189,6 +189,7 @@ cfsnav_add_test(NAME telemetry_test LABEL unit CONCURRENCY
 cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
   SOURCES unit/common/metrics/registry_test.cc unit/common/metrics/metrics_record_test.cc
           unit/common/metrics/metrics_log_test.cc unit/common/metrics/validation_log_test.cc
+          unit/common/metrics/mask_log_test.cc
   LIBS cfsnav_metrics protobuf::libprotobuf)
 
 # The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).

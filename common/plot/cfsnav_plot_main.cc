@@ -1,14 +1,17 @@
 // cfsnav-plot: training curves of one or more runs (common/plot/curves_plot.h).
 //   build/bin/cfsnav-plot --run-dir RUN [--run-dir RUN2 ...] [--out DIR] [--smoothing 0.6]
 //       [--x updates|wall-time] [--format png|svg]
-// Writes DIR/curves.png (every quantity, the runs overlaid) and DIR/masks.png (the CFS masks'
-// zero fractions), each with its gnuplot script beside it (.gp).
+// Writes DIR/curves.png (every quantity, the runs overlaid), DIR/masks.png (the CFS masks'
+// zero fractions) and, for runs with a cfs_masks.jsonl, DIR/mask_image.png (each mask's
+// channels over training: common/plot/mask_image.h), each with its gnuplot script beside it
+// (.gp).
 #include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "common/plot/curves_plot.h"
+#include "common/plot/mask_image.h"
 #include "common/util/flags.h"
 
 int main(int argc, char** argv) {
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
   fs::create_directories(out, ec);
   if (ec) return fail("--out = " + out + ": " + ec.message());
   std::vector<plot::RunLog> logs;
+  std::vector<plot::MaskRun> masks;
   for (const std::string& run : runs) {
     int skipped = 0;
     auto records = plot::ReadMetricsLog((fs::path(run) / "metrics.jsonl").string(), &skipped);
@@ -43,11 +47,25 @@ int main(int argc, char** argv) {
     if (skipped > 0) std::cerr << run << ": skipped " << skipped << " unreadable line(s)\n";
     const std::string name = fs::path(run).lexically_normal().filename().string();
     logs.push_back({name.empty() ? run : name, *std::move(records)});
+    // The mask image's data, where the run has CFS (and its learner wrote the log).
+    const std::string mask_log = metrics::MaskLogPath(run);
+    if (!fs::exists(mask_log)) continue;
+    auto snapshots = plot::ReadMaskLog(mask_log, &skipped);
+    if (!snapshots.ok()) return fail(snapshots.status().message());
+    if (skipped > 0) std::cerr << mask_log << ": skipped " << skipped << " unreadable line(s)\n";
+    masks.push_back({logs.back().name, *std::move(snapshots)});
   }
   for (const auto& [file, figure] : {std::pair{"curves", plot::TrainingFigure(logs, options)},
                                      std::pair{"masks", plot::MaskFigure(logs, options)}}) {
     const std::string path = (fs::path(out) / (std::string(file) + "." + format)).string();
     if (Status s = plot::WriteFigure(figure, path); !s.ok()) return std::cerr << s.message() << "\n", 1;
+    std::cout << "wrote " << path << "\n";
+  }
+  if (!masks.empty()) {
+    const std::string path = (fs::path(out) / ("mask_image." + format)).string();
+    if (Status s = plot::WriteFigure(plot::MaskImageFigure(masks), path); !s.ok()) {
+      return std::cerr << s.message() << "\n", 1;
+    }
     std::cout << "wrote " << path << "\n";
   }
   return 0;

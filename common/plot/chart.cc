@@ -83,16 +83,64 @@ Status CheckLengths(const std::string& what, const std::string& name, std::size_
   return Status::Ok();
 }
 
+// Evenly spaced and increasing (at least one value).
+Status CheckGrid(const char* axis, const std::vector<double>& v) {
+  if (v.empty()) return InvalidArgument(std::string("chart: a heatmap without ") + axis + " values");
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const double step = v[1] - v[0], gap = v[i] - v[i - 1];
+    if (!(step > 0) || std::fabs(gap - step) > 1e-6 * std::max(1.0, std::fabs(step))) {
+      return InvalidArgument(std::string("chart: a heatmap's ") + axis + " values are not evenly spaced at " +
+                             Number(v[i - 1]) + ", " + Number(v[i]));
+    }
+  }
+  return Status::Ok();
+}
+
+// A heatmap panel's data block, colour bar and axes; its plot clause into `plots`.
+Status HeatmapScript(const Panel& p, const std::string& block, std::vector<std::string>* plots, std::ostream& out) {
+  const Heatmap& h = *p.heatmap;
+  CFSNAV_RETURN_IF_ERROR(CheckGrid("x", h.x));
+  CFSNAV_RETURN_IF_ERROR(CheckGrid("y", h.y));
+  CFSNAV_RETURN_IF_ERROR(CheckLengths("heatmap", h.label, h.y.size(), {h.z.size()}));
+  for (const std::vector<double>& row : h.z)
+    CFSNAV_RETURN_IF_ERROR(CheckLengths("heatmap", h.label, h.x.size(), {row.size()}));
+  if (!(h.lo < h.hi)) return InvalidArgument("chart: heatmap \"" + h.label + "\" has an empty colour range");
+  out << block << " << EOD\n";
+  for (std::size_t c = 0; c < h.x.size(); ++c) {
+    for (std::size_t r = 0; r < h.y.size(); ++r)
+      out << Number(h.x[c]) << " " << Number(h.y[r]) << " " << Number(h.z[r][c]) << "\n";
+    out << "\n";
+  }
+  out << "EOD\n"
+      << "set palette defined (0 '#ffffff', 1 '#08306b')\nset cbrange [" << Number(h.lo) << ":" << Number(h.hi)
+      << "]\nset cblabel " << Quote(h.label) << "\nset colorbox\nunset grid\n";
+  // Whole cells: the range reaches half a step past the first and last centres; the ticks are
+  // the 1-2-5 ones of the centres' span (those outside the range are not drawn).
+  const auto cells = [&out](const char* name, const Axis& axis, const std::vector<double>& v) {
+    const double half = v.size() > 1 ? (v[1] - v[0]) / 2 : 0.5;
+    const Ticks t = LinearTicks(v.front(), v.back());
+    out << "set " << name << "label " << Quote(axis.label) << "\nset " << name << "range [" << Number(v.front() - half)
+        << ":" << Number(v.back() + half) << "]\nset " << name << "tics " << Number(t.lo) << ", " << Number(t.step)
+        << ", " << Number(t.hi) << " format \"" << TickFormat(t, false) << "\"\n";
+  };
+  cells("x", p.x, h.x);
+  cells("y", p.y, h.y);
+  plots->push_back(block + " using 1:2:3 with image notitle");
+  return Status::Ok();
+}
+
 // One panel's commands and data; `id` keeps its data blocks apart from the other panels'.
 Status PanelScript(const Panel& p, int id, std::ostream& out) {
   out << "\n# panel " << id << ": " << p.title << "\n"
       << "set title " << Quote(p.title) << "\n"
       << "unset logscale\nunset label\nunset xtics\nunset ytics\nset xtics nomirror\nset ytics nomirror\n"
-      << "set grid xtics ytics lc rgb '#dddddd' lw 1\n";
+      << "unset colorbox\nset grid xtics ytics lc rgb '#dddddd' lw 1\n";
   std::vector<std::string> plots;
   Extent x, y;
   const std::string prefix = "$p" + std::to_string(id);
-  if (!p.categories.empty()) {
+  if (p.heatmap) {
+    CFSNAV_RETURN_IF_ERROR(HeatmapScript(p, prefix + "h", &plots, out));
+  } else if (!p.categories.empty()) {
     const std::size_t n = p.categories.size();
     const double group = 0.8, width = p.bars.empty() ? group : group / static_cast<double>(p.bars.size());
     const auto center = [&](std::size_t category, std::size_t series) {

@@ -1,7 +1,8 @@
 // Charts as people read them (ticks, grid, axis labels, legends), drawn by gnuplot: the one
 // place that knows how a chart is drawn. A Figure is a grid of Panels; a panel holds line
 // series (faint or solid), filled bands, grouped bars with error whiskers and point markers,
-// on linear or log axes. WriteFigure writes the figure's gnuplot script beside the image
+// on linear or log axes, or a heatmap (a value per cell of a regular grid, with a colour bar). WriteFigure writes the
+// figure's gnuplot script beside the image
 // (<image>.gp, with the data inline: it redraws the figure by itself and is the description
 // tests read) and runs `gnuplot` on it (Debian's gnuplot-nox, cairo terminals) for PNG or SVG.
 //
@@ -10,6 +11,7 @@
 // WriteFigure; thread-safe.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,17 @@ struct Markers {  // points drawn over bars at their category (and series') plac
   int bar_series = 0;         // which bar of the group they sit on
 };
 
+// Values on a regular grid drawn as colours, white at `lo` to dark blue at `hi` (the CFS mask
+// over training: channels x updates). Cell centres x and y are evenly spaced and increasing
+// (gaps in the data are non-finite values, drawn blank); z[row][column] is at (x[column],
+// y[row]).
+struct Heatmap {
+  std::vector<double> x, y;
+  std::vector<std::vector<double>> z;
+  std::string label;  // the colour bar's
+  double lo = 0, hi = 1;
+};
+
 struct Axis {
   std::string label;  // with its unit, e.g. "updates", "success (%)"
   bool log = false;   // base 10; non-positive values are left out
@@ -60,6 +73,7 @@ struct Panel {
   std::vector<std::string> categories;  // bar charts: the x axis is these
   std::vector<BarSeries> bars;
   std::vector<Markers> markers;
+  std::optional<Heatmap> heatmap;  // drawn alone: with it, the panel holds nothing else
 };
 
 struct Figure {

@@ -123,6 +123,8 @@ CfsMaskStats CfsMask::Stats(const char* name, const CfsMaskCache& cache) const {
   s.gate_p50 = Quantile(cache.gate, 0.5);
   s.gate_p90 = Quantile(cache.gate, 0.9);
   const Eigen::Index c = cache.mask.cols();
+  s.mask.resize(static_cast<std::size_t>(c));
+  for (Eigen::Index k = 0; k < c; ++k) s.mask[static_cast<std::size_t>(k)] = static_cast<float>(cache.mask(0, k));
   if (last_data_gradient_.cols() == c) {
     s.grad_fraction =
         static_cast<float>((last_data_gradient_.array().abs() > Scalar(1e-6)).count()) / static_cast<float>(c);

@@ -48,6 +48,7 @@ struct CfsMaskStats {
   // magnitude at the latest Backward: the ones that can still move.
   float grad_fraction = 0;
   int opened = 0, closed = 0;  // channels open now and closed at Init, and the reverse
+  std::vector<float> mask;     // m per channel (the mask image's column)
 };
 
 class CfsMask {

@@ -62,24 +62,29 @@ Status DashboardServer::Start(const config::DashboardConfig& config) {
   server_->Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(sources_.status_json(), "application/json");
   });
-  server_->Get("/api/history", [this](const httplib::Request& req, httplib::Response& res) {
-    int64_t since = -1;
-    if (req.has_param("since")) {
-      const std::string v = req.get_param_value("since");
-      std::size_t used = 0;
-      try {
-        since = std::stoll(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
+  // /api/history and /api/masks: the kept lines after update `since` (absent: -1, all).
+  const auto lines_after = [](const std::function<std::string(int64_t)>& source) {
+    return [&source](const httplib::Request& req, httplib::Response& res) {
+      int64_t since = -1;
+      if (req.has_param("since")) {
+        const std::string v = req.get_param_value("since");
+        std::size_t used = 0;
+        try {
+          since = std::stoll(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != v.size() || since < -1) {
+          res.status = 400;
+          res.set_content("400: since = \"" + v.substr(0, 64) + "\": expected an update number\n", "text/plain");
+          return;
+        }
       }
-      if (used == 0 || used != v.size() || since < -1) {
-        res.status = 400;
-        res.set_content("400: since = \"" + v.substr(0, 64) + "\": expected an update number\n", "text/plain");
-        return;
-      }
-    }
-    res.set_content(sources_.history_json(since), "application/json");
-  });
+      res.set_content(source(since), "application/json");
+    };
+  };
+  server_->Get("/api/history", lines_after(sources_.history_json));
+  server_->Get("/api/masks", lines_after(sources_.mask_history_json));
   const std::string& host = config.bind_address();
   if (config.port() == 0) {
     port_ = server_->bind_to_any_port(host);

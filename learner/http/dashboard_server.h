@@ -5,6 +5,8 @@
 //   GET /metrics      the registry in the Prometheus text format
 //   GET /api/status   {"status": <the latest metrics line>, "actors": [...]} (StatusSource)
 //   GET /api/history?since=U   the metrics lines after update U (at most 2000 kept), as a list
+//   GET /api/masks?since=U     the CFS mask lines after update U (common/metrics/mask_log.h; at
+//                              most 1000 kept), as a list: the page's mask image
 // Bound to dashboard.bind_address:port (port 0: any free one; port() says which). With an
 // access token every request but /chart.js needs "Authorization: Bearer <token>" or
 // ?token=<token>, else 401. Query parameters are checked (a bad `since` is 400). Start() and Stop() from one
@@ -28,9 +30,10 @@ namespace cfsnav::learner::http {
 
 struct DashboardSources {
   const metrics::Registry* registry = nullptr;
-  std::function<void()> refresh_metrics;             // before each /metrics scrape
-  std::function<std::string()> status_json;          // the /api/status body
-  std::function<std::string(int64_t)> history_json;  // the /api/history body for `since`
+  std::function<void()> refresh_metrics;                  // before each /metrics scrape
+  std::function<std::string()> status_json;               // the /api/status body
+  std::function<std::string(int64_t)> history_json;       // the /api/history body for `since`
+  std::function<std::string(int64_t)> mask_history_json;  // the /api/masks body for `since`
 };
 
 class DashboardServer {

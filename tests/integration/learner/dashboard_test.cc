@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include "common/metrics/mask_log.h"
 #include "tests/support/processes.h"
 
 namespace cfsnav::testing {
@@ -52,7 +53,7 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
                            "sac { batch_size: 32 }\n"
                            "replay { capacity: 20000 min_size_to_sample: 200 samples_per_insert: 4 }\n"
                            "actor { steps_per_batch: 5 random_steps: 50 status_period_s: 0.5 }\n"
-                           "learner { broadcast_every_updates: 10 metrics_every_updates: 10 }\n"
+                           "learner { broadcast_every_updates: 10 metrics_every_updates: 10 mask_every_updates: 20 }\n"
                            "dashboard { port: 0 access_token: \""
                         << kToken << "\" }\n"
                         << "transport { domain_id: " << TestDomainId(37) << " }\n";
@@ -117,6 +118,24 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   google::protobuf::ListValue lines;
   EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(history->body, &lines).ok()) << history->body.substr(0, 500);
   EXPECT_GT(lines.values_size(), 0);
+  // The CFS masks' lines, each with every channel of the latent mask.
+  auto masks = client.Get("/api/masks?since=-1", auth);
+  ASSERT_TRUE(masks);
+  google::protobuf::ListValue mask_lines;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(masks->body, &mask_lines).ok()) << masks->body.substr(0, 500);
+  ASSERT_GT(mask_lines.values_size(), 0) << masks->body.substr(0, 500);
+  const auto& mask_line = mask_lines.values(0).struct_value().fields();
+  EXPECT_EQ(static_cast<int64_t>(mask_line.at("update").number_value()) % 20, 0);
+  EXPECT_TRUE(mask_line.contains("latent.0")) << masks->body.substr(0, 500);
+  // The same lines in the run directory's mask log.
+  std::ifstream mask_log(metrics::MaskLogPath(run.string()));
+  std::string first_mask_line;
+  ASSERT_TRUE(std::getline(mask_log, first_mask_line)) << metrics::MaskLogPath(run.string());
+  const auto mask_record = metrics::MetricsRecord::Parse(first_mask_line);
+  ASSERT_TRUE(mask_record.ok()) << first_mask_line;
+  const auto snapshot = metrics::MaskSnapshotOf(*mask_record);
+  ASSERT_TRUE(snapshot.ok()) << snapshot.status().message();
+  EXPECT_EQ(snapshot->masks.front().layer, "latent");
 
   // The Prometheus exposition, checked by Prometheus's own linter.
   auto metrics = client.Get("/metrics", auth);
@@ -146,6 +165,7 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   ASSERT_EQ(Shell(chromium + "--dump-dom '" + url + "'", dom), 0) << ReadFile(dom);
   const std::string page = ReadFile(dom);
   EXPECT_GT(NumberAfter(page, "data-points=\""), 0) << page;
+  EXPECT_GT(NumberAfter(page, "data-mask-columns=\""), 0) << page;
   // Chart.js sizes every canvas it draws on.
   EXPECT_TRUE(std::regex_search(page, std::regex("<canvas[^>]*box-sizing: border-box"))) << "Chart.js did not run";
   int live_rows = 0;

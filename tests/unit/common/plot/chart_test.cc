@@ -91,6 +91,24 @@ TEST(ChartTest, MismatchedSeriesAreRefusedNamingThem) {
   EXPECT_EQ(GnuplotScript({"empty", {}, 1, 400, 300}, "/tmp/x.png").status().code(), StatusCode::kInvalidArgument);
 }
 
+TEST(ChartTest, AHeatmapOffItsGridIsRefused) {
+  Figure f;
+  Panel p;
+  p.heatmap = Heatmap{{0, 10, 30}, {0, 1}, {{1, 0, 1}, {0, 1, 0}}, "mask m", 0, 1};
+  f.panels.push_back(p);
+  const auto uneven = GnuplotScript(f, "out.png");
+  EXPECT_EQ(uneven.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(uneven.status().message().find("not evenly spaced at 10, 30"), std::string::npos);
+  f.panels[0].heatmap->x = {0, 10, 20};
+  f.panels[0].heatmap->z[1].pop_back();
+  EXPECT_NE(GnuplotScript(f, "out.png").status().message().find("2 values where 3 were expected"), std::string::npos);
+  f.panels[0].heatmap->z[1].push_back(0);
+  const auto script = GnuplotScript(f, "out.png");
+  ASSERT_TRUE(script.ok()) << script.status().message();
+  EXPECT_NE(script->find("set xrange [-5:25]"), std::string::npos) << *script;  // whole cells
+  EXPECT_NE(script->find("with image"), std::string::npos);
+}
+
 TEST(ChartTest, APngOfTheFigureSizeWithSomethingDrawnInEveryPanel) {
   const fs::path png = fs::temp_directory_path() / ("cfsnav_chart_" + std::to_string(::getpid()) + ".png");
   Panel empty;
