@@ -86,6 +86,18 @@ TEST(TelemetryTest, HistoryKeepsTheLast2000LinesAndFiltersBySince) {
   EXPECT_EQ(t.HistoryJson(2498), expected);
 }
 
+TEST(TelemetryTest, MaskLinesKeepTheLast1000ApartFromTheMetricsHistory) {
+  Telemetry t(1s, 1000);
+  for (int64_t u = 100; u <= 120000; u += 100) t.OnMasks(u, Record(u));
+  const std::string all = t.MaskHistoryJson(-1);
+  EXPECT_EQ(all.find(Line(20000)), std::string::npos);  // dropped: 1200 lines written
+  EXPECT_NE(all.find(Line(20100)), std::string::npos);
+  std::string expected = "[";
+  expected.append(Line(120000)).append("]");
+  EXPECT_EQ(t.MaskHistoryJson(119900), expected);
+  EXPECT_EQ(t.HistoryJson(-1), "[]");
+}
+
 // A NaN loss is a null in the history and the status, which stay valid JSON for the dashboard
 // (protobuf's strict JSON parser reads them).
 TEST(TelemetryTest, ANaNLossLeavesTheHistoryAndTheStatusValidJson) {
