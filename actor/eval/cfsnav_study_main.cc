@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
                "first DDS domain of the trainings (default: the study's)");
   flags.AddBool("report-only", &command.report_only, "no training: evaluate and report the finished runs");
   CommonFlags common;
-  AddCommonFlags(&flags, &common);
+  AddCommonFlags(&flags, &common, CommonFlagSet::kLoggingOnly);
   MainSpec spec{"study", &flags, &common, nullptr,
                 [&](const config::Config&) { return actor::eval::RunStudyCommand(command); }};
   spec.source = [] { return Expected<config::Config>(config::Config()); };

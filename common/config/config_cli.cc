@@ -14,10 +14,12 @@
 
 namespace cfsnav {
 
-void AddCommonFlags(FlagParser* parser, CommonFlags* flags) {
-  parser->AddString("config", &flags->config_path, "configuration file (protobuf text format)");
-  parser->AddRepeated("set", &flags->overrides, "override a config field: path.to.field=value");
-  parser->AddBool("print-config", &flags->print_config, "print the effective config and exit");
+void AddCommonFlags(FlagParser* parser, CommonFlags* flags, CommonFlagSet set) {
+  if (set == CommonFlagSet::kConfigAndLogging) {
+    parser->AddString("config", &flags->config_path, "configuration file (protobuf text format)");
+    parser->AddRepeated("set", &flags->overrides, "override a config field: path.to.field=value");
+    parser->AddBool("print-config", &flags->print_config, "print the effective config and exit");
+  }
   parser->AddString("log-level", &flags->log_level, "trace|debug|info|warn|error|critical|off");
   parser->AddString("log-file", &flags->log_file, "also append log lines to this file");
 }

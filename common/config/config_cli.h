@@ -27,7 +27,11 @@ struct CommonFlags {
   std::string log_file;   // empty: the config's logging.file
 };
 
-void AddCommonFlags(FlagParser* parser, CommonFlags* flags);
+// kLoggingOnly: a binary that takes no config of its own (cfsnav-study: each method names its
+// config in the study file) has only --log-level and --log-file, so that --help lists no flag
+// it would ignore and an unknown --config or --set is refused.
+enum class CommonFlagSet { kConfigAndLogging, kLoggingOnly };
+void AddCommonFlags(FlagParser* parser, CommonFlags* flags, CommonFlagSet set = CommonFlagSet::kConfigAndLogging);
 
 // Where a binary's config comes from before the overrides; the default loads --config.
 using ConfigSource = std::function<Expected<config::Config>()>;

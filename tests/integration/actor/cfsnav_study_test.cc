@@ -106,6 +106,12 @@ TEST(CfsnavStudyTest, BadInputIsOneLineAndExit2) {
     EXPECT_NE(ReadFile(log).find(expected), std::string::npos) << text << ReadFile(log);
     EXPECT_FALSE(fs::exists(dir / "out" / "runs")) << text;
   }
+  // A config flag, which a study would ignore (each method names its config), is refused.
+  const fs::path study = dir / "smoke.pbtxt", log = dir / "set.log";
+  std::ofstream(study) << SmokeWith("", "");
+  const pid_t pid = Spawn("cfsnav-study", {"--study", study.string(), "--set", "seed=3"}, log);
+  EXPECT_EQ(WaitExit(pid, 60s), 2) << ReadFile(log);
+  EXPECT_NE(ReadFile(log).find("--set"), std::string::npos) << ReadFile(log);
   fs::remove_all(dir);
 }
 
