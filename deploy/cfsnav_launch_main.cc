@@ -5,7 +5,8 @@
 // everything cleanly (SIGTERM to the actors, then to the learner, SIGKILL after --stop-timeout;
 // deploy/supervisor.h). --duration and --max-updates end the run by themselves. With
 // eval.every_updates it validates every checkpoint on that grid, in order, and the final one
-// (deploy/validation_runner.h: eval.jsonl, best.pb). Exit code: 0
+// (deploy/validation_runner.h: eval.jsonl, best.pb). --validate-only runs that validation alone
+// on a run directory a learner elsewhere writes (docker-compose's validator service). Exit code: 0
 // when every process ended well, 1 when one failed for good (more than --max-restarts
 // crashes), 2 for bad input.
 //   build/bin/cfsnav-launch --config configs/quickstart.pbtxt [--actors N] [--run-dir DIR]
@@ -27,12 +28,16 @@ int main(int argc, char** argv) {
   int64_t max_restarts = 5;
   double stop_timeout = 20;
   std::string run_dir;
+  bool validate_only = false;
   flags.AddInt("actors", &actors, {1, 256}, "actor processes (default: actor.num_actors)");
   flags.AddString("run-dir", &run_dir, "run directory (default: learner.run_dir)");
   flags.AddDouble("duration", &duration, {0.001, 1e9}, "stop after this many seconds (default: when the learner ends)");
   flags.AddInt("max-updates", &max_updates, {1, int64_t{1} << 40}, "stop when the learner reaches this many updates");
   flags.AddInt("max-restarts", &max_restarts, {0, 1000}, "crashes after which a process is given up (default 5)");
   flags.AddDouble("stop-timeout", &stop_timeout, {0.1, 3600}, "seconds from SIGTERM to SIGKILL (default 20)");
+  flags.AddBool("validate-only", &validate_only,
+                "no learner or actors: validate the run directory's checkpoints as a learner elsewhere writes "
+                "them (eval section), until stopped");
   MainSpec spec{"launch", &flags, &common, nullptr, [&](const config::Config& cfg) -> Status {
                   deploy::ClusterOptions o;
                   o.bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
@@ -48,6 +53,14 @@ int main(int argc, char** argv) {
                   o.validation.every_updates = cfg.eval().every_updates();
                   o.validation.niceness = cfg.eval().niceness();
                   o.supervisor.stop_timeout = std::chrono::milliseconds(static_cast<int64_t>(stop_timeout * 1000));
+                  if (validate_only) {
+                    if (actors || max_updates || duration) {
+                      return InvalidArgument(
+                          "--validate-only runs no learner or actors: --actors, --max-updates and --duration do "
+                          "not apply");
+                    }
+                    return deploy::RunValidationOnly(o, InstallStopSignal());
+                  }
                   return deploy::RunLocalCluster(o, InstallStopSignal());
                 }};
   return RunMain(spec, argc, argv);

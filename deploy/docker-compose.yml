@@ -1,5 +1,7 @@
 # cfsnav on docker-compose: one learner (dashboard published on the host's loopback, run
-# directory on a named volume) and actors you scale:
+# directory on a named volume), actors you scale, and a validator (the config's eval section:
+# each eval.every_updates checkpoint on the learner's volume validated, results in eval.jsonl,
+# best.pb, the dashboard):
 #   deploy/make-base-image.sh                       # only where the engine reaches no registry
 #   CFSNAV_DASHBOARD_TOKEN=... docker-compose -f deploy/docker-compose.yml up -d --build --scale actor=3
 #   open http://127.0.0.1:8080/?token=...           # the dashboard
@@ -50,6 +52,23 @@ services:
     environment:
       CYCLONEDDS_URI: file:///etc/cfsnav/cyclonedds.xml
       CFSNAV_CONFIG: ${CFSNAV_CONFIG:-configs/quickstart.pbtxt}
+    depends_on:
+      - learner
+
+  validator:
+    <<: *cfsnav
+    # cfsnav-launch --validate-only: what the local cluster's launcher does beside its training
+    # (deploy/validation_runner.h), here in a container of its own on the learner's volume.
+    command:
+      - sh
+      - -c
+      - exec cfsnav-launch --validate-only --config "$${CFSNAV_CONFIG}" --run-dir /runs/learner
+    environment:
+      CYCLONEDDS_URI: file:///etc/cfsnav/cyclonedds.xml
+      CFSNAV_CONFIG: ${CFSNAV_CONFIG:-configs/quickstart.pbtxt}
+    volumes:
+      - ./cyclonedds-compose.xml:/etc/cfsnav/cyclonedds.xml:ro
+      - runs:/runs
     depends_on:
       - learner
 

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "common/metrics/metrics_record.h"
 #include "common/util/subprocess.h"
@@ -131,6 +132,34 @@ Status RunLocalCluster(const ClusterOptions& o, const std::atomic<bool>& stop) {
   validation.Finish(!stop);
   std::cout << "cfsnav-launch: done" << (supervisor.failed() ? " (a process failed)" : "") << "\n";
   return supervisor.failed() ? Internal("a process failed for good") : Status::Ok();
+}
+
+Status RunValidationOnly(const ClusterOptions& o, const std::atomic<bool>& stop) {
+  if (o.validation.every_updates <= 0) {
+    return InvalidArgument("--validate-only: eval.every_updates = 0: the config validates nothing");
+  }
+  ValidationOptions v = o.validation;
+  v.eval_binary = o.bin_dir + "/cfsnav-eval";
+  v.shared_args = o.shared_args;
+  v.run_dir = o.run_dir;
+  ValidationRunner validation(std::move(v));
+  CFSNAV_RETURN_IF_ERROR(validation.Check());
+  std::cout << "cfsnav-launch: validating " << o.run_dir << " every " << o.validation.every_updates
+            << " updates until stopped\n";
+  while (!stop) {
+    Subprocess* eval = validation.running();
+    if (eval != nullptr) {
+      Subprocess* const one[] = {eval};
+      WaitForOutput(one, std::chrono::milliseconds(200));
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the launcher's period
+    }
+    validation.Poll(/*may_start=*/true);
+    std::cout.flush();
+  }
+  validation.Finish(/*validate_last=*/false);
+  std::cout << "cfsnav-launch: done\n";
+  return Status::Ok();
 }
 
 }  // namespace cfsnav::deploy

@@ -44,4 +44,11 @@ struct ClusterOptions {
 // validation's scenarios are refused.
 Status RunLocalCluster(const ClusterOptions& options, const std::atomic<bool>& stop);
 
+// cfsnav-launch --validate-only: the validation alone, of a run directory that a learner
+// elsewhere trains (docker-compose's validator service, on the learner's volume): every
+// checkpoint on the eval.every_updates grid as it appears, until `stop`, which leaves the
+// queue pinned for the next start. InvalidArgument when eval.every_updates is 0 or the
+// validation's scenarios are refused.
+Status RunValidationOnly(const ClusterOptions& options, const std::atomic<bool>& stop);
+
 }  // namespace cfsnav::deploy

@@ -3,7 +3,8 @@
 # when an engine answers): build the images (base image made locally if missing), a learner
 # and 3 actors up; /api/status shows 3 live actors and a rising update count; one actor killed
 # (SIGKILL): it comes back and training goes on; `down` then `up`: the learner resumes from
-# the checkpoint on its volume. Everything is removed afterwards, on failure too.
+# the checkpoint on its volume; the validator's first result reaches the learner's status.
+# Everything is removed afterwards, on failure too.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$repo"
@@ -24,7 +25,7 @@ cleanup() {
   local rc=$?
   if [ $rc -ne 0 ]; then
     log "FAILED; the learner's last lines:"
-    "${compose[@]}" logs --tail 30 learner 2>&1 || true
+    "${compose[@]}" logs --tail 30 learner validator 2>&1 || true
   fi
   "${compose[@]}" down -v --remove-orphans >/dev/null 2>&1 || true
   exit $rc
@@ -53,6 +54,7 @@ three_live() { [ "$(live_actors)" -eq 3 ] && [ -n "$(updates)" ]; }
 updates_past() { local u; u=$(updates); [ -n "$u" ] && [ "$u" -gt "$1" ]; }
 restarted() { [ "$(docker inspect -f '{{.RestartCount}}' "$1")" -gt "$2" ] && [ "$(docker inspect -f '{{.State.Running}}' "$1")" = true ]; }
 resumed() { "${compose[@]}" logs learner 2>&1 | grep -q 'resumed from checkpoint at update'; }
+validated() { status | grep -q '"validation_update":'; }
 
 log "images"
 deploy/make-base-image.sh
@@ -85,4 +87,9 @@ until_true 240 "the learner resumed" resumed
 from=$("${compose[@]}" logs learner 2>&1 | grep -o 'resumed from checkpoint at update [0-9]*' | tail -1 | awk '{print $NF}')
 [ "$from" -gt 0 ] || { log "resumed at update $from"; exit 1; }
 until_true 180 "updates past the resume point $from" updates_past "$from"
-log "resumed at update $from (down at $at_down), now $(updates): passed"
+log "resumed at update $from (down at $at_down), now $(updates)"
+
+# The quick start validates every 1000 updates: the validator's line in eval.jsonl shows in
+# the learner's metrics line.
+until_true 600 "a validation in the learner's status" validated
+log "validated: $(status | grep -o '"validation_update":[0-9]*,"validation_success_rate":[0-9.e-]*' | head -1): passed"

@@ -234,6 +234,39 @@ TEST(CfsnavLaunchTest, ARelaunchValidatesThePinsTheLastLauncherLeft) {
   fs::remove_all(dir);
 }
 
+// --validate-only (docker-compose's validator): the validation alone, on a run directory that
+// another process trains; it validates the grid as checkpoints appear and stops on SIGTERM.
+// It takes no flag of the training.
+TEST(CfsnavLaunchTest, AValidatorAloneValidatesTheGridOfARunItDoesNotTrain) {
+  const Cluster cluster = MakeCluster("cfsnav_launch_validator_");
+  const fs::path &dir = cluster.dir, &run = cluster.run, &out = cluster.out;
+  ScopedChild training(Spawn("cfsnav-launch",
+                             {"--config", cluster.config, "--run-dir", run, "--actors", "1", "--max-updates", "400",
+                              "--set", "checkpoint.keep_last=3"},
+                             dir / "training.log"));
+  const std::vector<std::string> validator_args = {
+      "--config", cluster.config.string(),  "--run-dir", run.string(),     "--validate-only",
+      "--set",    "eval.every_updates=200", "--set",     "eval.episodes=1"};
+  ScopedChild validator(Spawn("cfsnav-launch", validator_args, out));
+  const auto validated = [&] {
+    std::vector<int64_t> updates;
+    for (const auto& v : metrics::ReadValidationLog((run / "eval.jsonl").string())) updates.push_back(v.update);
+    return updates;
+  };
+  EXPECT_EQ(training.Wait(240s), 0) << ReadFile(dir / "training.log");
+  EXPECT_TRUE(WaitFor([&] { return validated().size() >= 2; }, 120s)) << ReadFile(out);
+  EXPECT_EQ(validator.Stop(), 0) << ReadFile(out);
+  EXPECT_EQ(validated(), (std::vector<int64_t>{200, 400})) << ReadFile(out);
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "best.pb"));
+
+  std::vector<std::string> with_actors = validator_args;
+  with_actors.insert(with_actors.end(), {"--actors", "2"});
+  EXPECT_EQ(WaitExit(Spawn("cfsnav-launch", with_actors, dir / "bad.log"), 30s), 2);
+  EXPECT_NE(ReadFile(dir / "bad.log").find("--validate-only runs no learner or actors"), std::string::npos)
+      << ReadFile(dir / "bad.log");
+  fs::remove_all(dir);
+}
+
 // A validation scenario that does not exist is refused before anything starts: one line, exit 2.
 TEST(CfsnavLaunchTest, ABadValidationScenarioIsRefusedBeforeTheRunStarts) {
   const Cluster cluster =
