@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <filesystem>
 #include <iostream>
 
 #include "common/checkpoint/checkpoint_store.h"
@@ -31,9 +29,7 @@ ValidationRunner::ValidationRunner(ValidationOptions options) : options_(std::mo
       checkpoint::CheckpointStore::Unpin(pinned);
       continue;
     }
-    char name[32];
-    std::snprintf(name, sizeof(name), "ckpt-%012lld.pb", static_cast<long long>(updates));
-    queue_.push_back({updates, (std::filesystem::path(store.directory()) / name).string(), pinned});
+    queue_.push_back({updates, store.PathOf(updates), pinned});
   }
 }
 

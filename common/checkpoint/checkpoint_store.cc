@@ -43,6 +43,12 @@ CheckpointStore::CheckpointStore(std::string run_dir, int keep_last)
 
 std::vector<std::string> CheckpointStore::List() const { return ListNamed(dir_, kCheckpointPrefix); }
 
+std::string CheckpointStore::PathOf(int64_t updates) const {
+  char name[32];
+  std::snprintf(name, sizeof(name), "ckpt-%012lld.pb", static_cast<long long>(updates));
+  return (fs::path(dir_) / name).string();
+}
+
 std::vector<std::string> CheckpointStore::ListPinned() const { return ListNamed(dir_, kPinnedPrefix); }
 
 Status CheckpointStore::Write(const Payload& payload) {
@@ -55,9 +61,7 @@ Status CheckpointStore::Write(const Payload& payload) {
   std::string bytes;
   if (!file.SerializeToString(&bytes)) return Internal("cannot serialise the checkpoint");
 
-  char name[32];
-  std::snprintf(name, sizeof(name), "ckpt-%012lld.pb", static_cast<long long>(payload.updates()));
-  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((fs::path(dir_) / name).string(), bytes));
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically(PathOf(payload.updates()), bytes));
   const auto files = List();
   for (std::size_t i = 0; i + keep_last_ < files.size(); ++i) fs::remove(files[i], ec);
   return Status::Ok();

@@ -30,6 +30,8 @@ class CheckpointStore {
   Expected<Payload> LoadNewestValid(std::string* loaded_path = nullptr) const;
   // Checkpoint files present, oldest first.
   std::vector<std::string> List() const;
+  // The name the checkpoint at `updates` has (or had) in this store.
+  std::string PathOf(int64_t updates) const;
   const std::string& directory() const { return dir_; }
 
   std::string BestPath() const;

@@ -87,6 +87,7 @@ TEST_F(CheckpointStoreTest, APinnedCheckpointOutlivesKeepLastUntilUnpinned) {
   EXPECT_EQ(store.List().size(), 1u);
   EXPECT_EQ(ReadCheckpoint(*pinned)->updates(), 100);
   EXPECT_EQ(store.ListPinned(), std::vector<std::string>{*pinned});
+  EXPECT_EQ(store.PathOf(100), (fs::path(store.directory()) / "ckpt-000000000100.pb").string());
   EXPECT_EQ(CheckpointStore::UpdatesOfName(*pinned), 100);
   EXPECT_EQ(store.Pin(*pinned).status().code(), StatusCode::kInvalidArgument);  // a pin of a pin
   CheckpointStore::Unpin(*pinned);
