@@ -38,15 +38,16 @@ int main(int argc, char** argv) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) return fail("--out = " + out + ": " + ec.message());
+  const std::vector<std::string> names = plot::RunNames(runs);
   std::vector<plot::RunLog> logs;
   std::vector<plot::MaskRun> masks;
-  for (const std::string& run : runs) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const std::string& run = runs[k];
     int skipped = 0;
     auto records = plot::ReadMetricsLog((fs::path(run) / "metrics.jsonl").string(), &skipped);
     if (!records.ok()) return fail(records.status().message());
     if (skipped > 0) std::cerr << run << ": skipped " << skipped << " unreadable line(s)\n";
-    const std::string name = fs::path(run).lexically_normal().filename().string();
-    logs.push_back({name.empty() ? run : name, *std::move(records)});
+    logs.push_back({names[k], *std::move(records)});
     // The mask image's data, where the run has CFS (and its learner wrote the log).
     const std::string mask_log = metrics::MaskLogPath(run);
     if (!fs::exists(mask_log)) continue;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <string_view>
 
 #include "common/plot/intervals.h"
@@ -107,6 +109,21 @@ Expected<std::vector<metrics::MetricsRecord>> ReadMetricsLog(const std::string& 
   if (skipped != nullptr) *skipped = bad;
   if (records.empty()) return InvalidArgument(path + ": no metrics lines (one JSON object with \"update\" per line)");
   return records;
+}
+
+std::vector<std::string> RunNames(const std::vector<std::string>& run_dirs) {
+  const auto name_of = [](const std::string& run, bool with_parent) {
+    std::filesystem::path p = std::filesystem::path(run).lexically_normal();
+    if (p.filename().empty()) p = p.parent_path();  // a trailing '/'
+    const std::string own = p.filename().string(), parent = p.parent_path().filename().string();
+    if (own.empty()) return run;
+    return !with_parent || parent.empty() ? own : parent + "/" + own;
+  };
+  std::vector<std::string> names;
+  for (const std::string& run : run_dirs) names.push_back(name_of(run, false));
+  if (std::set<std::string>(names.begin(), names.end()).size() == names.size()) return names;
+  for (std::size_t k = 0; k < run_dirs.size(); ++k) names[k] = name_of(run_dirs[k], true);
+  return names;
 }
 
 Figure TrainingFigure(const std::vector<RunLog>& runs, const CurveOptions& o) {

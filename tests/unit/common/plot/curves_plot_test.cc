@@ -42,6 +42,13 @@ const Panel& Titled(const Figure& f, const std::string& title) {
   return f.panels.front();
 }
 
+TEST(CurvesPlotTest, RunsAreNamedByTheirDirectoryAndItsParentWhereTwoShareAName) {
+  EXPECT_EQ(RunNames({"runs/qs-cfs", "runs/qs-sac/"}), (std::vector<std::string>{"qs-cfs", "qs-sac"}));
+  EXPECT_EQ(RunNames({"study/runs/fp32/seed1", "study/runs/bf16/seed1", "x/seed2"}),
+            (std::vector<std::string>{"fp32/seed1", "bf16/seed1", "x/seed2"}));
+  EXPECT_EQ(RunNames({"seed1", "./seed1"}), (std::vector<std::string>{"seed1", "seed1"}));
+}
+
 TEST(CurvesPlotTest, ReadsEveryLineWithAnUpdateAndSkipsBrokenOnes) {
   const fs::path log = Temp("metrics.jsonl");
   std::ofstream(log) << "{\"update\":10,\"critic_loss\":1.5,\"per_actor\":{\"0\":{\"env_steps\":7}}}\n"
