@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <system_error>
 
 namespace cfsnav::metrics {
 
@@ -24,20 +25,32 @@ MetricsRecord MaskRecord(const MaskSnapshot& snapshot) {
 Expected<MaskSnapshot> MaskSnapshotOf(const MetricsRecord& record) {
   MaskSnapshot snapshot;
   const std::optional<double> update = record.Get("update");
-  if (!update || !std::isfinite(*update) || *update < 0) return InvalidArgument("mask line: no \"update\"");
+  // Up to 2^53: what a metrics line writes exactly (MetricsRecord).
+  if (!update || !(*update >= 0 && *update < 9007199254740992.0) || *update != std::floor(*update)) {
+    return InvalidArgument("mask line: no \"update\" that is a whole number in [0, 2^53)");
+  }
   snapshot.update = static_cast<int64_t>(*update);
   for (const auto& [name, value] : record.values()) {
     if (name == "update") continue;
     const std::size_t dot = name.rfind('.');
+    const bool named = dot != std::string::npos && dot > 0 && dot + 1 < name.size();
     std::size_t channel = 0;
-    const char* digits = name.data() + dot + 1;
     const char* end = name.data() + name.size();
-    if (dot == std::string::npos || dot == 0 || digits == end || std::from_chars(digits, end, channel).ptr != end) {
+    const auto read = named ? std::from_chars(name.data() + dot + 1, end, channel) : std::from_chars_result{};
+    if (!named || read.ec != std::errc() || read.ptr != end) {
       return InvalidArgument("mask line at update " + std::to_string(snapshot.update) + ": field \"" + name +
                              "\" is not <layer>.<channel>");
     }
     const std::string layer = name.substr(0, dot);
-    if (snapshot.masks.empty() || snapshot.masks.back().layer != layer) snapshot.masks.push_back({layer, {}});
+    if (snapshot.masks.empty() || snapshot.masks.back().layer != layer) {
+      for (const MaskColumn& earlier : snapshot.masks) {
+        if (earlier.layer == layer) {
+          return InvalidArgument("mask line at update " + std::to_string(snapshot.update) + ": field \"" + name +
+                                 "\": mask \"" + layer + "\" comes back after another");
+        }
+      }
+      snapshot.masks.push_back({layer, {}});
+    }
     MaskColumn& column = snapshot.masks.back();
     if (channel != column.value.size()) {
       return InvalidArgument("mask line at update " + std::to_string(snapshot.update) + ": field \"" + name +

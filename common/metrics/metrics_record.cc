@@ -129,7 +129,11 @@ class Reader {
   Status ReadString(std::string* out) {
     CFSNAV_RETURN_IF_ERROR(Expect('"'));
     while (pos_ < text_.size() && text_[pos_] != '"') {
-      char c = text_[pos_++];
+      char c = text_[pos_];
+      // JSON has no raw control characters in a string, and ToJson would write them back as
+      // \u escapes, which this reader does not take: refused, so that what reads writes back.
+      if (static_cast<unsigned char>(c) < 0x20) return Error(pos_, "a printable character");
+      ++pos_;
       if (c == '\\') {
         if (pos_ >= text_.size() || (text_[pos_] != '"' && text_[pos_] != '\\')) return Error(pos_, "\\\" or \\\\");
         c = text_[pos_++];

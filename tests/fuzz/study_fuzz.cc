@@ -1,7 +1,10 @@
-// Fuzzes the files a study run reads that a person or a crash may have written: the study file
-// (ParseStudy: text format and every check) and the lines of a run's eval.jsonl
-// (ParseValidationLine). Input: a first byte choosing which (even: a study, odd: lines), then
-// the text. Any outcome is fine but a crash, a leak, a hang or an error that is not one line.
+// Fuzzes the files of a study and its run directories that a person or a crash may have
+// written: the study file (ParseStudy: text format and every check), the lines of a run's
+// eval.jsonl (ParseValidationLine), and those of its cfs_masks.jsonl (MetricsRecord::Parse,
+// then MaskSnapshotOf: cfsnav-plot's mask image). Input: a first byte choosing which (modulo 3:
+// a study, eval lines, mask lines), then the text. Any outcome is fine but a crash, a leak, a
+// hang or an error that is not one line; a mask line that reads writes back to the same
+// snapshot.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -9,6 +12,7 @@
 #include <string_view>
 
 #include "actor/eval/study.h"
+#include "common/metrics/mask_log.h"
 #include "common/metrics/validation_log.h"
 
 namespace {
@@ -22,16 +26,29 @@ void OneLine(const cfsnav::Status& status) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const std::string_view text(reinterpret_cast<const char*>(data) + 1, size - 1);
-  if (data[0] % 2 == 0) {
+  if (data[0] % 3 == 0) {
     OneLine(cfsnav::actor::eval::ParseStudy(text, "<fuzz>").status());
     return 0;
   }
   std::string_view rest = text;
   while (!rest.empty()) {
     const std::size_t eol = rest.find('\n');
-    const auto v = cfsnav::metrics::ParseValidationLine(rest.substr(0, eol));
-    OneLine(v.status());
-    if (v.ok() && v->ToRecord().ToJson().empty()) std::abort();
+    const std::string_view line = rest.substr(0, eol);
+    if (data[0] % 3 == 1) {
+      const auto v = cfsnav::metrics::ParseValidationLine(line);
+      OneLine(v.status());
+      if (v.ok() && v->ToRecord().ToJson().empty()) std::abort();
+    } else if (const auto record = cfsnav::metrics::MetricsRecord::Parse(line); record.ok()) {
+      const auto snapshot = cfsnav::metrics::MaskSnapshotOf(*record);
+      OneLine(snapshot.status());
+      if (snapshot.ok()) {
+        const auto again = cfsnav::metrics::MetricsRecord::Parse(cfsnav::metrics::MaskRecord(*snapshot).ToJson());
+        if (!again.ok()) std::abort();
+        const auto back = cfsnav::metrics::MaskSnapshotOf(*again);
+        if (!back.ok() || back->update != snapshot->update || back->masks.size() != snapshot->masks.size())
+          std::abort();
+      }
+    }
     rest = eol == std::string_view::npos ? std::string_view() : rest.substr(eol + 1);
   }
   return 0;

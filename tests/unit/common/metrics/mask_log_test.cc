@@ -32,12 +32,17 @@ TEST(MaskLogTest, ALineThatIsNotAMaskLineIsRefusedNamingTheField) {
     return snapshot.status().message();
   };
   EXPECT_NE(refused("{\"latent.0\":1}").find("update"), std::string::npos);
+  EXPECT_NE(refused("{\"update\":1e300,\"latent.0\":1}").find("update"), std::string::npos);
+  EXPECT_NE(refused("{\"update\":null,\"latent.0\":1}").find("update"), std::string::npos);
+  EXPECT_NE(refused("{\"update\":10,\"latent\":1}").find("\"latent\""), std::string::npos);
   EXPECT_NE(refused("{\"update\":10,\"critic_loss\":1}").find("\"critic_loss\""), std::string::npos);
   EXPECT_NE(refused("{\"update\":10,\"latent.\":1}").find("\"latent.\""), std::string::npos);
   EXPECT_NE(refused("{\"update\":10,\".0\":1}").find("\".0\""), std::string::npos);
   // Channels out of order, or a mask that comes back after another.
   EXPECT_NE(refused("{\"update\":10,\"latent.1\":1}").find("channel 0 was expected"), std::string::npos);
-  EXPECT_NE(refused("{\"update\":10,\"latent.0\":1,\"input.0\":1,\"latent.1\":1}").find("\"latent.1\""),
+  EXPECT_NE(refused("{\"update\":10,\"latent.0\":1,\"input.0\":1,\"latent.1\":1}").find("comes back after another"),
+            std::string::npos);
+  EXPECT_NE(refused("{\"update\":10,\"latent.99999999999999999999999\":1}").find("is not <layer>.<channel>"),
             std::string::npos);
 }
 

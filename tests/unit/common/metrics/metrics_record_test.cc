@@ -82,7 +82,8 @@ TEST(MetricsRecordTest, OldLinesWithBareNanStillRead) {
 
 TEST(MetricsRecordTest, BrokenLinesAreRefusedNamingTheOffset) {
   for (const char* bad : {"", "not json", "{\"update\":30,\"critic_lo", "{\"update\":1,}", "{\"update\":\"x\"}",
-                          "{\"update\":1} trailing", "{\"per_actor\":{\"x\":{}}}", "{\"per_actor\":{\"1\":{\"a\":1}"}) {
+                          "{\"update\":1} trailing", "{\"per_actor\":{\"x\":{}}}", "{\"per_actor\":{\"1\":{\"a\":1}",
+                          "{\"a\tb\":1}" /* a raw control character, which JSON has only escaped */}) {
     const auto r = MetricsRecord::Parse(bad);
     ASSERT_FALSE(r.ok()) << bad;
     EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << bad;
