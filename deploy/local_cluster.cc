@@ -21,6 +21,15 @@ struct Child {
   std::optional<Subprocess> process;
 };
 
+// The validation's options: the config's, with the cluster's eval binary, args and run directory.
+ValidationOptions ValidationOf(const ClusterOptions& o) {
+  ValidationOptions v = o.validation;
+  v.eval_binary = o.bin_dir + "/cfsnav-eval";
+  v.shared_args = o.shared_args;
+  v.run_dir = o.run_dir;
+  return v;
+}
+
 std::vector<Child> ClusterChildren(const ClusterOptions& o) {
   std::vector<Child> children;
   Child learner{"learner", {o.bin_dir + "/cfsnav-learner", "--run-dir", o.run_dir}, std::nullopt};
@@ -95,11 +104,7 @@ Status RunLocalCluster(const ClusterOptions& o, const std::atomic<bool>& stop) {
   std::vector<std::string> names;
   for (const Child& c : children) names.push_back(c.name);
   Supervisor supervisor(names, o.supervisor);
-  ValidationOptions v = o.validation;
-  v.eval_binary = o.bin_dir + "/cfsnav-eval";
-  v.shared_args = o.shared_args;
-  v.run_dir = o.run_dir;
-  ValidationRunner validation(std::move(v));
+  ValidationRunner validation(ValidationOf(o));
   CFSNAV_RETURN_IF_ERROR(validation.Check());
   const auto started = Clock::now();
   auto last_progress = started;
@@ -138,11 +143,7 @@ Status RunValidationOnly(const ClusterOptions& o, const std::atomic<bool>& stop)
   if (o.validation.every_updates <= 0) {
     return InvalidArgument("--validate-only: eval.every_updates = 0: the config validates nothing");
   }
-  ValidationOptions v = o.validation;
-  v.eval_binary = o.bin_dir + "/cfsnav-eval";
-  v.shared_args = o.shared_args;
-  v.run_dir = o.run_dir;
-  ValidationRunner validation(std::move(v));
+  ValidationRunner validation(ValidationOf(o));
   CFSNAV_RETURN_IF_ERROR(validation.Check());
   std::cout << "cfsnav-launch: validating " << o.run_dir << " every " << o.validation.every_updates
             << " updates until stopped\n";
