@@ -59,6 +59,8 @@ services:
     <<: *cfsnav
     # cfsnav-launch --validate-only: what the local cluster's launcher does beside its training
     # (deploy/validation_runner.h), here in a container of its own on the learner's volume.
+    # Restarted when it fails; a config without validation (eval.every_updates 0) ends it cleanly.
+    restart: on-failure
     command:
       - sh
       - -c

@@ -141,7 +141,10 @@ Status RunLocalCluster(const ClusterOptions& o, const std::atomic<bool>& stop) {
 
 Status RunValidationOnly(const ClusterOptions& o, const std::atomic<bool>& stop) {
   if (o.validation.every_updates <= 0) {
-    return InvalidArgument("--validate-only: eval.every_updates = 0: the config validates nothing");
+    // Not an error: a deployment's validator beside a config without validation has nothing
+    // to do (docker-compose does not restart it after a clean exit).
+    std::cout << "cfsnav-launch: eval.every_updates is 0 in this config: nothing to validate\n";
+    return Status::Ok();
   }
   ValidationRunner validation(ValidationOf(o));
   CFSNAV_RETURN_IF_ERROR(validation.Check());

@@ -47,8 +47,8 @@ Status RunLocalCluster(const ClusterOptions& options, const std::atomic<bool>& s
 // cfsnav-launch --validate-only: the validation alone, of a run directory that a learner
 // elsewhere trains (docker-compose's validator service, on the learner's volume): every
 // checkpoint on the eval.every_updates grid as it appears, until `stop`, which leaves the
-// queue pinned for the next start. InvalidArgument when eval.every_updates is 0 or the
-// validation's scenarios are refused.
+// queue pinned for the next start. With eval.every_updates 0 it says so and returns OK at once;
+// InvalidArgument when the validation's scenarios are refused.
 Status RunValidationOnly(const ClusterOptions& options, const std::atomic<bool>& stop);
 
 }  // namespace cfsnav::deploy

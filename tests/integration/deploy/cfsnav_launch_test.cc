@@ -264,6 +264,11 @@ TEST(CfsnavLaunchTest, AValidatorAloneValidatesTheGridOfARunItDoesNotTrain) {
   EXPECT_EQ(WaitExit(Spawn("cfsnav-launch", with_actors, dir / "bad.log"), 30s), 2);
   EXPECT_NE(ReadFile(dir / "bad.log").find("--validate-only runs no learner or actors"), std::string::npos)
       << ReadFile(dir / "bad.log");
+  // A config without validation: nothing to do, said in one line, a clean exit.
+  std::vector<std::string> without = validator_args;
+  without.insert(without.end(), {"--set", "eval.every_updates=0"});
+  EXPECT_EQ(WaitExit(Spawn("cfsnav-launch", without, dir / "off.log"), 30s), 0) << ReadFile(dir / "off.log");
+  EXPECT_NE(ReadFile(dir / "off.log").find("nothing to validate"), std::string::npos) << ReadFile(dir / "off.log");
   fs::remove_all(dir);
 }
 
