@@ -25,8 +25,8 @@ MetricsRecord MaskRecord(const MaskSnapshot& snapshot) {
 Expected<MaskSnapshot> MaskSnapshotOf(const MetricsRecord& record) {
   MaskSnapshot snapshot;
   const std::optional<double> update = record.Get("update");
-  // Up to 2^53: what a metrics line writes exactly (MetricsRecord).
-  if (!update || !(*update >= 0 && *update < 9007199254740992.0) || *update != std::floor(*update)) {
+  // What a metrics line writes back exactly.
+  if (!update || !(*update >= 0 && *update < MetricsRecord::kExactIntegers) || *update != std::floor(*update)) {
     return InvalidArgument("mask line: no \"update\" that is a whole number in [0, 2^53)");
   }
   snapshot.update = static_cast<int64_t>(*update);

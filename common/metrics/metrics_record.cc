@@ -38,7 +38,7 @@ void AppendNumber(double v, std::string* out) {
   }
   char buf[32];
   // Integral values (counters, update numbers) exactly, up to 2^53; the rest as ostream's default.
-  if (v == std::floor(v) && std::fabs(v) < 9007199254740992.0) {
+  if (v == std::floor(v) && std::fabs(v) < MetricsRecord::kExactIntegers) {
     std::snprintf(buf, sizeof buf, "%.0f", v);
   } else {
     std::snprintf(buf, sizeof buf, "%.6g", v);

@@ -27,6 +27,9 @@ namespace cfsnav::metrics {
 
 class MetricsRecord {
  public:
+  // Integral values below this (2^53) are written as exact integers; larger ones are not.
+  static constexpr double kExactIntegers = 9007199254740992.0;
+
   using Values = std::vector<std::pair<std::string, double>>;
 
   // Sets `name` (replacing an earlier value of that name, keeping its place).
