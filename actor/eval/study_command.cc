@@ -139,7 +139,8 @@ Status Train(const Study& study, std::vector<Run>* runs, int parallel, const std
   const auto began = Clock::now();
   auto last_progress = began;
   std::size_t next = 0;
-  while (next < pending.size() || !running.empty()) {
+  // After a stop, only the running trainings are waited for: the pending ones are the rerun's.
+  while ((!stop && next < pending.size()) || !running.empty()) {
     while (!stop && next < pending.size() && static_cast<int>(running.size()) < parallel) {
       Run* run = pending[next++];
       std::vector<bool> used(static_cast<std::size_t>(parallel), false);

@@ -1,7 +1,8 @@
 // cfsnav-study end to end on configs/study/smoke.pbtxt: 2 methods x 2 seeds trained on real
 // local clusters (cfsnav-launch, DDS on loopback, validation during training), evaluated on
 // their best checkpoints, aggregated into tables and plots; a rerun trains and evaluates
-// nothing again; bad input is one line and exit 2.
+// nothing again; Ctrl-C stops it; bad input is one line and exit 2.
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -81,6 +82,28 @@ TEST(CfsnavStudyTest, TheSmokeStudyRunsEndToEndAndAResumeRedoesNothing) {
   EXPECT_NE(ReadFile(dir / "other.log").find("holds the runs of another study (\"smoke\""), std::string::npos)
       << ReadFile(dir / "other.log");
   EXPECT_EQ(ReadFile(out / "study.md"), md);
+  fs::remove_all(dir);
+}
+
+// Ctrl-C while trainings are still pending: the running one is stopped, none is started, and the
+// study exits (it used to wait forever for the pending trainings it would not start).
+TEST(CfsnavStudyTest, CtrlCStopsTheRunningTrainingAndStartsNoOther) {
+  const fs::path dir = FreshTempDir("cfsnav_study_stop_");
+  const fs::path out = dir / "smoke", log = dir / "stop.log";
+  const pid_t pid = Spawn("cfsnav-study",
+                          {"--study", "configs/study/smoke.pbtxt", "--out-dir", out.string(), "--parallel-runs", "1",
+                           "--domain-base", std::to_string(TestDomainId(43))},
+                          log);
+  ASSERT_TRUE(WaitFor([&] { return ReadFile(log).find("training CFS/seed1 (") != std::string::npos; }, 120s))
+      << ReadFile(log);
+  ::kill(pid, SIGINT);
+  const int code = WaitExit(pid, 120s);
+  EXPECT_NE(code, -1) << "still running 120 s after Ctrl-C\n" << ReadFile(log);
+  EXPECT_NE(code, 0) << ReadFile(log);
+  EXPECT_NE(ReadFile(log).find("stopped: rerun the study"), std::string::npos) << ReadFile(log);
+  EXPECT_FALSE(fs::exists(out / "runs" / "CFS" / "seed2" / "launch.log")) << ReadFile(log);
+  EXPECT_FALSE(fs::exists(out / "runs" / "SAC+RAE")) << ReadFile(log);
+  EXPECT_EQ(CountMatching(out.string()), 0) << "a process of the stopped study is left";
   fs::remove_all(dir);
 }
 
