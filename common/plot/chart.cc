@@ -187,8 +187,14 @@ Status PanelScript(const Panel& p, int id, std::ostream& out) {
     }
     out << "set xrange [-0.5:" << Number(static_cast<double>(n) - 0.5) << "]\nset xtics (";
     for (std::size_t c = 0; c < n; ++c) out << (c ? ", " : "") << Quote(p.categories[c]) << " " << c;
-    out << ")" << (n > 4 ? " rotate by -25" : "") << "\nset xlabel " << Quote(p.x.label) << "\n";
-    out << "set key top right opaque font \",8\"\n";
+    // Slanted when the names would run into each other: at this font about 60 characters fit
+    // under a panel of the study's bar figure.
+    std::size_t longest = 0;
+    for (const std::string& name : p.categories) longest = std::max(longest, name.size());
+    const bool slanted = n > 4 || longest * n > 60;
+    out << ")" << (slanted ? " rotate by -25" : "") << "\nset xlabel " << Quote(p.x.label) << "\n";
+    // Below the panel: inside it, an opaque key hid the tops of the bars it stood on.
+    out << "set key below horizontal font \",8\"\n";
     AxisCommands("y", p.y, y, out);
   } else {
     // The range follows the solid lines and bands, so that a faint raw series' spikes are
@@ -239,7 +245,7 @@ Status PanelScript(const Panel& p, int id, std::ostream& out) {
                       (l.faint ? "lw 1 lc rgb " + Color(color, "b0") : "lw 2 lc rgb " + Color(color)) +
                       (l.name.empty() || l.faint ? " notitle" : " title " + Quote(l.name)));
     }
-    out << "set key top left opaque font \",8\"\n";
+    out << "set key below horizontal font \",8\"\n";  // inside, it hid the curves under it
     AxisCommands("x", p.x, x, out);
     AxisCommands("y", p.y, solid_y, out);
   }

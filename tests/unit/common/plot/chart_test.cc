@@ -73,6 +73,29 @@ TEST(ChartTest, TheScriptNamesTheSeriesAndStatesRangesAndTicks) {
   EXPECT_NE(GnuplotScript(f, "/tmp/x.svg")->find("set terminal svg size 800,330"), std::string::npos);
 }
 
+// Nothing is drawn over the data: the keys sit below the panels, and category names that would
+// run into each other are slanted (short ones stay level).
+TEST(ChartTest, KeysSitBelowThePanelsAndLongCategoryNamesAreSlanted) {
+  Panel wide = Bars();
+  wide.categories = {"Playground (training)", "Snow mountain", "Forest", "Grassland"};
+  for (BarSeries& b : wide.bars) b.value = b.low = b.high = {90, 80, 70, 60};
+  wide.markers.clear();
+  Figure f{"figure", {Lines(), Bars(), wide}, 3, 400, 300};
+  const auto script = GnuplotScript(f, "/tmp/x.png");
+  ASSERT_TRUE(script.ok()) << script.status().message();
+  const std::string& s = *script;
+  const auto count = [&](const std::string& what) {
+    int n = 0;
+    for (auto at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("set key "), 3) << s;
+  EXPECT_EQ(count("set key below horizontal"), 3) << s;
+  EXPECT_EQ(s.find("opaque"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"forest\" 1)\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"Grassland\" 3) rotate by -25\n"), std::string::npos) << s;
+}
+
 TEST(ChartTest, ALogAxisTakesWholeDecades) {
   Panel p = Lines();
   p.y.log = true;
