@@ -63,7 +63,14 @@ TEST(CfsnavLaunchTest, SurvivesKilledActorAndLearnerStopsAtMaxUpdatesAndIsEvalua
   const fs::path metrics = run / "metrics.jsonl";
   const auto updates = [&] { return Field(LastLine(metrics), "update"); };
   ASSERT_TRUE(WaitFor([&] { return updates() >= 200; }, 90s)) << ReadFile(out);
-  // Transitions came from both actors, and both act with a policy the learner broadcast.
+  // Transitions came from both actors, and both act with a policy the learner broadcast. On a
+  // fast CPU the learner can reach 200 updates on one actor's transitions before the other's
+  // first ones arrive (CI, 2026-12-20: actor 1 had none at 1.8 s), so this waits for both.
+  const auto both_feed_it = [&] {
+    const std::string line = LastLine(metrics);
+    return ActorField(line, 0, "ingested_steps") > 0 && ActorField(line, 1, "ingested_steps") > 0;
+  };
+  ASSERT_TRUE(WaitFor(both_feed_it, 60s)) << LastLine(metrics);
   const std::string at200 = LastLine(metrics);
   EXPECT_EQ(Field(at200, "actors"), 2) << at200;
   for (int id : {0, 1}) {
