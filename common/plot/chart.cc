@@ -134,7 +134,9 @@ Status PanelScript(const Panel& p, int id, std::ostream& out) {
   out << "\n# panel " << id << ": " << p.title << "\n"
       << "set title " << Quote(p.title) << "\n"
       << "unset logscale\nunset label\nunset xtics\nunset ytics\nset xtics nomirror\nset ytics nomirror\n"
-      << "unset colorbox\nset grid xtics ytics lc rgb '#dddddd' lw 1\n";
+      << "unset colorbox\nset grid xtics ytics lc rgb '#dddddd' lw 1\n"
+      // Below the panel: inside it, an opaque key hid the bars and curves under it.
+      << "set key below horizontal font \",8\"\n";
   std::vector<std::string> plots;
   Extent x, y;
   const std::string prefix = "$p" + std::to_string(id);
@@ -193,8 +195,6 @@ Status PanelScript(const Panel& p, int id, std::ostream& out) {
     for (const std::string& name : p.categories) longest = std::max(longest, name.size());
     const bool slanted = n > 4 || longest * n > 60;
     out << ")" << (slanted ? " rotate by -25" : "") << "\nset xlabel " << Quote(p.x.label) << "\n";
-    // Below the panel: inside it, an opaque key hid the tops of the bars it stood on.
-    out << "set key below horizontal font \",8\"\n";
     AxisCommands("y", p.y, y, out);
   } else {
     // The range follows the solid lines and bands, so that a faint raw series' spikes are
@@ -245,7 +245,6 @@ Status PanelScript(const Panel& p, int id, std::ostream& out) {
                       (l.faint ? "lw 1 lc rgb " + Color(color, "b0") : "lw 2 lc rgb " + Color(color)) +
                       (l.name.empty() || l.faint ? " notitle" : " title " + Quote(l.name)));
     }
-    out << "set key below horizontal font \",8\"\n";  // inside, it hid the curves under it
     AxisCommands("x", p.x, x, out);
     AxisCommands("y", p.y, solid_y, out);
   }
