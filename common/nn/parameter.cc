@@ -97,6 +97,17 @@ void SoftUpdate(const ParameterList& source, const ParameterList& target, Scalar
   }
 }
 
+void SoftUpdate(const ParameterList& source, std::span<float> target, Scalar tau) {
+  assert(target.size() == static_cast<std::size_t>(ParameterCount(source)));
+  float* dst = target.data();
+  for (const Parameter* p : source) {
+    auto avg = Eigen::Map<Eigen::VectorXf>(dst, p->value.size());
+    const auto src = Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(p->value.data(), p->value.size());
+    avg = ((Scalar(1.0) - tau) * avg.cast<Scalar>() + tau * src).cast<float>();
+    dst += p->value.size();
+  }
+}
+
 void CopyValues(const ParameterList& source, const ParameterList& target) {
   assert(source.size() == target.size());
   for (std::size_t i = 0; i < source.size(); ++i) target[i]->value = source[i]->value;

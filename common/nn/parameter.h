@@ -46,6 +46,8 @@ Status LoadFlatValues(const ParameterList& params, std::span<const float> flat, 
 
 // target = (1 - tau) * target + tau * source, parameter by parameter (same architecture).
 void SoftUpdate(const ParameterList& source, const ParameterList& target, Scalar tau);
+// The same into a flat copy (FlattenValues' order and size) of `source`'s architecture.
+void SoftUpdate(const ParameterList& source, std::span<float> target, Scalar tau);
 void CopyValues(const ParameterList& source, const ParameterList& target);
 
 }  // namespace cfsnav::nn

@@ -38,6 +38,7 @@ SacOptions SacOptionsFromConfig(const config::Config& c) {
   o.huber_delta = s.huber_delta();
   o.critic_grad_clip_norm = s.critic_grad_clip_norm();
   o.precision = policy::PrecisionFromConfig(s.precision());
+  o.policy_average_tau = s.policy_average_tau();
   return o;
 }
 
@@ -76,6 +77,7 @@ SacAgent::SacAgent(const policy::PolicySpec& spec, const SacOptions& o, uint64_t
   for (Critic* critic : {&critic_, &target_critic_}) critic->SetPrecision(precision_.precision);
   actor_.SetPrecision(precision_.precision);
   decoder_.SetPrecision(precision_.precision);
+  if (o.policy_average_tau > 0) nn::FlattenValues(PolicyParameters(), &averaged_policy_);
 }
 
 double SacAgent::alpha() const { return std::exp(static_cast<double>(log_alpha_.value(0, 0))); }
@@ -304,6 +306,10 @@ UpdateMetrics SacAgent::Update(const Batch& b) {
     encoder_adam_.Step();
     decoder_adam_.Step();
   }
+  // The policy as this update leaves it (the RAE step moves the trunk after the actor's).
+  if (m.actor_updated && !averaged_policy_.empty()) {
+    nn::SoftUpdate(PolicyParameters(), averaged_policy_, options_.policy_average_tau);
+  }
   m.alpha = alpha();
   m.cfs_masks = last_masks_;
   m.cfs_eps = spec_.cfs.enabled ? policy::CfsEpsAt(spec_.cfs, updates_) : 0.0;
@@ -360,8 +366,7 @@ void GetTensor(const checkpoint::Tensor& t, nn::Mat* m) {
 void SacAgent::SaveState(checkpoint::Payload* out) {
   out->set_updates(updates_);
   out->set_architecture_fingerprint(nn::Fingerprint(PolicyParameters()));
-  std::vector<float> policy;
-  nn::FlattenValues(PolicyParameters(), &policy);
+  const std::vector<float> policy = EvaluatedPolicy();
   out->mutable_policy()->Assign(policy.begin(), policy.end());
   out->clear_parameters();
   for (const nn::Parameter* p : AllParameters()) PutTensor(p->name, p->value, out->add_parameters());
@@ -410,6 +415,11 @@ Status SacAgent::LoadState(const checkpoint::Payload& in) {
       CFSNAV_RETURN_IF_ERROR(CheckTensor(o.second_moments(static_cast<int>(i)), p->name, p->value, where));
     }
   }
+  if (!averaged_policy_.empty() && in.policy_size() != static_cast<int>(averaged_policy_.size())) {
+    return InvalidArgument("checkpoint policy: " + std::to_string(in.policy_size()) +
+                           " floats, the averaged policy (sac.policy_average_tau) needs " +
+                           std::to_string(averaged_policy_.size()));
+  }
   std::mt19937_64 rng;
   std::istringstream rng_text(in.rng_state());
   rng_text >> rng;
@@ -425,9 +435,17 @@ Status SacAgent::LoadState(const checkpoint::Payload& in) {
       GetTensor(o.second_moments(static_cast<int>(i)), &adam->second_moments()[i]);
     }
   }
+  if (!averaged_policy_.empty()) averaged_policy_.assign(in.policy().begin(), in.policy().end());
   rng_ = rng;
   updates_ = in.updates();
   return Status::Ok();
+}
+
+std::vector<float> SacAgent::EvaluatedPolicy() {
+  if (!averaged_policy_.empty()) return averaged_policy_;
+  std::vector<float> trained;
+  nn::FlattenValues(PolicyParameters(), &trained);
+  return trained;
 }
 
 }  // namespace cfsnav::learner::sac

@@ -9,6 +9,8 @@
 //         +-> targets: every target_update_every: soft update (Q tau, encoder tau)
 //         +-> RAE:     MSE(decoder(z), preprocessed s) + lambda_z 0.5||z||^2 trains trunk +
 //                      critic head (its own Adam) and the decoder (Adam with L2 decay)
+//   with policy_average_tau > 0, at the end of each update that trained the actor: a Polyak
+//   average of the policy (trunk + actor), which checkpoints hold for evaluation
 //
 // Versus pytorch_sac_ae the order and every gradient are the same; the only change is that the
 // encoding of s after the critic step is computed once for the actor and RAE losses (the
@@ -57,6 +59,7 @@ struct SacOptions {
   bool huber_critic_loss = false;  // see config.proto, sac.critic_loss: false = MSE
   float huber_delta = 1.0f;
   float critic_grad_clip_norm = 0.0f;              // 0 = no clip
+  float policy_average_tau = 0.0f;                 // see config.proto: 0 = checkpoints hold the trained policy
   nn::Precision precision = nn::Precision::kFp32;  // asked for: SacAgent::precision() says what runs
 };
 
@@ -130,11 +133,16 @@ class SacAgent {
   nn::Mat ReconstructionTarget(const nn::Mat& frames) const;
 
   // The whole learner state for a checkpoint: every network (targets included), log_alpha,
-  // each optimiser's moments and step count, the update count and the noise generator.
+  // each optimiser's moments and step count, the update count and the noise generator; and
+  // EvaluatedPolicy() as the payload's `policy`.
   void SaveState(checkpoint::Payload* out);
   // The inverse. Names and shapes are checked first, so a mismatched checkpoint is refused with
-  // an error naming the first differing tensor and changes nothing.
+  // an error naming the first differing tensor and changes nothing. With policy averaging the
+  // average goes on from the payload's `policy`.
   Status LoadState(const checkpoint::Payload& in);
+  // The policy to evaluate, flat in PolicyParameters() order: the Polyak average with
+  // policy_average_tau > 0, else the trained policy.
+  std::vector<float> EvaluatedPolicy();
 
   policy::ConvTrunk& trunk() { return trunk_; }
   policy::GaussianActor& actor() { return actor_; }
@@ -173,6 +181,7 @@ class SacAgent {
   nn::Adam critic_adam_, actor_adam_, alpha_adam_, encoder_adam_, decoder_adam_;
   int64_t updates_ = 0;
   std::vector<policy::CfsMaskStats> last_masks_;  // of the latest actor update
+  std::vector<float> averaged_policy_;            // flat, PolicyParameters() order; empty without averaging
   ActorDiagnostics last_actor_;                   // of the latest actor update
 };
 

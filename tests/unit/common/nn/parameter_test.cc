@@ -50,6 +50,17 @@ TEST(ParameterTest, SoftUpdateInterpolates) {
   EXPECT_FLOAT_EQ(t.value(0, 1), 1.75f);
 }
 
+TEST(ParameterTest, SoftUpdateIntoAFlatCopyInterpolatesInFlattenOrder) {
+  Parameter a("a", 1, 2), b("b", 1, 1);
+  a.value << 1, 1;
+  b.value << 4;
+  std::vector<float> flat = {0, 2, 0};
+  SoftUpdate({&a, &b}, flat, 0.25f);
+  EXPECT_FLOAT_EQ(flat[0], 0.25f);
+  EXPECT_FLOAT_EQ(flat[1], 1.75f);
+  EXPECT_FLOAT_EQ(flat[2], 1.0f);
+}
+
 TEST(ParameterTest, GradNormIsOverAllTensorsAndScaleGradsScalesEach) {
   Parameter a("a", 1, 2), b("b", 2, 1);
   a.grad << 3, 0;

@@ -53,6 +53,70 @@ TEST(SacAgentStateTest, TheSavedPolicyLoadsIntoAnActorsPolicy) {
                   .ok());
 }
 
+std::vector<float> Flat(SacAgent& agent) {
+  std::vector<float> flat;
+  nn::FlattenValues(agent.PolicyParameters(), &flat);
+  return flat;
+}
+
+// sac.policy_average_tau: the checkpoint's policy is the Polyak average, blended at the end of
+// each update that trained the actor (update 0 of actor_update_every 2), left alone between them.
+TEST(SacAgentStateTest, WithPolicyAveragingTheSavedPolicyIsThePolyakAverage) {
+  const Batch b = testing::RandomBatch(Spec(), 8, 1);
+  SacAgent agent(Spec(), SacOptions{.policy_average_tau = 0.25f}, 5);
+  const std::vector<float> initial = Flat(agent);
+  EXPECT_EQ(agent.EvaluatedPolicy(), initial);
+  agent.Update(b);  // an actor update
+  const std::vector<float> trained = Flat(agent);
+  const std::vector<float> averaged = agent.EvaluatedPolicy();
+  ASSERT_EQ(averaged.size(), trained.size());
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < averaged.size(); ++i) {
+    EXPECT_NEAR(averaged[i], 0.75f * initial[i] + 0.25f * trained[i], 1e-6f) << i;
+    moved += trained[i] != initial[i];
+  }
+  EXPECT_GT(moved, averaged.size() / 2);
+  agent.Update(b);  // not an actor update: the trunk moves, the average does not
+  EXPECT_EQ(agent.EvaluatedPolicy(), averaged);
+  EXPECT_NE(Flat(agent), trained);
+  checkpoint::Payload state;
+  agent.SaveState(&state);
+  EXPECT_TRUE(std::equal(averaged.begin(), averaged.end(), state.policy().begin(), state.policy().end()));
+}
+
+// A resumed run's average goes on from the checkpoint's, not from the trained weights.
+TEST(SacAgentStateTest, ARestoredAgentKeepsAveragingFromTheCheckpointsAverage) {
+  const Batch b = testing::RandomBatch(Spec(), 8, 1);
+  const SacOptions options{.policy_average_tau = 0.1f};
+  SacAgent original(Spec(), options, 5);
+  for (int i = 0; i < 4; ++i) original.Update(b);
+  checkpoint::Payload state;
+  original.SaveState(&state);
+  SacAgent restored(Spec(), options, 99);
+  ASSERT_TRUE(restored.LoadState(state).ok());
+  EXPECT_EQ(restored.EvaluatedPolicy(), original.EvaluatedPolicy());
+  EXPECT_NE(restored.EvaluatedPolicy(), Flat(restored));
+  for (int i = 0; i < 2; ++i) {
+    original.Update(b);
+    restored.Update(b);
+  }
+  EXPECT_EQ(restored.EvaluatedPolicy(), original.EvaluatedPolicy());
+}
+
+TEST(SacAgentStateTest, AnAveragedPolicyOfAnotherSizeIsRefusedAndNothingChanges) {
+  SacAgent agent(Spec(), SacOptions{.policy_average_tau = 0.1f}, 5);
+  checkpoint::Payload state;
+  agent.SaveState(&state);
+  state.mutable_policy()->RemoveLast();
+  SacAgent other(Spec(), SacOptions{.policy_average_tau = 0.1f}, 6);
+  const std::vector<float> before = other.EvaluatedPolicy();
+  const Status s = other.LoadState(state);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("sac.policy_average_tau"), std::string::npos) << s.message();
+  EXPECT_EQ(other.EvaluatedPolicy(), before);
+  EXPECT_EQ(other.updates(), 0);
+}
+
 TEST(SacAgentStateTest, AnotherArchitecturesStateIsRefusedAndNothingChanges) {
   SacAgent small(Spec(), SacOptions{}, 1);
   checkpoint::Payload state;
