@@ -31,7 +31,9 @@ std::unique_ptr<Initialisation> MakeInitialisation(config::EnvConfig::Initialisa
 
 // random: starts and goals uniform in the volume (kept uav_radius + 0.25 m from walls, floor and
 // ceiling), starts at least min_separation apart, goals too, each goal at least
-// min_start_goal_distance from its start; random headings.
+// min_start_goal_distance from its start; random headings. A head-on pair (a fraction
+// head_on_pair_fraction of the pairs 2k, 2k+1) is drawn as one start and goal, the second UAV
+// flying the first's path the other way.
 class RandomInitialisation : public Initialisation {
  public:
   Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, const Terrain& terrain,

@@ -23,8 +23,11 @@ Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env
   std::uniform_real_distribution<double> yaw(-std::numbers::pi, std::numbers::pi);
   const double separation = std::max<double>(env.min_separation(), 2.0 * uav_radius + 0.05);
   constexpr int kTries = 10000;
+  // Drawn only when asked for, so runs without head-on pairs keep their draws.
+  std::bernoulli_distribution head_on(env.head_on_pair_fraction());
   StartsAndGoals out;
-  for (int i = 0; i < env.num_uavs(); ++i) {
+  for (int i = 0; i < env.num_uavs();) {
+    const bool pair = i % 2 == 0 && i + 1 < env.num_uavs() && env.head_on_pair_fraction() > 0 && head_on(*rng);
     bool ok = false;
     for (int attempt = 0; attempt < kTries && !ok; ++attempt) {
       // One draw after another, in a fixed order (z, y, x; start, then goal): arguments of one
@@ -37,12 +40,19 @@ Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env
       }
       s.z() += terrain.HeightAt(s.x(), s.y());
       g.z() += terrain.HeightAt(g.x(), g.y());
-      ok = (s - g).norm() >= env.min_start_goal_distance() && FarFromAll(s, out.starts, separation) &&
-           FarFromAll(g, out.goals, separation);
+      ok = (s - g).norm() >= std::max<double>(env.min_start_goal_distance(), pair ? separation : 0) &&
+           FarFromAll(s, out.starts, separation) && FarFromAll(g, out.goals, separation);
+      // The pair's second UAV starts at g and flies to s.
+      if (pair) ok = ok && FarFromAll(g, out.starts, separation) && FarFromAll(s, out.goals, separation);
       if (ok) {
         out.starts.push_back(s);
         out.goals.push_back(g);
         out.yaws.push_back(yaw(*rng));
+        if (pair) {
+          out.starts.push_back(g);
+          out.goals.push_back(s);
+          out.yaws.push_back(yaw(*rng));
+        }
       }
     }
     if (!ok) {
@@ -50,6 +60,7 @@ Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env
                              ": cannot place that many starts and goals with env.min_separation = " +
                              std::to_string(env.min_separation()) + " in the arena");
     }
+    i += pair ? 2 : 1;
   }
   return out;
 }

@@ -58,6 +58,45 @@ TEST(RandomInitialisationTest, RespectsSeparationVolumeAndSeed) {
   }
 }
 
+// A head-on pair's second UAV flies the first's path the other way; every start and every goal
+// keeps its separation; an odd UAV out is drawn alone.
+TEST(RandomInitialisationTest, HeadOnPairsFlyEachOthersPathTheOtherWay) {
+  config::EnvConfig env;
+  env.set_num_uavs(9);
+  env.set_head_on_pair_fraction(1);
+  std::mt19937_64 rng(3);
+  const auto sg = RandomInitialisation().Draw(env, ArenaSize(), Terrain(), 0.25, &rng);
+  ASSERT_TRUE(sg.ok()) << sg.status().message();
+  ASSERT_EQ(sg->starts.size(), 9u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(sg->starts[2 * k + 1], sg->goals[2 * k]);
+    EXPECT_EQ(sg->goals[2 * k + 1], sg->starts[2 * k]);
+  }
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_GE((sg->starts[i] - sg->goals[i]).norm(), env.min_start_goal_distance());
+    for (int j = 0; j < i; ++j) {
+      EXPECT_GE((sg->starts[i] - sg->starts[j]).norm(), env.min_separation());
+      EXPECT_GE((sg->goals[i] - sg->goals[j]).norm(), env.min_separation());
+    }
+  }
+  EXPECT_NE(sg->starts[8], sg->goals[7]);
+}
+
+// A fraction draws about that share of the pairs head-on.
+TEST(RandomInitialisationTest, HeadOnPairFractionSetsTheShareOfPairs) {
+  config::EnvConfig env;
+  env.set_num_uavs(8);
+  env.set_head_on_pair_fraction(0.25);
+  std::mt19937_64 rng(4);
+  int head_on = 0, pairs = 0;
+  for (int episode = 0; episode < 400; ++episode) {
+    const auto sg = RandomInitialisation().Draw(env, ArenaSize(), Terrain(), 0.25, &rng);
+    ASSERT_TRUE(sg.ok());
+    for (int k = 0; k < 4; ++k, ++pairs) head_on += sg->starts[2 * k + 1] == sg->goals[2 * k] ? 1 : 0;
+  }
+  EXPECT_NEAR(static_cast<double>(head_on) / pairs, 0.25, 0.04);  // 1600 pairs: 3.7 sigma
+}
+
 // On terrain, heights are drawn above the local ground: the volume follows it.
 TEST(InitialisationTest, HeightsFollowTheTerrain) {
   std::vector<float> heights;
