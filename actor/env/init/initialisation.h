@@ -33,7 +33,8 @@ std::unique_ptr<Initialisation> MakeInitialisation(config::EnvConfig::Initialisa
 // ceiling), starts at least min_separation apart, goals too, each goal at least
 // min_start_goal_distance from its start; random headings. A head-on pair (a fraction
 // head_on_pair_fraction of the pairs 2k, 2k+1) is drawn as one start and goal, the second UAV
-// flying the first's path the other way.
+// flying the first's path the other way; with head_on_pairs_level, at one height above the
+// ground, the two facing each other.
 class RandomInitialisation : public Initialisation {
  public:
   Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, const Terrain& terrain,

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "actor/env/init/initialisation.h"
@@ -38,6 +39,7 @@ Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env
         p->y() = uy(*rng);
         p->x() = ux(*rng);
       }
+      if (pair && env.head_on_pairs_level()) g.z() = s.z();
       s.z() += terrain.HeightAt(s.x(), s.y());
       g.z() += terrain.HeightAt(g.x(), g.y());
       ok = (s - g).norm() >= std::max<double>(env.min_start_goal_distance(), pair ? separation : 0) &&
@@ -52,6 +54,10 @@ Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env
           out.starts.push_back(g);
           out.goals.push_back(s);
           out.yaws.push_back(yaw(*rng));
+          if (env.head_on_pairs_level()) {
+            out.yaws.end()[-2] = std::atan2(g.y() - s.y(), g.x() - s.x());
+            out.yaws.back() = std::atan2(s.y() - g.y(), s.x() - g.x());
+          }
         }
       }
     }

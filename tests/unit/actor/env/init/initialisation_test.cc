@@ -82,6 +82,30 @@ TEST(RandomInitialisationTest, HeadOnPairsFlyEachOthersPathTheOtherWay) {
   EXPECT_NE(sg->starts[8], sg->goals[7]);
 }
 
+// A level pair starts at one height above the ground, the two facing each other, as in the
+// circle test.
+TEST(RandomInitialisationTest, LevelHeadOnPairsFaceEachOtherAtOneHeight) {
+  std::vector<float> heights;
+  for (int j = 0; j <= 20; ++j) {
+    for (int i = 0; i <= 20; ++i) heights.push_back(static_cast<float>(0.1 * i - 0.05 * j));
+  }
+  const Terrain terrain(-10, -10, 1.0, 20, 20, heights);
+  config::EnvConfig env;
+  env.set_num_uavs(8);
+  env.set_head_on_pair_fraction(1);
+  env.set_head_on_pairs_level(true);
+  std::mt19937_64 rng(6);
+  const auto sg = RandomInitialisation().Draw(env, ArenaSize(), terrain, 0.25, &rng);
+  ASSERT_TRUE(sg.ok()) << sg.status().message();
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d a = sg->starts[2 * k], b = sg->starts[2 * k + 1];
+    EXPECT_EQ(b, sg->goals[2 * k]);
+    EXPECT_NEAR(a.z() - terrain.HeightAt(a.x(), a.y()), b.z() - terrain.HeightAt(b.x(), b.y()), 1e-9);
+    EXPECT_NEAR(std::remainder(sg->yaws[2 * k] - std::atan2(b.y() - a.y(), b.x() - a.x()), 2 * M_PI), 0.0, 1e-9);
+    EXPECT_NEAR(std::remainder(sg->yaws[2 * k + 1] - sg->yaws[2 * k] - M_PI, 2 * M_PI), 0.0, 1e-9);
+  }
+}
+
 // A fraction draws about that share of the pairs head-on.
 TEST(RandomInitialisationTest, HeadOnPairFractionSetsTheShareOfPairs) {
   config::EnvConfig env;
