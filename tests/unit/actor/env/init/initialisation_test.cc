@@ -7,6 +7,15 @@
 namespace cfsnav::actor::env {
 namespace {
 
+// A 20 m square of ground rising 0.1 m per metre in x and falling 0.05 in y.
+Terrain SlopedTerrain() {
+  std::vector<float> heights;
+  for (int j = 0; j <= 20; ++j) {
+    for (int i = 0; i <= 20; ++i) heights.push_back(static_cast<float>(0.1 * i - 0.05 * j));
+  }
+  return Terrain(-10, -10, 1.0, 20, 20, heights);
+}
+
 TEST(CircleInitialisationTest, StartsEvenlyOnTheCircleWithGoalsOpposite) {
   config::EnvConfig env;
   env.set_num_uavs(10);
@@ -85,11 +94,7 @@ TEST(RandomInitialisationTest, HeadOnPairsFlyEachOthersPathTheOtherWay) {
 // A level pair starts at one height above the ground, the two facing each other, as in the
 // circle test.
 TEST(RandomInitialisationTest, LevelHeadOnPairsFaceEachOtherAtOneHeight) {
-  std::vector<float> heights;
-  for (int j = 0; j <= 20; ++j) {
-    for (int i = 0; i <= 20; ++i) heights.push_back(static_cast<float>(0.1 * i - 0.05 * j));
-  }
-  const Terrain terrain(-10, -10, 1.0, 20, 20, heights);
+  const Terrain terrain = SlopedTerrain();
   config::EnvConfig env;
   env.set_num_uavs(8);
   env.set_head_on_pair_fraction(1);
@@ -123,11 +128,7 @@ TEST(RandomInitialisationTest, HeadOnPairFractionSetsTheShareOfPairs) {
 
 // On terrain, heights are drawn above the local ground: the volume follows it.
 TEST(InitialisationTest, HeightsFollowTheTerrain) {
-  std::vector<float> heights;
-  for (int j = 0; j <= 20; ++j) {
-    for (int i = 0; i <= 20; ++i) heights.push_back(static_cast<float>(0.1 * i - 0.05 * j));
-  }
-  const Terrain terrain(-10, -10, 1.0, 20, 20, heights);
+  const Terrain terrain = SlopedTerrain();
   config::EnvConfig env;
   env.set_num_uavs(8);
   const ArenaSize arena;
