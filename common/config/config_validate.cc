@@ -125,6 +125,9 @@ Status CheckEnv(const config::Config& c) {
                            Num(half_span) + ")");
   }
   CFSNAV_RETURN_IF_ERROR(Below("env.circle_height", env.circle_height(), "env.arena_z", env.arena_z()));
+  if (env.head_on_pairs_level() && env.head_on_pair_fraction() == 0) {
+    return InvalidArgument("env.head_on_pairs_level = true: no pair is drawn head-on (env.head_on_pair_fraction = 0)");
+  }
   CFSNAV_RETURN_IF_ERROR(Below("env.scenery.edge_near_m", env.scenery().edge_near_m(), "env.scenery.edge_far_m",
                                env.scenery().edge_far_m()));
   const double substeps = env.action_period_s() * env.physics_rate_hz();

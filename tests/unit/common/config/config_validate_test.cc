@@ -49,6 +49,9 @@ TEST(ConfigValidateTest, CrossFieldRules) {
   EXPECT_EQ(ErrorWith({"network.log_std_min=3"}), "network.log_std_min = 3: must be < network.log_std_max (2)");
   EXPECT_EQ(ErrorWith({"env.circle_radius=7.9"}),
             "env.circle_radius = 7.9: the circle (plus uav.collision_radius) must fit in the arena (half-width 8)");
+  EXPECT_EQ(ErrorWith({"env.head_on_pairs_level=true"}),
+            "env.head_on_pairs_level = true: no pair is drawn head-on (env.head_on_pair_fraction = 0)");
+  EXPECT_EQ(ErrorWith({"env.head_on_pairs_level=true", "env.head_on_pair_fraction=0.5"}), "OK");
   EXPECT_EQ(ErrorWith({"env.action_period_s=0.205"}),
             "env.action_period_s = 0.205: must be a whole number of physics steps (env.physics_rate_hz = 100)");
   EXPECT_EQ(ErrorWith({"replay.min_size_to_sample=64"}),
