@@ -47,17 +47,18 @@ Expected<StartsAndGoals> RandomInitialisation::Draw(const config::EnvConfig& env
       // The pair's second UAV starts at g and flies to s.
       if (pair) ok = ok && FarFromAll(g, out.starts, separation) && FarFromAll(s, out.goals, separation);
       if (ok) {
+        // A level pair faces each other; its headings are drawn all the same, so the draws
+        // that follow do not depend on it.
+        const bool facing = pair && env.head_on_pairs_level();
+        const double drawn = yaw(*rng);
         out.starts.push_back(s);
         out.goals.push_back(g);
-        out.yaws.push_back(yaw(*rng));
+        out.yaws.push_back(facing ? std::atan2(g.y() - s.y(), g.x() - s.x()) : drawn);
         if (pair) {
+          const double drawn_second = yaw(*rng);
           out.starts.push_back(g);
           out.goals.push_back(s);
-          out.yaws.push_back(yaw(*rng));
-          if (env.head_on_pairs_level()) {
-            out.yaws.end()[-2] = std::atan2(g.y() - s.y(), g.x() - s.x());
-            out.yaws.back() = std::atan2(s.y() - g.y(), s.x() - g.x());
-          }
+          out.yaws.push_back(facing ? std::atan2(s.y() - g.y(), s.x() - g.x()) : drawn_second);
         }
       }
     }
