@@ -166,6 +166,10 @@ Status CheckNetwork(const config::Config& c) {
     return InvalidArgument("network.cfs.l0_weight = " + Num(cfs.l0_weight()) +
                            ": only the HARD_CONCRETE gate has an L0 penalty (network.cfs.gate)");
   }
+  if (cfs.l0_anneal_updates() > 0 && cfs.l0_weight() <= 0) {
+    return InvalidArgument("network.cfs.l0_anneal_updates = " + std::to_string(cfs.l0_anneal_updates()) +
+                           ": schedules an L0 penalty, but network.cfs.l0_weight is 0");
+  }
   // The decoder's last transposed conv restores both sides with one output padding.
   if (c.camera().width() % 2 != c.camera().height() % 2) {
     return InvalidArgument("camera.width = " + std::to_string(c.camera().width()) +

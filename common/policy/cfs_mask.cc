@@ -34,9 +34,16 @@ Scalar CfsEpsAt(const CfsSpec& spec, int64_t update) {
   return static_cast<Scalar>(std::exp(log_eps));
 }
 
+Scalar CfsL0WeightAt(const CfsSpec& spec, int64_t update) {
+  if (spec.l0_anneal_updates <= 0) return spec.l0_weight;
+  const double progress = std::clamp(static_cast<double>(update) / spec.l0_anneal_updates, 0.0, 1.0);
+  return static_cast<Scalar>(progress * spec.l0_weight);
+}
+
 CfsMask::CfsMask(std::string name, int channels, const CfsSpec& spec)
     : spec_(spec),
       eps_(CfsEpsAt(spec, 0)),
+      l0_weight_(CfsL0WeightAt(spec, 0)),
       weight_(name + ".w", 1, channels),
       fc1_(name + ".fc1", channels, spec.mlp_hidden),
       fc2_(name + ".fc2", spec.mlp_hidden, channels) {
@@ -86,10 +93,10 @@ void CfsMask::Apply(const CfsMaskCache& cache, const nn::Mat& x, nn::Mat* out) c
 }
 
 Scalar CfsMask::SparsityPenalty(const CfsMaskCache& cache) const {
-  if (spec_.gate != CfsGate::kHardConcrete || spec_.l0_weight <= 0) return Scalar(0.0);
+  if (spec_.gate != CfsGate::kHardConcrete || l0_weight_ <= 0) return Scalar(0.0);
   Scalar open = 0;
   for (Eigen::Index k = 0; k < cache.h.cols(); ++k) open += Sigmoid(cache.h(0, k) - ConcreteShift());
-  return static_cast<Scalar>(spec_.l0_weight) * open / static_cast<Scalar>(cache.h.cols());
+  return l0_weight_ * open / static_cast<Scalar>(cache.h.cols());
 }
 
 void CfsMask::Backward(const CfsMaskCache& cache, const nn::Mat& x, const nn::Mat& d_out, nn::Mat* dx) {
@@ -97,8 +104,8 @@ void CfsMask::Backward(const CfsMaskCache& cache, const nn::Mat& x, const nn::Ma
   const nn::Mat d_mask = (d_out.array() * x.array()).colwise().sum();
   last_data_gradient_ = d_mask.array() * cache.slope.array();
   nn::Mat d_h = last_data_gradient_;
-  if (spec_.gate == CfsGate::kHardConcrete && spec_.l0_weight > 0) {
-    const Scalar per_channel = static_cast<Scalar>(spec_.l0_weight) / static_cast<Scalar>(cache.h.cols());
+  if (spec_.gate == CfsGate::kHardConcrete && l0_weight_ > 0) {
+    const Scalar per_channel = l0_weight_ / static_cast<Scalar>(cache.h.cols());
     for (Eigen::Index k = 0; k < cache.h.cols(); ++k) {
       const Scalar p = Sigmoid(cache.h(0, k) - ConcreteShift());
       d_h(0, k) += per_channel * p * (Scalar(1.0) - p);

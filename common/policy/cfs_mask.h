@@ -4,8 +4,8 @@
 //   m = w_hat^2 / (w_hat^2 + eps),
 // exactly 0 where w_hat = 0 and within eps / w_hat^2 of 1 elsewhere. The variants beyond the
 // paper (config.proto, CfsConfig.Gate): the same mask with a straight-through gradient, and a
-// hard-concrete (L0) gate on log alpha = h with a sparsity penalty; and, for the first two, an
-// eps schedule (CfsEpsAt).
+// hard-concrete (L0) gate on log alpha = h with a sparsity penalty and its schedule (CfsL0WeightAt);
+// and, for the first two, an eps schedule (CfsEpsAt).
 // The mask does not depend on the input: it is computed once per forward pass (CfsMaskCache) and
 // trained end to end by whatever loss flows through x' (the actor loss J(pi)).
 // ComputeMask is const and thread-safe; Backward accumulates gradients and records the
@@ -27,6 +27,9 @@ using nn::Scalar;
 // eps of the schedule at `update`: log-linear from spec.eps_start at 0 to spec.eps at
 // spec.eps_anneal_updates, spec.eps after; spec.eps throughout without a schedule.
 Scalar CfsEpsAt(const CfsSpec& spec, int64_t update);
+// The L0 penalty's weight at `update`: linear from 0 at 0 to spec.l0_weight at
+// spec.l0_anneal_updates, spec.l0_weight after; spec.l0_weight throughout without a schedule.
+Scalar CfsL0WeightAt(const CfsSpec& spec, int64_t update);
 
 struct CfsMaskCache {
   nn::Mat w;       // [1, C], the trainable weight as a batch of one
@@ -71,13 +74,18 @@ class CfsMask {
   // dL/dx' -> accumulates dL/d(w, MLP), the L0 penalty's gradient included (SparsityPenalty);
   // writes dL/dx when dx is not null.
   void Backward(const CfsMaskCache& cache, const nn::Mat& x, const nn::Mat& d_out, nn::Mat* dx);
-  // l0_weight x the mean over channels of P(m > 0) under the hard-concrete noise; 0 for the
-  // other gates.
+  // The L0 weight (l0_weight(), its schedule's value) x the mean over channels of P(m > 0) under
+  // the hard-concrete noise; 0 for the other gates.
   Scalar SparsityPenalty(const CfsMaskCache& cache) const;
 
-  // The eps schedule's value for the coming forwards (the learner's update count).
-  void SetUpdate(int64_t update) { eps_ = CfsEpsAt(spec_, update); }
+  // The eps and L0 schedules' values for the coming forwards and backwards (the learner's update
+  // count).
+  void SetUpdate(int64_t update) {
+    eps_ = CfsEpsAt(spec_, update);
+    l0_weight_ = CfsL0WeightAt(spec_, update);
+  }
   Scalar eps() const { return eps_; }
+  Scalar l0_weight() const { return l0_weight_; }
 
   // Fraction of channels whose mask is exactly zero (the paper's mask figure).
   static Scalar ZeroFraction(const CfsMaskCache& cache);
@@ -90,6 +98,7 @@ class CfsMask {
  private:
   CfsSpec spec_;
   Scalar eps_;
+  Scalar l0_weight_;
   nn::Parameter weight_;
   nn::Linear fc1_;
   nn::Linear fc2_;

@@ -32,6 +32,7 @@ PolicySpec PolicySpecFromConfig(const config::Config& c) {
   s.cfs.eps_start = cfs.eps_start();
   s.cfs.eps_anneal_updates = cfs.eps_anneal_updates();
   s.cfs.l0_weight = cfs.l0_weight();
+  s.cfs.l0_anneal_updates = cfs.l0_anneal_updates();
   return s;
 }
 

@@ -28,7 +28,8 @@ struct CfsSpec {
   CfsGate gate = CfsGate::kPaper;
   float eps_start = 0.0f;  // 0: no eps schedule
   int eps_anneal_updates = 0;
-  float l0_weight = 0.0f;  // kHardConcrete's sparsity penalty
+  float l0_weight = 0.0f;     // kHardConcrete's sparsity penalty
+  int l0_anneal_updates = 0;  // 0: no L0 schedule
 };
 
 struct PolicySpec {

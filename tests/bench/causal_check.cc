@@ -6,10 +6,10 @@
 // N(0, 0.2) in training, both independent of c at test. A CFS module sits on the actor input
 // (channels 16 = c, 17 = s1, 18 = s2), another after the first hidden layer. For CFS off and for
 // each mask variant (the paper's, an all-open start, an eps schedule, straight-through, hard
-// concrete), over --seeds seeds, it prints per variant: the share of seeds that select (c open,
-// m > 0.5, and both correlates closed, m < 0.05), the mean masks, the mean greedy reward in
-// training conditions and at test (the correlates randomised) with 95 % t intervals over seeds;
-// with --per-seed also each seed's row.
+// concrete, with and without an L0 schedule), over --seeds seeds, it prints per variant: the share of seeds that select
+// (c open, m > 0.5, and both correlates closed, m < 0.05), the mean masks, the mean greedy reward in training
+// conditions and at test (the correlates randomised) with 95 % t intervals over seeds; with --per-seed also each seed's
+// row.
 //
 //   build/bin/cfsnav-causal-check [--seeds N] [--updates N] [--per-seed] [--only NAME-PART]
 #include <algorithm>
@@ -43,6 +43,7 @@ struct Variant {
   bool all_open = false;
   float eps_start = 0;  // the schedule: eps_start -> eps over the first two thirds of the updates
   float l0_weight = 0;
+  bool l0_ramp = false;  // the L0 schedule: 0 -> l0_weight over the first two thirds of the updates
 };
 
 struct Outcome {
@@ -68,6 +69,7 @@ policy::PolicySpec Spec(const Variant& v, int updates) {
   s.cfs.eps_start = v.eps_start;
   s.cfs.eps_anneal_updates = v.eps_start > 0 ? std::max(1, 2 * updates / 3) : 0;
   s.cfs.l0_weight = v.l0_weight;
+  s.cfs.l0_anneal_updates = v.l0_ramp ? std::max(1, 2 * updates / 3) : 0;
   return s;
 }
 
@@ -221,6 +223,21 @@ int main(int argc, char** argv) {
       {.name = "hard concrete, L0 1, all open", .gate = CfsGate::kHardConcrete, .all_open = true, .l0_weight = 1.0f},
       {.name = "hard concrete, L0 3, all open", .gate = CfsGate::kHardConcrete, .all_open = true, .l0_weight = 3.0f},
       {.name = "hard concrete, L0 10, all open", .gate = CfsGate::kHardConcrete, .all_open = true, .l0_weight = 10.0f},
+      {.name = "hard concrete, L0 0 -> 1, all open",
+       .gate = CfsGate::kHardConcrete,
+       .all_open = true,
+       .l0_weight = 1.0f,
+       .l0_ramp = true},
+      {.name = "hard concrete, L0 0 -> 3, all open",
+       .gate = CfsGate::kHardConcrete,
+       .all_open = true,
+       .l0_weight = 3.0f,
+       .l0_ramp = true},
+      {.name = "hard concrete, L0 0 -> 10, all open",
+       .gate = CfsGate::kHardConcrete,
+       .all_open = true,
+       .l0_weight = 10.0f,
+       .l0_ramp = true},
   };
   std::printf(
       "| variant | selects (seeds) | mask c | mask s1 | mask s2 | zero frac. latent | reward train | reward test "

@@ -83,6 +83,11 @@ TEST(ConfigValidateTest, CrossFieldRules) {
   EXPECT_EQ(ErrorWith({"network.cfs.l0_weight=0.01"}),
             "network.cfs.l0_weight = 0.01: only the HARD_CONCRETE gate has an L0 penalty (network.cfs.gate)");
   EXPECT_EQ(ErrorWith({"network.cfs.gate=HARD_CONCRETE", "network.cfs.l0_weight=0.01"}), "OK");
+  EXPECT_EQ(ErrorWith({"network.cfs.gate=HARD_CONCRETE", "network.cfs.l0_anneal_updates=500"}),
+            "network.cfs.l0_anneal_updates = 500: schedules an L0 penalty, but network.cfs.l0_weight is 0");
+  EXPECT_EQ(
+      ErrorWith({"network.cfs.gate=HARD_CONCRETE", "network.cfs.l0_weight=3", "network.cfs.l0_anneal_updates=500"}),
+      "OK");
   EXPECT_EQ(ErrorWith({"network.cfs.gate=STRAIGHT_THROUGH"}), "OK");
   EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0"}),
             "dashboard.bind_address = \"0.0.0.0\": a non-loopback address needs dashboard.access_token");

@@ -246,6 +246,33 @@ TEST(CfsMaskTest, HardConcreteGradientsMatchFiniteDifferences) {
   ExpectMaskGradientsMatch(&mask, 17, nullptr);
 }
 
+// The L0 schedule: the penalty's weight rises linearly from 0 to l0_weight over
+// l0_anneal_updates, l0_weight after it and without a schedule; the penalty and its gradient
+// follow SetUpdate.
+TEST(CfsMaskTest, TheL0ScheduleRaisesThePenaltyLinearly) {
+  CfsSpec spec = Spec(1e-8f, 4, 1.0f, false, CfsGate::kHardConcrete);
+  spec.l0_weight = 3.0f;
+  EXPECT_FLOAT_EQ(CfsL0WeightAt(spec, 0), 3.0f);
+  spec.l0_anneal_updates = 1000;
+  EXPECT_FLOAT_EQ(CfsL0WeightAt(spec, 0), 0.0f);
+  EXPECT_FLOAT_EQ(CfsL0WeightAt(spec, 250), 0.75f);
+  EXPECT_FLOAT_EQ(CfsL0WeightAt(spec, 1000), 3.0f);
+  EXPECT_FLOAT_EQ(CfsL0WeightAt(spec, 5000), 3.0f);
+  std::mt19937_64 rng(6);
+  CfsMask mask("cfs", 16, spec);
+  mask.Init(&rng);
+  CfsMaskCache cache;
+  mask.ComputeMask(&cache);
+  EXPECT_EQ(mask.SparsityPenalty(cache), 0.0f);
+  mask.SetUpdate(250);
+  const Scalar quarter = mask.SparsityPenalty(cache);
+  mask.SetUpdate(1000);
+  EXPECT_GT(quarter, 0.0f);
+  EXPECT_NEAR(mask.SparsityPenalty(cache), 4 * quarter, 1e-5f);
+  mask.SetUpdate(400);
+  ExpectMaskGradientsMatch(&mask, 17, nullptr);  // the penalty's gradient at the schedule's weight
+}
+
 // All open for the hard concrete: every deterministic mask exactly 1.
 TEST(CfsMaskTest, AnAllOpenStartOpensEveryHardConcreteChannel) {
   std::mt19937_64 rng(4);
