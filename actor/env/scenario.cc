@@ -32,6 +32,10 @@ Status ApplyScenario(const std::string& name, config::EnvConfig* env) {
   }
   config::EnvConfig out = *env;
   out.set_scene(scene);
+  // A scenario is a test distribution: the head-on pairs are a training curriculum and do not
+  // carry into it, so that every policy of a comparison meets the same episodes.
+  out.clear_head_on_pair_fraction();
+  out.clear_head_on_pairs_level();
   bool obstacles_given = false, on_path = false;
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const std::string& part = parts[i];
@@ -43,10 +47,14 @@ Status ApplyScenario(const std::string& name, config::EnvConfig* env) {
       on_path = true;
       continue;
     }
+    if (part == "head_on") {
+      out.set_head_on_pair_fraction(1);
+      continue;
+    }
     const auto colon = part.find(':');
     if (colon == std::string::npos) {
       return InvalidArgument("scenario \"" + name + "\": unknown part \"" + part +
-                             "\" (SHAPE:COUNT, on_path, random, circle or uavs:N)");
+                             "\" (SHAPE:COUNT, on_path, head_on, random, circle or uavs:N)");
     }
     const std::string key = part.substr(0, colon);
     CFSNAV_ASSIGN_OR_RETURN(const int n, Count(name, part, part.substr(colon + 1)));

@@ -6,7 +6,9 @@
 //   forest/cube:4/on_path          4 cubes of 1-2 m, each in some UAV's way (ObstacleSpec.ON_PATH)
 // Parts after the scene, in any order: SHAPE:COUNT (cube, sphere, triangle, cylinder, uav; repeat
 // to mix), on_path (every obstacle placed on a path; those the scenario names sized 1-2 m),
-// random or circle, uavs:N. Errors name the part. Pure; thread-safe.
+// random or circle, head_on (every pair of UAVs 2k, 2k+1 drawn head-on at random,
+// env.head_on_pair_fraction = 1), uavs:N. The config's head-on pair options, a training
+// curriculum, are cleared first. Errors name the part. Pure; thread-safe.
 #pragma once
 
 #include <string>

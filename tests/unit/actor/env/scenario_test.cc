@@ -26,6 +26,22 @@ TEST(ScenarioTest, ASceneAloneKeepsTheConfigsObstacles) {
   EXPECT_EQ(env.obstacles_size(), 1);
 }
 
+// A training run's head-on pairs do not carry into a scenario, so that a study meets every
+// policy with the same episodes; head_on asks for them (random pairs, not level).
+TEST(ScenarioTest, TheHeadOnCurriculumIsClearedAndHeadOnAsksForPairs) {
+  config::EnvConfig env;
+  env.set_head_on_pair_fraction(0.5f);
+  env.set_head_on_pairs_level(true);
+  config::EnvConfig plain = env, pairs = env;
+  ASSERT_TRUE(ApplyScenario("playground/uavs:8", &plain).ok());
+  EXPECT_FALSE(plain.has_head_on_pair_fraction());
+  EXPECT_FALSE(plain.head_on_pairs_level());
+  ASSERT_TRUE(ApplyScenario("playground/head_on/uavs:2", &pairs).ok());
+  EXPECT_EQ(pairs.head_on_pair_fraction(), 1.0f);
+  EXPECT_FALSE(pairs.head_on_pairs_level());
+  EXPECT_EQ(pairs.num_uavs(), 2);
+}
+
 TEST(ScenarioTest, BadNamesAreRefusedNamingThePartAndChangeNothing) {
   config::EnvConfig env;
   const std::pair<const char*, const char*> cases[] = {
