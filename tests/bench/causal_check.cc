@@ -6,10 +6,10 @@
 // N(0, 0.2) in training, both independent of c at test. A CFS module sits on the actor input
 // (channels 16 = c, 17 = s1, 18 = s2), another after the first hidden layer. For CFS off and for
 // each mask variant (the paper's, an all-open start, an eps schedule, straight-through, hard
-// concrete, with and without an L0 schedule), over --seeds seeds, it prints per variant: the share of seeds that select
-// (c open, m > 0.5, and both correlates closed, m < 0.05), the mean masks, the mean greedy reward in training
-// conditions and at test (the correlates randomised) with 95 % t intervals over seeds; with --per-seed also each seed's
-// row.
+// concrete with and without an L0 schedule), over --seeds seeds, it prints per variant: the
+// share of seeds that select (c open, m > 0.5, and both correlates closed, m < 0.05), the mean
+// masks, the mean greedy reward in training conditions and at test (the correlates randomised)
+// with 95 % t intervals over seeds; with --per-seed also each seed's row.
 //
 //   build/bin/cfsnav-causal-check [--seeds N] [--updates N] [--per-seed] [--only NAME-PART]
 #include <algorithm>
