@@ -74,8 +74,8 @@ class CfsMask {
   // dL/dx' -> accumulates dL/d(w, MLP), the L0 penalty's gradient included (SparsityPenalty);
   // writes dL/dx when dx is not null.
   void Backward(const CfsMaskCache& cache, const nn::Mat& x, const nn::Mat& d_out, nn::Mat* dx);
-  // The L0 weight (l0_weight(), its schedule's value) x the mean over channels of P(m > 0) under
-  // the hard-concrete noise; 0 for the other gates.
+  // The L0 weight (its schedule's value at SetUpdate's update) x the mean over channels of
+  // P(m > 0) under the hard-concrete noise; 0 for the other gates.
   Scalar SparsityPenalty(const CfsMaskCache& cache) const;
 
   // The eps and L0 schedules' values for the coming forwards and backwards (the learner's update
@@ -85,7 +85,6 @@ class CfsMask {
     l0_weight_ = CfsL0WeightAt(spec_, update);
   }
   Scalar eps() const { return eps_; }
-  Scalar l0_weight() const { return l0_weight_; }
 
   // Fraction of channels whose mask is exactly zero (the paper's mask figure).
   static Scalar ZeroFraction(const CfsMaskCache& cache);

@@ -66,10 +66,11 @@ policy::PolicySpec Spec(const Variant& v, int updates) {
   s.cfs.on_hidden1 = true;
   s.cfs.gate = v.gate;
   s.cfs.all_open_start = v.all_open;
+  const int schedule_updates = std::max(1, 2 * updates / 3);  // both schedules' length
   s.cfs.eps_start = v.eps_start;
-  s.cfs.eps_anneal_updates = v.eps_start > 0 ? std::max(1, 2 * updates / 3) : 0;
+  s.cfs.eps_anneal_updates = v.eps_start > 0 ? schedule_updates : 0;
   s.cfs.l0_weight = v.l0_weight;
-  s.cfs.l0_anneal_updates = v.l0_ramp ? std::max(1, 2 * updates / 3) : 0;
+  s.cfs.l0_anneal_updates = v.l0_ramp ? schedule_updates : 0;
   return s;
 }
 
