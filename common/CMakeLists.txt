@@ -100,10 +100,16 @@ target_link_libraries(cfsnav_dds PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsn
 add_library(cfsnav_checkpoint STATIC checkpoint/checkpoint_store.cc)
 target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
 
+# The statistics of studies: distributions, intervals over seeds, permutation tests, adjusted
+# p-values, seeds needed (pure arithmetic, no dependencies).
+add_library(cfsnav_stats STATIC stats/distributions.cc stats/intervals.cc stats/permutation_test.cc
+  stats/multiple_comparisons.cc stats/power.cc)
+target_include_directories(cfsnav_stats PUBLIC ${PROJECT_SOURCE_DIR})
+
 # Charts (gnuplot, run as a child process: gnuplot-nox from setup.sh) of the learner's metrics,
 # the evaluations' results and the study, and cfsnav-plot.
-add_library(cfsnav_plot STATIC plot/chart.cc plot/intervals.cc plot/curves_plot.cc plot/mask_image.cc plot/study_plots.cc)
-target_link_libraries(cfsnav_plot PUBLIC cfsnav_metrics cfsnav_util)
+add_library(cfsnav_plot STATIC plot/chart.cc plot/smoothing.cc plot/curves_plot.cc plot/mask_image.cc plot/study_plots.cc)
+target_link_libraries(cfsnav_plot PUBLIC cfsnav_metrics cfsnav_stats cfsnav_util)
 
 add_executable(cfsnav-plot plot/cfsnav_plot_main.cc)
 target_link_libraries(cfsnav-plot PRIVATE cfsnav_plot)

@@ -123,7 +123,7 @@ cfsnav_add_test(NAME study_integration_test LABEL integration
 add_dependencies(study_integration_test cfsnav-study cfsnav-launch cfsnav-eval cfsnav-learner cfsnav-actor)
 
 cfsnav_add_test(NAME study_test LABEL unit
-  SOURCES unit/actor/eval/study_test.cc
+  SOURCES unit/actor/eval/study_test.cc unit/actor/eval/study_aggregate_test.cc unit/actor/eval/study_report_test.cc
   LIBS cfsnav_study)
 
 cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
@@ -158,8 +158,17 @@ cfsnav_add_bench(NAME cfsnav-bench-load SOURCES bench/load_bench.cc
   LIBS cfsnav_config cfsnav_metrics cfsnav_obs PkgConfig::HTTPLIB ARGS --publishers 2 --minutes 0.5 --out runs/load-smoke)
 add_dependencies(cfsnav-bench-load cfsnav-learner cfsnav-bench-transport)
 
+cfsnav_add_bench(NAME cfsnav-stats-check SOURCES bench/stats_check.cc
+  LIBS cfsnav_stats cfsnav_util ARGS --studies 20)
+
+cfsnav_add_test(NAME stats_test LABEL unit
+  SOURCES unit/common/stats/distributions_test.cc unit/common/stats/intervals_test.cc
+          unit/common/stats/permutation_test_test.cc unit/common/stats/multiple_comparisons_test.cc
+          unit/common/stats/power_test.cc
+  LIBS cfsnav_stats)
+
 cfsnav_add_test(NAME plot_test LABEL unit
-  SOURCES unit/common/plot/chart_test.cc unit/common/plot/intervals_test.cc unit/common/plot/curves_plot_test.cc
+  SOURCES unit/common/plot/chart_test.cc unit/common/plot/smoothing_test.cc unit/common/plot/curves_plot_test.cc
           unit/common/plot/study_plots_test.cc unit/common/plot/mask_image_test.cc
   LIBS cfsnav_plot ${OPENCV_LIBRARIES})
 target_include_directories(plot_test SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})

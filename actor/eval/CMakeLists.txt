@@ -8,8 +8,8 @@ target_link_libraries(cfsnav_eval_command PUBLIC cfsnav_eval cfsnav_env_view cfs
 add_executable(cfsnav-eval cfsnav_eval_main.cc)
 target_link_libraries(cfsnav-eval PRIVATE cfsnav_eval_command)
 # Studies: methods x seeds trained on the local cluster (cfsnav-launch), evaluated, aggregated.
-add_library(cfsnav_study STATIC study.cc)
-target_link_libraries(cfsnav_study PUBLIC cfsnav_config cfsnav_plot)
+add_library(cfsnav_study STATIC study.cc study_aggregate.cc study_report.cc)
+target_link_libraries(cfsnav_study PUBLIC cfsnav_config cfsnav_plot cfsnav_stats)
 add_executable(cfsnav-study cfsnav_study_main.cc study_command.cc)
 target_link_libraries(cfsnav-study PRIVATE cfsnav_study cfsnav_eval_command cfsnav_checkpoint cfsnav_metrics)
 add_dependencies(cfsnav-study cfsnav-launch cfsnav-eval)

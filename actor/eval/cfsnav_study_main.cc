@@ -1,9 +1,11 @@
 // cfsnav-study: the comparison of methods over seeds in one command (actor/eval/study_command.h).
 //   build/bin/cfsnav-study --study configs/study/smoke.pbtxt [--parallel-runs K] [--out-dir DIR]
-//       [--domain-base D] [--report-only]
+//       [--domain-base D] [--report-only | --results-only | --power]
 // Trains every (method, seed) run of the study on the local cluster, K at a time, continuing
 // unfinished runs and skipping finished ones; evaluates each run's chosen checkpoint on the
 // suite; writes study.json, study.csv, study.md, curves.png and bars.png in its out_dir.
+// --results-only reports the results kept in out_dir/eval again (no training, no evaluation);
+// --power prints the seeds per method a difference needs, from those results.
 // Exit code: 0 when done, 1 when a training or evaluation failed (a rerun continues), 2 for bad
 // input (the study, a method's config, a run directory of another study).
 #include "actor/eval/study_command.h"
@@ -20,6 +22,11 @@ int main(int argc, char** argv) {
   flags.AddInt("domain-base", &command.domain_base, {0, 229},
                "first DDS domain of the trainings (default: the study's)");
   flags.AddBool("report-only", &command.report_only, "no training: evaluate and report the finished runs");
+  flags.AddBool("results-only", &command.results_only,
+                "no training, no evaluation: the report from the results kept in out_dir/eval");
+  flags.AddBool("power", &command.power,
+                "print the seeds per method needed to detect statistics.power_difference points (80 % power), from "
+                "the kept results; writes nothing");
   CommonFlags common;
   AddCommonFlags(&flags, &common, CommonFlagSet::kLoggingOnly);
   MainSpec spec{"study", &flags, &common, nullptr,

@@ -16,7 +16,7 @@
 #include "common/config/config_loader.h"
 #include "common/metrics/validation_log.h"
 #include "common/plot/chart.h"
-#include "common/plot/intervals.h"
+#include "common/stats/distributions.h"
 #include "common/util/atomic_file.h"
 
 namespace cfsnav::actor::eval {
@@ -134,8 +134,8 @@ Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const Checkpoi
 }
 
 // The Wilson 95 % interval of a success rate over its UAV-episodes, in %.
-plot::Interval SuccessInterval(const env::MetricsSummary& m) {
-  const plot::Interval ci = plot::WilsonInterval(m.success_rate * m.uavs, m.uavs);
+stats::Interval SuccessInterval(const env::MetricsSummary& m) {
+  const stats::Interval ci = stats::WilsonInterval(m.success_rate * m.uavs, m.uavs);
   return {100 * ci.low, 100 * ci.high};
 }
 
@@ -167,7 +167,7 @@ Status WriteCheckpointCurves(const std::vector<PolicyResults>& results, const st
     const std::size_t k = static_cast<std::size_t>(at - labels.begin());
     const env::MetricsSummary& m = r.by_scenario.at(scenario).summary;
     const double updates = static_cast<double>(r.updates);
-    const plot::Interval ci = SuccessInterval(m);
+    const stats::Interval ci = SuccessInterval(m);
     success.bands[k].x.push_back(updates);
     success.bands[k].low.push_back(ci.low);
     success.bands[k].high.push_back(ci.high);
@@ -201,7 +201,7 @@ Status WriteTableBars(const EvalSuite& suite, const std::vector<PolicyResults>& 
       plot::BarSeries bars{results[k].label, {}, {}, {}, static_cast<int>(k)};
       for (const auto& column : table.column()) {
         const env::MetricsSummary& m = results[k].by_scenario.at(column.scenario()).summary;
-        const plot::Interval ci = SuccessInterval(m);
+        const stats::Interval ci = SuccessInterval(m);
         bars.value.push_back(100 * m.success_rate);
         bars.low.push_back(ci.low);
         bars.high.push_back(ci.high);

@@ -4,12 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <map>
-#include <random>
 #include <set>
 
 #include "common/config/config_loader.h"
 #include "common/util/atomic_file.h"
+#include "common/util/json.h"
 
 namespace cfsnav::actor::eval {
 namespace {
@@ -58,8 +57,15 @@ Expected<Study> ParseStudy(std::string_view text, const std::string& path) {
   if (s.has_episodes() && s.episodes() <= 0) return bad("episodes = " + std::to_string(s.episodes()) + ": must be > 0");
   if (s.parallel_runs() < 0) return bad("parallel_runs = " + std::to_string(s.parallel_runs()) + ": must be >= 0");
   if (s.eval_jobs() < 0) return bad("eval_jobs = " + std::to_string(s.eval_jobs()) + ": must be >= 0");
-  if (s.bootstrap_samples() < 100)
-    return bad("bootstrap_samples = " + std::to_string(s.bootstrap_samples()) + ": must be >= 100");
+  const StudyStatistics& st = s.statistics();
+  if (st.min_seeds_for_verdict() < 2)
+    return bad("statistics.min_seeds_for_verdict = " + std::to_string(st.min_seeds_for_verdict()) + ": must be >= 2");
+  if (!(st.alpha() > 0 && st.alpha() <= 0.5))
+    return bad("statistics.alpha = " + JsonNumber(st.alpha()) + ": must be in (0, 0.5]");
+  if (!(st.failure_fraction() > 0 && st.failure_fraction() <= 1))
+    return bad("statistics.failure_fraction = " + JsonNumber(st.failure_fraction()) + ": must be in (0, 1]");
+  if (!(st.power_difference() > 0 && st.power_difference() <= 100))
+    return bad("statistics.power_difference = " + JsonNumber(st.power_difference()) + ": must be in (0, 100] points");
   const int domains = static_cast<int>(std::max(1, s.parallel_runs()));
   if (s.domain_base() < 0 || s.domain_base() + domains > 230) {
     return bad("domain_base = " + std::to_string(s.domain_base()) + ": domains up to domain_base + parallel_runs " +
@@ -92,26 +98,30 @@ std::string StudyIdentity(const Study& study) {
   return identity.SerializeAsString();
 }
 
-plot::MeanInterval BootstrapMean(const std::vector<double>& samples, int draws, uint64_t seed) {
-  plot::MeanInterval out = plot::MeanWithInterval(samples);
-  if (out.n <= 1) return out;
-  std::vector<double> finite;
-  for (double v : samples) {
-    if (std::isfinite(v)) finite.push_back(v);
+Expected<StudyRunResult> LoadRunResult(const std::string& path, const std::string& method, uint64_t seed) {
+  const Expected<std::string> text = ReadWholeFile(path);
+  if (!text.ok()) return NotFound("study result " + text.status().message());
+  return ParseRunResult(*text, path, method, seed);
+}
+
+Expected<StudyRunResult> ParseRunResult(std::string_view text, const std::string& path, const std::string& method,
+                                        uint64_t seed) {
+  StudyRunResult r;
+  CFSNAV_RETURN_IF_ERROR(ParseTextProto(text, path, &r));
+  const auto bad = [&](const std::string& what) { return InvalidArgument(path + ": " + what); };
+  if (r.method() != method) return bad("method = \"" + r.method() + "\": the file is " + method + "'s");
+  if (r.seed() != seed)
+    return bad("seed = " + std::to_string(r.seed()) + ": the file is seed " + std::to_string(seed) + "'s");
+  for (int i = 0; i < r.scenario_size(); ++i) {
+    const StudyScenarioResult& s = r.scenario(i);
+    const std::string field = "scenario[" + std::to_string(i) + "] (\"" + s.scenario() + "\").";
+    if (s.uav_episodes() <= 0)
+      return bad(field + "uav_episodes = " + std::to_string(s.uav_episodes()) + ": must be > 0");
+    if (!(s.success() >= 0 && s.success() <= 1))
+      return bad(field + "success = " + JsonNumber(s.success()) + ": must be in [0, 1]");
+    if (!(s.spl() >= 0 && s.spl() <= 1)) return bad(field + "spl = " + JsonNumber(s.spl()) + ": must be in [0, 1]");
   }
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<std::size_t> pick(0, finite.size() - 1);
-  std::vector<double> means(static_cast<std::size_t>(draws));
-  for (double& mean : means) {
-    double sum = 0;
-    for (std::size_t k = 0; k < finite.size(); ++k) sum += finite[pick(rng)];
-    mean = sum / static_cast<double>(finite.size());
-  }
-  std::sort(means.begin(), means.end());
-  const auto at = [&](double q) { return means[static_cast<std::size_t>(q * static_cast<double>(draws - 1))]; };
-  out.low = at(0.025);
-  out.high = at(0.975);
-  return out;
+  return r;
 }
 
 RunQuality Quality(const std::vector<std::pair<int64_t, double>>& validations, double target,
@@ -140,61 +150,6 @@ double Median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-std::vector<ScenarioAggregate> Aggregate(const Study& study, const EvalSuite& suite,
-                                         const std::vector<StudyRunResult>& results) {
-  // (method, seed) -> scenario -> result
-  std::map<std::pair<std::string, uint64_t>, std::map<std::string, const StudyScenarioResult*>> by_run;
-  for (const StudyRunResult& r : results) {
-    for (const StudyScenarioResult& s : r.scenario()) by_run[{r.method(), r.seed()}][s.scenario()] = &s;
-  }
-  const std::string baseline = BaselineOf(study);
-  std::vector<ScenarioAggregate> out;
-  std::set<std::string> seen;
-  for (const auto& table : suite.table()) {
-    for (const auto& column : table.column()) {
-      if (!seen.insert(column.scenario()).second) continue;
-      ScenarioAggregate a{column.scenario(), {}};
-      const auto find = [&](const std::string& method, uint64_t seed) -> const StudyScenarioResult* {
-        const auto run = by_run.find({method, seed});
-        if (run == by_run.end()) return nullptr;
-        const auto s = run->second.find(column.scenario());
-        return s == run->second.end() ? nullptr : s->second;
-      };
-      for (const StudyMethod& method : study.method()) {
-        MethodAggregate m;
-        m.method = method.label();
-        std::vector<double> success, spl, extra, speed, d_success, d_spl;
-        for (uint64_t seed : study.seeds()) {
-          const StudyScenarioResult* r = find(method.label(), seed);
-          if (r == nullptr) continue;
-          success.push_back(100 * r->success());
-          spl.push_back(100 * r->spl());
-          extra.push_back(r->extra_distance());
-          speed.push_back(r->speed());
-          const StudyScenarioResult* b = find(baseline, seed);
-          if (method.label() != baseline && b != nullptr) {
-            d_success.push_back(100 * (r->success() - b->success()));
-            d_spl.push_back(100 * (r->spl() - b->spl()));
-          }
-        }
-        m.seeds = static_cast<int>(success.size());
-        m.success = plot::MeanWithInterval(success);
-        m.spl = plot::MeanWithInterval(spl);
-        m.extra_distance = plot::MeanWithInterval(extra);
-        m.speed = plot::MeanWithInterval(speed);
-        if (method.label() != baseline) {
-          m.compared = true;
-          m.success_difference = BootstrapMean(d_success, study.bootstrap_samples());
-          m.spl_difference = BootstrapMean(d_spl, study.bootstrap_samples());
-        }
-        a.methods.push_back(std::move(m));
-      }
-      out.push_back(std::move(a));
-    }
-  }
-  return out;
 }
 
 }  // namespace cfsnav::actor::eval

@@ -7,10 +7,7 @@
 //   Quality       per run, from its validations: when the deterministic validation success
 //                 first reached the target (updates, wall time) and the worst validation after
 //                 it up to 3x that update count (the stability target)
-//   Aggregate     per scenario and method, the mean over seeds with its 95 % t interval of
-//                 success, SPL, extra distance and speed; and per method against the baseline,
-//                 the paired difference (same training seed, same evaluation episodes) with a
-//                 percentile bootstrap 95 % interval over seeds
+// (The results over seeds and the comparisons are study_aggregate.h's.)
 // Pure functions; thread-safe.
 #pragma once
 
@@ -21,7 +18,6 @@
 #include <utility>
 #include <vector>
 
-#include "common/plot/intervals.h"
 #include "common/util/status.h"
 #include "eval_suite.pb.h"
 #include "study.pb.h"
@@ -47,9 +43,13 @@ std::string BaselineOf(const Study& study);
 // the rest may change between reruns: runs are added or continued).
 std::string StudyIdentity(const Study& study);
 
-// The percentile bootstrap 95 % interval of the mean of `samples` (resampled `draws` times with
-// a fixed seed: the same samples give the same interval); n = 0: NaNs.
-plot::MeanInterval BootstrapMean(const std::vector<double>& samples, int draws, uint64_t seed = 1);
+// A run's kept result (<out_dir>/eval/<label>/seed<S>.pbtxt) read back and checked: the method
+// and seed its path names, every scenario with uav_episodes > 0 and success and SPL in [0, 1].
+// Every error names `path`, the field and the value.
+Expected<StudyRunResult> LoadRunResult(const std::string& path, const std::string& method, uint64_t seed);
+// The same on a result's text (the fuzzer's entry): `source` names it.
+Expected<StudyRunResult> ParseRunResult(std::string_view text, const std::string& source, const std::string& method,
+                                        uint64_t seed);
 
 // One run's validations against a success target (a fraction, 0.9 for the target).
 struct RunQuality {
@@ -68,25 +68,5 @@ RunQuality Quality(const std::vector<std::pair<int64_t, double>>& validations, d
 
 // The median of the finite values; NaN for none.
 double Median(std::vector<double> values);
-
-struct MethodAggregate {
-  std::string method;
-  int seeds = 0;
-  plot::MeanInterval success, spl, extra_distance, speed;  // %, %, m, m/s
-  // Against the baseline, paired by seed (empty for the baseline itself): success and SPL in
-  // percentage points, with the seeds both have.
-  bool compared = false;
-  plot::MeanInterval success_difference, spl_difference;
-};
-
-struct ScenarioAggregate {
-  std::string scenario;
-  std::vector<MethodAggregate> methods;  // in the study's order
-};
-
-// Every scenario of `suite` (once each, in table order) over `results` (any order; those of
-// methods or seeds outside the study are left out).
-std::vector<ScenarioAggregate> Aggregate(const Study& study, const EvalSuite& suite,
-                                         const std::vector<StudyRunResult>& results);
 
 }  // namespace cfsnav::actor::eval

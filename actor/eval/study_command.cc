@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -16,6 +17,8 @@
 
 #include "actor/eval/eval_command.h"
 #include "actor/eval/study.h"
+#include "actor/eval/study_aggregate.h"
+#include "actor/eval/study_report.h"
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_cli.h"
 #include "common/config/config_loader.h"
@@ -74,8 +77,8 @@ Expected<std::vector<Run>> PlanRuns(const Study& study, const StudyLayout& layou
   return runs;
 }
 
-// The study that owns out_dir: this one, or a refusal naming the other.
-Status ClaimOutDir(const Study& study, const StudyLayout& layout) {
+// The study that owns out_dir: this one, or a refusal naming the other; `claim`: written there.
+Status ClaimOutDir(const Study& study, const StudyLayout& layout, bool claim) {
   if (fs::exists(layout.StudyFile())) {
     Study owner;
     CFSNAV_RETURN_IF_ERROR(LoadTextProtoFile(layout.StudyFile(), "study", &owner));
@@ -85,6 +88,7 @@ Status ClaimOutDir(const Study& study, const StudyLayout& layout) {
                              "): give this study another out_dir");
     }
   }
+  if (!claim) return Status::Ok();
   std::error_code ec;
   fs::create_directories(layout.out_dir, ec);
   if (ec) return InvalidArgument("out_dir = " + layout.out_dir + ": " + ec.message());
@@ -243,12 +247,13 @@ Expected<StudyRunResult> EvaluateRun(const Run& run, const StudyLayout& layout, 
   CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p, LoadCheckpointPolicy(chosen));
   const std::string fingerprint = SuiteFingerprint(suite);
   const std::string file = layout.ResultFile(run.method->label(), run.seed);
-  StudyRunResult kept;
-  if (fs::exists(file) && LoadTextProtoFile(file, "study result", &kept).ok() && kept.checkpoint() == p.source &&
-      kept.updates() == p.updates && kept.suite_fingerprint() == fingerprint) {
+  if (const auto kept = fs::exists(file) ? LoadRunResult(file, run.method->label(), run.seed)
+                                         : Expected<StudyRunResult>(NotFound(file));
+      kept.ok() && kept->checkpoint() == p.source && kept->updates() == p.updates &&
+      kept->suite_fingerprint() == fingerprint) {
     std::printf("cfsnav-study: %s: evaluated before (%s, %lld updates)\n", run.name().c_str(), p.source.c_str(),
                 static_cast<long long>(p.updates));
-    return kept;
+    return *kept;
   }
   std::printf("cfsnav-study: evaluating %s: %s (%lld updates)\n", run.name().c_str(), p.source.c_str(),
               static_cast<long long>(p.updates));
@@ -275,136 +280,6 @@ Expected<StudyRunResult> EvaluateRun(const Run& run, const StudyLayout& layout, 
   google::protobuf::TextFormat::PrintToString(out, &text);
   CFSNAV_RETURN_IF_ERROR(WriteFileAtomically(file, text));
   return out;
-}
-
-std::string Cell(const plot::MeanInterval& m, int digits) {
-  if (m.n == 0) return "-";
-  char text[96];
-  if (m.n == 1) {
-    std::snprintf(text, sizeof(text), "%.*f", digits, m.mean);
-  } else {
-    std::snprintf(text, sizeof(text), "%.*f [%.*f, %.*f]", digits, m.mean, digits, m.low, digits, m.high);
-  }
-  return text;
-}
-
-const PaperResult* PaperOf(const EvalColumn& column, const StudyMethod& method) {
-  for (const PaperResult& p : column.paper()) {
-    if (!method.paper().empty() && p.method() == method.paper()) return &p;
-  }
-  return nullptr;
-}
-
-std::string Verdict(const plot::MeanInterval& d) {
-  if (d.n < 2) return "too few seeds";
-  if (d.low > 0) return "ahead beyond the CI";
-  if (d.high < 0) return "behind beyond the CI";
-  return "no difference beyond the CI";
-}
-
-std::string Markdown(const Study& study, const EvalSuite& suite, const std::vector<ScenarioAggregate>& aggregates) {
-  std::map<std::string, const ScenarioAggregate*> by_scenario;
-  for (const ScenarioAggregate& a : aggregates) by_scenario[a.scenario] = &a;
-  std::ostringstream md;
-  md << "# Study \"" << study.name() << "\"\n\n"
-     << study.seeds_size() << " training seeds per method, " << study.max_updates() << " updates each; "
-     << suite.episodes() << " episode(s) per scenario, evaluation seed " << suite.seed()
-     << ". Cells: mean over seeds [95 % t interval]; differences: paired by seed, [95 % bootstrap interval]; "
-        "paper: the paper's value.\n";
-  const std::string baseline = BaselineOf(study);
-  for (const auto& table : suite.table()) {
-    md << "\n## " << table.title() << "\n\n"
-       << "| Scenario | Method | Seeds | Success (%) | SPL (%) | Extra distance (m) | Average speed (m/s) | Paper "
-          "success (%) | Paper SPL (%) |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& column : table.column()) {
-      const ScenarioAggregate& a = *by_scenario.at(column.scenario());
-      for (std::size_t k = 0; k < a.methods.size(); ++k) {
-        const MethodAggregate& m = a.methods[k];
-        const PaperResult* paper = PaperOf(column, study.method(static_cast<int>(k)));
-        char paper_cells[64] = "| - | - |";
-        if (paper != nullptr)
-          std::snprintf(paper_cells, sizeof(paper_cells), "| %.1f | %.1f |", paper->success(), paper->spl());
-        md << "| " << column.label() << " | " << m.method << " | " << m.seeds << " | " << Cell(m.success, 1) << " | "
-           << Cell(m.spl, 1) << " | " << Cell(m.extra_distance, 2) << " | " << Cell(m.speed, 2) << " " << paper_cells
-           << "\n";
-      }
-      for (const MethodAggregate& m : a.methods) {
-        if (!m.compared) continue;
-        md << "| " << column.label() << " | " << m.method << " - " << baseline << " | " << m.success_difference.n
-           << " | " << Cell(m.success_difference, 1) << " | " << Cell(m.spl_difference, 1) << " | | | "
-           << Verdict(m.success_difference) << " | |\n";
-      }
-    }
-  }
-  return md.str();
-}
-
-std::string IntervalJson(const plot::MeanInterval& m) {
-  return "{\"mean\":" + JsonNumber(m.mean) + ",\"low\":" + JsonNumber(m.low) + ",\"high\":" + JsonNumber(m.high) +
-         ",\"n\":" + std::to_string(m.n) + "}";
-}
-
-std::string Json(const Study& study, const std::vector<StudyRunResult>& results,
-                 const std::vector<ScenarioAggregate>& aggregates) {
-  std::ostringstream j;
-  j << "{\"study\":" << JsonQuote(study.name()) << ",\"baseline\":" << JsonQuote(BaselineOf(study))
-    << ",\"max_updates\":" << study.max_updates() << ",\"runs\":[";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const StudyRunResult& r = results[i];
-    j << (i ? "," : "") << "{\"method\":" << JsonQuote(r.method()) << ",\"seed\":" << r.seed()
-      << ",\"checkpoint\":" << JsonQuote(r.checkpoint()) << ",\"updates\":" << r.updates() << ",\"scenarios\":{";
-    for (int k = 0; k < r.scenario_size(); ++k) {
-      const StudyScenarioResult& s = r.scenario(k);
-      j << (k ? "," : "") << JsonQuote(s.scenario()) << ":{\"uav_episodes\":" << s.uav_episodes()
-        << ",\"success\":" << JsonNumber(s.success()) << ",\"spl\":" << JsonNumber(s.spl())
-        << ",\"extra_distance\":" << JsonNumber(s.extra_distance()) << ",\"speed\":" << JsonNumber(s.speed()) << "}";
-    }
-    j << "}}";
-  }
-  j << "],\"scenarios\":[";
-  for (std::size_t i = 0; i < aggregates.size(); ++i) {
-    j << (i ? "," : "") << "{\"scenario\":" << JsonQuote(aggregates[i].scenario) << ",\"methods\":[";
-    for (std::size_t k = 0; k < aggregates[i].methods.size(); ++k) {
-      const MethodAggregate& m = aggregates[i].methods[k];
-      j << (k ? "," : "") << "{\"method\":" << JsonQuote(m.method) << ",\"seeds\":" << m.seeds
-        << ",\"success\":" << IntervalJson(m.success) << ",\"spl\":" << IntervalJson(m.spl)
-        << ",\"extra_distance\":" << IntervalJson(m.extra_distance) << ",\"speed\":" << IntervalJson(m.speed);
-      if (m.compared) {
-        j << ",\"success_difference\":" << IntervalJson(m.success_difference)
-          << ",\"spl_difference\":" << IntervalJson(m.spl_difference);
-      }
-      j << "}";
-    }
-    j << "]}";
-  }
-  j << "]}\n";
-  return j.str();
-}
-
-std::string Csv(const std::vector<ScenarioAggregate>& aggregates) {
-  std::ostringstream c;
-  c << "scenario,method,seeds";
-  for (const char* name : {"success", "spl", "extra_distance", "speed", "success_difference", "spl_difference"}) {
-    c << "," << name << "_mean," << name << "_low," << name << "_high";
-  }
-  c << "\n";
-  const auto cells = [&c](const plot::MeanInterval& m) {
-    c << "," << JsonNumber(m.mean) << "," << JsonNumber(m.low) << "," << JsonNumber(m.high);
-  };
-  for (const ScenarioAggregate& a : aggregates) {
-    for (const MethodAggregate& m : a.methods) {
-      c << "\"" << a.scenario << "\"," << m.method << "," << m.seeds;
-      for (const auto* v : {&m.success, &m.spl, &m.extra_distance, &m.speed}) cells(*v);
-      if (m.compared) {
-        cells(m.success_difference);
-        cells(m.spl_difference);
-      } else {
-        c << ",,,,,,";
-      }
-      c << "\n";
-    }
-  }
-  return c.str();
 }
 
 // (update, value) per line of a log, later lines replacing earlier ones at the same update (a
@@ -465,6 +340,11 @@ RunQuality QualityOf(const RunCurves& c) {
   });
 }
 
+// Wall time in whole seconds; "-" where no metrics log said (a copy of the results: docs/data).
+std::string Seconds(double seconds) {
+  return std::isfinite(seconds) ? std::to_string(std::llround(seconds)) : std::string("-");
+}
+
 std::string QualityMarkdown(const Study& study, const std::vector<Run>& runs, const std::vector<RunCurves>& curves) {
   std::ostringstream md;
   md << "\n## Time to 90 % and stability\n\n"
@@ -491,15 +371,15 @@ std::string QualityMarkdown(const Study& study, const std::vector<Run>& runs, co
       const bool covered = q.validated_to >= 3 * q.updates;
       const char* holds = q.worst_after < kStableFloor ? "no" : (covered ? "yes" : "open");
       char row[256];
-      std::snprintf(row, sizeof(row), "| %s | %llu | %lld | %.0f | %.1f | %lld | %s |\n", method.label().c_str(),
-                    static_cast<unsigned long long>(runs[k].seed), static_cast<long long>(q.updates), q.seconds,
-                    100 * q.worst_after, static_cast<long long>(q.validated_to), holds);
+      std::snprintf(row, sizeof(row), "| %s | %llu | %lld | %s | %.1f | %lld | %s |\n", method.label().c_str(),
+                    static_cast<unsigned long long>(runs[k].seed), static_cast<long long>(q.updates),
+                    Seconds(q.seconds).c_str(), 100 * q.worst_after, static_cast<long long>(q.validated_to), holds);
       md << row;
     }
     char line[256];
     if (reached > 0) {
-      std::snprintf(line, sizeof(line), "- %s: %d of %d seeds reached 90 %%; median %.0f updates, %.0f s.\n",
-                    method.label().c_str(), reached, n, Median(updates), Median(seconds));
+      std::snprintf(line, sizeof(line), "- %s: %d of %d seeds reached 90 %%; median %.0f updates, %s s.\n",
+                    method.label().c_str(), reached, n, Median(updates), Seconds(Median(seconds)).c_str());
     } else {
       std::snprintf(line, sizeof(line), "- %s: none of %d seeds reached 90 %%.\n", method.label().c_str(), n);
     }
@@ -510,7 +390,7 @@ std::string QualityMarkdown(const Study& study, const std::vector<Run>& runs, co
 }
 
 Status WritePlots(const Study& study, const EvalSuite& suite, const std::vector<Run>& runs,
-                  const std::vector<RunCurves>& run_curves, const std::vector<StudyRunResult>& results,
+                  const std::vector<RunCurves>& run_curves, const StudyAggregate& aggregate,
                   const StudyLayout& layout) {
   std::vector<plot::SeedCurves> validation, training;
   for (const StudyMethod& method : study.method()) {
@@ -534,27 +414,24 @@ Status WritePlots(const Study& study, const EvalSuite& suite, const std::vector<
   curves.panels = {
       plot::MeanOverSeedsPanel("validation success (mean action, validation seeds)", updates, success, validation),
       plot::MeanOverSeedsPanel("training success (the actors' recent episodes)", updates, success, training)};
-  CFSNAV_RETURN_IF_ERROR(plot::WriteFigure(curves, (fs::path(layout.out_dir) / "curves.png").string()));
+  if (!runs.empty())
+    CFSNAV_RETURN_IF_ERROR(plot::WriteFigure(curves, (fs::path(layout.out_dir) / "curves.png").string()));
 
+  std::map<std::string, const ScenarioAggregate*> by_scenario;
+  for (const ScenarioAggregate& a : aggregate.scenarios) by_scenario[a.scenario] = &a;
   plot::Figure bars;
-  bars.title = "success per scenario (95 % whiskers; markers: the paper)";
+  bars.title = "success per scenario (95 % logit-t whiskers; markers: the paper)";
   bars.columns = 2;
   for (const auto& table : suite.table()) {
     std::vector<std::string> labels;
-    std::vector<plot::CategorySamples> methods;
+    std::vector<plot::CategoryIntervals> methods;
     for (const auto& column : table.column()) labels.push_back(column.label());
-    for (const StudyMethod& method : study.method()) {
-      plot::CategorySamples c{method.label(), {}, {}};
+    for (int k = 0; k < study.method_size(); ++k) {
+      const StudyMethod& method = study.method(k);
+      plot::CategoryIntervals c{method.label(), {}, {}};
       bool any_paper = false;
       for (const auto& column : table.column()) {
-        std::vector<double> samples;
-        for (const StudyRunResult& r : results) {
-          if (r.method() != method.label()) continue;
-          for (const StudyScenarioResult& s : r.scenario()) {
-            if (s.scenario() == column.scenario()) samples.push_back(100 * s.success());
-          }
-        }
-        c.per_category.push_back(std::move(samples));
+        c.per_category.push_back(by_scenario.at(column.scenario())->methods[static_cast<std::size_t>(k)].success);
         const PaperResult* paper = PaperOf(column, method);
         c.paper.push_back(paper != nullptr ? paper->success() : std::numeric_limits<double>::quiet_NaN());
         any_paper = any_paper || paper != nullptr;
@@ -579,7 +456,7 @@ Status RunStudyCommand(const StudyCommand& c) {
   if (study.has_episodes()) suite.set_episodes(study.episodes());
   const StudyLayout layout = LayoutOf(study);
   CFSNAV_ASSIGN_OR_RETURN(std::vector<Run> runs, PlanRuns(study, layout, suite));
-  CFSNAV_RETURN_IF_ERROR(ClaimOutDir(study, layout));
+  CFSNAV_RETURN_IF_ERROR(ClaimOutDir(study, layout, /*claim=*/!c.power));
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int parallel = study.parallel_runs() > 0 ? study.parallel_runs() : std::max(1, cores / 2);
   if (study.domain_base() + parallel > 230) {
@@ -587,11 +464,19 @@ Status RunStudyCommand(const StudyCommand& c) {
                            std::to_string(study.domain_base()) + ") would pass 230");
   }
   const std::string bin_dir = fs::canonical("/proc/self/exe").parent_path().string();
-  if (!c.report_only) CFSNAV_RETURN_IF_ERROR(Train(study, &runs, parallel, bin_dir));
+  const bool kept_results_only = c.results_only || c.power;
+  if (!c.report_only && !kept_results_only) CFSNAV_RETURN_IF_ERROR(Train(study, &runs, parallel, bin_dir));
 
   const int jobs = study.eval_jobs() > 0 ? study.eval_jobs() : cores;
   std::vector<StudyRunResult> results;
   for (const Run& run : runs) {
+    if (kept_results_only) {
+      const std::string file = layout.ResultFile(run.method->label(), run.seed);
+      if (!fs::exists(file)) continue;
+      CFSNAV_ASSIGN_OR_RETURN(StudyRunResult kept, LoadRunResult(file, run.method->label(), run.seed));
+      results.push_back(std::move(kept));
+      continue;
+    }
     if (NewestUpdates(run.dir) < study.max_updates()) {
       std::printf("cfsnav-study: %s has not finished its training: left out\n", run.name().c_str());
       continue;
@@ -599,18 +484,32 @@ Status RunStudyCommand(const StudyCommand& c) {
     CFSNAV_ASSIGN_OR_RETURN(StudyRunResult r, EvaluateRun(run, layout, suite, jobs, bin_dir));
     results.push_back(std::move(r));
   }
-  if (results.empty()) return FailedPrecondition("no finished training to evaluate in " + layout.out_dir);
-  const std::vector<ScenarioAggregate> aggregates = Aggregate(study, suite, results);
+  if (results.empty()) return FailedPrecondition("no evaluated run in " + layout.out_dir);
+  CFSNAV_ASSIGN_OR_RETURN(const StudyAggregate aggregate, Aggregate(study, suite, results));
+  if (c.power) {
+    std::printf("%s", SeedsNeededMarkdown(aggregate).c_str());
+    return Status::Ok();
+  }
   const fs::path out(layout.out_dir);
-  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.json").string(), Json(study, results, aggregates)));
-  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.csv").string(), Csv(aggregates)));
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.json").string(), ReportJson(study, results, aggregate)));
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.csv").string(), ReportCsv(aggregate)));
+  // Time to 90 % and the curves come from the runs' logs, which a copy of the results alone
+  // (docs/data) does not have.
+  std::vector<Run> logged;
   std::vector<RunCurves> curves;
-  for (const Run& run : runs) curves.push_back(ReadRunCurves(run));
-  const std::string md = Markdown(study, suite, aggregates) + QualityMarkdown(study, runs, curves);
+  for (const Run& run : runs) {
+    if (!fs::exists(run.dir + "/eval.jsonl")) continue;
+    logged.push_back(run);
+    curves.push_back(ReadRunCurves(run));
+  }
+  std::string md = ReportMarkdown(study, suite, aggregate);
+  md += logged.empty()
+            ? "\n(No run logs under " + layout.out_dir + "/runs: time to 90 % and curves.png are left out.)\n"
+            : QualityMarkdown(study, logged, curves);
   CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.md").string(), md));
-  CFSNAV_RETURN_IF_ERROR(WritePlots(study, suite, runs, curves, results, layout));
-  std::printf("\n%s\ncfsnav-study: wrote %s/study.json, study.csv, study.md, curves.png and bars.png\n", md.c_str(),
-              layout.out_dir.c_str());
+  CFSNAV_RETURN_IF_ERROR(WritePlots(study, suite, logged, curves, aggregate, layout));
+  std::printf("\n%s\ncfsnav-study: wrote %s/study.json, study.csv, study.md, %sbars.png\n", md.c_str(),
+              layout.out_dir.c_str(), logged.empty() ? "" : "curves.png and ");
   return Status::Ok();
 }
 

@@ -7,9 +7,15 @@
 //      replay, a finished one is skipped. A progress line every 10 s with an ETA.
 //   3. evaluate: each run's chosen checkpoint (best.pb from its validation, else its newest) on
 //      the suite, the results kept per run so that a rerun does not evaluate again
-//   4. report: study.json, study.csv, study.md (the paper's numbers beside ours), curves.png
-//      (validation and training success over updates, mean over seeds with a 95 % band) and
-//      bars.png (success per scenario with 95 % whiskers and the paper's values as markers)
+//   4. report: the results aggregated and compared (study_aggregate.h), written as study.json,
+//      study.csv and study.md (study_report.h: the paper's numbers beside ours, every interval
+//      and test named), with time to 90 % from the runs' validations, curves.png (validation
+//      and training success over updates, mean over seeds with a 95 % band) and bars.png
+//      (success per scenario with 95 % logit-t whiskers and the paper's values as markers)
+// --results-only: step 4 alone, from the results kept under out_dir/eval (docs/data holds
+// studies as such copies; time to 90 % and curves.png need the runs' logs and are left out
+// without them). --power: the seeds-needed table from the kept results, printed; nothing
+// is written.
 // SIGINT/SIGTERM stops the trainings cleanly (a rerun continues them). Call from main's thread.
 #pragma once
 
@@ -26,6 +32,8 @@ struct StudyCommand {
   std::optional<int64_t> parallel_runs, domain_base;  // override the study's
   std::string out_dir;                                // overrides the study's when not empty
   bool report_only = false;                           // no training: evaluate and report what is finished
+  bool results_only = false;                          // no training, no evaluation: report the kept results
+  bool power = false;                                 // print the seeds needed from the kept results only
 };
 
 Status RunStudyCommand(const StudyCommand& command);

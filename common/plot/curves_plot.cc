@@ -8,7 +8,7 @@
 #include <set>
 #include <string_view>
 
-#include "common/plot/intervals.h"
+#include "common/plot/smoothing.h"
 
 namespace cfsnav::plot {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <map>
 
-#include "common/plot/intervals.h"
+#include "common/stats/intervals.h"
 
 namespace cfsnav::plot {
 
@@ -24,7 +24,7 @@ Panel MeanOverSeedsPanel(const std::string& title, const Axis& x, const Axis& y,
     LineSeries mean{method.method, {}, {}, false, false, color};
     for (const auto& [px, values] : at) {
       if (values.size() != method.seeds.size()) continue;  // a point every seed has
-      const MeanInterval mi = MeanWithInterval(values);
+      const stats::MeanInterval mi = stats::MeanWithInterval(values);
       mean.x.push_back(px);
       mean.y.push_back(mi.mean);
       band.x.push_back(px);
@@ -38,17 +38,17 @@ Panel MeanOverSeedsPanel(const std::string& title, const Axis& x, const Axis& y,
 }
 
 Panel GroupedBarsPanel(const std::string& title, const Axis& y, const std::vector<std::string>& categories,
-                       const std::vector<CategorySamples>& methods) {
+                       const std::vector<CategoryIntervals>& methods) {
   Panel p;
   p.title = title;
   p.y = y;
   p.categories = categories;
   for (std::size_t m = 0; m < methods.size(); ++m) {
-    const CategorySamples& method = methods[m];
+    const CategoryIntervals& method = methods[m];
     BarSeries bars{method.method, {}, {}, {}, static_cast<int>(m)};
     for (std::size_t c = 0; c < categories.size(); ++c) {
-      const MeanInterval mi =
-          c < method.per_category.size() ? MeanWithInterval(method.per_category[c]) : MeanWithInterval({});
+      const stats::MeanInterval mi =
+          c < method.per_category.size() ? method.per_category[c] : stats::MeanWithInterval({});
       bars.value.push_back(mi.mean);
       bars.low.push_back(mi.low);
       bars.high.push_back(mi.high);

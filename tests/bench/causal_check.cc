@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-#include "common/plot/intervals.h"
+#include "common/stats/intervals.h"
 #include "common/util/flags.h"
 #include "common/util/memory.h"
 #include "learner/sac/sac_agent.h"
@@ -178,13 +178,13 @@ Outcome Run(const Variant& v, uint64_t seed, int updates) {
 }
 
 std::string WithInterval(const std::vector<double>& samples) {
-  const plot::MeanInterval m = plot::MeanWithInterval(samples);
+  const stats::MeanInterval m = stats::MeanWithInterval(samples);
   char text[64];
   std::snprintf(text, sizeof text, "%.3f [%.3f, %.3f]", m.mean, m.low, m.high);
   return text;
 }
 
-double Mean(const std::vector<double>& v) { return plot::MeanWithInterval(v).mean; }
+double Mean(const std::vector<double>& v) { return stats::MeanWithInterval(v).mean; }
 
 }  // namespace
 

@@ -59,9 +59,12 @@ TEST(CfsnavStudyTest, TheSmokeStudyRunsEndToEndAndAResumeRedoesNothing) {
   EXPECT_NE(md.find("| Playground | CFS | 2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| Forest | SAC+RAE | 2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| Playground | CFS - SAC+RAE | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| too few seeds |"), std::string::npos) << "2 seeds give no verdict\n" << md;
+  EXPECT_EQ(md.find("| ahead |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 94.1 | 80.3 |"), std::string::npos) << "the paper's CFS playground row\n" << md;
   const std::string json = ReadFile(out / "study.json");
-  EXPECT_NE(json.find("\"success_difference\":{\"mean\":"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"success_difference\":{\"paired\":"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"interval\":\"logit-t\""), std::string::npos) << json;
   EXPECT_EQ(Count(json, "\"checkpoint\":"), 4) << json;
   EXPECT_EQ(Count(ReadFile(out / "study.csv"), "\n"), 1 + 2 * 2) << ReadFile(out / "study.csv");
   EXPECT_GT(fs::file_size(out / "curves.png"), 1000u);
@@ -73,6 +76,24 @@ TEST(CfsnavStudyTest, TheSmokeStudyRunsEndToEndAndAResumeRedoesNothing) {
   EXPECT_NE(again.find("4 of 4 trainings finished, 0 to run"), std::string::npos) << again;
   EXPECT_EQ(Count(again, "evaluated before"), 4) << again;
   EXPECT_EQ(ReadFile(out / "study.md"), md);
+
+  // --power prints the seeds needed and writes nothing.
+  ASSERT_EQ(Study(out, {"--power"}, dir / "power.log"), 0) << ReadFile(dir / "power.log");
+  EXPECT_NE(ReadFile(dir / "power.log").find("## Seeds needed"), std::string::npos) << ReadFile(dir / "power.log");
+  EXPECT_EQ(ReadFile(out / "study.md"), md);
+
+  // A copy of the study file and the kept results alone (as docs/data keeps studies): the same
+  // comparison tables, without the runs' time to 90 %.
+  const fs::path copy = dir / "copy";
+  fs::create_directories(copy);
+  fs::copy(out / "study.pbtxt", copy / "study.pbtxt");
+  fs::copy(out / "eval", copy / "eval", fs::copy_options::recursive);
+  ASSERT_EQ(Study(copy, {"--results-only"}, dir / "copy.log"), 0) << ReadFile(dir / "copy.log");
+  const std::string copied = ReadFile(copy / "study.md");
+  const std::string tables = md.substr(0, md.find("\n## Time to 90 %"));
+  EXPECT_EQ(copied.substr(0, tables.size()), tables);
+  EXPECT_NE(copied.find("No run logs"), std::string::npos) << copied;
+  EXPECT_EQ(ReadFile(copy / "study.json"), ReadFile(out / "study.json"));
 
   // Another study's directory is refused, and nothing in it changes.
   const fs::path other = dir / "other.pbtxt";

@@ -1,6 +1,10 @@
 #include "actor/eval/study.h"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -20,27 +24,6 @@ Study TwoMethods() {
   return s;
 }
 
-EvalSuite OneScenario() {
-  EvalSuite suite;
-  auto* column = suite.add_table()->add_column();
-  column->set_label("Playground");
-  column->set_scenario("playground");
-  return suite;
-}
-
-StudyRunResult Result(const std::string& method, uint64_t seed, double success) {
-  StudyRunResult r;
-  r.set_method(method);
-  r.set_seed(seed);
-  StudyScenarioResult* s = r.add_scenario();
-  s->set_scenario("playground");
-  s->set_success(success);
-  s->set_spl(success / 2);
-  s->set_extra_distance(1);
-  s->set_speed(1);
-  return r;
-}
-
 TEST(StudyTest, TheShippedSmokeStudyLoads) {
   const auto study = LoadStudy("configs/study/smoke.pbtxt");
   ASSERT_TRUE(study.ok()) << study.status().message();
@@ -49,41 +32,43 @@ TEST(StudyTest, TheShippedSmokeStudyLoads) {
   EXPECT_EQ(LayoutOf(*study).ResultFile("CFS", 2), "runs/study/smoke/eval/CFS/seed2.pbtxt");
 }
 
-TEST(StudyTest, TheDifferenceIsPairedBySeedAndLeavesOutSeedsOneMethodLacks) {
-  // Seeds differ a lot, CFS is 20 points ahead on each: paired, the interval is [20, 20].
-  const std::vector<StudyRunResult> results = {Result("CFS", 1, 0.9),     Result("CFS", 2, 0.5),
-                                               Result("CFS", 3, 0.7),     Result("SAC+RAE", 1, 0.7),
-                                               Result("SAC+RAE", 2, 0.3), Result("other", 1, 0.0)};
-  const auto aggregates = Aggregate(TwoMethods(), OneScenario(), results);
-  ASSERT_EQ(aggregates.size(), 1u);
-  ASSERT_EQ(aggregates[0].methods.size(), 2u);
-  const MethodAggregate& cfs = aggregates[0].methods[0];
-  EXPECT_EQ(cfs.seeds, 3);
-  EXPECT_NEAR(cfs.success.mean, 70, 1e-9);
-  EXPECT_GT(cfs.success.high - cfs.success.low, 40);  // the seeds' spread
-  ASSERT_TRUE(cfs.compared);
-  EXPECT_EQ(cfs.success_difference.n, 2);  // seed 3 has no baseline
-  EXPECT_NEAR(cfs.success_difference.mean, 20, 1e-9);
-  EXPECT_NEAR(cfs.success_difference.low, 20, 1e-9);
-  EXPECT_NEAR(cfs.success_difference.high, 20, 1e-9);
-  EXPECT_NEAR(cfs.spl_difference.mean, 10, 1e-9);
-  const MethodAggregate& baseline = aggregates[0].methods[1];
-  EXPECT_FALSE(baseline.compared);
-  EXPECT_EQ(baseline.seeds, 2);
+TEST(StudyTest, BadStatisticsOptionsAreRefusedByName) {
+  const std::string base = "name: \"t\" method { label: \"A\" config: \"c\" } seeds: 1 max_updates: 10 ";
+  for (const auto& [field, text] : std::vector<std::pair<std::string, std::string>>{
+           {"statistics.alpha = 0.7", "statistics { alpha: 0.7 }"},
+           {"statistics.min_seeds_for_verdict = 1", "statistics { min_seeds_for_verdict: 1 }"},
+           {"statistics.failure_fraction = 0", "statistics { failure_fraction: 0 }"},
+           {"statistics.power_difference = -5", "statistics { power_difference: -5 }"}}) {
+    const auto study = ParseStudy(base + text, "s.pbtxt");
+    ASSERT_FALSE(study.ok()) << text;
+    EXPECT_NE(study.status().message().find(field), std::string::npos) << study.status().message();
+  }
+  EXPECT_TRUE(ParseStudy(base + "statistics { pairing: UNPAIRED adjustment: HOLM }", "s.pbtxt").ok());
 }
 
-TEST(StudyTest, TheBootstrapIntervalHoldsTheMeanAndIsReproducible) {
-  const std::vector<double> samples = {1, 4, 2, 8, 5, 7};
-  const plot::MeanInterval a = BootstrapMean(samples, 2000), b = BootstrapMean(samples, 2000);
-  EXPECT_NEAR(a.mean, 4.5, 1e-12);
-  EXPECT_LT(a.low, a.mean);
-  EXPECT_GT(a.high, a.mean);
-  EXPECT_GE(a.low, 1);
-  EXPECT_LE(a.high, 8);
-  EXPECT_EQ(a.low, b.low);
-  EXPECT_EQ(a.high, b.high);
-  EXPECT_EQ(BootstrapMean({}, 100).n, 0);
-  EXPECT_TRUE(std::isnan(BootstrapMean({}, 100).mean));
+TEST(StudyTest, AKeptResultIsCheckedFieldByField) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("study_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "seed2.pbtxt").string();
+  const auto with = [&](const std::string& scenario) {
+    std::ofstream(file) << "method: \"CFS\" seed: 2 scenario { " << scenario << " }";
+    return LoadRunResult(file, "CFS", 2);
+  };
+  EXPECT_TRUE(with("scenario: \"playground\" uav_episodes: 160 success: 0.9 spl: 0.8").ok());
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {"scenario: \"forest\" uav_episodes: 160 success: 1.5 spl: 0.8", "(\"forest\").success = 1.5"},
+           {"scenario: \"forest\" uav_episodes: 0 success: 0.5 spl: 0.4", "uav_episodes = 0"},
+           {"scenario: \"forest\" uav_episodes: 8 success: 0.5 spl: nan", "spl = null"}}) {
+    const auto r = with(text);
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.status().message().find(field), std::string::npos) << r.status().message();
+    EXPECT_NE(r.status().message().find(file), std::string::npos) << r.status().message();
+  }
+  const auto other_seed = LoadRunResult(file, "CFS", 3);
+  ASSERT_FALSE(other_seed.ok());
+  EXPECT_NE(other_seed.status().message().find("seed = 2"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(StudyTest, QualityIsTheFirstValidationAtTheTargetAndTheWorstUpToThreeTimesIt) {
