@@ -100,9 +100,9 @@ target_link_libraries(cfsnav_dds PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsn
 add_library(cfsnav_checkpoint STATIC checkpoint/checkpoint_store.cc)
 target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
 
-# The statistics of studies: distributions, intervals over seeds, permutation tests, adjusted
+# The statistics of studies: distributions, moments, intervals over seeds, permutation tests, adjusted
 # p-values, seeds needed (pure arithmetic, no dependencies).
-add_library(cfsnav_stats STATIC stats/distributions.cc stats/intervals.cc stats/permutation_test.cc
+add_library(cfsnav_stats STATIC stats/distributions.cc stats/moments.cc stats/intervals.cc stats/permutation_test.cc
   stats/multiple_comparisons.cc stats/power.cc)
 target_include_directories(cfsnav_stats PUBLIC ${PROJECT_SOURCE_DIR})
 

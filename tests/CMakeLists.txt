@@ -164,7 +164,7 @@ cfsnav_add_bench(NAME cfsnav-stats-check SOURCES bench/stats_check.cc
 cfsnav_add_test(NAME stats_test LABEL unit
   SOURCES unit/common/stats/distributions_test.cc unit/common/stats/intervals_test.cc
           unit/common/stats/permutation_test_test.cc unit/common/stats/multiple_comparisons_test.cc
-          unit/common/stats/power_test.cc
+          unit/common/stats/power_test.cc unit/common/stats/moments_test.cc
   LIBS cfsnav_stats)
 
 cfsnav_add_test(NAME plot_test LABEL unit

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "actor/eval/study.h"
+#include "common/stats/moments.h"
 #include "common/stats/power.h"
 
 namespace cfsnav::actor::eval {
@@ -17,30 +18,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // One method's outcome of one seed in one scenario.
 using SeedOutcomes = std::map<uint64_t, const StudyScenarioResult*>;
-
-double Variance(const std::vector<double>& v) {
-  if (v.size() < 2) return kNaN;
-  double mean = 0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  double squares = 0;
-  for (double x : v) squares += (x - mean) * (x - mean);
-  return squares / static_cast<double>(v.size() - 1);
-}
-
-double Correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() < 3) return kNaN;
-  const double n = static_cast<double>(a.size());
-  double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : kNaN;
-}
 
 // The paired values of one measure (points) of two methods over the seeds both have.
 struct Pairs {
@@ -72,7 +49,7 @@ Comparison Compare(const SeedOutcomes& method, const SeedOutcomes& baseline, con
   Comparison c;
   c.paired = paired;
   const Pairs pairs = PairsOf(method, baseline, measure);
-  c.correlation = Correlation(pairs.a, pairs.b);
+  c.correlation = stats::Correlation(pairs.a, pairs.b);
   if (paired) {
     c.seeds = static_cast<int>(pairs.differences.size());
     c.difference = stats::MeanOfPairedDifferences(pairs.differences);
@@ -177,9 +154,9 @@ Expected<StudyAggregate> Aggregate(const Study& study, const EvalSuite& suite,
     for (const std::string& scenario : scenarios) {
       const Pairs p = PairsOf(outcomes[m.label()][scenario], outcomes[baseline][scenario], SuccessPoints);
       if (p.differences.size() < 2) continue;
-      paired_variance += Variance(p.differences);
-      unpaired_variance += Variance(p.a) + Variance(p.b);
-      const double r = Correlation(p.a, p.b);
+      paired_variance += stats::Variance(p.differences);
+      unpaired_variance += stats::Variance(p.a) + stats::Variance(p.b);
+      const double r = stats::Correlation(p.a, p.b);
       if (std::isfinite(r)) correlations.push_back(r);
     }
     if (unpaired_variance > 0) d.variance_ratio = paired_variance / unpaired_variance;
@@ -225,7 +202,7 @@ Expected<StudyAggregate> Aggregate(const Study& study, const EvalSuite& suite,
       m.spl = stats::Scaled(stats::RateWithInterval(spl), 100);
       m.extra_distance = stats::MeanWithInterval(extra);
       m.speed = stats::MeanWithInterval(speed);
-      m.success_sd = std::sqrt(Variance(success_points));
+      m.success_sd = std::sqrt(stats::Variance(success_points));
       m.median_success = Median(success_points);
       m.failures.fraction = stats::ClopperPearsonInterval(m.failures.failed, m.failures.seeds);
       if (method.label() != baseline) {

@@ -5,33 +5,12 @@
 #include <limits>
 
 #include "common/stats/distributions.h"
+#include "common/stats/moments.h"
 
 namespace cfsnav::stats {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::vector<double> Finite(const std::vector<double>& samples) {
-  std::vector<double> out;
-  for (double v : samples) {
-    if (std::isfinite(v)) out.push_back(v);
-  }
-  return out;
-}
-
-double Mean(const std::vector<double>& v) {
-  double sum = 0;
-  for (double x : v) sum += x;
-  return sum / static_cast<double>(v.size());
-}
-
-// The unbiased sample variance (n >= 2).
-double Variance(const std::vector<double>& v) {
-  const double mean = Mean(v);
-  double squares = 0;
-  for (double x : v) squares += (x - mean) * (x - mean);
-  return squares / static_cast<double>(v.size() - 1);
-}
 
 double Logistic(double x) { return 1 / (1 + std::exp(-x)); }
 

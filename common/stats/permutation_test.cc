@@ -5,16 +5,10 @@
 #include <numeric>
 #include <random>
 
+#include "common/stats/moments.h"
+
 namespace cfsnav::stats {
 namespace {
-
-std::vector<double> Finite(const std::vector<double>& samples) {
-  std::vector<double> out;
-  for (double v : samples) {
-    if (std::isfinite(v)) out.push_back(v);
-  }
-  return out;
-}
 
 // Whether a relabeling's statistic is at least as extreme as the observed one (a relative
 // tolerance, so that the observed labeling and its mirror count despite rounding).

@@ -8,21 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/study_results.h"
+
 namespace cfsnav::actor::eval {
 namespace {
-
-Study TwoMethods() {
-  Study s;
-  s.set_name("t");
-  for (const char* label : {"CFS", "SAC+RAE"}) {
-    StudyMethod* m = s.add_method();
-    m->set_label(label);
-    m->set_config("configs/quickstart.pbtxt");
-  }
-  for (uint64_t seed : {1, 2, 3}) s.add_seeds(seed);
-  s.set_max_updates(100);
-  return s;
-}
 
 TEST(StudyTest, TheShippedSmokeStudyLoads) {
   const auto study = LoadStudy("configs/study/smoke.pbtxt");
@@ -91,7 +80,7 @@ TEST(StudyTest, TheMedianLeavesOutNonFiniteValues) {
 }
 
 TEST(StudyTest, TheIdentityIsTheNameMethodsAndOverridesOnly) {
-  Study a = TwoMethods(), b = TwoMethods();
+  Study a = cfsnav::testing::TwoMethods({1, 2, 3}), b = cfsnav::testing::TwoMethods({1, 2, 3});
   b.add_seeds(4);
   b.set_max_updates(500);
   EXPECT_EQ(StudyIdentity(a), StudyIdentity(b));
