@@ -1,6 +1,6 @@
 // cfsnav-study: the comparison of methods over seeds in one command (actor/eval/study_command.h).
 //   build/bin/cfsnav-study --study configs/study/smoke.pbtxt [--parallel-runs K] [--out-dir DIR]
-//       [--domain-base D] [--report-only | --results-only | --power]
+//       [--domain-base D] [--report-only | --results-only | --power [--power-difference D]]
 // Trains every (method, seed) run of the study on the local cluster, K at a time, continuing
 // unfinished runs and skipping finished ones; evaluates each run's chosen checkpoint on the
 // suite; writes study.json, study.csv, study.md, curves.png and bars.png in its out_dir.
@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   flags.AddBool("power", &command.power,
                 "print the seeds per method needed to detect statistics.power_difference points (80 % power), from "
                 "the kept results; writes nothing");
+  flags.AddDouble("power-difference", &command.power_difference, {0.01, 100},
+                  "the difference in points of success the seeds needed are for (default: the study's, 5)");
   CommonFlags common;
   AddCommonFlags(&flags, &common, CommonFlagSet::kLoggingOnly);
   MainSpec spec{"study", &flags, &common, nullptr,

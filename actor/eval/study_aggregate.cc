@@ -148,12 +148,14 @@ Expected<StudyAggregate> Aggregate(const Study& study, const EvalSuite& suite,
   // scenario picks the test that favours it.
   for (const StudyMethod& m : study.method()) {
     if (m.label() == baseline) continue;
-    PairingDecision d{m.label(), kNaN, kNaN, false};
+    PairingDecision d{m.label(), 0, kNaN, kNaN, false, kNaN, false};
     double paired_variance = 0, unpaired_variance = 0;
     std::vector<double> correlations;
     for (const std::string& scenario : scenarios) {
       const Pairs p = PairsOf(outcomes[m.label()][scenario], outcomes[baseline][scenario], SuccessPoints);
-      if (p.differences.size() < 2) continue;
+      const int n = static_cast<int>(p.differences.size());
+      d.pairs = d.pairs == 0 ? n : std::min(d.pairs, n);
+      if (n < 2) continue;
       paired_variance += stats::Variance(p.differences);
       unpaired_variance += stats::Variance(p.a) + stats::Variance(p.b);
       const double r = stats::Correlation(p.a, p.b);
@@ -161,6 +163,13 @@ Expected<StudyAggregate> Aggregate(const Study& study, const EvalSuite& suite,
     }
     if (unpaired_variance > 0) d.variance_ratio = paired_variance / unpaired_variance;
     d.median_correlation = Median(correlations);
+    if (d.pairs >= 2) {
+      const double alpha = out.options.alpha();
+      const double paired_critical = stats::StudentTQuantile(1 - alpha / 2, d.pairs - 1);
+      const double unpaired_critical = stats::StudentTQuantile(1 - alpha / 2, 2.0 * d.pairs - 2);
+      d.break_even_ratio = (unpaired_critical / paired_critical) * (unpaired_critical / paired_critical);
+      d.paired_test_reaches_alpha = d.pairs >= 62 || 2.0 / static_cast<double>(int64_t{1} << d.pairs) <= alpha;
+    }
     switch (out.options.pairing()) {
       case StudyStatistics::PAIRED:
         d.paired = true;
@@ -169,7 +178,8 @@ Expected<StudyAggregate> Aggregate(const Study& study, const EvalSuite& suite,
         d.paired = false;
         break;
       case StudyStatistics::AUTO:
-        d.paired = std::isfinite(d.variance_ratio) && d.variance_ratio < 1;
+        d.paired =
+            std::isfinite(d.variance_ratio) && d.variance_ratio < d.break_even_ratio && d.paired_test_reaches_alpha;
         break;
     }
     out.pairing.push_back(d);

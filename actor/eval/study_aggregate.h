@@ -10,7 +10,8 @@
 //                scenarios (statistics.adjustment), and the verdict: none with fewer than
 //                statistics.min_seeds_for_verdict seeds on a side
 //   pairing      per compared method, whether pairing by training seed lowered the variance of
-//                the differences over the suite (it decides statistics.pairing AUTO)
+//                the differences over the suite by enough to pay for what pairing costs (it
+//                decides statistics.pairing AUTO: PairingDecision)
 //   seeds needed per scenario, the seeds per method that would detect a difference of
 //                statistics.power_difference points at 80 % power, from the measured seed
 //                spread (common/stats/power.h)
@@ -71,10 +72,17 @@ struct ScenarioAggregate {
 
 // Whether pairing by seed helps one compared method: the variance of its paired differences
 // against the variance an unpaired difference would have, summed over the scenarios with 2 or
-// more paired seeds (below 1: pairing lowers it).
+// more paired seeds (below 1: pairing lowers it). Lowering it is not enough: n pairs leave the
+// test n - 1 degrees of freedom where 2n - 2 unpaired seeds have 2n - 2, and the exact paired
+// test's smallest p-value is 2 / 2^n (0.0625 at 5 pairs). AUTO pairs where the ratio is below
+// the break-even (t(2n - 2) / t(n - 1))^2 of the t tests' critical values and the paired test
+// can reach alpha at all.
 struct PairingDecision {
   std::string method;
-  double variance_ratio = 0;      // NaN where no scenario has 2 pairs that spread
+  int pairs = 0;                // the fewest paired seeds of a scenario
+  double variance_ratio = 0;    // NaN where no scenario has 2 pairs that spread
+  double break_even_ratio = 0;  // NaN below 2 pairs
+  bool paired_test_reaches_alpha = false;
   double median_correlation = 0;  // of the scenarios' r
   bool paired = false;            // what the comparisons use
 };

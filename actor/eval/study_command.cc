@@ -452,6 +452,7 @@ Status RunStudyCommand(const StudyCommand& c) {
   if (c.parallel_runs) study.set_parallel_runs(static_cast<int>(*c.parallel_runs));
   if (c.domain_base) study.set_domain_base(static_cast<int>(*c.domain_base));
   if (!c.out_dir.empty()) study.set_out_dir(c.out_dir);
+  if (c.power_difference) study.mutable_statistics()->set_power_difference(*c.power_difference);
   CFSNAV_ASSIGN_OR_RETURN(EvalSuite suite, LoadSuite(study.suite()));
   if (study.has_episodes()) suite.set_episodes(study.episodes());
   const StudyLayout layout = LayoutOf(study);

@@ -34,6 +34,7 @@ struct StudyCommand {
   bool report_only = false;                           // no training: evaluate and report what is finished
   bool results_only = false;                          // no training, no evaluation: report the kept results
   bool power = false;                                 // print the seeds needed from the kept results only
+  std::optional<double> power_difference;             // overrides statistics.power_difference (points)
 };
 
 Status RunStudyCommand(const StudyCommand& command);

@@ -66,8 +66,11 @@ std::string HowToRead(const Study& study, const StudyAggregate& a) {
     md << "- Pairing by seed, " << d.method << ": " << (d.paired ? "paired" : "unpaired");
     if (std::isfinite(d.variance_ratio)) {
       md << " (over the suite the paired differences' variance is " << Format("%.2f", d.variance_ratio)
-         << " of the unpaired one; median r of the paired seeds " << Format("%.2f", d.median_correlation) << ": "
-         << (d.variance_ratio < 1 ? "pairing lowers it" : "pairing does not lower it") << ")";
+         << " of the unpaired one, median r of the paired seeds " << Format("%.2f", d.median_correlation) << "; "
+         << d.pairs << " pairs pay for the degrees of freedom they lose below " << Format("%.2f", d.break_even_ratio)
+         << ", and their exact test's smallest p is "
+         << (d.pairs < 62 ? Format("%.3g", 2.0 / static_cast<double>(int64_t{1} << d.pairs)) : std::string("~0"))
+         << (d.paired_test_reaches_alpha ? "" : ", which cannot reach alpha") << ")";
     } else {
       md << " (no scenario has 2 paired seeds that spread: nothing to compare)";
     }
@@ -97,8 +100,11 @@ std::string FailuresMarkdown(const EvalSuite& suite, const StudyAggregate& a) {
   std::ostringstream md;
   md << "\n## Seeds that fail\n\n"
      << "A seed fails a scenario when its success there is below " << JsonNumber(o.failure_fraction())
-     << " x its own success in the reference scenario (" << labels.at(o.reference_scenario())
-     << "). The fraction of seeds that fail [95 % Clopper-Pearson interval], the median and the worst seed.\n\n"
+     << " x its own success in the reference scenario (" << labels.at(o.reference_scenario()) << ", `"
+     << o.reference_scenario()
+     << "`). The fraction of seeds that fail [95 % Clopper-Pearson interval], the median and the worst seed. In "
+        "an unseen background it singles out the seeds that fail there; where the scenario is harder for every "
+        "seed (obstacles in the path, circles) it says how many lose more than that share.\n\n"
      << "| Scenario | Method | Seeds that fail | Fraction (%) | Median success (%) | Worst seed: success (%) |\n"
      << "|---|---|---|---|---|---|\n";
   for (const ScenarioAggregate& s : a.scenarios) {
@@ -106,8 +112,8 @@ std::string FailuresMarkdown(const EvalSuite& suite, const StudyAggregate& a) {
     for (const MethodAggregate& m : s.methods) {
       if (m.seeds == 0) continue;
       char row[512];
-      std::snprintf(row, sizeof(row), "| %s | %s | %d of %d | %.0f [%.0f, %.0f] | %.1f | seed %llu: %.1f |\n",
-                    labels.at(s.scenario).c_str(), m.method.c_str(), m.failures.failed, m.failures.seeds,
+      std::snprintf(row, sizeof(row), "| `%s` | %s | %d of %d | %.0f [%.0f, %.0f] | %.1f | seed %llu: %.1f |\n",
+                    s.scenario.c_str(), m.method.c_str(), m.failures.failed, m.failures.seeds,
                     m.failures.seeds > 0 ? 100.0 * m.failures.failed / m.failures.seeds : 0.0,
                     100 * m.failures.fraction.low, 100 * m.failures.fraction.high, m.median_success,
                     static_cast<unsigned long long>(m.worst_seed), m.worst_success);
@@ -201,7 +207,7 @@ std::string SeedsNeededMarkdown(const StudyAggregate& a) {
   const auto count = [](int n) { return n < 0 ? std::string("> 100000") : std::to_string(n); };
   std::vector<double> seeds;
   for (const SeedsNeeded& s : needed) {
-    md << "| " << s.scenario << " | " << Format("%.1f", s.sd) << " | " << count(s.seeds) << " | "
+    md << "| `" << s.scenario << "` | " << Format("%.1f", s.sd) << " | " << count(s.seeds) << " | "
        << count(s.seeds_family_wise) << " |\n";
     seeds.push_back(s.seeds < 0 ? 1e9 : s.seeds);
   }

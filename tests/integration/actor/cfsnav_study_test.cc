@@ -1,7 +1,8 @@
 // cfsnav-study end to end on configs/study/smoke.pbtxt: 2 methods x 2 seeds trained on real
 // local clusters (cfsnav-launch, DDS on loopback, validation during training), evaluated on
 // their best checkpoints, aggregated into tables and plots; a rerun trains and evaluates
-// nothing again; Ctrl-C stops it; bad input is one line and exit 2.
+// nothing again; Ctrl-C stops it; bad input is one line and exit 2; the studies kept in
+// docs/data regenerate their tables.
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -103,6 +104,27 @@ TEST(CfsnavStudyTest, TheSmokeStudyRunsEndToEndAndAResumeRedoesNothing) {
   EXPECT_NE(ReadFile(dir / "other.log").find("holds the runs of another study (\"smoke\""), std::string::npos)
       << ReadFile(dir / "other.log");
   EXPECT_EQ(ReadFile(out / "study.md"), md);
+  fs::remove_all(dir);
+}
+
+// The studies docs/results.md re-reports are kept in docs/data as their results alone: each,
+// copied elsewhere (the links to the level-pairs results followed), writes again the study.md
+// and study.json that are committed beside it, so the tables in docs are regenerated, not typed.
+TEST(CfsnavStudyTest, TheStudiesKeptInDocsRegenerateTheirTables) {
+  const fs::path dir = FreshTempDir("cfsnav_study_docs_");
+  for (const char* name : {"level_pairs", "quickstart", "level_pairs_vs_cfs"}) {
+    const fs::path kept = fs::path("docs/data") / name, copy = dir / name;
+    fs::create_directories(copy);
+    for (const char* part : {"study.pbtxt", "eval", "runs"}) {
+      fs::copy(kept / part, copy / part, fs::copy_options::recursive);
+    }
+    const pid_t pid = Spawn("cfsnav-study",
+                            {"--study", (copy / "study.pbtxt").string(), "--out-dir", copy.string(), "--results-only"},
+                            dir / (std::string(name) + ".log"));
+    ASSERT_EQ(WaitExit(pid, 120s), 0) << ReadFile(dir / (std::string(name) + ".log"));
+    EXPECT_EQ(ReadFile(copy / "study.md"), ReadFile(kept / "study.md")) << name;
+    EXPECT_EQ(ReadFile(copy / "study.json"), ReadFile(kept / "study.json")) << name;
+  }
   fs::remove_all(dir);
 }
 

@@ -64,24 +64,40 @@ TEST(StudyAggregateTest, FiveSeparatedSeedsAreAheadByTheTwoSampleTest) {
   EXPECT_NEAR(c.correlation, -1, 1e-12);
 }
 
-TEST(StudyAggregateTest, CorrelatedSeedsArePairedAndFivePairsCannotReachFivePercent) {
-  const auto a = Aggregate(TwoMethods({1, 2, 3, 4, 5}), Scenarios({"playground"}),
-                           Playground({52, 62.5, 71.5, 82, 92}, {50, 60, 70, 80, 90}));
+TEST(StudyAggregateTest, CorrelatedSeedsArePairedFromSixPairsOn) {
+  // CFS 2 points above SAC+RAE on every seed, the seeds 10 points apart: pairing removes the
+  // seeds' spread. Six pairs: the sign-flip test's p is 2/64, below 0.05.
+  const auto a = Aggregate(TwoMethods({1, 2, 3, 4, 5, 6}), Scenarios({"playground"}),
+                           Playground({42, 52, 62.5, 71.5, 82, 92}, {40, 50, 60, 70, 80, 90}));
   ASSERT_TRUE(a.ok());
   EXPECT_TRUE(a->pairing[0].paired);
+  EXPECT_EQ(a->pairing[0].pairs, 6);
   EXPECT_LT(a->pairing[0].variance_ratio, 0.01);
+  // (t(10) / t(5))^2 = (2.228139 / 2.570582)^2.
+  EXPECT_NEAR(a->pairing[0].break_even_ratio, 0.751311, 1e-5);
   const Comparison& c = a->scenarios[0].methods[0].success_difference;
   EXPECT_TRUE(c.paired);
   EXPECT_EQ(stats::NameOf(c.difference.method), "paired-t");
+  EXPECT_DOUBLE_EQ(c.test.p, 2.0 / 64);
+  EXPECT_EQ(c.verdict, Verdict::kAhead);
+}
+
+TEST(StudyAggregateTest, FivePairsAreNotPairedBecauseTheirTestCannotReachFivePercent) {
+  const std::vector<StudyRunResult> results = Playground({52, 62.5, 71.5, 82, 92}, {50, 60, 70, 80, 90});
+  const auto a = Aggregate(TwoMethods({1, 2, 3, 4, 5}), Scenarios({"playground"}), results);
+  ASSERT_TRUE(a.ok());
+  EXPECT_LT(a->pairing[0].variance_ratio, 0.01);
+  EXPECT_FALSE(a->pairing[0].paired_test_reaches_alpha);  // 2/32 = 0.0625
+  EXPECT_FALSE(a->pairing[0].paired);
+  EXPECT_GT(a->scenarios[0].methods[0].success_difference.test.p, 0.5);  // the seeds' spread hides 2 points
+  Study paired = TwoMethods({1, 2, 3, 4, 5});
+  paired.mutable_statistics()->set_pairing(StudyStatistics::PAIRED);
+  const auto forced = Aggregate(paired, Scenarios({"playground"}), results);
+  ASSERT_TRUE(forced.ok());
+  const Comparison& c = forced->scenarios[0].methods[0].success_difference;
+  EXPECT_TRUE(c.paired);
   EXPECT_DOUBLE_EQ(c.test.p, 2.0 / 32);  // every difference positive: 2 of 32 sign patterns
   EXPECT_EQ(c.verdict, Verdict::kNoDifference);
-  Study unpaired = TwoMethods({1, 2, 3, 4, 5});
-  unpaired.mutable_statistics()->set_pairing(StudyStatistics::UNPAIRED);
-  const auto u =
-      Aggregate(unpaired, Scenarios({"playground"}), Playground({52, 62.5, 71.5, 82, 92}, {50, 60, 70, 80, 90}));
-  ASSERT_TRUE(u.ok());
-  EXPECT_FALSE(u->scenarios[0].methods[0].success_difference.paired);
-  EXPECT_GT(u->scenarios[0].methods[0].success_difference.test.p, 0.5);  // the seeds' spread hides 2 points
 }
 
 TEST(StudyAggregateTest, TheAdjustmentRunsOverTheSuitesScenarios) {
