@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <optional>
 #include <set>
 
 #include "actor/eval/study.h"
@@ -49,20 +48,14 @@ Comparison Compare(const SeedOutcomes& method, const SeedOutcomes& baseline, con
   Comparison c;
   c.paired = paired;
   const Pairs pairs = PairsOf(method, baseline, measure);
+  const std::vector<double> a = ValuesOf(method, measure), b = ValuesOf(baseline, measure);
   c.correlation = stats::Correlation(pairs.a, pairs.b);
-  if (paired) {
-    c.seeds = static_cast<int>(pairs.differences.size());
-    c.difference = stats::MeanOfPairedDifferences(pairs.differences);
-  } else {
-    const std::vector<double> a = ValuesOf(method, measure), b = ValuesOf(baseline, measure);
-    c.seeds = static_cast<int>(std::min(a.size(), b.size()));
-    c.difference = stats::DifferenceOfMeans(a, b);
-  }
+  c.seeds = static_cast<int>(paired ? pairs.differences.size() : std::min(a.size(), b.size()));
+  c.difference = paired ? stats::MeanOfPairedDifferences(pairs.differences) : stats::DifferenceOfMeans(a, b);
   c.test.p = kNaN;
   c.p_adjusted = kNaN;
   if (c.seeds < options.min_seeds_for_verdict()) return c;  // verdict: too few seeds
-  c.test = paired ? stats::PairedPermutationTest(pairs.differences)
-                  : stats::TwoSamplePermutationTest(ValuesOf(method, measure), ValuesOf(baseline, measure));
+  c.test = paired ? stats::PairedPermutationTest(pairs.differences) : stats::TwoSamplePermutationTest(a, b);
   return c;
 }
 
@@ -151,16 +144,18 @@ Expected<StudyAggregate> Aggregate(const Study& study, const EvalSuite& suite,
     PairingDecision d{m.label(), 0, kNaN, kNaN, false, kNaN, false};
     double paired_variance = 0, unpaired_variance = 0;
     std::vector<double> correlations;
+    int fewest_pairs = std::numeric_limits<int>::max();
     for (const std::string& scenario : scenarios) {
       const Pairs p = PairsOf(outcomes[m.label()][scenario], outcomes[baseline][scenario], SuccessPoints);
       const int n = static_cast<int>(p.differences.size());
-      d.pairs = d.pairs == 0 ? n : std::min(d.pairs, n);
+      fewest_pairs = std::min(fewest_pairs, n);
       if (n < 2) continue;
       paired_variance += stats::Variance(p.differences);
       unpaired_variance += stats::Variance(p.a) + stats::Variance(p.b);
       const double r = stats::Correlation(p.a, p.b);
       if (std::isfinite(r)) correlations.push_back(r);
     }
+    d.pairs = fewest_pairs;  // the suite has a scenario (checked above)
     if (unpaired_variance > 0) d.variance_ratio = paired_variance / unpaired_variance;
     d.median_correlation = Median(correlations);
     if (d.pairs >= 2) {
