@@ -81,14 +81,15 @@ cfsnav_add_test(NAME env_test LABEL unit
           unit/actor/env/swarm_env_test.cc unit/actor/env/scenario_test.cc
           unit/actor/env/camera_model_test.cc unit/actor/env/terrain_test.cc
           unit/actor/env/hazard_depth_test.cc unit/actor/env/reachability_test.cc
-          unit/actor/env/quadrotor_test.cc
-  LIBS cfsnav_env)
+          unit/actor/env/quadrotor_test.cc unit/actor/env/realism_test.cc
+  LIBS cfsnav_env cfsnav_config)
 
 # Under ASan, Mesa's llvmpipe leaves a few blocks allocated from its JIT-compiled shaders at
 # exit: frames of no module, which no LSan suppression can name. Leak checks are off for this
 # test only (appended to what the environment sets); every other ASan check stays on.
 cfsnav_add_test(NAME render_test LABEL unit
   SOURCES unit/actor/env/render/depth_renderer_test.cc unit/actor/env/scene_stats_test.cc
+          unit/actor/env/uav_coverage_test.cc
   LIBS cfsnav_env_render
   ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
 

@@ -21,19 +21,23 @@ add_library(cfsnav_env STATIC
   quadrotor.cc
   init/random_initialisation.cc
   init/circle_initialisation.cc
+  init/disc_initialisation.cc
   uav_dynamics.cc
   camera_model.cc
   bullet_world.cc
   ray_cast_cameras.cc
+  area_sampled_cameras.cc
+  realism.cc
   reward.cc
   hazard_depth.cc
   reachability.cc
   episode_metrics.cc
   swarm_env.cc
   scene_stats.cc
+  uav_coverage.cc
   scenario.cc)
 target_include_directories(cfsnav_env SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
-target_link_libraries(cfsnav_env PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE ${BULLET_LIBRARIES})
+target_link_libraries(cfsnav_env PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE cfsnav_config ${BULLET_LIBRARIES})
 
 # The only target that includes EGL/GL.
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)

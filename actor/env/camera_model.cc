@@ -17,6 +17,7 @@ CameraModel CameraModel::FromConfig(const config::CameraConfig& c) {
   m.min_range = c.min_range();
   m.max_range = c.max_range();
   m.noise_stddev = c.noise_stddev();
+  m.samples_per_pixel = c.samples_per_pixel();
   return m;
 }
 
@@ -34,5 +35,13 @@ float CameraModel::Normalise(double depth) const {
 }
 
 double CameraModel::Metric(float normalised) const { return min_range + normalised * (max_range - min_range); }
+
+CameraModel CameraModel::RayModel() const {
+  CameraModel m = *this;
+  m.width = width * samples_per_pixel;
+  m.height = height * samples_per_pixel;
+  m.samples_per_pixel = 1;
+  return m;
+}
 
 }  // namespace cfsnav::actor::env

@@ -22,6 +22,7 @@ struct CameraModel {
   double horizontal_fov = 0;            // radians
   double min_range = 0, max_range = 0;  // metres
   double noise_stddev = 0;              // metres
+  int samples_per_pixel = 1;            // rays per pixel side (camera.samples_per_pixel)
 
   static CameraModel FromConfig(const config::CameraConfig& camera);
   double focal_px() const;  // fx = fy
@@ -33,6 +34,9 @@ struct CameraModel {
   float Normalise(double depth) const;
   // Normalised depth back to metres.
   double Metric(float normalised) const;
+  // The camera the rays are cast or rendered for: samples_per_pixel times the resolution, the
+  // same field of view and range, one ray per (finer) pixel. Itself at one sample per pixel.
+  CameraModel RayModel() const;
 };
 
 }  // namespace cfsnav::actor::env

@@ -24,7 +24,9 @@ int main(int argc, char** argv) {
   AddCommonFlags(&flags, &common);
   std::string scenario, out_dir;
   std::optional<int64_t> episode_seed, stats;
-  flags.AddString("scenario", &scenario, "scene[/shape:count...][/random|circle][/uavs:N] (default: the config's env)");
+  flags.AddString("scenario", &scenario,
+                  "scene[/shape:count...][/random|circle|circle_jitter|disc][/uavs:N][/realism:NAME] "
+                  "(actor/env/scenario.h; default: the config's env)");
   flags.AddString("out", &out_dir, "output directory (created)");
   flags.AddInt("episode-seed", &episode_seed, {}, "episode seed (default: the config's seed)");
   flags.AddInt("stats", &stats, {1, 1000000}, "print what every scene puts in front of a UAV over N poses");
@@ -34,7 +36,7 @@ int main(int argc, char** argv) {
           std::printf("%s\n", actor::env::SceneStats::Header().c_str());
           for (const char* scene : {"playground", "grassland", "snow_mountain", "forest"}) {
             config::Config cfg = loaded;
-            CFSNAV_RETURN_IF_ERROR(actor::env::ApplyScenario(scene, cfg.mutable_env()));
+            CFSNAV_RETURN_IF_ERROR(actor::env::ApplyScenario(scene, &cfg));
             CFSNAV_ASSIGN_OR_RETURN(const auto s, actor::env::MeasureScene(cfg, static_cast<int>(*stats),
                                                                            actor::env::render::CamerasForConfig(cfg)));
             std::printf("%s\n", s.Row(scene).c_str());
@@ -45,7 +47,7 @@ int main(int argc, char** argv) {
         if (out_dir.empty()) return InvalidArgument("--out is required");
         config::Config cfg = loaded;
         if (!scenario.empty()) {
-          CFSNAV_RETURN_IF_ERROR(actor::env::ApplyScenario(scenario, cfg.mutable_env()));
+          CFSNAV_RETURN_IF_ERROR(actor::env::ApplyScenario(scenario, &cfg));
           CFSNAV_RETURN_IF_ERROR(Validate(cfg).WithContext("--scenario " + scenario));
         }
         std::error_code ec;

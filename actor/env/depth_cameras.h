@@ -1,9 +1,11 @@
 // Where depth images come from: an interface with two implementations, the EGL renderer
 // (actor/env/render, the fast one) and RayCastCameras (here: Bullet rays per pixel, the
-// renderer's reference and baseline). Both follow CameraModel exactly.
+// renderer's reference and baseline). Both follow CameraModel exactly. AreaSampledCameras
+// wraps either one rendering a finer image and keeps each pixel's nearest sample.
 // Implementations are not thread-safe; one per swarm.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -54,6 +56,21 @@ class RayCastCameras : public DepthCameras {
   const BulletWorld* world_;
   CameraModel model_;
   std::vector<Eigen::Vector3d> directions_;  // per pixel, camera frame, forward component 1
+};
+
+// Pixels that integrate over their area: `rays` renders model.RayModel() (samples_per_pixel
+// times the resolution) and each pixel of `model` reports the minimum z-depth of its
+// samples_per_pixel^2 samples, the nearest surface within it.
+class AreaSampledCameras : public DepthCameras {
+ public:
+  AreaSampledCameras(std::unique_ptr<DepthCameras> rays, const CameraModel& model);
+  Status SetStatics(const Geometry& statics) override { return rays_->SetStatics(statics); }
+  Status Render(const SwarmView& view, std::span<float> out) override;
+
+ private:
+  std::unique_ptr<DepthCameras> rays_;
+  CameraModel model_;
+  std::vector<float> samples_;
 };
 
 }  // namespace cfsnav::actor::env

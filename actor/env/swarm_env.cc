@@ -32,6 +32,7 @@ SwarmSpec SwarmSpec::FromConfig(const config::Config& c, uint64_t world_seed) {
   SwarmSpec s;
   s.env = c.env();
   s.reward = c.reward();
+  s.realism = c.realism();
   s.arena = {c.env().arena_x(), c.env().arena_y(), c.env().arena_z()};
   s.limits = UavLimits::FromConfig(c.uav());
   s.uav_radius = c.uav().collision_radius();
@@ -47,6 +48,19 @@ SwarmSpec SwarmSpec::FromConfig(const config::Config& c, uint64_t world_seed) {
   return s;
 }
 
+Expected<std::unique_ptr<DepthCameras>> MakeCameras(const CameraModel& camera, const CameraFactory& factory,
+                                                    const BulletWorld* world) {
+  const CameraModel rays = camera.RayModel();
+  std::unique_ptr<DepthCameras> out;
+  if (factory) {
+    CFSNAV_ASSIGN_OR_RETURN(out, factory(rays));
+  } else {
+    out = std::make_unique<RayCastCameras>(world, rays);
+  }
+  if (camera.samples_per_pixel > 1) out = std::make_unique<AreaSampledCameras>(std::move(out), camera);
+  return out;
+}
+
 SwarmEnv::SwarmEnv(SwarmSpec spec) : spec_(std::move(spec)) {}
 
 Expected<std::unique_ptr<SwarmEnv>> SwarmEnv::Create(const config::Config& config, uint64_t world_seed,
@@ -54,15 +68,15 @@ Expected<std::unique_ptr<SwarmEnv>> SwarmEnv::Create(const config::Config& confi
   std::unique_ptr<SwarmEnv> env(new SwarmEnv(SwarmSpec::FromConfig(config, world_seed)));
   const int n = env->num_uavs();
   env->world_ = std::make_unique<BulletWorld>(env->spec_.background, n, env->spec_.uav_radius);
-  if (cameras) {
-    CFSNAV_ASSIGN_OR_RETURN(env->cameras_, cameras(env->spec_.camera));
-  } else {
-    env->cameras_ = std::make_unique<RayCastCameras>(env->world_.get(), env->spec_.camera);
-  }
+  CFSNAV_ASSIGN_OR_RETURN(env->cameras_, MakeCameras(env->spec_.camera, cameras, env->world_.get()));
+  env->schedule_ = std::make_unique<CommandSchedule>(env->spec_.realism, config.env().action_period_s());
+  env->sensor_ = std::make_unique<DepthSensor>(env->spec_.camera, env->spec_.realism);
+  env->input_noise_ = std::make_unique<InputNoise>(env->spec_.realism);
   env->hazard_depth_ = std::make_unique<HazardDepth>(env->spec_.camera, env->spec_.reward.safety_depth());
   env->scenery_grid_ = std::make_unique<ReachabilityGrid>(env->spec_.arena, *env->spec_.terrain, env->spec_.scenery,
                                                           env->spec_.uav_radius, kPathClearance);
   env->depth_.assign(n * env->spec_.observation.Pixels(), 0.0f);
+  env->reported_.assign(env->spec_.observation.Pixels(), 0.0f);
   env->frames_.assign(n * env->spec_.observation.StackValues(), 0.0f);
   env->vector_obs_.assign(static_cast<std::size_t>(n) * obs::kVectorObsDim, 0.0f);
   return env;
@@ -134,6 +148,8 @@ Status SwarmEnv::Reset(uint64_t episode_seed) {
   }
   steps_ = 0;
   noise_rng_.seed(episode_seed ^ 0x9e3779b97f4a7c15ull);
+  realism_rng_.seed(episode_seed ^ 0x5851f42d4c957f2dull);
+  schedule_->Reset(n, &realism_rng_);
   return RenderAndObserve(true);
 }
 
@@ -162,29 +178,23 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
     if (static_cast<std::size_t>(i) != k)
       std::memmove(&depth_[i * pixels], &depth_[k * pixels], pixels * sizeof(float));
   }
-  std::normal_distribution<float> noise(0.0f, static_cast<float>(spec_.camera.noise_stddev));
   const int k = spec_.observation.frames;
   for (const CameraPose& pose : poses_) {
     const int i = pose.uav;
-    float* img = &depth_[i * pixels];
-    if (spec_.camera.noise_stddev > 0) {
-      for (std::size_t p = 0; p < pixels; ++p) {
-        img[p] = static_cast<float>(
-            std::clamp<double>(img[p] + noise(noise_rng_), spec_.camera.min_range, spec_.camera.max_range));
-      }
-    }
+    sensor_->Report(std::span<const float>(&depth_[i * pixels], pixels), reported_, &noise_rng_);
     float* stack = &frames_[i * pixels * k];
     if (!reset_stacks) std::memmove(stack, stack + pixels, (k - 1) * pixels * sizeof(float));
     float* newest = stack + (k - 1) * pixels;
-    for (std::size_t p = 0; p < pixels; ++p) newest[p] = spec_.camera.Normalise(img[p]);
+    for (std::size_t p = 0; p < pixels; ++p) newest[p] = spec_.camera.Normalise(reported_[p]);
     if (reset_stacks) {
       for (int f = 0; f + 1 < k; ++f) std::memcpy(stack + f * pixels, newest, pixels * sizeof(float));
     }
-    const Eigen::Vector3d g = GoalInBodyFrame(uavs_[i], goals_[i]);
+    Eigen::Vector3d g = GoalInBodyFrame(uavs_[i], goals_[i]), v = uavs_[i].velocity;
+    input_noise_->Perturb(&g, &v, spec_.limits.lateral, &realism_rng_);
     float* vec = &vector_obs_[i * obs::kVectorObsDim];  // goal in the body frame, then velocity
     for (int d = 0; d < 3; ++d) {
       vec[d] = static_cast<float>(g[d]);
-      vec[3 + d] = static_cast<float>(uavs_[i].velocity[d]);
+      vec[3 + d] = static_cast<float>(v[d]);
     }
   }
   return Status::Ok();
@@ -206,14 +216,18 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
   if (std::none_of(active_.begin(), active_.end(), [](char a) { return a != 0; })) {
     return FailedPrecondition("SwarmEnv::Step: the episode is over; call Reset()");
   }
-  std::vector<Eigen::Vector3d> commands(n, Eigen::Vector3d::Zero());
   std::vector<double> previous_distance(n, 0.0);
+  const double period = spec_.substeps * spec_.dt, now = steps_ * period;
+  std::normal_distribution<double> command_noise(0.0, spec_.realism.command_noise());
   for (int i = 0; i < n; ++i) {
     if (!active_[i]) continue;
-    const float* action = &actions[i * obs::kActionDim];  // forward, climb, yaw rate
-    const Eigen::Vector3d a(action[0], action[1], action[2]);
+    const float* action = &actions[i * obs::kActionDim];  // forward, climb, yaw rate or lateral speed
+    Eigen::Vector3d a(action[0], action[1], action[2]);
     if (!a.allFinite()) return InvalidArgument("SwarmEnv::Step: action of UAV " + std::to_string(i) + " is not finite");
-    commands[i] = CommandFromAction(spec_.limits, a);
+    if (spec_.realism.command_noise() > 0) {
+      for (int d = 0; d < 3; ++d) a[d] += command_noise(realism_rng_);
+    }
+    schedule_->Issue(i, now, CommandFromAction(spec_.limits, a), &realism_rng_);
     previous_distance[i] = (uavs_[i].position - goals_[i]).norm();
   }
   const auto fail = [&](int i, Outcome how) {
@@ -225,7 +239,7 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
     for (int i = 0; i < n; ++i) {
       if (!active_[i] || out.failed[i]) continue;
       const Eigen::Vector3d before = uavs_[i].position;
-      StepUav(spec_.limits, commands[i], spec_.dt, &uavs_[i]);
+      StepUav(spec_.limits, schedule_->At(i, now + sub * spec_.dt), spec_.dt, &uavs_[i]);
       metrics_[i].path_length += (uavs_[i].position - before).norm();
       metrics_[i].flight_time += spec_.dt;
       world_->SetUavPose(i, uavs_[i].position, uavs_[i].yaw);

@@ -8,11 +8,16 @@
 //     beyond the UAV's radius, reachability.h); a draw that fails is redrawn whole, up to
 //     kResetDraws times --> BulletWorld statics, UAV states
 //   Step(actions [N,3] in [-1,1]):
-//     per sub-step (physics_rate_hz): first-order velocity response, move, Bullet contacts
+//     each UAV's command issued to its CommandSchedule (realism.h: decision phase, latency,
+//     command noise; in a lockstep world it takes effect at once)
+//     per sub-step (physics_rate_hz): the command in effect, first-order velocity response
+//     (uav_dynamics.h, the config's action mode), move, Bullet contacts
 //     (UAV, obstacle, scenery, ground) and the volume's bounds (the walls, and the ceiling
 //     arena_z above the local ground): each ends the UAV with that outcome
-//     then arrival (goal_radius), depth cameras (EGL or ray cast), reward (the collision
-//     reward for any of those failures; d_min from hazard_depth.h), frame stacks, time-out at
+//     then arrival (goal_radius), depth cameras (EGL or ray cast, camera.samples_per_pixel rays
+//     per pixel side), reward (the collision reward for any of those failures; d_min from
+//     hazard_depth.h on the true image), the depth sensor's report and the noisy goal and
+//     velocity inputs (realism.h) into the observation, frame stacks, time-out at
 //     max_episode_steps; a finished UAV is frozen in place or removed (env.after_terminal)
 //
 // Same seeds, same episode, bit for bit. Not thread-safe: one SwarmEnv per thread.
@@ -32,6 +37,7 @@
 #include "actor/env/geometry.h"
 #include "actor/env/hazard_depth.h"
 #include "actor/env/reachability.h"
+#include "actor/env/realism.h"
 #include "actor/env/scenes/scene.h"
 #include "actor/env/uav_dynamics.h"
 #include "common/obs/observation_spec.h"
@@ -44,6 +50,7 @@ namespace cfsnav::actor::env {
 struct SwarmSpec {
   config::EnvConfig env;
   config::RewardConfig reward;
+  config::RealismConfig realism;
   ArenaSize arena;
   UavLimits limits;
   double uav_radius = 0.25;
@@ -70,6 +77,12 @@ struct StepOutcome {
 // Makes the swarm's depth cameras; null means Bullet ray casting (the reference).
 using CameraFactory = std::function<Expected<std::unique_ptr<DepthCameras>>(const CameraModel&)>;
 
+// The cameras a swarm renders `camera` with: the factory's (Bullet ray casts of `world` when
+// null) at camera.RayModel(), area-sampled down to `camera` when it has several samples per
+// pixel (AreaSampledCameras).
+Expected<std::unique_ptr<DepthCameras>> MakeCameras(const CameraModel& camera, const CameraFactory& factory,
+                                                    const BulletWorld* world);
+
 class SwarmEnv {
  public:
   // Draws of starts, goals and obstacles Reset() tries before it gives up.
@@ -90,7 +103,8 @@ class SwarmEnv {
   // velocity] [N, 6]: the observation after Reset() or the latest Step().
   const std::vector<float>& frames() const { return frames_; }
   const std::vector<float>& vector_obs() const { return vector_obs_; }
-  // The latest image of each UAV in metres (for rewards, plots and tests).
+  // The latest true image of each UAV in metres (for rewards, plots and tests); the
+  // observation holds what the depth sensor reported of it.
   const std::vector<float>& metric_depth() const { return depth_; }
   const std::vector<UavState>& uavs() const { return uavs_; }
   const std::vector<Eigen::Vector3d>& goals() const { return goals_; }
@@ -114,7 +128,12 @@ class SwarmEnv {
   std::unique_ptr<HazardDepth> hazard_depth_;
   std::unique_ptr<ReachabilityGrid> scenery_grid_;  // the background's; each episode adds its obstacles
   // Per episode.
-  std::mt19937_64 noise_rng_;
+  std::unique_ptr<CommandSchedule> schedule_;
+  std::unique_ptr<DepthSensor> sensor_;
+  std::unique_ptr<InputNoise> input_noise_;
+  // Sensor noise; the realism's timing and input noise, apart so that a lockstep world's
+  // draws stay those of before.
+  std::mt19937_64 noise_rng_, realism_rng_;
   Geometry obstacles_;
   std::vector<Eigen::Vector3d> starts_, goals_;
   std::vector<double> yaws_;
@@ -123,7 +142,7 @@ class SwarmEnv {
   std::vector<UavEpisode> metrics_;
   int steps_ = 0;
   // Observation buffers, re-used across steps.
-  std::vector<float> depth_, frames_, vector_obs_;
+  std::vector<float> depth_, reported_, frames_, vector_obs_;
   std::vector<CameraPose> poses_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<double> headings_;

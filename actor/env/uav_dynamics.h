@@ -1,5 +1,11 @@
-// The UAV model: body-frame commands [forward speed, climb speed, yaw rate] followed through a
-// first-order response, integrated per physics sub-step. Pure functions; thread-safe.
+// The UAV model: body-frame commands followed through a first-order response, integrated per
+// physics sub-step. The third action is the paper's "steering velocity in the y-axis", read one
+// of two ways (uav.action_mode):
+//   YAW_RATE  [forward speed, climb speed, yaw rate]: the UAV turns; it never moves sideways.
+//   LATERAL   [forward speed, climb speed, lateral speed] in the body frame, the heading
+//             following the horizontal velocity's direction (AirSim's ForwardOnly drivetrain):
+//             it turns toward it at up to max_yaw_rate, with the velocity's time constant.
+// Pure functions; thread-safe.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,19 +17,25 @@ namespace cfsnav::actor::env {
 struct UavLimits {
   double min_forward = 0, max_forward = 1.5, max_climb = 0.5, max_yaw_rate = 0.5;  // m/s, rad/s
   double time_constant = 0.1;                                                      // s
+  bool lateral = false;      // action_mode LATERAL: the third command is a lateral speed
+  double max_lateral = 0.5;  // m/s
   static UavLimits FromConfig(const config::UavConfig& uav);
 };
 
 struct UavState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double yaw = 0;
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // [forward, climb, yaw rate], body frame
+  // Body frame: [forward, climb, yaw rate] (YAW_RATE) or [forward, climb, lateral speed]
+  // (LATERAL), in the units of the command; the observation's velocity.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
 };
 
 // An action in [-1, 1]^3 (clamped) to the command it stands for.
 Eigen::Vector3d CommandFromAction(const UavLimits& limits, const Eigen::Vector3d& action);
 
 // v += (command - v) (1 - exp(-dt / tau)), then position and yaw advance with the new v.
+// LATERAL: the yaw rate is min(max_yaw_rate, |e| / tau) toward the horizontal velocity's
+// bearing e in the body frame.
 void StepUav(const UavLimits& limits, const Eigen::Vector3d& command, double dt, UavState* state);
 
 // goal - position, rotated into the body frame (x forward, y left, z up).

@@ -138,7 +138,7 @@ void Parse(const std::string& line, int uavs, Collected* c) {
 
 Expected<config::Config> ScenarioConfig(const config::Config& base, const std::string& scenario) {
   config::Config cfg = base;
-  CFSNAV_RETURN_IF_ERROR(env::ApplyScenario(scenario, cfg.mutable_env()));
+  CFSNAV_RETURN_IF_ERROR(env::ApplyScenario(scenario, &cfg));
   return cfg;
 }
 

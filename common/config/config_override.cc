@@ -1,5 +1,7 @@
 #include "common/config/config_override.h"
 
+#include "common/config/config_loader.h"
+
 #include <charconv>
 
 #include <google/protobuf/io/tokenizer.h>
@@ -64,6 +66,11 @@ Status SetValue(pb::Message* msg, const pb::FieldDescriptor* field, int index, c
   if (field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
     pb::Message* target =
         field->is_repeated() ? refl->MutableRepeatedMessage(msg, field, index) : refl->MutableMessage(msg, field);
+    // @FILE: the message's text is that file (a realism profile, ...), which replaces it whole.
+    if (!value.empty() && value.front() == '@') {
+      target->Clear();
+      return LoadTextProtoFile(value.substr(1), "file", target);
+    }
     std::string body = value;
     if (body.size() >= 2 && body.front() == '{' && body.back() == '}') body = body.substr(1, body.size() - 2);
     if (!parser.ParseFromString(body, target)) return InvalidArgument(errors.message());

@@ -125,6 +125,27 @@ Status CheckEnv(const config::Config& c) {
                            Num(half_span) + ")");
   }
   CFSNAV_RETURN_IF_ERROR(Below("env.circle_height", env.circle_height(), "env.arena_z", env.arena_z()));
+  if (env.initialisation() == config::EnvConfig::CIRCLE_JITTER) {
+    if (env.circle_radius() + env.circle_jitter_position_m() + c.uav().collision_radius() > half_span) {
+      return InvalidArgument("env.circle_jitter_position_m = " + Num(env.circle_jitter_position_m()) +
+                             ": the jittered circle (env.circle_radius " + Num(env.circle_radius()) +
+                             " plus uav.collision_radius) must fit in the arena (half-width " + Num(half_span) + ")");
+    }
+    const double low = env.circle_height() - env.circle_jitter_height_m(),
+                 high = env.circle_height() + env.circle_jitter_height_m();
+    if (low <= c.uav().collision_radius() || high + c.uav().collision_radius() >= env.arena_z()) {
+      return InvalidArgument("env.circle_jitter_height_m = " + Num(env.circle_jitter_height_m()) +
+                             ": starts at env.circle_height " + Num(env.circle_height()) +
+                             " plus or minus it (and uav.collision_radius) must stay between the ground and "
+                             "env.arena_z (" +
+                             Num(env.arena_z()) + ")");
+    }
+  }
+  if (env.initialisation() == config::EnvConfig::DISC && 0.5 * env.min_start_goal_distance() >= env.circle_radius()) {
+    return InvalidArgument("env.min_start_goal_distance = " + Num(env.min_start_goal_distance()) +
+                           ": the disc (env.circle_radius " + Num(env.circle_radius()) +
+                           ") has no start that far from its mirrored goal");
+  }
   if (env.head_on_pairs_level() && env.head_on_pair_fraction() == 0) {
     return InvalidArgument("env.head_on_pairs_level = true: no pair is drawn head-on (env.head_on_pair_fraction = 0)");
   }
@@ -135,6 +156,16 @@ Status CheckEnv(const config::Config& c) {
     return InvalidArgument("env.action_period_s = " + Num(env.action_period_s()) +
                            ": must be a whole number of physics steps (env.physics_rate_hz = " +
                            std::to_string(env.physics_rate_hz()) + ")");
+  }
+  return Status::Ok();
+}
+
+Status CheckRealism(const config::Config& c) {
+  const auto& r = c.realism();
+  if (r.command_latency_jitter_s() > r.command_latency_s()) {
+    return InvalidArgument("realism.command_latency_jitter_s = " + Num(r.command_latency_jitter_s()) +
+                           ": must be <= realism.command_latency_s (" + Num(r.command_latency_s()) +
+                           "): a command cannot take effect before it was computed");
   }
   return Status::Ok();
 }
@@ -242,6 +273,7 @@ Status Validate(const config::Config& config) {
   CFSNAV_RETURN_IF_ERROR(CheckRanges(config, ""));
   CFSNAV_RETURN_IF_ERROR(CheckEnv(config));
   CFSNAV_RETURN_IF_ERROR(CheckNetwork(config));
+  CFSNAV_RETURN_IF_ERROR(CheckRealism(config));
   return CheckRest(config);
 }
 

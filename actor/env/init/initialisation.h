@@ -1,5 +1,5 @@
-// Where the UAVs start and where their goals are: one Initialisation per pattern (random,
-// circle; a file each). Pure functions of their seed; thread-safe.
+// Where the UAVs start and where their goals are: one Initialisation per pattern (random;
+// circle and its jittered form; disc; a file each). Pure functions of their seed; thread-safe.
 #pragma once
 
 #include <memory>
@@ -42,8 +42,24 @@ class RandomInitialisation : public Initialisation {
 };
 
 // circle: starts evenly on a circle of circle_radius at circle_height above the ground (at a seeded random
-// rotation), each goal diametrically opposite; every UAV faces its goal.
+// rotation), each goal diametrically opposite; every UAV faces its goal. With `jitter`
+// (circle_jitter), each start then moves by up to env.circle_jitter_position_m (uniform over
+// that disc), circle_jitter_height_m (uniform, up or down), and its heading by up to
+// circle_jitter_heading_deg; the goals stay the ring's opposite points.
 class CircleInitialisation : public Initialisation {
+ public:
+  explicit CircleInitialisation(bool jitter);
+  Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, const Terrain& terrain,
+                                double uav_radius, std::mt19937_64* rng) const override;
+
+ private:
+  bool jitter_;
+};
+
+// disc: starts uniform over the disc of circle_radius at circle_height above the ground,
+// outside the centre's min_start_goal_distance / 2, at least min_separation apart and from
+// every goal; each goal is its start's mirror through the centre; every UAV faces its goal.
+class DiscInitialisation : public Initialisation {
  public:
   Expected<StartsAndGoals> Draw(const config::EnvConfig& env, const ArenaSize& arena, const Terrain& terrain,
                                 double uav_radius, std::mt19937_64* rng) const override;

@@ -38,8 +38,8 @@ TEST(ConfigsTest, ThePaperSuiteNamesOnlyScenariosThatExist) {
   EXPECT_EQ(suite.table_size(), 5);
   for (const auto& table : suite.table()) {
     for (const auto& column : table.column()) {
-      config::EnvConfig env;
-      EXPECT_TRUE(actor::env::ApplyScenario(column.scenario(), &env).ok()) << column.scenario();
+      config::Config cfg;
+      EXPECT_TRUE(actor::env::ApplyScenario(column.scenario(), &cfg).ok()) << column.scenario();
     }
   }
 }
@@ -57,8 +57,8 @@ TEST(ConfigsTest, EveryShippedStudyLoadsWithValidMethodsAndSuite) {
     ASSERT_TRUE(LoadTextProtoFile(suite_path, "suite", &suite).ok()) << suite_path;
     for (const auto& table : suite.table()) {
       for (const auto& column : table.column()) {
-        config::EnvConfig env;
-        EXPECT_TRUE(actor::env::ApplyScenario(column.scenario(), &env).ok()) << column.scenario();
+        config::Config cfg;
+        EXPECT_TRUE(actor::env::ApplyScenario(column.scenario(), &cfg).ok()) << column.scenario();
       }
     }
     for (const auto& method : study->method()) {

@@ -12,7 +12,7 @@ SceneStats Measure(const std::string& scene) {
   config::Config c;
   c.mutable_camera()->set_width(64);
   c.mutable_camera()->set_height(64);
-  EXPECT_TRUE(ApplyScenario(scene, c.mutable_env()).ok());
+  EXPECT_TRUE(ApplyScenario(scene, &c).ok());
   auto s = MeasureScene(c, 60, render::CamerasForConfig(c));
   EXPECT_TRUE(s.ok()) << s.status().message();
   return s.ok() ? *s : SceneStats{};

@@ -35,6 +35,33 @@ TEST(UavDynamicsTest, FliesAlongItsHeadingAndClimbs) {
   EXPECT_NEAR(s.position.z(), 0.2, 1e-6);
 }
 
+// LATERAL: the third command is a sideways speed, and the heading turns toward the velocity
+// (AirSim's ForwardOnly drivetrain) at up to max_yaw_rate.
+TEST(UavDynamicsTest, LateralModeMovesSidewaysAndTurnsTowardTheVelocity) {
+  UavLimits l{0.0, 1.5, 0.5, 0.5, 1e-6};
+  l.lateral = true;
+  l.max_lateral = 0.8;
+  EXPECT_TRUE(CommandFromAction(l, {1, 0, -1}).isApprox(Eigen::Vector3d(1.5, 0, -0.8)));
+  // Pure sideways flight from yaw 0: moves toward +y (left) at once, and turns left, at the
+  // rate limit, because the velocity's bearing is 90 degrees off the heading.
+  UavState s;
+  StepUav(l, {0.0, 0.0, 0.5}, 0.01, &s);
+  EXPECT_NEAR(s.position.y(), 0.005, 1e-9);
+  EXPECT_NEAR(s.position.x(), 0.0, 1e-12);
+  EXPECT_NEAR(s.yaw, 0.005, 1e-9);  // 0.5 rad/s for 0.01 s
+  // Straight ahead: no turn.
+  UavState ahead;
+  for (int i = 0; i < 50; ++i) StepUav(l, {1.0, 0.0, 0.0}, 0.01, &ahead);
+  EXPECT_DOUBLE_EQ(ahead.yaw, 0.0);
+  EXPECT_NEAR(ahead.position.x(), 0.5, 1e-6);
+  // Flying forward and sideways, the heading converges on the velocity's direction, where
+  // the sideways speed turns into the forward motion of a turning UAV.
+  UavState turning;
+  for (int i = 0; i < 2000; ++i) StepUav(l, {1.0, 0.0, 0.3}, 0.01, &turning);
+  EXPECT_NE(turning.yaw, 0.0);
+  EXPECT_TRUE(turning.position.allFinite());
+}
+
 TEST(UavDynamicsTest, GoalIsExpressedInTheBodyFrame) {
   UavState s;
   s.position = {1, 1, 1};

@@ -19,6 +19,23 @@ TEST(ConfigOverrideTest, SetsScalarsOfEveryKind) {
   EXPECT_EQ(cfg.seed(), 99u);
 }
 
+// @FILE: a message field's text from a file (the realism profiles), replacing the field whole;
+// a missing or malformed file is refused naming it.
+TEST(ConfigOverrideTest, AMessageFieldTakesItsTextFromAFile) {
+  config::Config cfg;
+  cfg.mutable_realism()->set_command_noise(0.5f);
+  ASSERT_TRUE(ApplyOverrides({"realism=@configs/realism/airsim_ros.pbtxt"}, &cfg).ok());
+  EXPECT_TRUE(cfg.realism().asynchronous_decisions());
+  EXPECT_FLOAT_EQ(cfg.realism().command_latency_s(), 0.1f);
+  EXPECT_EQ(cfg.realism().command_noise(), 0.0f);  // replaced, not merged
+  const Status missing = ApplyOverride("realism=@no/such.pbtxt", &cfg);
+  EXPECT_EQ(missing.code(), StatusCode::kNotFound);
+  EXPECT_NE(missing.message().find("no/such.pbtxt"), std::string::npos) << missing.message();
+  const Status wrong = ApplyOverride("realism=@configs/quickstart.pbtxt", &cfg);  // a Config, not a RealismConfig
+  EXPECT_EQ(wrong.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(wrong.message().find("configs/quickstart.pbtxt"), std::string::npos) << wrong.message();
+}
+
 TEST(ConfigOverrideTest, LaterOverridesWin) {
   config::Config cfg;
   ASSERT_TRUE(ApplyOverrides({"env.num_uavs=12", "env.num_uavs=14"}, &cfg).ok());

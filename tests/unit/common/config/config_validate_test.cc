@@ -58,6 +58,25 @@ TEST(ConfigValidateTest, CrossFieldRules) {
             "replay.min_size_to_sample = 64: must be >= sac.batch_size (128)");
   EXPECT_EQ(ErrorWith({"replay.capacity=500"}), "replay.min_size_to_sample = 1000: must be <= replay.capacity (500)");
   EXPECT_EQ(ErrorWith({"camera.depth_bits=12"}), "camera.depth_bits = 12: must be 8 or 16");
+  // Issue 31: the circle's readings must fit the arena, the world's timing be causal.
+  EXPECT_EQ(ErrorWith({"env.initialisation=CIRCLE_JITTER", "env.circle_radius=7.5"}),
+            "env.circle_jitter_position_m = 0.5: the jittered circle (env.circle_radius 7.5 plus "
+            "uav.collision_radius) must fit in the arena (half-width 8)");
+  EXPECT_EQ(ErrorWith({"env.initialisation=CIRCLE_JITTER", "env.circle_jitter_height_m=1.9"}),
+            "env.circle_jitter_height_m = 1.9: starts at env.circle_height 2 plus or minus it (and "
+            "uav.collision_radius) must stay between the ground and env.arena_z (4)");
+  EXPECT_EQ(ErrorWith({"env.initialisation=CIRCLE", "env.circle_jitter_height_m=1.9"}), "OK");  // unused
+  EXPECT_EQ(ErrorWith({"env.initialisation=DISC", "env.min_start_goal_distance=12"}),
+            "env.min_start_goal_distance = 12: the disc (env.circle_radius 6) has no start that far from its "
+            "mirrored goal");
+  EXPECT_EQ(ErrorWith({"env.initialisation=DISC", "env.circle_radius=9"}),
+            "env.circle_radius = 9: the circle (plus uav.collision_radius) must fit in the arena (half-width 8)");
+  EXPECT_EQ(ErrorWith({"realism.command_latency_s=0.05", "realism.command_latency_jitter_s=0.1"}),
+            "realism.command_latency_jitter_s = 0.1: must be <= realism.command_latency_s (0.05): a command "
+            "cannot take effect before it was computed");
+  EXPECT_EQ(ErrorWith({"realism.invalid_pixel_fraction=0.7"}),
+            "realism.invalid_pixel_fraction = 0.7: must be in [0, 0.5]");
+  EXPECT_EQ(ErrorWith({"camera.samples_per_pixel=9"}), "camera.samples_per_pixel = 9: must be in [1, 8]");
   EXPECT_EQ(ErrorWith({"camera.width=16"}), "OK");
   EXPECT_EQ(ErrorWith({"camera.width=85"}),
             "camera.width = 85: must have the parity of camera.height (84) for the RAE decoder");

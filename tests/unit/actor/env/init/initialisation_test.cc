@@ -1,5 +1,6 @@
 #include "actor/env/init/initialisation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -22,7 +23,7 @@ TEST(CircleInitialisationTest, StartsEvenlyOnTheCircleWithGoalsOpposite) {
   env.set_circle_radius(6);
   env.set_circle_height(2);
   std::mt19937_64 rng(1);
-  const auto sg = CircleInitialisation().Draw(env, {}, Terrain(), 0.25, &rng);
+  const auto sg = CircleInitialisation(false).Draw(env, {}, Terrain(), 0.25, &rng);
   ASSERT_TRUE(sg.ok());
   for (int i = 0; i < 10; ++i) {
     const Eigen::Vector3d s = sg->starts[i], g = sg->goals[i];
@@ -42,7 +43,83 @@ TEST(CircleInitialisationTest, TooSmallACircleIsRefused) {
   env.set_num_uavs(64);
   env.set_circle_radius(1);
   std::mt19937_64 rng(1);
-  EXPECT_EQ(CircleInitialisation().Draw(env, {}, Terrain(), 0.25, &rng).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(CircleInitialisation(false).Draw(env, {}, Terrain(), 0.25, &rng).status().code(),
+            StatusCode::kInvalidArgument);
+}
+
+// circle_jitter: the ring moved by at most the configured jitter; the goals stay the ring's
+// opposite points, so the paths no longer all pass through the centre.
+TEST(CircleInitialisationTest, JitterMovesStartsWithinItsBoundsAndGoalsStayOnTheRing) {
+  config::EnvConfig env;
+  env.set_num_uavs(8);
+  env.set_circle_radius(6);
+  env.set_circle_height(2);
+  env.set_circle_jitter_position_m(0.5f);
+  env.set_circle_jitter_height_m(0.3f);
+  env.set_circle_jitter_heading_deg(15);
+  std::mt19937_64 jittered_rng(3), ring_rng(3);
+  const auto jittered = CircleInitialisation(true).Draw(env, {}, Terrain(), 0.25, &jittered_rng);
+  const auto ring = CircleInitialisation(false).Draw(env, {}, Terrain(), 0.25, &ring_rng);
+  ASSERT_TRUE(jittered.ok() && ring.ok());
+  double largest_move = 0, largest_miss = 0;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d s = jittered->starts[i], g = jittered->goals[i];
+    const Eigen::Vector3d on_ring = ring->starts[i];  // the same rotation: the first draw
+    EXPECT_LE((s - on_ring).head<2>().norm(), 0.5 + 1e-9);
+    EXPECT_LE(std::abs(s.z() - 2.0), 0.3 + 1e-9);
+    EXPECT_TRUE(g.isApprox(ring->goals[i]));
+    EXPECT_LE(std::abs(std::remainder(jittered->yaws[i] - ring->yaws[i], 2 * M_PI)), 15 * M_PI / 180 + 1e-9);
+    largest_move = std::max(largest_move, (s - on_ring).norm());
+    // How far the start-goal line passes from the centre (horizontally).
+    const Eigen::Vector2d d = (g - s).head<2>().normalized(), p = -s.head<2>();
+    largest_miss = std::max(largest_miss, std::abs(d.x() * p.y() - d.y() * p.x()));
+  }
+  EXPECT_GT(largest_move, 0.05);
+  EXPECT_GT(largest_miss, 0.01);
+}
+
+// disc: starts uniform over the disc (outside the centre's half start-goal distance), apart
+// from each other and from every goal; each goal the start's mirror through the centre.
+TEST(DiscInitialisationTest, StartsInTheDiscApartWithMirroredGoals) {
+  config::EnvConfig env;
+  env.set_num_uavs(8);
+  env.set_circle_radius(6);
+  env.set_circle_height(2);
+  env.set_min_separation(1.0f);
+  env.set_min_start_goal_distance(3.0f);
+  std::vector<double> radii;
+  for (uint64_t seed = 1; seed <= 50; ++seed) {
+    std::mt19937_64 rng(seed);
+    const auto sg = DiscInitialisation().Draw(env, {}, Terrain(), 0.25, &rng);
+    ASSERT_TRUE(sg.ok()) << sg.status().message();
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d s = sg->starts[i], g = sg->goals[i];
+      const double r = std::hypot(s.x(), s.y());
+      EXPECT_LE(r, 6.0 + 1e-9);
+      EXPECT_GE(r, 1.5 - 1e-9);
+      EXPECT_DOUBLE_EQ(s.z(), 2.0);
+      EXPECT_TRUE((s.head<2>() + g.head<2>()).isZero(1e-9));
+      EXPECT_DOUBLE_EQ(g.z(), 2.0);
+      EXPECT_NEAR(std::remainder(sg->yaws[i] - std::atan2(g.y() - s.y(), g.x() - s.x()), 2 * M_PI), 0.0, 1e-9);
+      for (int j = 0; j < i; ++j) {
+        EXPECT_GE((s - sg->starts[j]).norm(), 1.0 - 1e-9);
+        EXPECT_GE((s - sg->goals[j]).norm(), 1.0 - 1e-9);
+      }
+      radii.push_back(r);
+    }
+  }
+  // Uniform over the annulus' area: the median radius is sqrt((1.5^2 + 6^2) / 2) = 4.37 m, not
+  // the 3.75 m a uniform radius would give.
+  std::sort(radii.begin(), radii.end());
+  EXPECT_NEAR(radii[radii.size() / 2], std::sqrt((1.5 * 1.5 + 36) / 2), 0.35);
+  // A disc too small for its start-goal distance, or for its UAVs, is refused.
+  std::mt19937_64 rng(1);
+  env.set_min_start_goal_distance(12.5f);
+  EXPECT_EQ(DiscInitialisation().Draw(env, {}, Terrain(), 0.25, &rng).status().code(), StatusCode::kInvalidArgument);
+  env.set_min_start_goal_distance(3.0f);
+  env.set_circle_radius(2);
+  env.set_num_uavs(40);
+  EXPECT_EQ(DiscInitialisation().Draw(env, {}, Terrain(), 0.25, &rng).status().code(), StatusCode::kInvalidArgument);
 }
 
 TEST(RandomInitialisationTest, RespectsSeparationVolumeAndSeed) {
@@ -134,7 +211,7 @@ TEST(InitialisationTest, HeightsFollowTheTerrain) {
   const ArenaSize arena;
   std::mt19937_64 rng(2);
   const auto random = RandomInitialisation().Draw(env, arena, terrain, 0.25, &rng);
-  const auto circle = CircleInitialisation().Draw(env, arena, terrain, 0.25, &rng);
+  const auto circle = CircleInitialisation(false).Draw(env, arena, terrain, 0.25, &rng);
   ASSERT_TRUE(random.ok() && circle.ok());
   for (int i = 0; i < 8; ++i) {
     for (const Eigen::Vector3d& p : {random->starts[i], random->goals[i]}) {
