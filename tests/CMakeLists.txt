@@ -94,7 +94,7 @@ cfsnav_add_test(NAME render_test LABEL unit
   ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
 
 cfsnav_add_bench(NAME cfsnav-bench-env SOURCES bench/env_bench.cc
-  LIBS cfsnav_env_render benchmark::benchmark ARGS --smoke)
+  LIBS cfsnav_env_render cfsnav_config benchmark::benchmark ARGS --smoke)
 
 cfsnav_add_test(NAME replay_test LABEL unit CONCURRENCY
   SOURCES unit/learner/replay/rate_limiter_test.cc unit/learner/replay/replay_buffer_test.cc

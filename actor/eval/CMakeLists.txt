@@ -1,12 +1,15 @@
 # actor/eval/: evaluation workers, reports, trajectory views and cfsnav-eval. Depends on
 # actor/env/ and common/, never on learner/.
-add_library(cfsnav_eval STATIC checkpoint_policy.cc evaluate.cc report.cc)
+add_library(cfsnav_eval STATIC checkpoint_policy.cc evaluate.cc report.cc perception.cc)
 target_link_libraries(cfsnav_eval PUBLIC cfsnav_env_render cfsnav_policy cfsnav_checkpoint cfsnav_config)
 # The command cfsnav-eval runs (flags, suites, reports, trajectory views, checkpoints.png).
 add_library(cfsnav_eval_command STATIC eval_command.cc)
 target_link_libraries(cfsnav_eval_command PUBLIC cfsnav_eval cfsnav_env_view cfsnav_plot cfsnav_metrics)
 add_executable(cfsnav-eval cfsnav_eval_main.cc)
 target_link_libraries(cfsnav-eval PRIVATE cfsnav_eval_command)
+# UAVs seen by UAVs: pixel coverage and a policy's reaction (issue 31).
+add_executable(cfsnav-perception cfsnav_perception_main.cc)
+target_link_libraries(cfsnav-perception PRIVATE cfsnav_eval cfsnav_env_view)
 # Studies: methods x seeds trained on the local cluster (cfsnav-launch), evaluated, aggregated.
 add_library(cfsnav_study STATIC study.cc study_aggregate.cc study_report.cc)
 target_link_libraries(cfsnav_study PUBLIC cfsnav_config cfsnav_plot cfsnav_stats)

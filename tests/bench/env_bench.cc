@@ -2,7 +2,11 @@
 // for 8 and 14 UAVs at 64x64 and 84x84, in the playground and in every test scene (grassland,
 // snow mountain, forest: their scenery and terrain) with 4 obstacles, with
 // EGL rendering and with the Bullet ray-cast cameras (the baseline) in the same run; and the
-// cameras alone (frames/s). Prints the EGL / ray-cast ratios.
+// cameras alone (frames/s). Prints the EGL / ray-cast ratios. Then the world beyond lockstep
+// (issue 31): a step in the forest with 8 UAVs at 48 and 84 px under the realism profile
+// configs/realism/airsim_ros.pbtxt and with 4 x 4 rays per pixel (camera.samples_per_pixel),
+// each against the lockstep step of the same run; the profile's target is at most 10 % more
+// per step.
 //   build/bin/cfsnav-bench-env [--smoke] [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -13,6 +17,7 @@
 
 #include "actor/env/render/cameras_for_config.h"
 #include "actor/env/swarm_env.h"
+#include "common/config/config_loader.h"
 #include "common/util/flags.h"
 #include "common/util/memory.h"
 #include "tests/bench/bench_support.h"
@@ -26,6 +31,8 @@ struct Case {
   config::EnvConfig::Scene scene;
   int uavs;
   int size;
+  int samples = 1;       // camera.samples_per_pixel
+  bool profile = false;  // realism: configs/realism/airsim_ros.pbtxt
   bool obstacles() const { return scene != config::EnvConfig::PLAYGROUND; }
   std::string SceneName() const {
     std::string name = config::EnvConfig::Scene_Name(scene);
@@ -34,7 +41,8 @@ struct Case {
   }
   std::string Name(const char* what) const {
     return std::string(what) + "/" + (egl ? "egl" : "raycast") + "/" + SceneName() + (obstacles() ? "4" : "") + "/" +
-           std::to_string(uavs) + "uav/" + std::to_string(size) + "px";
+           std::to_string(uavs) + "uav/" + std::to_string(size) + "px" +
+           (samples > 1 ? "/area" + std::to_string(samples) : "") + (profile ? "/airsim_ros" : "");
   }
 };
 
@@ -50,11 +58,19 @@ config::Config ConfigFor(const Case& c) {
   cfg.mutable_camera()->set_width(c.size);
   cfg.mutable_camera()->set_height(c.size);
   cfg.mutable_camera()->set_backend(c.egl ? config::CameraConfig::EGL : config::CameraConfig::RAYCAST);
+  cfg.mutable_camera()->set_samples_per_pixel(c.samples);
   return cfg;
 }
 
 void BM_Step(benchmark::State& state, Case c) {
-  const config::Config cfg = ConfigFor(c);
+  config::Config cfg = ConfigFor(c);
+  if (c.profile) {
+    if (Status s = LoadTextProtoFile("configs/realism/airsim_ros.pbtxt", "realism profile", cfg.mutable_realism());
+        !s.ok()) {
+      state.SkipWithError(s.message().c_str());
+      return;
+    }
+  }
   auto env = actor::env::SwarmEnv::Create(cfg, 1, actor::env::render::CamerasForConfig(cfg));
   if (!env.ok() || !(*env)->Reset(1).ok()) {
     state.SkipWithError(env.ok() ? "reset failed" : env.status().message().c_str());
@@ -146,7 +162,31 @@ int main(int argc, char** argv) {
       }
     }
   }
+  // The world beyond lockstep: each variant beside its lockstep step.
+  std::vector<Case> lockstep, variants;
+  for (const int size : {48, 84}) {
+    if (smoke && size != 48) continue;
+    const Case base{true, config::EnvConfig::FOREST, 8, size};
+    Case profile = base, area = base;
+    profile.profile = true;
+    area.samples = 4;
+    lockstep.push_back(base);
+    variants.push_back(profile);
+    variants.push_back(area);
+  }
   const double min_time = smoke ? 0.05 : 0.5;
+  for (const Case& c : lockstep) {
+    benchmark::RegisterBenchmark(c.Name("step").c_str(), BM_Step, c)
+        ->MinTime(min_time)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+  }
+  for (const Case& c : variants) {
+    benchmark::RegisterBenchmark(c.Name("step").c_str(), BM_Step, c)
+        ->MinTime(min_time)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+  }
   for (const Case& c : cases) {
     benchmark::RegisterBenchmark(c.Name("step").c_str(), BM_Step, c)
         ->MinTime(min_time)
@@ -178,6 +218,21 @@ int main(int argc, char** argv) {
     std::printf("| %s%s | %d | %d | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", c.SceneName().c_str(),
                 c.obstacles() ? ", 4 obstacles" : "", c.uavs, c.size, se, sr, sr > 0 ? se / sr : 0.0, fe, fr,
                 fr > 0 ? fe / fr : 0.0);
+  }
+  std::printf(
+      "\n== the world beyond lockstep: forest, 8 UAVs, EGL; time per step against lockstep (the profile's "
+      "target: at most +10 %%)\n| px | variant | UAV-steps/s | lockstep | time per step |\n|---|---|---|---|---|\n");
+  for (const Case& v : variants) {
+    Case base = v;
+    base.samples = 1;
+    base.profile = false;
+    const double sv = reporter.Counter(v.Name("step") + "/", "UAV-steps/s"),
+                 sb = reporter.Counter(base.Name("step") + "/", "UAV-steps/s");
+    if (sv == 0 || sb == 0) continue;  // filtered out
+    const double extra = sb / sv - 1;
+    std::printf("| %d | %s | %.0f | %.0f | %+.1f %%%s |\n", v.size,
+                v.profile ? "realism profile airsim_ros" : "4 x 4 rays per pixel", sv, sb, 100 * extra,
+                v.profile ? (extra <= 0.10 ? " (target met)" : " (target NOT met)") : "");
   }
   return 0;
 }

@@ -19,17 +19,38 @@ namespace fs = std::filesystem;
 
 bool IsSuite(const fs::path& p) { return p.filename().string().ends_with("suite.pbtxt"); }
 bool IsStudy(const fs::path& p) { return p.parent_path().filename() == "study" && !IsSuite(p); }
+bool IsRealismProfile(const fs::path& p) { return p.parent_path().filename() == "realism"; }
 
 TEST(ConfigsTest, EveryShippedConfigLoadsAndValidates) {
   int seen = 0;
   for (const auto& entry : fs::recursive_directory_iterator("configs")) {
-    if (entry.path().extension() != ".pbtxt" || IsSuite(entry.path()) || IsStudy(entry.path())) continue;
+    if (entry.path().extension() != ".pbtxt" || IsSuite(entry.path()) || IsStudy(entry.path()) ||
+        IsRealismProfile(entry.path())) {
+      continue;
+    }
     auto cfg = LoadConfigFile(entry.path().string());
     ASSERT_TRUE(cfg.ok()) << cfg.status().message();
     EXPECT_TRUE(Validate(*cfg).ok()) << entry.path() << ": " << Validate(*cfg).message();
     ++seen;
   }
   EXPECT_GE(seen, 4);
+}
+
+// The realism profiles (RealismConfig texts) load and keep the quick start valid, as training
+// takes them (--set realism=@FILE) and as a scenario does (realism:NAME).
+TEST(ConfigsTest, EveryRealismProfileLoadsAndValidatesOnTheQuickStart) {
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator("configs/realism")) {
+    auto cfg = LoadConfigFile("configs/quickstart.pbtxt");
+    ASSERT_TRUE(cfg.ok());
+    ASSERT_TRUE(ApplyOverride("realism=@" + entry.path().string(), &*cfg).ok()) << entry.path();
+    EXPECT_TRUE(Validate(*cfg).ok()) << entry.path() << ": " << Validate(*cfg).message();
+    config::Config by_name = *cfg;
+    ASSERT_TRUE(actor::env::ApplyScenario("forest/realism:" + entry.path().stem().string(), &by_name).ok());
+    EXPECT_EQ(by_name.realism().SerializeAsString(), cfg->realism().SerializeAsString());
+    ++seen;
+  }
+  EXPECT_GE(seen, 2);
 }
 
 TEST(ConfigsTest, ThePaperSuiteNamesOnlyScenariosThatExist) {
