@@ -134,7 +134,7 @@ cfsnav_add_test(NAME ingest_test LABEL unit CONCURRENCY
 cfsnav_add_test(NAME numeric_flags_integration_test LABEL integration
   SOURCES integration/numeric_flags_test.cc
   LIBS cfsnav_metrics)
-add_dependencies(numeric_flags_integration_test cfsnav-launch cfsnav-actor cfsnav-eval cfsnav-scene
+add_dependencies(numeric_flags_integration_test cfsnav-launch cfsnav-actor cfsnav-eval cfsnav-scene cfsnav-perception
                  cfsnav-bench-learner cfsnav-causal-check cfsnav-bench-transport)
 
 cfsnav_add_test(NAME supervisor_test LABEL unit

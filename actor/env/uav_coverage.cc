@@ -1,6 +1,7 @@
 #include "actor/env/uav_coverage.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -26,8 +27,10 @@ Expected<std::vector<UavCoverage>> MeasureUavCoverage(const config::Config& conf
   std::vector<UavCoverage> out;
   for (const double d : distances) {
     if (!(d > camera.min_range && d < camera.max_range)) {
-      return InvalidArgument("distance " + std::to_string(d) + " m: must be inside the camera's range (" +
-                             std::to_string(camera.min_range) + ", " + std::to_string(camera.max_range) + ")");
+      char message[160];
+      std::snprintf(message, sizeof message, "distance %g m: must be inside the camera's range (%g, %g m)", d,
+                    camera.min_range, camera.max_range);
+      return InvalidArgument(message);
     }
     UavCoverage c;
     c.distance = d;

@@ -35,6 +35,7 @@ std::vector<BadFlag> BadFlags() {
       {"cfsnav-eval", {"--jobs", "0"}, "--jobs = \"0\": must be in [1, 1024]"},
       {"cfsnav-eval", {"--trajectories", "-1"}, "--trajectories = \"-1\": must be in [0, 1000000]"},
       {"cfsnav-scene", {"--episode-seed", "-2"}, "--episode-seed = \"-2\": must be in [0, 9223372036854775807]"},
+      {"cfsnav-perception", {"--placements", "0"}, "--placements = \"0\": must be in [1, 1024]"},
       {"cfsnav-bench-learner", {"--steps", "1"}, "--steps = \"1\": must be in [2, 100000]"},
       {"cfsnav-bench-learner", {"--threads", "0"}, "--threads = \"0\": must be in [1, 256]"},
       {"cfsnav-causal-check", {"--seeds", "0"}, "--seeds = \"0\": must be in [1, 1000]"},

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "actor/env/reachability.h"
+#include "common/config/config_loader.h"
 
 namespace cfsnav::actor::env {
 namespace {
@@ -107,6 +108,47 @@ TEST(SwarmEnvTest, ArrivalEndsTheUavWithTheBonusAndASuccess) {
   EXPECT_NEAR(m.straight_line, 4.0, 1e-9);
   EXPECT_NEAR(m.path_length, 3.5, 0.2);  // flew straight until within 0.5 m
   EXPECT_GT(m.Spl(), 0.99);
+}
+
+// realism in the swarm: a command latency holds the UAV hovering until it has passed; the
+// reward's d_min sees the true image while the observation gets the sensor's report; and the
+// same seeds still give the same episode bit for bit.
+TEST(SwarmEnvTest, RealismDelaysCommandsNoisesTheObservationAndStaysReproducible) {
+  config::Config lockstep = CircleConfig(1, 2.0);
+  config::Config late = lockstep;
+  late.mutable_realism()->set_command_latency_s(0.15f);  // 15 of a step's 20 sub-steps
+  auto a = SwarmEnv::Create(lockstep, 1), b = SwarmEnv::Create(late, 1);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_TRUE((*a)->Reset(3).ok() && (*b)->Reset(3).ok());
+  ASSERT_TRUE((*a)->Step(Full(1, 1.0f)).ok() && (*b)->Step(Full(1, 1.0f)).ok());
+  const double moved_a = ((*a)->uavs()[0].position - (*a)->starts()[0]).norm(),
+               moved_b = ((*b)->uavs()[0].position - (*b)->starts()[0]).norm();
+  EXPECT_NEAR(moved_a, 1.5 * 0.2, 0.03);   // full speed (tau 0.01 s) for the whole step
+  EXPECT_NEAR(moved_b, 1.5 * 0.05, 0.03);  // only the last 0.05 s
+
+  config::Config noisy = SmallConfig(4);
+  noisy.mutable_env()->set_scene(config::EnvConfig::FOREST);
+  ASSERT_TRUE(LoadTextProtoFile("configs/realism/airsim_ros.pbtxt", "realism profile", noisy.mutable_realism()).ok());
+  auto c = SwarmEnv::Create(noisy, 11), d = SwarmEnv::Create(noisy, 11);
+  ASSERT_TRUE(c.ok() && d.ok());
+  ASSERT_TRUE((*c)->Reset(5).ok() && (*d)->Reset(5).ok());
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<float> u(-1, 1);
+  int invalid = 0;
+  for (int step = 0; step < 10; ++step) {
+    std::vector<float> act(12);
+    for (float& x : act) x = u(rng);
+    const auto rc = (*c)->Step(act), rd = (*d)->Step(act);
+    ASSERT_TRUE(rc.ok() && rd.ok());
+    EXPECT_EQ(rc->reward, rd->reward);
+    EXPECT_EQ((*c)->frames(), (*d)->frames());
+    EXPECT_EQ((*c)->vector_obs(), (*d)->vector_obs());
+    for (const float v : (*c)->frames()) invalid += v == 0.0f;
+    // The true image is never invalid (0 m): it stays within the camera's range.
+    for (const float m : (*c)->metric_depth()) EXPECT_GE(m, 0.2f - 1e-6f);
+    if (rc->episode_over) break;
+  }
+  EXPECT_GT(invalid, 0);  // 1 % of the pixels read 0 m
 }
 
 TEST(SwarmEnvTest, StepLimitTruncatesInsteadOfTerminating) {
