@@ -1,6 +1,7 @@
 #include "actor/env/realism.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace cfsnav::actor::env {
 
@@ -49,22 +50,43 @@ DepthSensor::DepthSensor(const CameraModel& camera, const config::RealismConfig&
       constant_(camera.noise_stddev),
       per_m2_(realism.depth_noise_per_m2()),
       invalid_fraction_(realism.invalid_pixel_fraction()),
-      ideal_(constant_ == 0 && per_m2_ == 0 && invalid_fraction_ == 0) {}
+      ideal_(constant_ == 0 && per_m2_ == 0 && invalid_fraction_ == 0) {
+  if (constant_ == 0 && per_m2_ == 0) return;
+  normal_table_.resize(std::size_t{1} << kNormalTableBits);
+  std::mt19937_64 table_rng(0x6e6f697365ull);
+  std::normal_distribution<double> standard_normal(0.0, 1.0);
+  double sum = 0, sum_sq = 0;
+  std::vector<double> drawn(normal_table_.size());
+  for (double& z : drawn) {
+    z = standard_normal(table_rng);
+    sum += z;
+    sum_sq += z * z;
+  }
+  const double n = static_cast<double>(drawn.size()), mean = sum / n, sd = std::sqrt(sum_sq / n - mean * mean);
+  for (std::size_t k = 0; k < drawn.size(); ++k) normal_table_[k] = static_cast<float>((drawn[k] - mean) / sd);
+}
 
 void DepthSensor::Report(std::span<const float> truth, std::span<float> reported, std::mt19937_64* rng) const {
   if (ideal_) {
     std::copy(truth.begin(), truth.end(), reported.begin());
     return;
   }
-  std::normal_distribution<float> standard_normal(0.0f, 1.0f);
-  std::bernoulli_distribution invalid(invalid_fraction_);
-  for (std::size_t p = 0; p < truth.size(); ++p) {
-    const double d = truth[p];
-    double value = d;
-    if (constant_ > 0 || per_m2_ > 0) value += NoiseStddev(d) * standard_normal(*rng);
-    value = std::clamp(value, min_range_, max_range_);
-    if (invalid_fraction_ > 0 && invalid(*rng)) value = 0.0;
-    reported[p] = static_cast<float>(value);
+  if (normal_table_.empty()) {
+    std::copy(truth.begin(), truth.end(), reported.begin());
+  } else {
+    constexpr uint64_t kMask = (uint64_t{1} << kNormalTableBits) - 1;
+    uint64_t bits = 0;
+    for (std::size_t p = 0; p < truth.size(); ++p) {
+      if (p % 4 == 0) bits = (*rng)();  // four 16-bit indices per draw
+      const double d = truth[p], z = normal_table_[bits & kMask];
+      bits >>= kNormalTableBits;
+      reported[p] = static_cast<float>(std::clamp(d + NoiseStddev(d) * z, min_range_, max_range_));
+    }
+  }
+  if (invalid_fraction_ > 0) {
+    // The gaps between invalid pixels are geometric: one draw per invalid pixel, not per pixel.
+    std::geometric_distribution<std::size_t> gap(invalid_fraction_);
+    for (std::size_t p = gap(*rng); p < truth.size(); p += 1 + gap(*rng)) reported[p] = 0.0f;
   }
 }
 

@@ -71,6 +71,12 @@ class DepthSensor {
   double NoiseStddev(double depth) const { return constant_ + per_m2_ * depth * depth; }
 
  private:
+  // Standard normal values, drawn once (fixed seed) and scaled to mean 0 and variance 1: a
+  // pixel's noise is one of them at a 16-bit index, four pixels per 64-bit draw, so that the
+  // noise costs a few nanoseconds a pixel instead of a normal draw's tens (the profile's
+  // target: at most 10 % more per step, cfsnav-bench-env).
+  static constexpr int kNormalTableBits = 16;
+  std::vector<float> normal_table_;
   double min_range_, max_range_, constant_, per_m2_, invalid_fraction_;
   bool ideal_;
 };

@@ -40,9 +40,10 @@ struct Case {
     return name;
   }
   std::string Name(const char* what) const {
-    return std::string(what) + "/" + (egl ? "egl" : "raycast") + "/" + SceneName() + (obstacles() ? "4" : "") + "/" +
-           std::to_string(uavs) + "uav/" + std::to_string(size) + "px" +
-           (samples > 1 ? "/area" + std::to_string(samples) : "") + (profile ? "/airsim_ros" : "");
+    // The variant is part of the first segment: names are matched by prefix.
+    return std::string(what) + (samples > 1 ? "+area" + std::to_string(samples) : "") + (profile ? "+airsim_ros" : "") +
+           "/" + (egl ? "egl" : "raycast") + "/" + SceneName() + (obstacles() ? "4" : "") + "/" + std::to_string(uavs) +
+           "uav/" + std::to_string(size) + "px";
   }
 };
 
