@@ -103,12 +103,12 @@ Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const Checkpoi
   r.updates = p.updates;
   r.stochastic = s.stochastic;
   r.label = label;
-  std::map<std::string, std::string> evaluated;  // env bytes -> scenario
+  std::map<std::string, std::string> evaluated;  // ScenarioWorldKey -> the scenario evaluated in it
   for (const auto& table : s.suite->table()) {
     for (const auto& column : table.column()) {
       if (r.by_scenario.count(column.scenario())) continue;
       CFSNAV_ASSIGN_OR_RETURN(const config::Config scenario_cfg, ScenarioConfig(cfg, column.scenario()));
-      const std::string key = scenario_cfg.env().SerializeAsString();
+      const std::string key = ScenarioWorldKey(scenario_cfg);
       if (const auto same = evaluated.find(key); same != evaluated.end()) {
         r.by_scenario[column.scenario()] = r.by_scenario[same->second];
         continue;

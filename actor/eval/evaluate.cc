@@ -142,6 +142,10 @@ Expected<config::Config> ScenarioConfig(const config::Config& base, const std::s
   return cfg;
 }
 
+std::string ScenarioWorldKey(const config::Config& c) {
+  return c.env().SerializeAsString() + c.realism().SerializeAsString();
+}
+
 Expected<ScenarioResult> EvaluateScenario(const EvalRequest& r, const std::function<void(int, int)>& progress) {
   if (r.episodes < 1) return InvalidArgument("episodes = " + std::to_string(r.episodes) + ": must be at least 1");
   if (r.jobs < 1) return InvalidArgument("jobs = " + std::to_string(r.jobs) + ": must be at least 1");

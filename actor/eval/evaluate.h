@@ -72,6 +72,10 @@ struct ScenarioResult {
 
 // The request's config with its scenario applied (errors name the scenario's part).
 Expected<config::Config> ScenarioConfig(const config::Config& base, const std::string& scenario);
+// The world a scenario's config makes: its env and its realism (the rest is the checkpoint's).
+// Two scenario names with one key are one evaluation ("forest/uavs:8" and
+// "forest/uavs:8/lockstep" on a lockstep config are).
+std::string ScenarioWorldKey(const config::Config& scenario_config);
 
 // `progress(done, total)` after each finished episode.
 Expected<ScenarioResult> EvaluateScenario(const EvalRequest& request,

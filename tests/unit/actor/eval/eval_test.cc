@@ -82,6 +82,21 @@ TEST(EvaluateTest, ResultsDoNotDependOnTheNumberOfWorkers) {
   }
 }
 
+// A suite evaluates two names of one world once: the key is the env and the realism, so that
+// a realism column is not taken for its lockstep twin.
+TEST(EvaluateTest, ScenariosOfOneWorldShareAKeyAndRealismMakesAnotherWorld) {
+  const auto key = [](const std::string& scenario) {
+    auto cfg = ScenarioConfig(Small(), scenario);
+    EXPECT_TRUE(cfg.ok()) << scenario;
+    return cfg.ok() ? ScenarioWorldKey(*cfg) : std::string();
+  };
+  EXPECT_EQ(key("forest/cylinder:4"), key("forest/cylinder:4"));
+  EXPECT_EQ(key("forest/uavs:8"), key("forest/uavs:8/lockstep"));
+  EXPECT_NE(key("forest/uavs:8/lockstep"), key("forest/uavs:8/realism:airsim_ros"));
+  EXPECT_NE(key("forest/uavs:8/realism:airsim_ros"), key("forest/uavs:8/realism:d435_depth"));
+  EXPECT_NE(key("forest/circle/uavs:8"), key("forest/disc/uavs:8"));
+}
+
 TEST(EvaluateTest, AStochasticEvaluationSamplesActions) {
   const config::Config c = Small();
   auto mean = EvaluateScenario(Request(c, 1, false));
