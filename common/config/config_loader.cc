@@ -1,6 +1,7 @@
 #include "common/config/config_loader.h"
 
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -120,6 +121,19 @@ Status ParseTextProto(std::string_view text, std::string_view source, google::pr
 }
 
 Status LoadTextProtoFile(const std::string& path, const std::string& what, google::protobuf::Message* out) {
+  // A device or a pipe (--config /dev/zero, --set realism=@/dev/stdin) would be read forever.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    return InvalidArgument(path + ": not a regular file (a " + what + " is read from one)");
+  }
+  if (!ec && std::filesystem::is_regular_file(status)) {
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (!ec && bytes > kMaxTextProtoBytes) {
+      return InvalidArgument(path + ": " + std::to_string(bytes) + " bytes, more than a " + what + "'s limit of " +
+                             std::to_string(kMaxTextProtoBytes));
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFound(path + ": cannot open " + what);
   std::ostringstream buffer;

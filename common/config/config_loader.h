@@ -5,6 +5,7 @@
 // Pure functions; thread-safe.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -20,7 +21,9 @@ Expected<config::Config> LoadConfigFile(const std::string& path);
 
 // The same for any message type in text format (evaluation suites, ...).
 Status ParseTextProto(std::string_view text, std::string_view source, google::protobuf::Message* out);
-// `what` names the file's kind in the error for a missing file ("config file", "suite").
+// `what` names the file's kind in the error for a missing file ("config file", "suite"). A
+// file that is not a regular one (a device, a pipe) or is over kMaxTextProtoBytes is refused.
+inline constexpr std::uintmax_t kMaxTextProtoBytes = 16u << 20;
 Status LoadTextProtoFile(const std::string& path, const std::string& what, google::protobuf::Message* out);
 
 }  // namespace cfsnav

@@ -31,6 +31,10 @@ TEST(ConfigOverrideTest, AMessageFieldTakesItsTextFromAFile) {
   const Status missing = ApplyOverride("realism=@no/such.pbtxt", &cfg);
   EXPECT_EQ(missing.code(), StatusCode::kNotFound);
   EXPECT_NE(missing.message().find("no/such.pbtxt"), std::string::npos) << missing.message();
+  // A device would be read forever: refused, as any file that is not a regular one.
+  const Status device = ApplyOverride("realism=@/dev/zero", &cfg);
+  EXPECT_EQ(device.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(device.message().find("/dev/zero: not a regular file"), std::string::npos) << device.message();
   const Status wrong = ApplyOverride("realism=@configs/quickstart.pbtxt", &cfg);  // a Config, not a RealismConfig
   EXPECT_EQ(wrong.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(wrong.message().find("configs/quickstart.pbtxt"), std::string::npos) << wrong.message();
