@@ -218,14 +218,14 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
   }
   std::vector<double> previous_distance(n, 0.0);
   const double period = spec_.substeps * spec_.dt, now = steps_ * period;
-  std::normal_distribution<double> command_noise(0.0, spec_.realism.command_noise());
+  std::normal_distribution<double> standard_normal(0.0, 1.0);  // command noise, drawn only when asked for
   for (int i = 0; i < n; ++i) {
     if (!active_[i]) continue;
     const float* action = &actions[i * obs::kActionDim];  // forward, climb, yaw rate or lateral speed
     Eigen::Vector3d a(action[0], action[1], action[2]);
     if (!a.allFinite()) return InvalidArgument("SwarmEnv::Step: action of UAV " + std::to_string(i) + " is not finite");
     if (spec_.realism.command_noise() > 0) {
-      for (int d = 0; d < 3; ++d) a[d] += command_noise(realism_rng_);
+      for (int d = 0; d < 3; ++d) a[d] += spec_.realism.command_noise() * standard_normal(realism_rng_);
     }
     schedule_->Issue(i, now, CommandFromAction(spec_.limits, a), &realism_rng_);
     previous_distance[i] = (uavs_[i].position - goals_[i]).norm();

@@ -1,5 +1,7 @@
 #include "actor/env/swarm_env.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "actor/env/reachability.h"
@@ -149,6 +151,27 @@ TEST(SwarmEnvTest, RealismDelaysCommandsNoisesTheObservationAndStaysReproducible
     if (rc->episode_over) break;
   }
   EXPECT_GT(invalid, 0);  // 1 % of the pixels read 0 m
+}
+
+// Command noise: Gaussian in action units, so the forward speed's spread is the noise times
+// half the speed range (0-1.5 m/s maps onto [-1, 1]).
+TEST(SwarmEnvTest, CommandNoiseSpreadsTheCommandedSpeedByItsStandardDeviation) {
+  config::Config c = CircleConfig(1, 2.0);
+  c.mutable_realism()->set_command_noise(0.2f);
+  auto env = SwarmEnv::Create(c, 1);
+  ASSERT_TRUE(env.ok());
+  double sum = 0, sum_sq = 0;
+  const int n = 400;
+  for (int e = 0; e < n; ++e) {
+    ASSERT_TRUE((*env)->Reset(100 + e).ok());
+    ASSERT_TRUE((*env)->Step(Full(1, 0.0f)).ok());
+    const double v = (*env)->uavs()[0].velocity.x();  // tau 0.01 s: the command after a step
+    sum += v;
+    sum_sq += v * v;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum_sq / n - mean * mean);
+  EXPECT_NEAR(mean, 0.75, 0.03);
+  EXPECT_NEAR(sd, 0.2 * 0.75, 0.02);
 }
 
 TEST(SwarmEnvTest, StepLimitTruncatesInsteadOfTerminating) {
