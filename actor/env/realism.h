@@ -5,7 +5,7 @@
 //   CommandSchedule  when each UAV's command takes effect: at its own decision phase within the
 //                    action period (asynchronous_decisions) plus a latency with jitter; a UAV's
 //                    commands take effect in the order they were issued, and until its first
-//                    one it hovers. Command noise is added to the action as it is issued.
+//                    one it hovers. (SwarmEnv adds the command noise to each action it issues.)
 //   DepthSensor      what the camera reports for a true image: Gaussian noise of std
 //                    camera.noise_stddev + depth_noise_per_m2 d^2 (a stereo camera's error
 //                    grows with the square of the distance), clipped to the camera's range, and
