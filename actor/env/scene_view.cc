@@ -305,13 +305,18 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
   return Status::Ok();
 }
 
-Status WriteDepthGrid(const std::vector<float>& depth, int uavs, const CameraModel& camera, const std::string& path) {
+Status WriteDepthGrid(const std::vector<float>& depth, int images, const CameraModel& camera, const std::string& path,
+                      const std::vector<std::string>& labels) {
+  if (!labels.empty() && static_cast<int>(labels.size()) != images) {
+    return InvalidArgument(path + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(images) +
+                           " depth images");
+  }
   constexpr int kScale = 4, kColumns = 4, kGap = 6;
   const int w = camera.width * kScale, h = camera.height * kScale;
-  const int cols = std::min(kColumns, uavs), rows = (uavs + kColumns - 1) / kColumns;
+  const int cols = std::min(kColumns, images), rows = (images + kColumns - 1) / kColumns;
   cv::Mat grid(rows * (h + kGap) + kGap, cols * (w + kGap) + kGap, CV_8UC1, cv::Scalar(255));
   const std::size_t pixels = static_cast<std::size_t>(camera.width) * camera.height;
-  for (int i = 0; i < uavs; ++i) {
+  for (int i = 0; i < images; ++i) {
     cv::Mat img(camera.height, camera.width, CV_8UC1);
     for (std::size_t p = 0; p < pixels; ++p) {
       img.data[p] = static_cast<uint8_t>(std::lround(255.0f * (1.0f - std::clamp(depth[i * pixels + p], 0.0f, 1.0f))));
@@ -320,8 +325,8 @@ Status WriteDepthGrid(const std::vector<float>& depth, int uavs, const CameraMod
     cv::resize(img, big, {w, h}, 0, 0, cv::INTER_NEAREST);
     const int x = kGap + (i % kColumns) * (w + kGap), y = kGap + (i / kColumns) * (h + kGap);
     big.copyTo(grid(cv::Rect(x, y, w, h)));
-    cv::putText(grid, std::to_string(i), {x + 4, y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255), 1,
-                cv::LINE_AA);
+    cv::putText(grid, labels.empty() ? std::to_string(i) : labels[i], {x + 4, y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(255), 1, cv::LINE_AA);
   }
   if (!cv::imwrite(path, grid, {cv::IMWRITE_PNG_COMPRESSION, 9})) return InvalidArgument(path + ": cannot write PNG");
   return Status::Ok();

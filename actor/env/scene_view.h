@@ -35,7 +35,9 @@ struct SceneDrawing {
 
 Status WriteSceneView(const SceneDrawing& scene, View view, const std::string& path);
 
-// depth: normalised [0, 1], UAV after UAV, each H x W (near is bright).
-Status WriteDepthGrid(const std::vector<float>& depth, int uavs, const CameraModel& camera, const std::string& path);
+// depth: normalised [0, 1], image after image, each H x W (near is bright). Each image is
+// labelled with labels[i], or with its index where labels is empty.
+Status WriteDepthGrid(const std::vector<float>& depth, int images, const CameraModel& camera, const std::string& path,
+                      const std::vector<std::string>& labels = {});
 
 }  // namespace cfsnav::actor::env

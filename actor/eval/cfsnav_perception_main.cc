@@ -6,7 +6,6 @@
 //       the same for the checkpoint's camera (its training config, --set overrides applied),
 //       then the policy's reaction to a UAV ahead at each distance (actor/eval/perception.h),
 //       and with --out, approach.png: UAV 0's depth image at each distance (near is bright)
-#include <charconv>
 #include <filesystem>
 
 #include "actor/env/render/cameras_for_config.h"
@@ -16,43 +15,22 @@
 #include "common/config/config_cli.h"
 #include "common/config/config_loader.h"
 
-namespace {
-
 using namespace cfsnav;
-
-Expected<std::vector<double>> ParseDistances(const std::string& text) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, comma - start);
-    double d = 0;
-    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), d);
-    if (item.empty() || ec != std::errc() || end != item.data() + item.size() || !(d > 0)) {
-      return InvalidArgument("--distances = \"" + text + "\": \"" + item + "\" is not a distance in metres (> 0)");
-    }
-    out.push_back(d);
-    start = comma + 1;
-  }
-  return out;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   FlagParser flags("cfsnav-perception", "How many pixels another UAV covers, and whether a policy reacts to it.");
   CommonFlags common;
   AddCommonFlags(&flags, &common);
-  std::string checkpoint_path, out_dir, distances_text = "1,2,3,4,6,8,10,12";
+  std::string checkpoint_path, out_dir;
+  std::vector<double> distances = {1, 2, 3, 4, 6, 8, 10, 12};
   int64_t placements = 16;
   flags.AddString("checkpoint", &checkpoint_path, "a run directory or checkpoint: its config and policy");
-  flags.AddString("distances", &distances_text, "comma-separated distances to the other UAV, metres");
+  flags.AddDoubleList("distances", &distances, {0.01, 1000}, "comma-separated distances to the other UAV, metres");
   flags.AddInt("placements", &placements, {1, 1024}, "heights of the other UAV per distance, across one pixel");
   flags.AddString("out", &out_dir, "with --checkpoint: write approach.png here (created)");
   std::optional<actor::eval::CheckpointPolicy> checkpoint;
   MainSpec spec{
       "perception", &flags, &common, nullptr, [&](const config::Config& cfg) -> Status {
-        CFSNAV_ASSIGN_OR_RETURN(const std::vector<double> distances, ParseDistances(distances_text));
         const auto cameras = actor::env::render::CamerasForConfig(cfg);
         CFSNAV_ASSIGN_OR_RETURN(const auto coverage,
                                 actor::env::MeasureUavCoverage(cfg, distances, static_cast<int>(placements), cameras));
@@ -81,10 +59,15 @@ int main(int argc, char** argv) {
         std::filesystem::create_directories(out_dir, ec);
         if (ec) return InvalidArgument("--out = \"" + out_dir + "\": " + ec.message());
         const auto model = actor::env::CameraModel::FromConfig(cfg.camera());
-        CFSNAV_RETURN_IF_ERROR(
-            actor::env::WriteDepthGrid(approach, static_cast<int>(distances.size()), model, out_dir + "/approach.png"));
-        std::printf("\nwrote %s/approach.png (distances %s m, left to right)\n", out_dir.c_str(),
-                    distances_text.c_str());
+        std::vector<std::string> labels;
+        for (const double d : distances) {
+          char label[32];
+          std::snprintf(label, sizeof label, "%g m", d);
+          labels.push_back(label);
+        }
+        CFSNAV_RETURN_IF_ERROR(actor::env::WriteDepthGrid(approach, static_cast<int>(distances.size()), model,
+                                                          out_dir + "/approach.png", labels));
+        std::printf("\nwrote %s/approach.png (each image labelled with its distance)\n", out_dir.c_str());
         return Status::Ok();
       }};
   spec.source = [&]() -> Expected<config::Config> {

@@ -1,5 +1,6 @@
 #include "common/util/flags.h"
 
+#include <algorithm>
 #include <cassert>
 #include <charconv>
 #include <cmath>
@@ -12,29 +13,58 @@ Status BadValue(const std::string& name, const std::string& value, const std::st
   return InvalidArgument("--" + name + " = \"" + value + "\": " + why);
 }
 
-Status ParseInt(const std::string& name, const std::string& v, IntRange range, int64_t* out) {
+// The reason `v` is not a value in `range`, or "" when it is one (then *out holds it).
+std::string ReadInt(const std::string& v, IntRange range, int64_t* out) {
   int64_t parsed = 0;
   const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
-  if (ec != std::errc() || end != v.data() + v.size() || v.empty()) return BadValue(name, v, "expected an integer");
+  if (ec != std::errc() || end != v.data() + v.size() || v.empty()) return "expected an integer";
   if (parsed < range.min || parsed > range.max) {
-    return BadValue(name, v, "must be in [" + std::to_string(range.min) + ", " + std::to_string(range.max) + "]");
+    return "must be in [" + std::to_string(range.min) + ", " + std::to_string(range.max) + "]";
   }
   *out = parsed;
-  return Status::Ok();
+  return "";
 }
 
-Status ParseDouble(const std::string& name, const std::string& v, DoubleRange range, double* out) {
+std::string ReadDouble(const std::string& v, DoubleRange range, double* out) {
   double parsed = 0;
   const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), parsed);
   if (ec != std::errc() || end != v.data() + v.size() || v.empty() || !std::isfinite(parsed)) {
-    return BadValue(name, v, "expected a finite number");
+    return "expected a finite number";
   }
   if (parsed < range.min || parsed > range.max) {
     std::ostringstream why;
     why << "must be in [" << range.min << ", " << range.max << "]";
-    return BadValue(name, v, why.str());
+    return why.str();
   }
   *out = parsed;
+  return "";
+}
+
+template <typename T, typename Range>
+Status ParseOne(const std::string& name, const std::string& v, Range range, T* out,
+                std::string (*read)(const std::string&, Range, T*)) {
+  const std::string why = read(v, range, out);
+  return why.empty() ? Status::Ok() : BadValue(name, v, why);
+}
+
+// A comma-separated list: every item read by `read`, at least one item, no empty ones.
+template <typename T, typename Range>
+Status ParseList(const std::string& name, const std::string& v, Range range, std::vector<T>* out,
+                 std::string (*read)(const std::string&, Range, T*)) {
+  std::vector<T> items;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = std::min(v.find(',', start), v.size());
+    const std::string item = v.substr(start, comma - start);
+    T parsed{};
+    if (const std::string why = read(item, range, &parsed); !why.empty()) {
+      return BadValue(name, v, "item " + std::to_string(items.size() + 1) + " (\"" + item + "\") " + why);
+    }
+    items.push_back(parsed);
+    if (comma == v.size()) break;
+    start = comma + 1;
+  }
+  *out = std::move(items);
   return Status::Ok();
 }
 
@@ -64,13 +94,13 @@ void FlagParser::AddString(const std::string& name, std::string* out, std::strin
 
 void FlagParser::AddInt(const std::string& name, int64_t* out, IntRange range, std::string help) {
   Add({name, std::move(help), true, false, false,
-       [name, out, range](const std::string& v) { return ParseInt(name, v, range, out); }});
+       [name, out, range](const std::string& v) { return ParseOne(name, v, range, out, ReadInt); }});
 }
 
 void FlagParser::AddInt(const std::string& name, std::optional<int64_t>* out, IntRange range, std::string help) {
   Add({name, std::move(help), true, false, false, [name, out, range](const std::string& v) {
          int64_t parsed = 0;
-         CFSNAV_RETURN_IF_ERROR(ParseInt(name, v, range, &parsed));
+         CFSNAV_RETURN_IF_ERROR(ParseOne(name, v, range, &parsed, ReadInt));
          *out = parsed;
          return Status::Ok();
        }});
@@ -78,16 +108,26 @@ void FlagParser::AddInt(const std::string& name, std::optional<int64_t>* out, In
 
 void FlagParser::AddDouble(const std::string& name, double* out, DoubleRange range, std::string help) {
   Add({name, std::move(help), true, false, false,
-       [name, out, range](const std::string& v) { return ParseDouble(name, v, range, out); }});
+       [name, out, range](const std::string& v) { return ParseOne(name, v, range, out, ReadDouble); }});
 }
 
 void FlagParser::AddDouble(const std::string& name, std::optional<double>* out, DoubleRange range, std::string help) {
   Add({name, std::move(help), true, false, false, [name, out, range](const std::string& v) {
          double parsed = 0;
-         CFSNAV_RETURN_IF_ERROR(ParseDouble(name, v, range, &parsed));
+         CFSNAV_RETURN_IF_ERROR(ParseOne(name, v, range, &parsed, ReadDouble));
          *out = parsed;
          return Status::Ok();
        }});
+}
+
+void FlagParser::AddIntList(const std::string& name, std::vector<int64_t>* out, IntRange range, std::string help) {
+  Add({name, std::move(help), true, false, false,
+       [name, out, range](const std::string& v) { return ParseList(name, v, range, out, ReadInt); }});
+}
+
+void FlagParser::AddDoubleList(const std::string& name, std::vector<double>* out, DoubleRange range, std::string help) {
+  Add({name, std::move(help), true, false, false,
+       [name, out, range](const std::string& v) { return ParseList(name, v, range, out, ReadDouble); }});
 }
 
 void FlagParser::AddBool(const std::string& name, bool* out, std::string help) {

@@ -1,9 +1,9 @@
 // Command-line flags of every cfsnav binary: `--name value`, `--name=value`, boolean `--name`,
-// repeatable flags, positional arguments, and `--help`. A binary registers what it accepts,
-// then Parse() returns the first error as a one-line Status naming the flag and the value.
-// Every number has its range: a value outside it is such an error. A flag whose default comes
-// from elsewhere (the config) is an optional that stays empty unless the flag is given.
-// Single-threaded: used from main() only.
+// comma-separated lists of numbers, repeatable flags, positional arguments, and `--help`. A
+// binary registers what it accepts, then Parse() returns the first error as a one-line Status
+// naming the flag and the value. Every number has its range: a value outside it is such an
+// error. A flag whose default comes from elsewhere (the config) is an optional that stays empty
+// unless the flag is given. Single-threaded: used from main() only.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +34,9 @@ class FlagParser {
   void AddInt(const std::string& name, std::optional<int64_t>* out, IntRange range, std::string help);
   void AddDouble(const std::string& name, double* out, DoubleRange range, std::string help);
   void AddDouble(const std::string& name, std::optional<double>* out, DoubleRange range, std::string help);
+  // A comma-separated list ("1,2,4"), every item in `range`; given, it replaces the default.
+  void AddIntList(const std::string& name, std::vector<int64_t>* out, IntRange range, std::string help);
+  void AddDoubleList(const std::string& name, std::vector<double>* out, DoubleRange range, std::string help);
   void AddBool(const std::string& name, bool* out, std::string help);
   void AddRepeated(const std::string& name, std::vector<std::string>* out, std::string help);
   // Accept positional arguments (collected in order); without this they are an error.

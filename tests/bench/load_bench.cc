@@ -165,12 +165,13 @@ Point Measure(const fs::path& config, const config::Config& c, int publishers, d
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config_path = "configs/quickstart.pbtxt", publishers_list = "8,16,32", out_dir = "runs/load";
+  std::string config_path = "configs/quickstart.pbtxt", out_dir = "runs/load";
+  std::vector<int64_t> counts = {8, 16, 32};
   double minutes = 10;
   FlagParser flags("cfsnav-bench-load", "N synthetic publishers into one learner: ingest, backpressure, RSS, answers.");
   flags.AddString("config", &config_path,
                   "the learner's config and the batch shape (default configs/quickstart.pbtxt)");
-  flags.AddString("publishers", &publishers_list, "publisher process counts (default 8,16,32)");
+  flags.AddIntList("publishers", &counts, {1, 256}, "publisher process counts (default 8,16,32)");
   flags.AddDouble("minutes", &minutes, {0.5, 600}, "publishing time per count (default 10)");
   flags.AddString("out", &out_dir, "where the report and the RSS series go (default runs/load)");
   if (const Status s = flags.Parse(argc, argv); !s.ok()) {
@@ -182,19 +183,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", c.status().message().c_str());
     return 2;
   }
-  std::vector<int> counts;
-  std::stringstream list(publishers_list);
-  for (std::string item; std::getline(list, item, ',');) {
-    const int n = std::atoi(item.c_str());
-    if (n < 1 || n > 256) {
-      std::fprintf(stderr, "--publishers: \"%s\" is not a count in [1, 256]\n", item.c_str());
-      return 2;
-    }
-    counts.push_back(n);
-  }
   const fs::path out = fs::absolute(out_dir);
   std::vector<Point> points;
-  for (int n : counts) {
+  for (const int64_t count : counts) {
+    const int n = static_cast<int>(count);  // in [1, 256] (--publishers)
     std::printf("N = %d publishers for %.1f min\n", n, minutes);
     points.push_back(Measure(fs::absolute(config_path), *c, n, minutes, out));
   }

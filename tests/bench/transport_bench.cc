@@ -27,7 +27,6 @@
 #include <map>
 #include <random>
 #include <regex>
-#include <sstream>
 #include <thread>
 
 #include "common/config/config_loader.h"
@@ -344,7 +343,7 @@ struct Run {
 
 // Ingest against ddsperf for each publisher count; `mb_per_s` receives ingest's MB/s. Whether
 // the target (>= 0.8 x ddsperf, zero loss) was met.
-bool IngestTable(const Run& r, const std::vector<int>& counts, std::vector<double>* mb_per_s) {
+bool IngestTable(const Run& r, const std::vector<int64_t>& counts, std::vector<double>* mb_per_s) {
   const std::string xml = dds::TransportXml(r.cfg.transport());
   const std::size_t bytes = BatchBuilder(r.cfg, 0).WireBytes();
   std::printf("transition batches of %s: %d steps (%d UAVs x %d), %dx%d frames, %.1f kB on the wire; %g s per point\n",
@@ -353,7 +352,8 @@ bool IngestTable(const Run& r, const std::vector<int>& counts, std::vector<doubl
   std::printf("%-11s %13s %9s %12s %7s | %12s | %12s %6s | %6s\n", "publishers", "transitions/s", "MB/s",
               "batches sent", "lost", "take-only", "ddsperf MB/s", "lost", "ratio");
   bool met = true;
-  for (int n : counts) {
+  for (const int64_t count : counts) {
+    const int n = static_cast<int>(count);  // in [1, 16] (--publishers)
     const IngestPoint p = MeasureIngest(r.cfg, r.config_path, n, r.seconds, true, "", r.tmp);
     const IngestPoint raw = MeasureIngest(r.cfg, r.config_path, n, r.seconds, false, "", r.tmp);
     mb_per_s->push_back(p.mb_per_s);
@@ -374,7 +374,7 @@ bool IngestTable(const Run& r, const std::vector<int>& counts, std::vector<doubl
 
 // The cost of DDS Security as deploy/make-certs.sh's governance sets it up: every sample
 // encrypted (AES-GCM), submessages signed, discovery and liveliness encrypted.
-Status SecurityTable(const Run& r, const std::vector<int>& counts, const std::vector<double>& plain_mb_per_s) {
+Status SecurityTable(const Run& r, const std::vector<int64_t>& counts, const std::vector<double>& plain_mb_per_s) {
   const fs::path certs = r.tmp / "certs";
   const std::string make =
       "deploy/make-certs.sh --out " + certs.string() + " --actors 16 > " + (r.tmp / "certs.log").string() + " 2>&1";
@@ -382,8 +382,9 @@ Status SecurityTable(const Run& r, const std::vector<int>& counts, const std::ve
   std::printf("%-11s %13s %9s %7s | %12s | %6s\n", "publishers", "transitions/s", "MB/s", "lost", "no security",
               "ratio");
   for (std::size_t i = 0; i < counts.size(); ++i) {
-    const IngestPoint p = MeasureIngest(r.cfg, r.config_path, counts[i], r.seconds, true, certs.string(), r.tmp);
-    std::printf("%-11d %13.0f %9.1f %7llu | %12.1f | %5.2fx  (DDS Security)\n", counts[i], p.steps_per_s, p.mb_per_s,
+    const int n = static_cast<int>(counts[i]);
+    const IngestPoint p = MeasureIngest(r.cfg, r.config_path, n, r.seconds, true, certs.string(), r.tmp);
+    std::printf("%-11d %13.0f %9.1f %7llu | %12.1f | %5.2fx  (DDS Security)\n", n, p.steps_per_s, p.mb_per_s,
                 static_cast<unsigned long long>(p.sent - std::min(p.sent, p.taken)), plain_mb_per_s[i],
                 plain_mb_per_s[i] > 0 ? p.mb_per_s / plain_mb_per_s[i] : 0);
   }
@@ -417,23 +418,12 @@ bool LatencyTable(const std::vector<std::string>& configs, int actors, int versi
   return within;
 }
 
-// --publishers: counts in [1, 16], comma-separated.
-Expected<std::vector<int>> PublisherCounts(const std::string& list_text) {
-  std::vector<int> counts;
-  std::stringstream list(list_text);
-  for (std::string item; std::getline(list, item, ',');) {
-    const int n = std::atoi(item.c_str());
-    if (n < 1 || n > 16) return InvalidArgument("--publishers: \"" + item + "\" is not a count in [1, 16]");
-    counts.push_back(n);
-  }
-  return counts;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string config_path = "configs/quickstart.pbtxt", paper_path = "configs/paper/train_playground.pbtxt";
-  std::string publishers_list = "1,2,4", result, security_certs;
+  std::string result, security_certs;
+  std::vector<int64_t> publisher_counts = {1, 2, 4};
   double seconds = 6;
   int64_t versions = 10, latency_actors = 2, domain = 0;
   std::optional<int64_t> publish_as;
@@ -441,7 +431,7 @@ int main(int argc, char** argv) {
   FlagParser flags("cfsnav-bench-transport", "Ingest throughput beside ddsperf, and policy broadcast latency.");
   flags.AddString("config", &config_path, "batch shape and transport (default configs/quickstart.pbtxt)");
   flags.AddString("paper-config", &paper_path, "the paper network, for the latency part");
-  flags.AddString("publishers", &publishers_list, "publisher process counts (default 1,2,4)");
+  flags.AddIntList("publishers", &publisher_counts, {1, 16}, "publisher process counts (default 1,2,4)");
   flags.AddDouble("seconds", &seconds, {3, 3600}, "publishing time per point (default 6)");
   flags.AddInt("versions", &versions, {kWarmUpVersions + 1, 100000},
                "policy versions per latency run, the first 2 not counted (default 10)");
@@ -464,16 +454,14 @@ int main(int argc, char** argv) {
     Secure(security_certs, &*cfg);
     return Publish(*cfg, static_cast<uint32_t>(*publish_as), seconds, result);
   }
-  const auto counts = PublisherCounts(smoke ? "1" : publishers_list);
-  if (!counts.ok()) return std::fprintf(stderr, "%s\n", counts.status().message().c_str()), 2;
-  if (smoke) seconds = 3, versions = 4;
+  if (smoke) seconds = 3, versions = 4, publisher_counts = {1};
   const Run run{*cfg, config_path, seconds,
                 fs::temp_directory_path() / ("cfsnav_bench_transport_" + std::to_string(::getpid()))};
   fs::create_directories(run.tmp);
   std::vector<double> plain_mb_per_s;
-  const bool met = IngestTable(run, *counts, &plain_mb_per_s);
+  const bool met = IngestTable(run, publisher_counts, &plain_mb_per_s);
   if (security) {
-    if (Status s = SecurityTable(run, *counts, plain_mb_per_s); !s.ok())
+    if (Status s = SecurityTable(run, publisher_counts, plain_mb_per_s); !s.ok())
       return std::fprintf(stderr, "%s\n", s.message().c_str()), 1;
   }
   const bool within =

@@ -36,6 +36,7 @@ std::vector<BadFlag> BadFlags() {
       {"cfsnav-eval", {"--trajectories", "-1"}, "--trajectories = \"-1\": must be in [0, 1000000]"},
       {"cfsnav-scene", {"--episode-seed", "-2"}, "--episode-seed = \"-2\": must be in [0, 9223372036854775807]"},
       {"cfsnav-perception", {"--placements", "0"}, "--placements = \"0\": must be in [1, 1024]"},
+      {"cfsnav-perception", {"--distances", "2,x"}, "--distances = \"2,x\": item 2 (\"x\") expected a finite number"},
       {"cfsnav-bench-learner", {"--steps", "1"}, "--steps = \"1\": must be in [2, 100000]"},
       {"cfsnav-bench-learner", {"--threads", "0"}, "--threads = \"0\": must be in [1, 256]"},
       {"cfsnav-causal-check", {"--seeds", "0"}, "--seeds = \"0\": must be in [1, 1000]"},
@@ -44,6 +45,9 @@ std::vector<BadFlag> BadFlags() {
       {"cfsnav-bench-transport", {"--versions", "2"}, "--versions = \"2\": must be in [3, 100000]"},
       {"cfsnav-bench-transport", {"--latency-actors", "0"}, "--latency-actors = \"0\": must be in [1, 64]"},
       {"cfsnav-bench-transport", {"--publish-as", "-1"}, "--publish-as = \"-1\": must be in [0, 1024]"},
+      {"cfsnav-bench-transport",
+       {"--publishers", "1,17"},
+       "--publishers = \"1,17\": item 2 (\"17\") must be in [1, 16]"},
       {"cfsnav-bench-transport", {"--domain", "231"}, "--domain = \"231\": must be in [0, 230]"},
   };
 }

@@ -14,6 +14,8 @@ struct Parsed {
   bool verbose = false;
   std::vector<std::string> sets;
   std::vector<std::string> positional;
+  std::vector<int64_t> counts{1, 2};
+  std::vector<double> distances{1.5};
 };
 
 FlagParser MakeParser(Parsed* p, bool positional) {
@@ -25,6 +27,8 @@ FlagParser MakeParser(Parsed* p, bool positional) {
   parser.AddDouble("seconds", &p->seconds, {0.5, 60}, "a time (default: none)");
   parser.AddBool("verbose", &p->verbose, "talk");
   parser.AddRepeated("set", &p->sets, "override");
+  parser.AddIntList("counts", &p->counts, {1, 16}, "counts");
+  parser.AddDoubleList("distances", &p->distances, {0.1, 100}, "distances");
   if (positional) parser.AllowPositional(&p->positional, "FILE");
   return parser;
 }
@@ -107,6 +111,37 @@ TEST(FlagParserTest, RejectsAMissingValueAndRepeatsOfSingleFlags) {
   Parsed q;
   auto parser2 = MakeParser(&q, false);
   EXPECT_EQ(parser2.Parse({"--count=1", "--count=2"}).message(), "--count given more than once");
+}
+
+TEST(FlagParserTest, ListsReplaceTheDefaultItemByItem) {
+  Parsed p;
+  auto defaults = MakeParser(&p, false);
+  ASSERT_TRUE(defaults.Parse({}).ok());
+  EXPECT_EQ(p.counts, (std::vector<int64_t>{1, 2}));
+  Parsed q;
+  auto given = MakeParser(&q, false);
+  ASSERT_TRUE(given.Parse({"--counts", "4", "--distances=2,0.5,12"}).ok());
+  EXPECT_EQ(q.counts, (std::vector<int64_t>{4}));
+  EXPECT_EQ(q.distances, (std::vector<double>{2, 0.5, 12}));
+}
+
+TEST(FlagParserTest, AListNamesTheItemThatIsWrongAndKeepsTheDefault) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--counts=1,17", "--counts = \"1,17\": item 2 (\"17\") must be in [1, 16]"},
+      {"--counts=1,,2", "--counts = \"1,,2\": item 2 (\"\") expected an integer"},
+      {"--counts=", "--counts = \"\": item 1 (\"\") expected an integer"},
+      {"--counts=3,", "--counts = \"3,\": item 2 (\"\") expected an integer"},
+      {"--distances=2,x", "--distances = \"2,x\": item 2 (\"x\") expected a finite number"},
+      {"--distances=0.05", "--distances = \"0.05\": item 1 (\"0.05\") must be in [0.1, 100]"},
+      {"--distances=nan", "--distances = \"nan\": item 1 (\"nan\") expected a finite number"},
+  };
+  for (const auto& [arg, message] : cases) {
+    Parsed p;
+    auto parser = MakeParser(&p, false);
+    EXPECT_EQ(parser.Parse({arg}).message(), message);
+    EXPECT_EQ(p.counts, (std::vector<int64_t>{1, 2})) << arg;
+    EXPECT_EQ(p.distances, (std::vector<double>{1.5})) << arg;
+  }
 }
 
 TEST(FlagParserTest, PositionalArgumentsOnlyWhenAllowed) {
