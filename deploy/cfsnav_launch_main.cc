@@ -28,13 +28,15 @@ int main(int argc, char** argv) {
   int64_t max_restarts = 5;
   double stop_timeout = 20;
   std::string run_dir;
-  bool validate_only = false;
+  bool validate_only = false, fresh = false;
   flags.AddInt("actors", &actors, {1, 256}, "actor processes (default: actor.num_actors)");
   flags.AddString("run-dir", &run_dir, "run directory (default: learner.run_dir)");
   flags.AddDouble("duration", &duration, {0.001, 1e9}, "stop after this many seconds (default: when the learner ends)");
   flags.AddInt("max-updates", &max_updates, {1, int64_t{1} << 40}, "stop when the learner reaches this many updates");
   flags.AddInt("max-restarts", &max_restarts, {0, 1000}, "crashes after which a process is given up (default 5)");
   flags.AddDouble("stop-timeout", &stop_timeout, {0.1, 3600}, "seconds from SIGTERM to SIGKILL (default 20)");
+  flags.AddBool("fresh", &fresh,
+                "the learner's --fresh: when every checkpoint is corrupt, set them aside and start from update 0");
   flags.AddBool("validate-only", &validate_only,
                 "no learner or actors: validate the run directory's checkpoints as a learner elsewhere writes "
                 "them (eval section), until stopped");
@@ -48,16 +50,17 @@ int main(int argc, char** argv) {
                   o.run_dir = run_dir.empty() ? cfg.learner().run_dir() : run_dir;
                   o.actors = static_cast<int>(actors.value_or(cfg.actor().num_actors()));
                   o.max_updates = max_updates;
+                  o.fresh_over_corrupt = fresh;
                   o.duration_s = duration;
                   o.supervisor.max_restarts = static_cast<int>(max_restarts);
                   o.validation.every_updates = cfg.eval().every_updates();
                   o.validation.niceness = cfg.eval().niceness();
                   o.supervisor.stop_timeout = std::chrono::milliseconds(static_cast<int64_t>(stop_timeout * 1000));
                   if (validate_only) {
-                    if (actors || max_updates || duration) {
+                    if (actors || max_updates || duration || fresh) {
                       return InvalidArgument(
-                          "--validate-only runs no learner or actors: --actors, --max-updates and --duration do "
-                          "not apply");
+                          "--validate-only runs no learner or actors: --actors, --max-updates, --duration and "
+                          "--fresh do not apply");
                     }
                     return deploy::RunValidationOnly(o, InstallStopSignal());
                   }

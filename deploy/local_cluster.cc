@@ -36,6 +36,7 @@ std::vector<Child> ClusterChildren(const ClusterOptions& o) {
   learner.argv.insert(learner.argv.end(), o.shared_args.begin(), o.shared_args.end());
   if (o.max_updates)
     learner.argv.insert(learner.argv.end(), {"--set", "learner.max_updates=" + std::to_string(*o.max_updates)});
+  if (o.fresh_over_corrupt) learner.argv.push_back("--fresh");
   children.push_back(std::move(learner));
   for (int k = 0; k < o.actors; ++k) {
     Child actor{

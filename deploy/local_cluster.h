@@ -1,7 +1,7 @@
 // cfsnav-launch's run: the learner and N actors as child processes of this one (Subprocess),
 // supervised by a Supervisor (restarts with backoff, staged shutdown, give-up):
 //
-//   RunLocalCluster --Exec--> cfsnav-learner --config C --run-dir D [--set learner.max_updates=U]
+//   RunLocalCluster --Exec--> cfsnav-learner --config C --run-dir D [--set learner.max_updates=U] [--fresh]
 //                   --Exec--> cfsnav-actor --config C --actor-id K   (K = 0..N-1)
 //                   <--pipes-- their stdout and stderr, printed line by line as "[name] line"
 //   every 200 ms: reap exits, ask for a stop (`stop` set, --duration reached), perform the
@@ -33,6 +33,7 @@ struct ClusterOptions {
   std::string run_dir;
   int actors = 1;
   std::optional<int64_t> max_updates;  // the learner's learner.max_updates
+  bool fresh_over_corrupt = false;     // the learner's --fresh (learner/learner.h StartOptions)
   std::optional<double> duration_s;    // stop after this long; else when the learner ends or `stop`
   SupervisorOptions supervisor;
   ValidationOptions validation;  // its run_dir, binary and args are filled from the above

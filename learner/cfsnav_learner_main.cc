@@ -1,6 +1,6 @@
 // cfsnav-learner: replay, SAC+RAE+CFS training and policy broadcast for a fleet of actors
 // (learner/learner.h). SIGTERM or SIGINT: checkpoint and exit 0.
-//   build/bin/cfsnav-learner --config C [--run-dir DIR]
+//   build/bin/cfsnav-learner --config C [--run-dir DIR] [--fresh]
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +23,11 @@ int main(int argc, char** argv) {
   CommonFlags common;
   AddCommonFlags(&flags, &common);
   std::string run_dir;
+  learner::StartOptions start;
   flags.AddString("run-dir", &run_dir, "run directory (overrides learner.run_dir)");
+  flags.AddBool("fresh", &start.fresh_over_corrupt,
+                "when every checkpoint is corrupt, set them aside (<name>.corrupt) and start from update 0 "
+                "(without it: refused, exit 2)");
   MainSpec spec{"learner", &flags, &common, nullptr, [&](const config::Config& loaded) -> Status {
                   config::Config cfg = loaded;
                   if (!run_dir.empty()) cfg.mutable_learner()->set_run_dir(run_dir);
@@ -44,7 +48,7 @@ int main(int argc, char** argv) {
                   }
                   const std::atomic<bool>& stop = InstallStopSignal();
                   nn::SetThreads(cfg.sac().num_threads());
-                  CFSNAV_ASSIGN_OR_RETURN(auto learner, learner::Learner::Create(cfg, text));
+                  CFSNAV_ASSIGN_OR_RETURN(auto learner, learner::Learner::Create(cfg, text, start));
                   spdlog::info("learner on {} (domain {})", cfg.learner().run_dir(), cfg.transport().domain_id());
                   CFSNAV_RETURN_IF_ERROR(learner->Run(stop));
                   // Everything is on disk (final checkpoint, metrics). Exit without tearing DDS

@@ -37,7 +37,8 @@ Learner::~Learner() {
   if (persist_thread_.joinable()) persist_thread_.join();
 }
 
-Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, const std::string& config_text) {
+Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, const std::string& config_text,
+                                                   const StartOptions& start) {
   std::unique_ptr<Learner> l(new Learner(c));
   l->config_text_ = config_text;
   const obs::ObservationSpec observation = obs::ObservationSpec::FromConfig(c.camera());
@@ -88,7 +89,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
                                      static_cast<uint32_t>(c.env().num_uavs() * c.actor().steps_per_batch())};
   l->ingest_ = std::make_unique<ingest::Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
   l->checkpoints_ = std::make_unique<checkpoint::CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());
-  CFSNAV_RETURN_IF_ERROR(l->Resume());
+  CFSNAV_RETURN_IF_ERROR(l->Resume(start));
   // An actor is lost after three missed statuses (at least 5 s: a held-back write delays one).
   const auto timeout =
       std::chrono::milliseconds(static_cast<int64_t>(std::max(5.0, 3.0 * c.actor().status_period_s()) * 1000));
@@ -127,9 +128,20 @@ void Learner::LogMasks(const sac::UpdateMetrics& m) {
   }
 }
 
-Status Learner::Resume() {
+Status Learner::Resume(const StartOptions& start) {
   auto payload = checkpoints_->LoadNewestValid();
-  if (!payload.ok()) {
+  if (!payload.ok() && payload.status().code() == StatusCode::kDataLoss) {
+    // Starting fresh here would write low-numbered checkpoints that keep-last deletes at once as
+    // the oldest, beside the corrupt ones; and the run's weights may still be recoverable.
+    if (!start.fresh_over_corrupt) {
+      return FailedPrecondition(payload.status().message() +
+                                ". Nothing was changed; to start from update 0 anyway, --fresh sets them aside "
+                                "as <name>.corrupt");
+    }
+    CFSNAV_ASSIGN_OR_RETURN(const std::vector<std::string> moved, checkpoints_->SetAsideCorrupt());
+    for (const std::string& file : moved) spdlog::warn("--fresh: set aside {}", file);
+    spdlog::info("every checkpoint in {} was corrupt: starting fresh", checkpoints_->directory());
+  } else if (!payload.ok()) {
     if (payload.status().code() != StatusCode::kNotFound) return payload.status();
     spdlog::info("no checkpoint in {}: starting fresh", checkpoints_->directory());
   } else {

@@ -13,12 +13,11 @@
 //   HTTP (dashboard.*): the dashboard page, /metrics, /api/status, /api/history (telemetry.h)
 //
 // Started on a run directory that holds checkpoints, it resumes from the newest valid one
-// (weights, optimisers, update count, policy version) and from the newest replay on disk
-// (transitions, open episodes, the rate limiter's counters, the last batch per actor). The run
-// totals env_steps, episodes and wall_time go on from the largest of the checkpoint's, the
-// replay's and the metrics log's last line, so they never go back; `update` goes back to the
-// checkpoint's (the weights after it are lost). Run() returns when `stop` is set or
-// learner.max_updates is reached, after joining the ingest thread, checkpointing and persisting.
+// (weights, optimisers, update count, policy version; all of them corrupt: StartOptions) and from the newest replay on
+// disk (transitions, open episodes, the rate limiter's counters, the last batch per actor). The run totals env_steps,
+// episodes and wall_time go on from the largest of the checkpoint's, the replay's and the metrics log's last line, so
+// they never go back; `update` goes back to the checkpoint's (the weights after it are lost). Run() returns when `stop`
+// is set or learner.max_updates is reached, after joining the ingest thread, checkpointing and persisting.
 #pragma once
 
 #include <atomic>
@@ -43,9 +42,18 @@
 
 namespace cfsnav::learner {
 
+// How a learner may start on its run directory (cfsnav-learner's flags).
+struct StartOptions {
+  // When every checkpoint is corrupt: set them aside (<name>.corrupt, kept) and start from
+  // update 0. Without it such a run directory is refused (kFailedPrecondition, exit 2) and
+  // nothing in it is touched. No effect when a checkpoint reads and verifies.
+  bool fresh_over_corrupt = false;
+};
+
 class Learner {
  public:
-  static Expected<std::unique_ptr<Learner>> Create(const config::Config& config, const std::string& config_text);
+  static Expected<std::unique_ptr<Learner>> Create(const config::Config& config, const std::string& config_text,
+                                                   const StartOptions& start = {});
   ~Learner();
 
   Status Run(const std::atomic<bool>& stop);
@@ -56,7 +64,7 @@ class Learner {
 
  private:
   explicit Learner(const config::Config& config);
-  Status Resume();
+  Status Resume(const StartOptions& start);
   Status Broadcast();
   Status Checkpoint();
   Status ResumeReplay(int64_t checkpoint_updates);

@@ -1,6 +1,7 @@
 #include "common/checkpoint/checkpoint_store.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -34,6 +35,31 @@ std::vector<std::string> ListNamed(const std::string& dir, std::string_view pref
   }
   std::sort(files.begin(), files.end());  // zero-padded update counts sort by age
   return files;
+}
+
+// A NaN under a valid CRC is a diverged learner's state: resuming from it, or flying it, is no
+// better than a corrupt file.
+Status CheckFinite(const Payload& payload, const std::string& name) {
+  const auto check = [&](const Tensor& t, const std::string& what) -> Status {
+    for (int i = 0; i < t.values_size(); ++i) {
+      if (!std::isfinite(t.values(i))) {
+        return DataLoss(name + ": " + what + " \"" + t.name() + "\" value " + std::to_string(i) + " is not finite");
+      }
+    }
+    return Status::Ok();
+  };
+  for (const Tensor& t : payload.parameters()) CFSNAV_RETURN_IF_ERROR(check(t, "parameter"));
+  for (const Optimizer& o : payload.optimizers()) {
+    for (const Tensor& t : o.first_moments()) CFSNAV_RETURN_IF_ERROR(check(t, o.name() + " optimiser's first moment"));
+    for (const Tensor& t : o.second_moments())
+      CFSNAV_RETURN_IF_ERROR(check(t, o.name() + " optimiser's second moment"));
+  }
+  for (int i = 0; i < payload.policy_size(); ++i) {
+    if (!std::isfinite(payload.policy(i))) {
+      return DataLoss(name + ": policy value " + std::to_string(i) + " is not finite");
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -117,6 +143,7 @@ Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& nam
   if (crc != file.crc32()) return DataLoss(name + ": CRC mismatch (corrupt)");
   Payload payload;
   if (!payload.ParseFromString(file.payload())) return DataLoss(name + ": payload does not parse");
+  CFSNAV_RETURN_IF_ERROR(CheckFinite(payload, name));
   return payload;
 }
 
@@ -127,6 +154,8 @@ Expected<Payload> ReadCheckpoint(const std::string& path) {
 
 Expected<Payload> CheckpointStore::LoadNewestValid(std::string* loaded_path) const {
   const auto files = List();
+  if (files.empty()) return NotFound("no checkpoint in " + dir_);
+  std::string why;
   for (auto it = files.rbegin(); it != files.rend(); ++it) {
     auto payload = ReadCheckpoint(*it);
     if (payload.ok()) {
@@ -134,8 +163,22 @@ Expected<Payload> CheckpointStore::LoadNewestValid(std::string* loaded_path) con
       return payload;
     }
     spdlog::warn("skipping checkpoint {}", payload.status().message());
+    why += (why.empty() ? "" : "; ") + payload.status().message();
   }
-  return NotFound("no valid checkpoint in " + dir_);
+  return DataLoss("every checkpoint in " + dir_ + " is corrupt (" + std::to_string(files.size()) + "): " + why);
+}
+
+Expected<std::vector<std::string>> CheckpointStore::SetAsideCorrupt() const {
+  std::vector<std::string> moved;
+  for (const std::string& file : List()) {
+    if (ReadCheckpoint(file).ok()) continue;
+    const std::string aside = file + std::string(kCorruptSuffix);
+    std::error_code ec;
+    fs::rename(file, aside, ec);
+    if (ec) return Internal("cannot set " + file + " aside as " + aside + ": " + ec.message());
+    moved.push_back(aside);
+  }
+  return moved;
 }
 
 }  // namespace cfsnav::checkpoint

@@ -2,8 +2,11 @@
 // Write() serialises, adds a CRC32 of the payload, and commits the file by the run directory's
 // rule (common/util/atomic_file.h: a crash leaves either the old or the new file whole); then it
 // deletes all but the newest keep_last. A failed write (a full disk) leaves every
-// earlier checkpoint as it was. LoadNewestValid() returns the newest file that parses and whose
-// CRC matches, skipping corrupt ones with a warning naming each. <run_dir>/checkpoints/best.pb
+// earlier checkpoint as it was. LoadNewestValid() returns the newest file that parses, whose
+// CRC matches and whose values are all finite, skipping corrupt ones with a warning naming
+// each; when every file is corrupt it says so (kDataLoss) rather than "none" (kNotFound), and
+// SetAsideCorrupt() renames them to <name>.corrupt, kept but out of List() and keep-last's
+// reach, so that a fresh start's low-numbered checkpoints are not deleted as the oldest. <run_dir>/checkpoints/best.pb
 // is the one the run's validation chose (cfsnav-eval --validate, WriteBest): not a ckpt- name,
 // so neither List() nor the keep-last rule sees it; nor a pinned-*.pb (Pin).
 // Thread-compatible: one checkpointer thread per run directory.
@@ -26,8 +29,12 @@ class CheckpointStore {
 
   Status Write(const Payload& payload);
   // The newest checkpoint that reads and verifies (corrupt ones are skipped with a warning);
-  // `loaded_path`, when given, receives its file name.
+  // `loaded_path`, when given, receives its file name. kNotFound: no checkpoint file; kDataLoss:
+  // every one is corrupt (the message names each and why).
   Expected<Payload> LoadNewestValid(std::string* loaded_path = nullptr) const;
+  // Renames every checkpoint that does not read and verify to <name>.corrupt; the new names.
+  Expected<std::vector<std::string>> SetAsideCorrupt() const;
+  static constexpr std::string_view kCorruptSuffix = ".corrupt";
   // Checkpoint files present, oldest first.
   std::vector<std::string> List() const;
   // The name the checkpoint at `updates` has (or had) in this store.

@@ -2,7 +2,8 @@
 // test's own). A rogue publisher process sends NaN, wrong-schema, oversized, wrongly shaped and
 // out-of-bounds batches into the same topic: every one is refused and counted by reason and
 // training goes on. A corrupt newest checkpoint: the learner says which one it skips
-// and resumes from the one before, keeping the corrupt file. A second learner on the same run
+// and resumes from the one before, keeping the corrupt file; every one corrupt: it refuses to
+// start unless --fresh, which sets them aside. A second learner on the same run
 // directory, and a replay too big for memory or for the disk, are refused with a clear error.
 // kill -9 mid-run: the restarted learner restores its replay and trains at once. A stopped, then
 // dead, actor holds back neither the learner nor the other actor. With DDS Security on, the
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -57,10 +59,11 @@ class CfsnavLearnerTest : public ::testing::Test {
     if (!HasFailure()) fs::remove_all(dir_);
   }
 
-  pid_t StartLearner(int max_updates, const std::string& log) {
+  pid_t StartLearner(int max_updates, const std::string& log, const std::vector<std::string>& learner_flags = {}) {
     std::vector<std::string> args = {"--config", config_, "--run-dir",
                                      run_,       "--set", "learner.max_updates=" + std::to_string(max_updates)};
     args.insert(args.end(), overrides_.begin(), overrides_.end());
+    args.insert(args.end(), learner_flags.begin(), learner_flags.end());
     return Spawn("cfsnav-learner", args, dir_ / log);
   }
   pid_t StartActor(int id = 0) {
@@ -137,6 +140,53 @@ TEST_F(CfsnavLearnerTest, ResumesFromThePreviousCheckpointWhenTheNewestIsCorrupt
   EXPECT_NE(log.find(newest.filename().string()), std::string::npos) << log;
   EXPECT_NE(log.find("resumed from checkpoint at update 100 (policy version"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(newest) && fs::file_size(newest) == corrupt_size);  // kept for inspection
+}
+
+// Every checkpoint corrupt: the learner refuses to start (exit 2, naming each) and changes
+// nothing; with --fresh it sets them aside as <name>.corrupt, kept, and trains from update 0
+// without keep-last deleting its new checkpoints as older than the corrupt ones.
+TEST_F(CfsnavLearnerTest, WithEveryCheckpointCorruptItRefusesToStartUnlessFresh) {
+  const pid_t learner = StartLearner(200, "first.log");
+  const pid_t actor = StartActor();
+  ASSERT_TRUE(learner > 0 && actor > 0);
+  const int first_exit = WaitExit(learner, 120s);
+  ::kill(actor, SIGTERM);
+  EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
+  ASSERT_EQ(first_exit, 0) << ReadFile(dir_ / "first.log");
+  std::vector<fs::path> corrupt;
+  for (const auto& e : fs::directory_iterator(run_ / "checkpoints")) {
+    if (e.path().filename().string().starts_with("ckpt-")) corrupt.push_back(e.path());
+  }
+  ASSERT_GE(corrupt.size(), 2u);
+  for (const fs::path& f : corrupt) fs::resize_file(f, fs::file_size(f) / 2);
+
+  const pid_t refused = StartLearner(300, "refused.log");
+  ASSERT_GT(refused, 0);
+  EXPECT_EQ(WaitExit(refused, 60s), 2);
+  const std::string why = ReadFile(dir_ / "refused.log");
+  EXPECT_NE(why.find("is corrupt (" + std::to_string(corrupt.size()) + ")"), std::string::npos) << why;
+  EXPECT_NE(why.find("--fresh"), std::string::npos) << why;
+  std::map<fs::path, std::uintmax_t> sizes;
+  for (const fs::path& f : corrupt) {
+    EXPECT_NE(why.find(f.filename().string()), std::string::npos) << f << "\n" << why;
+    ASSERT_TRUE(fs::exists(f)) << f;
+    sizes[f] = fs::file_size(f);
+  }
+
+  const pid_t fresh = StartLearner(300, "fresh.log", {"--fresh"});
+  const pid_t actor_again = StartActor();
+  ASSERT_TRUE(fresh > 0 && actor_again > 0);
+  const int fresh_exit = WaitExit(fresh, 120s);
+  ::kill(actor_again, SIGTERM);
+  WaitExit(actor_again, 30s);
+  const std::string log = ReadFile(dir_ / "fresh.log");
+  ASSERT_EQ(fresh_exit, 0) << log;
+  EXPECT_NE(log.find("was corrupt: starting fresh"), std::string::npos) << log;
+  for (const fs::path& f : corrupt) {
+    const fs::path aside = f.string() + ".corrupt";
+    EXPECT_TRUE(fs::exists(aside) && fs::file_size(aside) == sizes[f]) << aside;  // kept, as it was
+  }
+  EXPECT_TRUE(fs::exists(run_ / "checkpoints" / "ckpt-000000000300.pb"));  // the fresh run's, not deleted
 }
 
 // kill -9 of the learner mid-run: the restarted learner restores the replay it had persisted

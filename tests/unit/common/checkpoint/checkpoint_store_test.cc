@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -122,7 +123,55 @@ TEST_F(CheckpointStoreTest, ACorruptNewestIsSkippedForThePreviousOne) {
   EXPECT_EQ(loaded->updates(), 10);
   EXPECT_EQ(ReadCheckpoint(newest).status().code(), StatusCode::kDataLoss);
   fs::resize_file(store.List().front(), 7);  // and the other truncated
+  const Status none = store.LoadNewestValid().status();
+  EXPECT_EQ(none.code(), StatusCode::kDataLoss);  // not "no checkpoint": two are there
+  EXPECT_NE(none.message().find("every checkpoint in " + store.directory() + " is corrupt (2)"), std::string::npos)
+      << none.message();
+  for (const std::string& f : store.List()) EXPECT_NE(none.message().find(f), std::string::npos) << none.message();
+}
+
+TEST_F(CheckpointStoreTest, NonFiniteValuesUnderAValidCrcAreRefused) {
+  CheckpointStore store(dir_.string(), 5);
+  ASSERT_TRUE(store.Write(Payload(10)).ok());
+  checkpoint::Payload nan_weight = Payload(20);
+  nan_weight.mutable_parameters(0)->set_values(1, std::numeric_limits<float>::quiet_NaN());
+  ASSERT_TRUE(store.Write(nan_weight).ok());
+  checkpoint::Payload inf_moment = Payload(30);
+  auto* adam = inf_moment.add_optimizers();
+  adam->set_name("critic");
+  adam->add_second_moments()->add_values(std::numeric_limits<float>::infinity());
+  ASSERT_TRUE(store.Write(inf_moment).ok());
+  checkpoint::Payload nan_policy = Payload(40);
+  nan_policy.add_policy(0.5f);
+  nan_policy.add_policy(-std::numeric_limits<float>::quiet_NaN());
+  ASSERT_TRUE(store.Write(nan_policy).ok());
+
+  EXPECT_EQ(ReadCheckpoint(store.PathOf(20)).status().message(),
+            store.PathOf(20) + ": parameter \"w\" value 1 is not finite");
+  EXPECT_EQ(ReadCheckpoint(store.PathOf(30)).status().message(),
+            store.PathOf(30) + ": critic optimiser's second moment \"\" value 0 is not finite");
+  EXPECT_EQ(ReadCheckpoint(store.PathOf(40)).status().message(), store.PathOf(40) + ": policy value 1 is not finite");
+  const auto loaded = store.LoadNewestValid();  // the three newer ones skipped
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->updates(), 10);
+}
+
+TEST_F(CheckpointStoreTest, CorruptCheckpointsSetAsideAreKeptAndOutOfKeepLastsReach) {
+  CheckpointStore store(dir_.string(), 2);
+  ASSERT_TRUE(store.Write(Payload(5000)).ok());
+  ASSERT_TRUE(store.Write(Payload(5500)).ok());
+  for (const std::string& f : store.List()) fs::resize_file(f, 9);
+  auto moved = store.SetAsideCorrupt();
+  ASSERT_TRUE(moved.ok()) << moved.status().message();
+  EXPECT_EQ(*moved, (std::vector<std::string>{store.PathOf(5000) + ".corrupt", store.PathOf(5500) + ".corrupt"}));
+  EXPECT_TRUE(store.List().empty());
   EXPECT_EQ(store.LoadNewestValid().status().code(), StatusCode::kNotFound);
+  // A fresh start's checkpoints: named below the corrupt ones, and none of them is deleted.
+  for (int u = 500; u <= 1500; u += 500) ASSERT_TRUE(store.Write(Payload(u)).ok());
+  EXPECT_EQ(store.List(), (std::vector<std::string>{store.PathOf(1000), store.PathOf(1500)}));
+  for (const std::string& f : *moved) EXPECT_EQ(fs::file_size(f), 9u) << f;
+  ASSERT_TRUE(store.SetAsideCorrupt().ok());  // nothing corrupt now: nothing moves
+  EXPECT_EQ(store.List().size(), 2u);
 }
 
 TEST_F(CheckpointStoreTest, AnEmptyRunDirectoryHasNoCheckpoint) {
