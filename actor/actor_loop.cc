@@ -46,25 +46,35 @@ void ActorLoop::EncodeNewestFrame(int uav, std::vector<uint8_t>* bytes) const {
   o.Encode(std::span<const float>(env_->frames()).subspan(newest, o.Pixels()), *bytes);
 }
 
+void ActorLoop::LogRefusal(const std::string& why) {
+  int64_t held_back = 0;
+  if (!refusal_log_.Allow(std::chrono::steady_clock::now(), &held_back)) return;
+  spdlog::warn("refused {}; keeping version {} of learner incarnation {}{}", why, in_use_.version,
+               dds::IncarnationName(in_use_.incarnation.id),
+               held_back > 0 ? " (" + std::to_string(held_back) + " more refused since the last such line)" : "");
+}
+
 Status ActorLoop::PollPolicy() {
   auto taken = policy_in_->Take(0ms, 4, [&](const dds::PolicyMsg& msg) {
-    const Status ok = dds::CheckPolicy(msg, fingerprint_, policy_size_, policy_version_);
-    if (!ok.ok()) {
-      if (ok.code() != StatusCode::kFailedPrecondition)
-        spdlog::warn("refused {}; keeping version {}", ok.message(), policy_version_);
-      return;
+    const int64_t now = dds::UnixNanosNow();
+    // Order first: a repeat (kFailedPrecondition, the normal re-delivery) costs no CRC.
+    Status ok = dds::CheckPolicySuccession(msg, in_use_, config_.actor().max_policy_versions_per_s(), now);
+    if (ok.code() == StatusCode::kFailedPrecondition) return;
+    if (ok.ok()) ok = dds::CheckPolicy(msg, fingerprint_, policy_size_);
+    if (ok.ok()) {
+      ok = policy_->LoadFlat(msg.data, msg.fingerprint, static_cast<int64_t>(msg.learner_step))
+               .WithContext("policy version " + std::to_string(msg.version));
     }
-    const Status loaded = policy_->LoadFlat(msg.data, msg.fingerprint, static_cast<int64_t>(msg.learner_step));
-    if (!loaded.ok()) {
-      spdlog::warn("refused policy version {}: {}", msg.version, loaded.message());
-      return;
+    if (!ok.ok()) return LogRefusal(ok.message());
+    if (msg.incarnation != in_use_.incarnation.id) {
+      spdlog::info("policy of learner incarnation {}: version {} (learner step {}){}",
+                   dds::IncarnationName(msg.incarnation), msg.version, msg.learner_step,
+                   in_use_.incarnation.id == 0 ? ""
+                                               : ", after " + dds::IncarnationName(in_use_.incarnation.id) +
+                                                     "'s version " + std::to_string(in_use_.version));
     }
-    if (policy_version_ == 0) spdlog::info("first policy: version {} (learner step {})", msg.version, msg.learner_step);
-    policy_version_ = msg.version;
-    const auto now = std::chrono::system_clock::now().time_since_epoch();
-    policy_latency_ms_ =
-        static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() - msg.published_unix_ns) /
-        1e6;
+    in_use_ = {{msg.incarnation, msg.incarnation_started_unix_ns}, msg.version, now};
+    policy_latency_ms_ = static_cast<double>(now - msg.published_unix_ns) / 1e6;
   });
   if (!taken.ok() && taken.status().code() != StatusCode::kDeadlineExceeded) return taken.status();
   return Status::Ok();
@@ -73,7 +83,7 @@ Status ActorLoop::PollPolicy() {
 void ActorLoop::ChooseActions(std::vector<float>* actions) {
   const int n = env_->num_uavs();
   actions->resize(static_cast<std::size_t>(n) * policy::kActionDim);
-  if (policy_version_ == 0 || swarm_steps_ < config_.actor().random_steps()) {
+  if (in_use_.version == 0 || swarm_steps_ < config_.actor().random_steps()) {
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     for (float& a : *actions) a = u(rng_);
     return;
@@ -119,7 +129,7 @@ Status ActorLoop::Flush(const std::atomic<bool>& stop) {
   dds::TransitionBatchMsg batch;
   batch.actor_id = static_cast<uint32_t>(actor_id_);
   batch.seq = seq_++;
-  batch.policy_version = policy_version_;
+  batch.policy_version = in_use_.version;
   batch.height = static_cast<uint16_t>(o.height);
   batch.width = static_cast<uint16_t>(o.width);
   batch.depth_bits = static_cast<uint8_t>(o.depth_bits);
@@ -157,7 +167,8 @@ Status ActorLoop::PublishStatus() {
   s.env_steps = uav_steps_;
   s.episodes = episodes_done_;
   s.steps_per_second = seconds > 0 ? static_cast<double>(uav_steps_ - uav_steps_at_status_) / seconds : 0.0;
-  s.policy_version = policy_version_;
+  s.policy_version = in_use_.version;
+  s.policy_incarnation = in_use_.incarnation.id;
   s.policy_latency_ms = policy_latency_ms_;
   const env::MetricsSummary m = env::Summarise(recent_);
   s.success_rate = m.success_rate;

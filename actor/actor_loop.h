@@ -1,7 +1,8 @@
 // The actor process's loop: one swarm, a local policy copy, DDS both ways.
 //
-//   policy topic --newest valid sample--> Policy (fingerprint, size, CRC, version checked;
-//   |                                      a bad one is logged and the old policy kept)
+//   policy topic --newest valid sample--> Policy (learner incarnation and version, fingerprint,
+//   |                                      size, CRC checked; a bad one is logged, at most a line
+//   |                                      per 10 s, and the old policy kept)
 //   SwarmEnv --frames, vector obs--> Policy::Act (uniform random actions for the first
 //   |   actor.random_steps swarm steps and until a policy arrives) --> SwarmEnv::Step
 //   +--> per-UAV steps (quantised next frame, first frame at episode start)
@@ -24,6 +25,7 @@
 #include "common/dds/topics.h"
 #include "common/dds/wire.h"
 #include "common/policy/policy.h"
+#include "common/util/logging.h"
 #include "config.pb.h"
 
 namespace cfsnav::actor {
@@ -35,12 +37,13 @@ class ActorLoop {
   // Runs until `stop` is set, or for max_swarm_steps swarm steps when that is positive.
   Status Run(const std::atomic<bool>& stop, int64_t max_swarm_steps);
 
-  uint64_t policy_version() const { return policy_version_; }
+  uint64_t policy_version() const { return in_use_.version; }
   int64_t swarm_steps() const { return swarm_steps_; }
 
  private:
   ActorLoop(const config::Config& config, int actor_id);
   Status PollPolicy();
+  void LogRefusal(const std::string& why);  // rate-limited (refusal_log_)
   void ChooseActions(std::vector<float>* actions);
   void Record(const env::StepOutcome& out, const std::vector<float>& actions);
   Status Flush(const std::atomic<bool>& stop);
@@ -71,8 +74,10 @@ class ActorLoop {
   std::vector<char> episode_start_;  // per UAV: its next step opens an episode
   std::vector<float> first_vec_;     // per UAV, kVectorObsDim values
   std::vector<std::vector<uint8_t>> first_frame_;
-  double policy_latency_ms_ = 0;  // publish to applied, of policy_version_
-  uint64_t seq_ = 0, policy_version_ = 0, episode_ = 0, episodes_done_ = 0, uav_steps_ = 0;
+  dds::PolicyInUse in_use_;       // version 0: none yet
+  double policy_latency_ms_ = 0;  // publish to applied, of in_use_
+  LogLimiter refusal_log_{std::chrono::seconds(10)};
+  uint64_t seq_ = 0, episode_ = 0, episodes_done_ = 0, uav_steps_ = 0;
   int64_t swarm_steps_ = 0, steps_in_batch_ = 0;
   std::vector<env::UavEpisode> recent_;  // last episodes' metrics, for the status
   std::vector<double> recent_returns_;

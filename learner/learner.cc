@@ -93,7 +93,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   // An actor is lost after three missed statuses (at least 5 s: a held-back write delays one).
   const auto timeout =
       std::chrono::milliseconds(static_cast<int64_t>(std::max(5.0, 3.0 * c.actor().status_period_s()) * 1000));
-  l->telemetry_ = std::make_unique<Telemetry>(timeout, c.replay().capacity());
+  l->telemetry_ = std::make_unique<Telemetry>(timeout, c.replay().capacity(), l->incarnation_.id);
   if (l->episodes_before_resume_ >= 0) l->telemetry_->ResumeEpisodes(l->episodes_before_resume_);
   if (c.dashboard().enabled()) {
     Telemetry* t = l->telemetry_.get();
@@ -207,7 +207,12 @@ Status Learner::ResumeReplay(int64_t checkpoint_updates) {
 Status Learner::Broadcast() {
   nn::FlattenValues(agent_->PolicyParameters(), &flat_);
   ++policy_version_;
-  return policy_out_->Write(dds::PackPolicy(policy_version_, static_cast<uint64_t>(agent_->updates()),
+  if (!broadcast_yet_) {
+    spdlog::info("first broadcast of learner incarnation {}: policy version {} at update {}",
+                 dds::IncarnationName(incarnation_.id), policy_version_, agent_->updates());
+    broadcast_yet_ = true;
+  }
+  return policy_out_->Write(dds::PackPolicy(incarnation_, policy_version_, static_cast<uint64_t>(agent_->updates()),
                                             nn::Fingerprint(agent_->PolicyParameters()), flat_));
 }
 

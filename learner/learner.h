@@ -2,7 +2,8 @@
 //
 //   DDS transitions --ingest thread--> checks --> rate limiter --> ReplayBuffer
 //   trainer (the calling thread): rate limiter admits batch_size samples --> Sample -->
-//     SacAgent::Update --> every broadcast_every_updates: policy topic (transient-local)
+//     SacAgent::Update --> every broadcast_every_updates: policy topic (transient-local), each
+//                          version stamped with this start's incarnation (common/dds/wire.h)
 //                      --> every checkpoint.every_updates and at shutdown: CheckpointStore
 //                      --> with each checkpoint and every replay.persist_period_s: the run
 //                          state handed to the persister thread, which writes what replay
@@ -92,6 +93,10 @@ class Learner {
   std::atomic<bool> ingest_stop_{false};
   std::vector<float> flat_;  // broadcast buffer, re-used
   uint64_t policy_version_ = 0;
+  // This start's identity on the policy topic: actors take a restarted learner's policy even
+  // though its version (resumed from the checkpoint) is below theirs.
+  const dds::LearnerIncarnation incarnation_ = dds::LearnerIncarnation::Draw();
+  bool broadcast_yet_ = false;
   uint64_t env_steps_before_resume_ = 0;  // env_steps stays a run total across restarts
   double wall_time_before_resume_ = 0;    // seconds; wall_time too
   int64_t episodes_before_resume_ = -1;   // and episodes; -1: a fresh run

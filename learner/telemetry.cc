@@ -15,7 +15,8 @@ metrics::Labels Actor(uint32_t id) { return {{"actor", std::to_string(id)}}; }
 
 }  // namespace
 
-Telemetry::Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity) : actor_timeout_(actor_timeout) {
+Telemetry::Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity, uint64_t learner_incarnation)
+    : actor_timeout_(actor_timeout), learner_incarnation_(learner_incarnation) {
   update_seconds_ = registry_.GetHistogram("cfsnav_update_seconds", "Duration of one SAC+RAE(+CFS) update.",
                                            {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5});
   registry_.GetGauge("cfsnav_replay_capacity", "Replay capacity, in transitions.")
@@ -157,7 +158,8 @@ std::string Telemetry::StatusJson() const {
   const double dt = latest_.seconds - previous_.seconds;
   out << ",\"updates_per_s\":" << (dt > 0 ? (latest_.update - previous_.update) / dt : 0)
       << ",\"env_steps_per_s\":" << (dt > 0 ? (latest_.env_steps - previous_.env_steps) / dt : 0)
-      << ",\"actor_timeout_s\":" << static_cast<double>(actor_timeout_.count()) / 1000 << ",\"actors\":[";
+      << ",\"actor_timeout_s\":" << static_cast<double>(actor_timeout_.count()) / 1000 << ",\"learner_incarnation\":\""
+      << dds::IncarnationName(learner_incarnation_) << "\",\"actors\":[";
   bool first = true;
   for (const auto& [id, seen] : actors_) {
     const dds::ActorStatusMsg& s = seen.status;
@@ -167,7 +169,8 @@ std::string Telemetry::StatusJson() const {
         << ",\"episodes\":" << s.episodes << ",\"steps_per_second\":" << s.steps_per_second
         << ",\"policy_version\":" << s.policy_version << ",\"policy_latency_ms\":" << s.policy_latency_ms
         << ",\"success_rate\":" << s.success_rate << ",\"spl\":" << s.spl << ",\"episode_return\":" << s.episode_return
-        << "}";
+        << ",\"policy_incarnation\":\"" << dds::IncarnationName(s.policy_incarnation)
+        << "\",\"policy_of_this_learner\":" << (s.policy_incarnation == learner_incarnation_ ? "true" : "false") << "}";
     first = false;
   }
   out << "]}";

@@ -39,7 +39,9 @@ struct ReportValues {
 
 class Telemetry {
  public:
-  Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity);
+  // learner_incarnation: this learner's (common/dds/wire.h), which each actor's policy is
+  // compared with on the status page.
+  Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity, uint64_t learner_incarnation);
 
   void OnActorStatus(const dds::ActorStatusMsg& status);
   void OnUpdate(double seconds);
@@ -60,7 +62,9 @@ class Telemetry {
   std::map<uint32_t, dds::ActorStatusMsg> Actors() const;
   int LiveActors() const;
   // {"status": <latest metrics line or null>, "updates_per_s", "env_steps_per_s",
-  //  "actors": [{"id", "host", "state": "live"|"lost", "last_seen_s", ...}]}
+  //  "learner_incarnation": "<16 hex digits>",
+  //  "actors": [{"id", "host", "state": "live"|"lost", "last_seen_s", ..., "policy_incarnation",
+  //              "policy_of_this_learner": whether it acts on this learner's policy}]}
   std::string StatusJson() const;
   // The kept metrics lines with update > since, as a JSON list.
   std::string HistoryJson(int64_t since) const;
@@ -82,6 +86,7 @@ class Telemetry {
   bool Live(const Seen& seen, std::chrono::steady_clock::time_point now) const;  // seen within actor_timeout_
 
   const std::chrono::milliseconds actor_timeout_;
+  const uint64_t learner_incarnation_;
   metrics::Registry registry_;
   metrics::Histogram* update_seconds_;
   mutable Mutex mu_;

@@ -42,6 +42,8 @@ struct PolicyMsg {
   uint32_t crc32 = 0;
   std::span<const float> data;
   int64_t published_unix_ns = 0;
+  uint64_t incarnation = 0;
+  int64_t incarnation_started_unix_ns = 0;
 };
 
 struct ActorStatusMsg {
@@ -54,6 +56,7 @@ struct ActorStatusMsg {
   // Fractions of the recent UAV-episodes that ended so.
   double uav_collision_rate = 0, obstacle_collision_rate = 0, scenery_collision_rate = 0, ground_contact_rate = 0,
          left_volume_rate = 0, timeout_rate = 0;
+  uint64_t policy_incarnation = 0;
 };
 
 }  // namespace cfsnav::dds

@@ -123,10 +123,13 @@ struct PolicyTopic {
     w->crc32 = m.crc32;
     Borrow(m.data, &w->data);
     w->published_unix_ns = m.published_unix_ns;
+    w->incarnation = m.incarnation;
+    w->incarnation_started_unix_ns = m.incarnation_started_unix_ns;
   }
   Msg FromWire(const Wire& w) {
-    return {w.schema_version,   w.version, w.learner_step, w.fingerprint, w.crc32, View(w.data._buffer, w.data._length),
-            w.published_unix_ns};
+    return {w.schema_version,    w.version,     w.learner_step,
+            w.fingerprint,       w.crc32,       View(w.data._buffer, w.data._length),
+            w.published_unix_ns, w.incarnation, w.incarnation_started_unix_ns};
   }
 };
 
@@ -157,6 +160,7 @@ struct StatusTopic {
     w->ground_contact_rate = m.ground_contact_rate;
     w->left_volume_rate = m.left_volume_rate;
     w->timeout_rate = m.timeout_rate;
+    w->policy_incarnation = m.policy_incarnation;
   }
   Msg FromWire(const Wire& w) {
     Msg m;
@@ -179,6 +183,7 @@ struct StatusTopic {
     m.ground_contact_rate = w.ground_contact_rate;
     m.left_volume_rate = w.left_volume_rate;
     m.timeout_rate = w.timeout_rate;
+    m.policy_incarnation = w.policy_incarnation;
     return m;
   }
 };

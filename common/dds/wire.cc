@@ -1,7 +1,11 @@
 #include "common/dds/wire.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
 
 #include "common/util/crc32.h"
 
@@ -18,19 +22,32 @@ bool Finite(const std::array<float, N>& v) {
 
 }  // namespace
 
-PolicyMsg PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data) {
-  const uint32_t crc = Crc32Of<float>(data);
-  const auto now = std::chrono::system_clock::now().time_since_epoch();
-  return {kSchemaVersion,
-          version,
-          learner_step,
-          fingerprint,
-          crc,
-          data,
-          std::chrono::duration_cast<std::chrono::nanoseconds>(now).count()};
+int64_t UnixNanosNow() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
-Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size, uint64_t newer_than) {
+LearnerIncarnation LearnerIncarnation::Draw() {
+  std::random_device entropy;
+  std::uniform_int_distribution<uint64_t> any(1, std::numeric_limits<uint64_t>::max());
+  return {any(entropy), UnixNanosNow()};
+}
+
+PolicyMsg PackPolicy(const LearnerIncarnation& incarnation, uint64_t version, uint64_t learner_step,
+                     uint64_t fingerprint, std::span<const float> data) {
+  PolicyMsg m;
+  m.version = version;
+  m.learner_step = learner_step;
+  m.fingerprint = fingerprint;
+  m.crc32 = Crc32Of<float>(data);
+  m.data = data;
+  m.published_unix_ns = UnixNanosNow();
+  m.incarnation = incarnation.id;
+  m.incarnation_started_unix_ns = incarnation.started_unix_ns;
+  return m;
+}
+
+Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size) {
   const std::string v = "policy version " + std::to_string(msg.version);
   if (msg.schema_version != kSchemaVersion) {
     return InvalidArgument(v + ": schema version " + std::to_string(msg.schema_version) + ", expected " +
@@ -50,10 +67,48 @@ Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size,
   for (std::size_t i = 0; i < msg.data.size(); ++i) {
     if (!std::isfinite(msg.data[i])) return InvalidArgument(v + ": parameter " + std::to_string(i) + " is not finite");
   }
-  if (msg.version <= newer_than) {
-    return FailedPrecondition(v + ": not newer than the policy in use (" + std::to_string(newer_than) + ")");
+  return Status::Ok();
+}
+
+Status CheckPolicySuccession(const PolicyMsg& msg, const PolicyInUse& in_use, double max_versions_per_s,
+                             int64_t now_unix_ns) {
+  const std::string v =
+      "policy version " + std::to_string(msg.version) + " of learner incarnation " + IncarnationName(msg.incarnation);
+  if (msg.incarnation == 0) return InvalidArgument(v + ": no incarnation (a sender older than this actor?)");
+  // Differences of int64 clocks as uint64: exact, and no signed overflow whatever a sender says.
+  const auto later_by = [](int64_t a, int64_t b) -> uint64_t {
+    return a > b ? static_cast<uint64_t>(a) - static_cast<uint64_t>(b) : 0;
+  };
+  if (const uint64_t ahead_ns = later_by(msg.incarnation_started_unix_ns, now_unix_ns);
+      ahead_ns > static_cast<uint64_t>(kMaxLearnerClockAheadNs)) {
+    return OutOfRange(v + ": started " + std::to_string(ahead_ns / 1000000000) +
+                      " s ahead of this host's clock (at most " + std::to_string(kMaxLearnerClockAheadNs / 1000000000) +
+                      " s)");
+  }
+  if (in_use.incarnation.id == 0) return Status::Ok();
+  if (msg.incarnation != in_use.incarnation.id) {
+    if (msg.incarnation_started_unix_ns > in_use.incarnation.started_unix_ns) return Status::Ok();  // a restart
+    return OutOfRange(v + ": that learner started before the one in use (" + IncarnationName(in_use.incarnation.id) +
+                      ")");
+  }
+  if (msg.version <= in_use.version) {
+    return FailedPrecondition(v + ": not newer than the policy in use (" + std::to_string(in_use.version) + ")");
+  }
+  const double since_s =
+      std::max(kMinVersionWindowS, static_cast<double>(later_by(now_unix_ns, in_use.taken_unix_ns)) / 1e9);
+  const double ahead = static_cast<double>(msg.version - in_use.version), bound = max_versions_per_s * since_s;
+  if (ahead > bound) {
+    return OutOfRange(v + ": " + std::to_string(msg.version - in_use.version) + " versions ahead of the one in use (" +
+                      std::to_string(in_use.version) + "), more than " + std::to_string(static_cast<uint64_t>(bound)) +
+                      " (actor.max_policy_versions_per_s x " + std::to_string(static_cast<int64_t>(since_s)) + " s)");
   }
   return Status::Ok();
+}
+
+std::string IncarnationName(uint64_t id) {
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(id));
+  return text;
 }
 
 const char* RejectionName(Rejection r) {

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "common/dds/messages.h"
@@ -15,14 +16,50 @@
 
 namespace cfsnav::dds {
 
-// A policy message around `data` (borrowed), with the CRC of its bytes, stamped with the wall
-// clock now (publish it at once).
-PolicyMsg PackPolicy(uint64_t version, uint64_t learner_step, uint64_t fingerprint, std::span<const float> data);
+// One life of a learner. A restarted learner resumes its version count from its checkpoint,
+// below what actors last saw; the incarnation tells them it is a new learner, not a stale one.
+struct LearnerIncarnation {
+  uint64_t id = 0;                   // random, never 0; 0: none
+  int64_t started_unix_ns = 0;       // the learner's wall clock at its start: of two, the later wins
+  static LearnerIncarnation Draw();  // a fresh id, started now
+};
 
-// Refuses a wrong schema version, an architecture fingerprint other than `fingerprint`, a size
-// other than `size`, a CRC mismatch (kDataLoss), a parameter that is not finite, and a version
-// not newer than `newer_than` (kFailedPrecondition).
-Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size, uint64_t newer_than);
+// A policy message of `incarnation` around `data` (borrowed), with the CRC of its bytes,
+// stamped with the wall clock now (publish it at once).
+PolicyMsg PackPolicy(const LearnerIncarnation& incarnation, uint64_t version, uint64_t learner_step,
+                     uint64_t fingerprint, std::span<const float> data);
+
+// What a policy carries: refuses a wrong schema version, an architecture fingerprint other than
+// `fingerprint`, a size other than `size`, a CRC mismatch (kDataLoss), a parameter that is not
+// finite.
+Status CheckPolicy(const PolicyMsg& msg, uint64_t fingerprint, std::size_t size);
+
+// The policy an actor acts with.
+struct PolicyInUse {
+  LearnerIncarnation incarnation;  // id 0: none yet (random actions)
+  uint64_t version = 0;
+  int64_t taken_unix_ns = 0;  // the actor's wall clock when it took it
+};
+
+// A learner's start may be this far ahead of the actor's clock (hosts' clock offsets); one
+// further ahead is refused, or a forged start time would win over every restart to come.
+inline constexpr int64_t kMaxLearnerClockAheadNs = int64_t{300} * 1000000000;
+// The version bound is never narrower than this many seconds' worth of max_versions_per_s.
+inline constexpr double kMinVersionWindowS = 10;
+
+// Whether `msg` is to replace `in_use`, at `now_unix_ns` on the actor's clock. OK: nothing in
+// use; a newer version of the same incarnation, at most max_versions_per_s x max(10 s, seconds
+// since in_use was taken) ahead; or a learner started later than in_use's, at any version.
+// kFailedPrecondition: a version of the same incarnation not newer than in_use (a repeat: the
+// normal case of keep-last-1 re-delivery). kOutOfRange: a version too far ahead, a learner
+// started earlier than in_use's (another, older learner on the domain), or one whose start is
+// more than kMaxLearnerClockAheadNs ahead of now. Called before CheckPolicy: it reads no data.
+Status CheckPolicySuccession(const PolicyMsg& msg, const PolicyInUse& in_use, double max_versions_per_s,
+                             int64_t now_unix_ns);
+// An incarnation id as logs and status pages write it: 16 hex digits.
+std::string IncarnationName(uint64_t id);
+// The wall clock now, in nanoseconds since the Unix epoch.
+int64_t UnixNanosNow();
 
 enum class Rejection {
   kNone = 0,

@@ -40,4 +40,15 @@ Status InitLogging(const LogOptions& options) {
   return Status::Ok();
 }
 
+bool LogLimiter::Allow(std::chrono::steady_clock::time_point now, int64_t* held_back) {
+  if (last_logged_ && now - *last_logged_ < period_) {
+    ++held_back_;
+    return false;
+  }
+  *held_back = held_back_;
+  held_back_ = 0;
+  last_logged_ = now;
+  return true;
+}
+
 }  // namespace cfsnav

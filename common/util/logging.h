@@ -5,6 +5,8 @@
 // default logger is thread-safe and modules simply call spdlog::info(...) and friends.
 #pragma once
 
+#include <chrono>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -26,5 +28,20 @@ Expected<spdlog::level::level_enum> ParseLogLevel(const std::string& name);
 
 // Replaces the default logger with one writing to stderr (and the file, if given).
 Status InitLogging(const LogOptions& options);
+
+// At most one log line per `period` for an event that can repeat at a high rate (a refused
+// message from a flooding sender): the first is logged at once, later ones when `period` has
+// passed since the last logged one, saying how many were held back. Thread-compatible.
+class LogLimiter {
+ public:
+  explicit LogLimiter(std::chrono::steady_clock::duration period) : period_(period) {}
+  // True: log this event now; *held_back is the number not logged since the last logged one.
+  bool Allow(std::chrono::steady_clock::time_point now, int64_t* held_back);
+
+ private:
+  std::chrono::steady_clock::duration period_;
+  std::optional<std::chrono::steady_clock::time_point> last_logged_;
+  int64_t held_back_ = 0;
+};
 
 }  // namespace cfsnav

@@ -311,8 +311,10 @@ LatencyPoint MeasureLatency(const fs::path& config_path, int domain, int actor_c
     return ok();
   };
   if (until([&] { return static_cast<int>(last.size()) == actor_count; }, 60s)) {
+    const dds::LearnerIncarnation incarnation = dds::LearnerIncarnation::Draw();
     for (int v = 1; v <= versions; ++v) {
-      if (!(*writer)->Write(dds::PackPolicy(static_cast<uint64_t>(v), 0, policy.fingerprint(), flat)).ok()) break;
+      if (!(*writer)->Write(dds::PackPolicy(incarnation, static_cast<uint64_t>(v), 0, policy.fingerprint(), flat)).ok())
+        break;
       const bool applied = until(
           [&] {
             return std::all_of(last.begin(), last.end(),

@@ -1,11 +1,14 @@
 // cfsnav-actor as a process, against the learner's side of real DDS on loopback: it publishes
 // valid transition batches, refuses a policy of another architecture, takes the right one (and
-// acts with it), reports its status, and exits 0 on SIGTERM.
+// acts with it), reports its status, refuses a forged version far ahead, follows a restarted
+// learner (a later incarnation) whose version is lower, ignores an older learner, and exits 0
+// on SIGTERM.
 #include <signal.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -53,13 +56,15 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   learner_policy.Init(123);
   std::vector<float> flat;
   nn::FlattenValues(learner_policy.Parameters(), &flat);
+  const dds::LearnerIncarnation first = dds::LearnerIncarnation::Draw();
   ASSERT_TRUE((*policy_writer)
-                  ->Write(dds::PackPolicy(4, 40, learner_policy.fingerprint() ^ 1, flat))
+                  ->Write(dds::PackPolicy(first, 4, 40, learner_policy.fingerprint() ^ 1, flat))
                   .ok());  // another architecture
-  ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(5, 50, learner_policy.fingerprint(), flat)).ok());
+  ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(first, 5, 50, learner_policy.fingerprint(), flat)).ok());
 
   const dds::BatchExpectation expect{{.frames = 2, .height = 32, .width = 32, .depth_bits = 8}, 1000};
-  int batches = 0, invalid = 0, episode_starts = 0, with_policy = 0, refused_version = 0;
+  int batches = 0, invalid = 0, episode_starts = 0, with_policy = 0, refused_version = 0, forged_version = 0,
+      restarted_version = 0;
   uint64_t last_seq = 0;
   bool in_order = true;
   const auto deadline = std::chrono::steady_clock::now() + 60s;
@@ -86,6 +91,34 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
       EXPECT_EQ(s.actor_id, 2u);
     });
   }
+  // One forged message far ahead is refused; a restarted learner (a later incarnation, its
+  // version resumed below 5) is followed; a learner that started before the first is not.
+  ASSERT_TRUE(
+      (*policy_writer)->Write(dds::PackPolicy(first, uint64_t{1} << 63, 60, learner_policy.fingerprint(), flat)).ok());
+  const auto take_statuses_for = [&](std::chrono::milliseconds span,
+                                     const std::function<void(const dds::ActorStatusMsg&)>& f) {
+    const auto end = std::chrono::steady_clock::now() + span;
+    while (std::chrono::steady_clock::now() < end) {
+      (void)(*transitions)->Take(10ms, 16, [&](const dds::TransitionBatchMsg& b) {
+        forged_version += b.policy_version == (uint64_t{1} << 63);
+        restarted_version += b.policy_version == 3;
+      });
+      (void)(*status)->Take(50ms, 4, f);
+    }
+  };
+  take_statuses_for(3s, [](const dds::ActorStatusMsg&) {});
+  const dds::LearnerIncarnation restarted{first.id + 1, first.started_unix_ns + 1000000000};
+  ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(restarted, 3, 30, learner_policy.fingerprint(), flat)).ok());
+  uint64_t status_incarnation = 0, incarnation_version = 0;
+  const auto record = [&](const dds::ActorStatusMsg& s) {
+    status_incarnation = s.policy_incarnation;
+    incarnation_version = s.policy_version;
+  };
+  for (int tries = 0; tries < 20 && status_incarnation != restarted.id; ++tries) take_statuses_for(500ms, record);
+  const dds::LearnerIncarnation older{first.id + 2, first.started_unix_ns - 1000000000};
+  ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(older, 9, 90, learner_policy.fingerprint(), flat)).ok());
+  take_statuses_for(3s, record);
+
   ::kill(child, SIGTERM);
   const int exit_code = testing::WaitExit(child, std::chrono::seconds(60));
   const std::string actor_log = testing::ReadFile(log);
@@ -99,6 +132,11 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   EXPECT_EQ(refused_version, 0);  // ... and never with the other architecture's 4
   EXPECT_EQ(status_version, 5u);
   EXPECT_GT(status_steps, 0u);
+  EXPECT_EQ(forged_version, 0);
+  EXPECT_NE(actor_log.find("versions ahead of the one in use (5)"), std::string::npos) << actor_log;
+  EXPECT_GT(restarted_version, 0);
+  EXPECT_EQ(status_incarnation, restarted.id);  // still the restarted one after the older learner's 9
+  EXPECT_EQ(incarnation_version, 3u);           // (its refusal is not logged: one such line per 10 s)
   EXPECT_EQ(exit_code, 0) << actor_log;
 }
 

@@ -5,7 +5,8 @@
 // and resumes from the one before, keeping the corrupt file; every one corrupt: it refuses to
 // start unless --fresh, which sets them aside. A second learner on the same run
 // directory, and a replay too big for memory or for the disk, are refused with a clear error.
-// kill -9 mid-run: the restarted learner restores its replay and trains at once. A stopped, then
+// kill -9 mid-run: the restarted learner restores its replay and trains at once, and the
+// actors follow its policy although its version is below theirs. A stopped, then
 // dead, actor holds back neither the learner nor the other actor. With DDS Security on, the
 // authorised actor trains; a participant with another CA's certificate, or none, gets nothing in
 // or out, and an actor's identity may not publish policies.
@@ -17,6 +18,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -256,6 +258,66 @@ TEST_F(CfsnavLearnerTest, AfterKill9TheReplayIsRestoredAndTrainingResumesAtOnce)
     episodes = *r.Get("episodes");
     wall = *r.Get("wall_time");
   }
+}
+
+// kill -9 of the learner long after its checkpoint: the restarted learner resumes the
+// checkpoint's policy version, far below what the actors act on. Both actors take its policy
+// from the first sample they get (its incarnation is newer), with no refusal, instead of
+// acting on the lost learner's policy until the new one's count passes theirs.
+TEST_F(CfsnavLearnerTest, AfterKill9EveryActorFollowsTheRestartedLearnersLowerVersion) {
+  overrides_ = {"--set", "checkpoint.every_updates=1000000"};  // checkpoints at shutdown only
+  const pid_t first = StartLearner(200, "first.log");
+  const pid_t actor = StartActor(), second_actor = StartActor(1);
+  ASSERT_TRUE(first > 0 && actor > 0 && second_actor > 0);
+  ASSERT_EQ(WaitExit(first, 120s), 0) << ReadFile(dir_ / "first.log");  // its checkpoint at 200
+  const pid_t crashing = StartLearner(1000000, "second.log");
+  ASSERT_GT(crashing, 0);
+  const fs::path metrics = run_ / "metrics.jsonl";
+  ASSERT_TRUE(WaitFor([&] { return Field(LastLine(metrics), "policy_version") >= 80; }, 120s))
+      << ReadFile(dir_ / "second.log");
+  ::kill(crashing, SIGKILL);
+  ASSERT_EQ(WaitExit(crashing, 30s), -2);
+  const double lost_version = Field(LastLine(metrics), "policy_version");
+  const pid_t restarted = StartLearner(1000000, "third.log");
+  ASSERT_GT(restarted, 0);
+  // "first broadcast of learner incarnation ID: policy version V at update U"
+  const std::regex first_broadcast(R"(first broadcast of learner incarnation ([0-9a-f]{16}): policy version (\d+))");
+  std::smatch b;
+  std::string restarted_log;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        restarted_log = ReadFile(dir_ / "third.log");
+        return std::regex_search(restarted_log, b, first_broadcast);
+      },
+      60s))
+      << restarted_log;
+  const std::string incarnation = b[1];
+  const uint64_t first_version = std::stoull(b[2]);
+  EXPECT_LT(first_version + 40, lost_version);  // what the actors would have refused until passed
+  const std::regex taken("policy of learner incarnation " + incarnation + R"(: version (\d+))");
+  const std::regex refused("refused policy version \\d+ of learner incarnation " + incarnation);
+  for (const char* log_name : {"actor.log", "actor1.log"}) {
+    std::string log;
+    std::smatch t;
+    ASSERT_TRUE(WaitFor(
+        [&] {
+          log = ReadFile(dir_ / log_name);
+          return std::regex_search(log, t, taken);
+        },
+        30s))
+        << log_name << ":\n"
+        << log;
+    EXPECT_LT(std::stoull(t[1]), lost_version) << log_name;
+    EXPECT_FALSE(std::regex_search(log, refused)) << log_name << ":\n" << log;
+    std::cout << log_name << " took version " << t[1] << " of the restarted learner (its first broadcast was "
+              << first_version << ", the lost learner's last " << lost_version << ")\n";
+  }
+  ::kill(restarted, SIGTERM);
+  ::kill(actor, SIGTERM);
+  ::kill(second_actor, SIGTERM);
+  EXPECT_EQ(WaitExit(restarted, 60s), 0) << ReadFile(dir_ / "third.log");
+  EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
+  EXPECT_EQ(WaitExit(second_actor, 30s), 0) << ReadFile(dir_ / "actor1.log");
 }
 
 // One learner per run directory (a second would interleave checkpoints and metrics), and a

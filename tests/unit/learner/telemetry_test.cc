@@ -14,6 +14,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
+constexpr uint64_t kLearner = 0xabcdef;  // this learner's incarnation
+
 dds::ActorStatusMsg Status(uint32_t id, uint64_t version) {
   dds::ActorStatusMsg s;
   s.actor_id = id;
@@ -38,7 +40,7 @@ metrics::MetricsRecord Record(int64_t update) {
 std::string Line(int64_t update) { return "{\"update\":" + std::to_string(update) + "}"; }
 
 TEST(TelemetryTest, ActorsAreLiveUntilTheyGoSilentForTheTimeout) {
-  Telemetry t(200ms, 1000);
+  Telemetry t(200ms, 1000, kLearner);
   t.OnActorStatus(Status(0, 3));
   t.OnActorStatus(Status(1, 4));
   EXPECT_EQ(t.LiveActors(), 2);
@@ -52,6 +54,23 @@ TEST(TelemetryTest, ActorsAreLiveUntilTheyGoSilentForTheTimeout) {
   EXPECT_NE(status.find("\"state\":\"live\""), std::string::npos) << status;
 }
 
+TEST(TelemetryTest, TheStatusSaysWhichActorsActOnThisLearnersPolicy) {
+  Telemetry t(1s, 1000, kLearner);
+  dds::ActorStatusMsg current = Status(0, 3), stale = Status(1, 40);
+  current.policy_incarnation = kLearner;
+  stale.policy_incarnation = 0x123;  // still on the learner before a restart
+  t.OnActorStatus(current);
+  t.OnActorStatus(stale);
+  const std::string status = t.StatusJson();
+  EXPECT_NE(status.find("\"learner_incarnation\":\"0000000000abcdef\""), std::string::npos) << status;
+  EXPECT_NE(status.find("\"policy_incarnation\":\"0000000000abcdef\",\"policy_of_this_learner\":true"),
+            std::string::npos)
+      << status;
+  EXPECT_NE(status.find("\"policy_incarnation\":\"0000000000000123\",\"policy_of_this_learner\":false"),
+            std::string::npos)
+      << status;
+}
+
 // The run's episode total: each actor's count as it grows; an actor that restarts counts from 0
 // again without taking the total back; in a resumed run, an actor's first status only marks
 // where its count starts.
@@ -61,14 +80,14 @@ TEST(TelemetryTest, EpisodesAreARunTotalThroughActorRestartsAndResumes) {
     s.episodes = episodes;
     return s;
   };
-  Telemetry fresh(1s, 100);
+  Telemetry fresh(1s, 100, kLearner);
   fresh.OnActorStatus(with_episodes(0, 4));
   fresh.OnActorStatus(with_episodes(1, 2));
   fresh.OnActorStatus(with_episodes(0, 7));  // +3
   fresh.OnActorStatus(with_episodes(1, 1));  // restarted: +1
   fresh.OnActorStatus(with_episodes(1, 3));  // +2
   EXPECT_EQ(fresh.EpisodesTotal(), 4 + 2 + 3 + 1 + 2);
-  Telemetry resumed(1s, 100);
+  Telemetry resumed(1s, 100, kLearner);
   resumed.ResumeEpisodes(50);
   resumed.OnActorStatus(with_episodes(0, 9));   // counted before the restart
   resumed.OnActorStatus(with_episodes(0, 12));  // +3
@@ -76,7 +95,7 @@ TEST(TelemetryTest, EpisodesAreARunTotalThroughActorRestartsAndResumes) {
 }
 
 TEST(TelemetryTest, HistoryKeepsTheLast2000LinesAndFiltersBySince) {
-  Telemetry t(1s, 1000);
+  Telemetry t(1s, 1000, kLearner);
   for (int64_t u = 1; u <= 2500; ++u) t.OnReport(Record(u), Values(u));
   const std::string all = t.HistoryJson(0);
   EXPECT_EQ(all.find(Line(500)), std::string::npos);  // dropped
@@ -87,7 +106,7 @@ TEST(TelemetryTest, HistoryKeepsTheLast2000LinesAndFiltersBySince) {
 }
 
 TEST(TelemetryTest, MaskLinesKeepTheLast1000ApartFromTheMetricsHistory) {
-  Telemetry t(1s, 1000);
+  Telemetry t(1s, 1000, kLearner);
   for (int64_t u = 100; u <= 120000; u += 100) t.OnMasks(u, Record(u));
   const std::string all = t.MaskHistoryJson(-1);
   EXPECT_EQ(all.find(Line(20000)), std::string::npos);  // dropped: 1200 lines written
@@ -101,7 +120,7 @@ TEST(TelemetryTest, MaskLinesKeepTheLast1000ApartFromTheMetricsHistory) {
 // A NaN loss is a null in the history and the status, which stay valid JSON for the dashboard
 // (protobuf's strict JSON parser reads them).
 TEST(TelemetryTest, ANaNLossLeavesTheHistoryAndTheStatusValidJson) {
-  Telemetry t(1s, 1000);
+  Telemetry t(1s, 1000, kLearner);
   metrics::MetricsRecord diverged = Record(1);
   diverged.Set("critic_loss", std::nan(""));
   t.OnReport(diverged, Values(1));
@@ -121,7 +140,7 @@ TEST(TelemetryTest, ANaNLossLeavesTheHistoryAndTheStatusValidJson) {
 // A metrics line with the newest validation (the learner copies it from eval.jsonl) sets the
 // validation and best-checkpoint gauges; a line without one leaves them as they were.
 TEST(TelemetryTest, TheNewestValidationIsExportedOnMetrics) {
-  Telemetry t(1s, 1000);
+  Telemetry t(1s, 1000, kLearner);
   metrics::MetricsRecord r = Record(2000);
   r.Set("validation_update", 2000);
   r.Set("validation_success_rate", 0.875);
@@ -141,7 +160,7 @@ TEST(TelemetryTest, TheNewestValidationIsExportedOnMetrics) {
 // The trainer thread reports while HTTP threads read: every reader sees whole lines, counts only
 // grow, and nothing races (the TSan tree runs this: label concurrency).
 TEST(TelemetryTest, ReportsAndReadsFromSeveralThreadsAtOnce) {
-  Telemetry t(1s, 1000);
+  Telemetry t(1s, 1000, kLearner);
   constexpr int64_t kReports = 3000;
   std::atomic<bool> done{false};
   std::thread trainer([&] {

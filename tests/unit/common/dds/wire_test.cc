@@ -1,41 +1,115 @@
 #include "common/dds/wire.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
 namespace cfsnav::dds {
 namespace {
 
+constexpr LearnerIncarnation kLearner{0x1234, 1'000'000'000'000'000'000};
+
 TEST(PolicyWireTest, APackedPolicyPassesItsChecks) {
   const std::vector<float> data = {0.5f, -1.25f, 3.0f};
-  EXPECT_TRUE(CheckPolicy(PackPolicy(7, 700, 0xabc, data), 0xabc, 3, 6).ok());
+  const PolicyMsg msg = PackPolicy(kLearner, 7, 700, 0xabc, data);
+  EXPECT_TRUE(CheckPolicy(msg, 0xabc, 3).ok());
+  EXPECT_EQ(msg.incarnation, 0x1234u);
+  EXPECT_EQ(msg.incarnation_started_unix_ns, kLearner.started_unix_ns);
 }
 
 TEST(PolicyWireTest, EachDefectIsRefusedWithItsReason) {
   std::vector<float> data = {0.5f, -1.25f, 3.0f};
-  PolicyMsg msg = PackPolicy(7, 700, 0xabc, data);
-  EXPECT_NE(CheckPolicy(msg, 0xdef, 3, 6).message().find("fingerprint"), std::string::npos);
-  EXPECT_NE(CheckPolicy(msg, 0xabc, 4, 6).message().find("3 parameters, expected 4"), std::string::npos);
-  EXPECT_EQ(CheckPolicy(msg, 0xabc, 3, 7).code(), StatusCode::kFailedPrecondition);  // not newer
-  data[1] = 9.0f;                                                                    // corrupted after packing
-  EXPECT_EQ(CheckPolicy(msg, 0xabc, 3, 6).code(), StatusCode::kDataLoss);
+  PolicyMsg msg = PackPolicy(kLearner, 7, 700, 0xabc, data);
+  EXPECT_NE(CheckPolicy(msg, 0xdef, 3).message().find("fingerprint"), std::string::npos);
+  EXPECT_NE(CheckPolicy(msg, 0xabc, 4).message().find("3 parameters, expected 4"), std::string::npos);
+  data[1] = 9.0f;  // corrupted after packing
+  EXPECT_EQ(CheckPolicy(msg, 0xabc, 3).code(), StatusCode::kDataLoss);
   data[1] = -1.25f;
   msg.schema_version = kSchemaVersion + 1;
-  EXPECT_NE(CheckPolicy(msg, 0xabc, 3, 6).message().find("schema version " + std::to_string(kSchemaVersion + 1)),
+  EXPECT_NE(CheckPolicy(msg, 0xabc, 3).message().find("schema version " + std::to_string(kSchemaVersion + 1)),
             std::string::npos);
   msg.schema_version = kSchemaVersion;
   msg.data = {};
-  EXPECT_FALSE(CheckPolicy(msg, 0xabc, 3, 6).ok());
+  EXPECT_FALSE(CheckPolicy(msg, 0xabc, 3).ok());
 }
 
 TEST(PolicyWireTest, ANonFiniteParameterIsRefusedEvenWithAValidCrc) {
   for (const float bad : {std::nanf(""), INFINITY, -INFINITY}) {
     const std::vector<float> data = {0.5f, bad, 3.0f};
-    const Status s = CheckPolicy(PackPolicy(7, 700, 0xabc, data), 0xabc, 3, 6);
+    const Status s = CheckPolicy(PackPolicy(kLearner, 7, 700, 0xabc, data), 0xabc, 3);
     EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
     EXPECT_NE(s.message().find("parameter 1 is not finite"), std::string::npos) << s.message();
   }
+}
+
+class PolicySuccessionTest : public ::testing::Test {
+ protected:
+  static constexpr int64_t kSecond = 1'000'000'000;
+  // An actor acting on kLearner's version 50, taken at `taken_`.
+  PolicyInUse in_use_{kLearner, 50, kLearner.started_unix_ns + 100 * kSecond};
+  Status Check(LearnerIncarnation from, uint64_t version, double seconds_after_taken) const {
+    PolicyMsg msg;
+    msg.incarnation = from.id;
+    msg.incarnation_started_unix_ns = from.started_unix_ns;
+    msg.version = version;
+    return CheckPolicySuccession(msg, in_use_, /*max_versions_per_s=*/100,
+                                 in_use_.taken_unix_ns + static_cast<int64_t>(seconds_after_taken * kSecond));
+  }
+};
+
+TEST_F(PolicySuccessionTest, TheFirstPolicyIsTakenAtAnyVersion) {
+  in_use_.incarnation = {};  // none yet; taken_unix_ns stays the clock the check reads
+  in_use_.version = 0;
+  EXPECT_TRUE(Check(kLearner, 1, 0).ok());
+  EXPECT_TRUE(Check(kLearner, uint64_t{1} << 40, 0).ok());
+}
+
+TEST_F(PolicySuccessionTest, TheSameLearnerMovesForwardWithinTheBound) {
+  EXPECT_TRUE(Check(kLearner, 51, 0.1).ok());
+  EXPECT_EQ(Check(kLearner, 50, 0.1).code(), StatusCode::kFailedPrecondition);  // a repeat
+  EXPECT_EQ(Check(kLearner, 49, 0.1).code(), StatusCode::kFailedPrecondition);
+  // Never less than 10 s worth: 100 versions/s x 10 s.
+  EXPECT_TRUE(Check(kLearner, 50 + 1000, 0.1).ok());
+  const Status far = Check(kLearner, 50 + 1001, 0.1);
+  EXPECT_EQ(far.code(), StatusCode::kOutOfRange);
+  EXPECT_NE(far.message().find("1001 versions ahead of the one in use (50), more than 1000"), std::string::npos)
+      << far.message();
+  // An actor cut off for an hour takes what the learner reached meanwhile.
+  EXPECT_TRUE(Check(kLearner, 50 + 360000, 3600).ok());
+  EXPECT_EQ(Check(kLearner, uint64_t{1} << 63, 3600).code(), StatusCode::kOutOfRange);  // one forged message
+}
+
+TEST_F(PolicySuccessionTest, ARestartedLearnerIsTakenAtALowerVersionAndAnOlderOneIsNot) {
+  const LearnerIncarnation restarted{0x5678, kLearner.started_unix_ns + 200 * kSecond};
+  EXPECT_TRUE(Check(restarted, 3, 100).ok());  // resumed from a checkpoint below 50
+  const LearnerIncarnation older{0x9abc, kLearner.started_unix_ns - kSecond};
+  const Status s = Check(older, 60, 1);
+  EXPECT_EQ(s.code(), StatusCode::kOutOfRange);
+  EXPECT_NE(s.message().find("started before the one in use (0000000000001234)"), std::string::npos) << s.message();
+}
+
+TEST_F(PolicySuccessionTest, ALearnerStartingFarInTheFutureOrWithoutAnIncarnationIsRefused) {
+  const int64_t now = in_use_.taken_unix_ns;
+  const LearnerIncarnation skewed{0x5678, now + 299 * kSecond}, future{0x5679, now + 301 * kSecond};
+  EXPECT_TRUE(Check(skewed, 1, 0).ok());  // clock offsets between hosts
+  const Status s = Check(future, 1, 0);
+  EXPECT_EQ(s.code(), StatusCode::kOutOfRange);
+  EXPECT_NE(s.message().find("started 301 s ahead of this host's clock (at most 300 s)"), std::string::npos)
+      << s.message();
+  EXPECT_EQ(Check({0, now}, 60, 0).code(), StatusCode::kInvalidArgument);
+  const LearnerIncarnation extreme{0x567a, std::numeric_limits<int64_t>::max()};
+  EXPECT_EQ(Check(extreme, 1, 0).code(), StatusCode::kOutOfRange);  // no overflow
+}
+
+TEST(LearnerIncarnationTest, EachDrawIsANewNonZeroIdStartedNow) {
+  const int64_t before = UnixNanosNow();
+  const LearnerIncarnation a = LearnerIncarnation::Draw(), b = LearnerIncarnation::Draw();
+  EXPECT_NE(a.id, 0u);
+  EXPECT_NE(a.id, b.id);
+  EXPECT_GE(a.started_unix_ns, before);
+  EXPECT_LE(a.started_unix_ns, UnixNanosNow());
+  EXPECT_EQ(IncarnationName(0x1234), "0000000000001234");
 }
 
 class TransitionWireTest : public ::testing::Test {

@@ -41,5 +41,20 @@ TEST(LoggingTest, AnUnwritableLogFileIsAnError) {
   EXPECT_NE(s.message().find("--log-file"), std::string::npos);
 }
 
+TEST(LogLimiterTest, OneLinePerPeriodSayingHowManyWereHeldBack) {
+  using namespace std::chrono_literals;
+  LogLimiter limiter(10s);
+  const auto t0 = std::chrono::steady_clock::time_point{} + 1h;
+  int64_t held_back = -1;
+  EXPECT_TRUE(limiter.Allow(t0, &held_back));  // the first at once
+  EXPECT_EQ(held_back, 0);
+  for (int i = 1; i <= 5; ++i) EXPECT_FALSE(limiter.Allow(t0 + i * 1s, &held_back));
+  EXPECT_FALSE(limiter.Allow(t0 + 9999ms, &held_back));
+  EXPECT_TRUE(limiter.Allow(t0 + 10s, &held_back));
+  EXPECT_EQ(held_back, 6);
+  EXPECT_TRUE(limiter.Allow(t0 + 30s, &held_back));  // a quiet period: nothing held back
+  EXPECT_EQ(held_back, 0);
+}
+
 }  // namespace
 }  // namespace cfsnav
