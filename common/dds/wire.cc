@@ -136,6 +136,7 @@ Rejection CheckTransitions(const TransitionBatchMsg& b, const BatchExpectation& 
   if (b.height != o.height || b.width != o.width || b.depth_bits != o.depth_bits) return Rejection::kShape;
   const std::size_t frame_bytes = o.FrameBytes();
   for (const UavStepMsg& s : b.steps) {
+    if (s.uav >= e.num_uavs) return Rejection::kShape;  // a replay stream of a UAV no actor flies
     if (s.next_frame.size() != frame_bytes) return Rejection::kShape;
     if (s.episode_start && s.first_frame.size() != frame_bytes) return Rejection::kShape;
     if (!Finite(s.action) || !Finite(s.next_vec) || !std::isfinite(s.reward) ||

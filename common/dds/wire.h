@@ -64,7 +64,8 @@ int64_t UnixNanosNow();
 enum class Rejection {
   kNone = 0,
   kSchemaVersion,
-  kShape,         // image size or depth bits other than the learner's, frame lengths
+  kShape,         // image size or depth bits other than the learner's, frame lengths, a UAV
+                  // index beyond the swarm
   kNonFinite,     // NaN or infinity in a vector, action or reward
   kActionBounds,  // an action outside [-1, 1]
   kOversized,     // more steps than any actor sends
@@ -75,6 +76,7 @@ const char* RejectionName(Rejection r);
 struct BatchExpectation {
   obs::ObservationSpec observation;  // the frames' shape and encoding a batch must declare
   uint32_t max_steps = 64 * 10000;
+  uint32_t num_uavs = 0;  // env.num_uavs: every step's `uav` is below it
 };
 
 Rejection CheckTransitions(const TransitionBatchMsg& batch, const BatchExpectation& expect);

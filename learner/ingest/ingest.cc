@@ -33,7 +33,15 @@ Status Ingest::PollOnce(std::chrono::milliseconds timeout, const std::atomic<boo
 }
 
 Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& stop) {
-  // Sequence accounting first: a refused batch still arrived, so it leaves no gap.
+  // Checks first: a refused batch is anyone's word, so it moves no actor's sequence and ends
+  // none of its episodes (one carrying a real actor's id and a seq jump would otherwise cut
+  // them). The accepted batch after refused ones of the same actor counts them as a gap.
+  const dds::Rejection why = dds::CheckTransitions(b, expect_);
+  if (why != dds::Rejection::kNone) {
+    MutexLock lock(&mu_);
+    ++counters_.refused[static_cast<int>(why)];
+    return Status::Ok();
+  }
   uint64_t gaps = 0, restarts = 0;
   {
     MutexLock lock(&mu_);
@@ -50,12 +58,6 @@ Status Ingest::Admit(const dds::TransitionBatchMsg& b, const std::atomic<bool>& 
   }
   if (gaps > 0 || restarts > 0) {
     replay_->EndEpisodes(static_cast<uint64_t>(b.actor_id) << 16, (static_cast<uint64_t>(b.actor_id) + 1) << 16);
-  }
-  const dds::Rejection why = dds::CheckTransitions(b, expect_);
-  if (why != dds::Rejection::kNone) {
-    MutexLock lock(&mu_);
-    ++counters_.refused[static_cast<int>(why)];
-    return Status::Ok();
   }
   // Steps of an episode this learner never saw start (it restarted mid-episode) cannot enter
   // replay; they are not counted as inserts, so the limiter never admits samples of an empty

@@ -2,13 +2,13 @@
 // the rate limiter, then into replay. Refused batches are counted by reason and dropped;
 // nothing that arrives can crash or stall the learner.
 //
-//   Subscriber<TransitionBatchMsg> --take one--> CheckTransitions --> seq gap accounting
+//   Subscriber<TransitionBatchMsg> --take one--> CheckTransitions --accepted only--> seq gap accounting
 //     --> RateLimiter::AwaitAndInsert(steps) (while held back, no more batches are taken: the
 //         reader's resource limits fill and the actors' reliable writes block = backpressure)
 //     --> ReplayBuffer::StartEpisode / Add per UAV step (stream = actor_id << 16 | uav)
 //
-// An actor whose batches arrive with a gap (steps lost on the way, or sent while this learner was
-// down) has its open episodes ended in replay: their frame stacks would join steps that are not
+// An actor whose accepted batches come with a gap (steps lost on the way, refused, or sent while
+// this learner was down) has its open episodes ended in replay: their frame stacks would join steps that are not
 // consecutive; its next steps are orphans until an episode start.
 //
 // PollOnce() is called by the ingest thread only; counters() and LastSeqs() are thread-safe;

@@ -48,7 +48,8 @@ struct Fixture {
   learner::replay::RateLimiter limiter{
       learner::replay::RateLimiterOptions{.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e15}};
   OneSample input;
-  learner::ingest::Ingest ingest{&input, &replay, &limiter, dds::BatchExpectation{observation, kUavs* kStepsPerBatch}};
+  learner::ingest::Ingest ingest{&input, &replay, &limiter,
+                                 dds::BatchExpectation{observation, kUavs* kStepsPerBatch, kUavs}};
   std::mt19937_64 rng{1};
   std::atomic<bool> stop{false};
 };

@@ -126,7 +126,7 @@ class TransitionWireTest : public ::testing::Test {
     batch_.width = 5;
     batch_.depth_bits = 8;
     batch_.steps = steps_;
-    expect_ = {{.frames = 1, .height = 4, .width = 5, .depth_bits = 8}, 100};
+    expect_ = {{.frames = 1, .height = 4, .width = 5, .depth_bits = 8}, 100, 8};
   }
   std::vector<uint8_t> frame_;
   std::vector<UavStepMsg> steps_;
@@ -158,6 +158,10 @@ TEST_F(TransitionWireTest, EveryKindOfMalformedBatchIsRefusedByReason) {
   steps_[2].action[1] = 1.5f;
   EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kActionBounds);
   steps_[2].action[1] = 0;
+  steps_[1].uav = 8;  // the swarm has UAVs 0-7
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kShape);
+  steps_[1].uav = 7;
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kNone);
   std::vector<UavStepMsg> many(101, steps_[0]);
   batch_.steps = many;
   EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kOversized);

@@ -72,7 +72,7 @@ uint64_t Taken(const IngestCounters& c) {
 TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   replay::ReplayBuffer replay({.capacity = 1000, .observation = kObservation});
   replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e9});
-  Ingest ingest(subscriber_.get(), &replay, &limiter, {kObservation, 100});
+  Ingest ingest(subscriber_.get(), &replay, &limiter, {kObservation, 100, 1});
   const std::atomic<bool> stop{false};
 
   Send(Batch(1, 0, 3, true));  // valid
@@ -106,7 +106,7 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kOversized)], 1u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kShape)], 1u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kActionBounds)], 1u);
-  EXPECT_EQ(c.seq_gaps, 3u);  // 6, 7, 8: refused batches arrived, so they are no gap
+  EXPECT_EQ(c.seq_gaps, 8u);  // 1-8: the refused batches 1-5 never counted as arrived
   EXPECT_EQ(c.actor_restarts, 1u);
   EXPECT_EQ(c.orphan_steps, 2u + 2u + 1u);  // actor 1's after the gap, actor 2's, actor 3's first
   EXPECT_EQ(c.steps, 3u + 1u + 2u);         // actor 1: 3, then 1 after its restart; actor 3: 2
@@ -116,11 +116,40 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
   EXPECT_EQ(limiter.inserts(), replay.size());
 }
 
+// A refused batch carrying a real actor's id and a seq far ahead: before the checks came first
+// it ended that actor's open episodes and moved its sequence, so its next real batch was a
+// "restart" and its steps orphans. Now the actor's episode goes on as if it had never come.
+TEST_F(IngestTest, ARefusedBatchUnderARealActorsIdLeavesItsEpisodesAndSequenceAlone) {
+  replay::ReplayBuffer replay({.capacity = 1000, .observation = kObservation});
+  replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e9});
+  Ingest ingest(subscriber_.get(), &replay, &limiter, {kObservation, 100, 1});
+  const std::atomic<bool> stop{false};
+  Send(Batch(4, 0, 2, true));  // actor 4's episode opens
+  auto forged = Batch(4, 1000, 1, false);
+  steps_[0].reward = std::nanf("");
+  Send(forged);
+  auto other_uav = Batch(4, 2000, 1, false);
+  steps_[0].uav = 1;  // actor 4 flies one UAV
+  Send(other_uav);
+  Send(Batch(4, 1, 2, false));  // the real next batch
+  for (int i = 0; i < 200 && Taken(ingest.counters()) < 4; ++i) ASSERT_TRUE(ingest.PollOnce(100ms, stop).ok());
+  const IngestCounters c = ingest.counters();
+  EXPECT_EQ(c.batches, 2u);
+  EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kNonFinite)], 1u);
+  EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kShape)], 1u);
+  EXPECT_EQ(c.seq_gaps, 0u);
+  EXPECT_EQ(c.actor_restarts, 0u);
+  EXPECT_EQ(c.orphan_steps, 0u);
+  EXPECT_EQ(c.steps, 4u);
+  EXPECT_TRUE(replay.InEpisode(uint64_t{4} << 16));
+  EXPECT_EQ(ingest.LastSeqs().at(4), 1u);
+}
+
 TEST_F(IngestTest, HeldBackByTheRateLimiterItTakesNothingMoreAndStopsOnRequest) {
   replay::ReplayBuffer replay({.capacity = 1000, .observation = kObservation});
   // No room beyond the first 2 inserts until something is sampled.
   replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = 2, .error_buffer = 0});
-  Ingest ingest(subscriber_.get(), &replay, &limiter, {kObservation, 100});
+  Ingest ingest(subscriber_.get(), &replay, &limiter, {kObservation, 100, 1});
   std::atomic<bool> stop{false};
   Send(Batch(1, 0, 2, true));
   Send(Batch(1, 1, 2, false));
