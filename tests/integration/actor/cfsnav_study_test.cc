@@ -113,7 +113,7 @@ TEST(CfsnavStudyTest, TheSmokeStudyRunsEndToEndAndAResumeRedoesNothing) {
 TEST(CfsnavStudyTest, TheStudiesKeptInDocsRegenerateTheirTables) {
   const fs::path dir = FreshTempDir("cfsnav_study_docs_");
   for (const char* name : {"level_pairs", "quickstart", "level_pairs_vs_cfs", "quickstart_10_seeds", "table3",
-                           "table3_action_space", "table3_trained", "table3_profile_long", "table3_paper"}) {
+                           "table3_action_space", "table3_trained", "table3_profile_long", "table3_paper", "table3_disc_trained"}) {
     const fs::path kept = fs::path("docs/data") / name, copy = dir / name;
     fs::create_directories(copy);
     for (const char* part : {"study.pbtxt", "eval", "runs"}) {
