@@ -94,7 +94,12 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   // An actor is lost after three missed statuses (at least 5 s: a held-back write delays one).
   const auto timeout =
       std::chrono::milliseconds(static_cast<int64_t>(std::max(5.0, 3.0 * c.actor().status_period_s()) * 1000));
-  l->telemetry_ = std::make_unique<Telemetry>(timeout, c.replay().capacity(), l->incarnation_.id);
+  l->telemetry_ = std::make_unique<Telemetry>(TelemetryOptions{
+      .actor_timeout = timeout,
+      .forget_after = std::chrono::milliseconds(static_cast<int64_t>(c.learner().forget_actor_after_s() * 1000)),
+      .max_actors = static_cast<std::size_t>(c.learner().max_actors()),
+      .replay_capacity = c.replay().capacity(),
+      .learner_incarnation = l->incarnation_.id});
   if (l->episodes_before_resume_ >= 0) l->telemetry_->ResumeEpisodes(l->episodes_before_resume_);
   if (c.dashboard().enabled()) {
     Telemetry* t = l->telemetry_.get();
@@ -270,7 +275,14 @@ void Learner::PersistLoop() {
 }
 
 void Learner::PollStatuses() {
-  (void)statuses_->Take(0ms, 64, [&](const dds::ActorStatusMsg& s) { telemetry_->OnActorStatus(s); });
+  (void)statuses_->Take(0ms, 64, [&](const dds::ActorStatusMsg& s) {
+    const Status kept = telemetry_->OnActorStatus(s);
+    int64_t held_back = 0;
+    if (!kept.ok() && status_refusal_log_.Allow(std::chrono::steady_clock::now(), &held_back)) {
+      spdlog::warn("refused {}{}", kept.message(),
+                   held_back > 0 ? " (" + std::to_string(held_back) + " more refused since the last such line)" : "");
+    }
+  });
 }
 
 void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {

@@ -32,6 +32,7 @@
 #include "common/metrics/mask_log.h"
 #include "common/metrics/metrics_log.h"
 #include "common/metrics/validation_log.h"
+#include "common/util/logging.h"
 #include "config.pb.h"
 #include "learner/http/dashboard_server.h"
 #include "learner/ingest/ingest.h"
@@ -97,6 +98,7 @@ class Learner {
   // though its version (resumed from the checkpoint) is below theirs.
   const dds::LearnerIncarnation incarnation_ = dds::LearnerIncarnation::Draw();
   bool broadcast_yet_ = false;
+  LogLimiter status_refusal_log_{std::chrono::seconds(10)};
   uint64_t env_steps_before_resume_ = 0;  // env_steps stays a run total across restarts
   double wall_time_before_resume_ = 0;    // seconds; wall_time too
   int64_t episodes_before_resume_ = -1;   // and episodes; -1: a fresh run

@@ -1,5 +1,6 @@
 #include "learner/telemetry.h"
 
+#include <algorithm>
 #include <sstream>
 #include <tuple>
 
@@ -13,26 +14,58 @@ double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 
 metrics::Labels Actor(uint32_t id) { return {{"actor", std::to_string(id)}}; }
 
+// The per-actor gauges (RefreshActorGauges), removed with a forgotten actor.
+constexpr const char* kActorGauges[] = {"cfsnav_actor_live", "cfsnav_actor_last_seen_seconds",
+                                        "cfsnav_actor_steps_per_second", "cfsnav_actor_policy_version",
+                                        "cfsnav_actor_policy_latency_seconds"};
+
 }  // namespace
 
-Telemetry::Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity, uint64_t learner_incarnation)
-    : actor_timeout_(actor_timeout), learner_incarnation_(learner_incarnation) {
+Telemetry::Telemetry(const TelemetryOptions& options) : options_(options) {
   update_seconds_ = registry_.GetHistogram("cfsnav_update_seconds", "Duration of one SAC+RAE(+CFS) update.",
                                            {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5});
   registry_.GetGauge("cfsnav_replay_capacity", "Replay capacity, in transitions.")
-      ->Set(static_cast<double>(replay_capacity));
+      ->Set(static_cast<double>(options.replay_capacity));
 }
 
-void Telemetry::OnActorStatus(const dds::ActorStatusMsg& status) {
+Status Telemetry::OnActorStatus(const dds::ActorStatusMsg& status) {
+  if (Status ok = dds::CheckActorStatus(status); !ok.ok()) {
+    registry_.GetCounter("cfsnav_actor_status_refused_total", "Actor statuses refused (dds::CheckActorStatus).")->Inc();
+    return ok;
+  }
+  const auto now = std::chrono::steady_clock::now();
   MutexLock lock(&mu_);
   const auto it = actors_.find(status.actor_id);
   if (it != actors_.end()) {
     const uint64_t before = it->second.status.episodes;
     episodes_total_ += static_cast<int64_t>(status.episodes >= before ? status.episodes - before : status.episodes);
-  } else if (!resumed_) {
+  } else if (!resumed_ && now - started_ < options_.forget_after) {
+    // An actor's first status in a fresh run counts what it did before this learner heard it;
+    // one that comes back after being forgotten only sets where its count starts.
     episodes_total_ += static_cast<int64_t>(status.episodes);
   }
-  actors_[status.actor_id] = {status, std::chrono::steady_clock::now()};
+  actors_[status.actor_id] = {status, now};
+  Forget(now);
+  return Status::Ok();
+}
+
+void Telemetry::Forget(std::chrono::steady_clock::time_point now) {
+  std::vector<uint32_t> gone;
+  for (const auto& [id, seen] : actors_) {
+    if (now - seen.at > options_.forget_after) gone.push_back(id);
+  }
+  while (actors_.size() - gone.size() > options_.max_actors) {
+    auto oldest = actors_.end();
+    for (auto it = actors_.begin(); it != actors_.end(); ++it) {
+      if (std::find(gone.begin(), gone.end(), it->first) != gone.end()) continue;
+      if (oldest == actors_.end() || it->second.at < oldest->second.at) oldest = it;
+    }
+    gone.push_back(oldest->first);
+  }
+  for (const uint32_t id : gone) {
+    actors_.erase(id);
+    for (const char* name : kActorGauges) registry_.Remove(name, Actor(id));
+  }
 }
 
 void Telemetry::ResumeEpisodes(int64_t before) {
@@ -118,7 +151,7 @@ std::map<uint32_t, dds::ActorStatusMsg> Telemetry::Actors() const {
 }
 
 bool Telemetry::Live(const Seen& seen, std::chrono::steady_clock::time_point now) const {
-  return now - seen.at <= actor_timeout_;
+  return now - seen.at <= options_.actor_timeout;
 }
 
 int Telemetry::LiveActors() const {
@@ -132,6 +165,7 @@ int Telemetry::LiveActors() const {
 void Telemetry::RefreshActorGauges() {
   const auto now = std::chrono::steady_clock::now();
   MutexLock lock(&mu_);
+  Forget(now);
   int live = 0;
   for (const auto& [id, seen] : actors_) {
     const double ago = Seconds(now - seen.at);
@@ -156,21 +190,24 @@ std::string Telemetry::StatusJson() const {
   std::ostringstream out;
   out << "{\"status\":" << (history_.empty() ? std::string("null") : history_.back().second);
   const double dt = latest_.seconds - previous_.seconds;
-  out << ",\"updates_per_s\":" << (dt > 0 ? (latest_.update - previous_.update) / dt : 0)
-      << ",\"env_steps_per_s\":" << (dt > 0 ? (latest_.env_steps - previous_.env_steps) / dt : 0)
-      << ",\"actor_timeout_s\":" << static_cast<double>(actor_timeout_.count()) / 1000 << ",\"learner_incarnation\":\""
-      << dds::IncarnationName(learner_incarnation_) << "\",\"actors\":[";
+  // JsonNumber: a non-finite rate (or anything a status held) is null, never "nan".
+  out << ",\"updates_per_s\":" << JsonNumber(dt > 0 ? (latest_.update - previous_.update) / dt : 0)
+      << ",\"env_steps_per_s\":" << JsonNumber(dt > 0 ? (latest_.env_steps - previous_.env_steps) / dt : 0)
+      << ",\"actor_timeout_s\":" << JsonNumber(static_cast<double>(options_.actor_timeout.count()) / 1000)
+      << ",\"learner_incarnation\":\"" << dds::IncarnationName(options_.learner_incarnation) << "\",\"actors\":[";
   bool first = true;
   for (const auto& [id, seen] : actors_) {
     const dds::ActorStatusMsg& s = seen.status;
-    const double ago = Seconds(now - seen.at);
     out << (first ? "" : ",") << "{\"id\":" << id << ",\"host\":" << JsonQuote(s.host) << ",\"state\":\""
-        << (Live(seen, now) ? "live" : "lost") << "\",\"last_seen_s\":" << ago << ",\"env_steps\":" << s.env_steps
-        << ",\"episodes\":" << s.episodes << ",\"steps_per_second\":" << s.steps_per_second
-        << ",\"policy_version\":" << s.policy_version << ",\"policy_latency_ms\":" << s.policy_latency_ms
-        << ",\"success_rate\":" << s.success_rate << ",\"spl\":" << s.spl << ",\"episode_return\":" << s.episode_return
-        << ",\"policy_incarnation\":\"" << dds::IncarnationName(s.policy_incarnation)
-        << "\",\"policy_of_this_learner\":" << (s.policy_incarnation == learner_incarnation_ ? "true" : "false") << "}";
+        << (Live(seen, now) ? "live" : "lost") << "\",\"last_seen_s\":" << JsonNumber(Seconds(now - seen.at))
+        << ",\"env_steps\":" << s.env_steps << ",\"episodes\":" << s.episodes
+        << ",\"steps_per_second\":" << JsonNumber(s.steps_per_second) << ",\"policy_version\":" << s.policy_version
+        << ",\"policy_latency_ms\":" << JsonNumber(s.policy_latency_ms)
+        << ",\"success_rate\":" << JsonNumber(s.success_rate) << ",\"spl\":" << JsonNumber(s.spl)
+        << ",\"episode_return\":" << JsonNumber(s.episode_return) << ",\"policy_incarnation\":\""
+        << dds::IncarnationName(s.policy_incarnation)
+        << "\",\"policy_of_this_learner\":" << (s.policy_incarnation == options_.learner_incarnation ? "true" : "false")
+        << "}";
     first = false;
   }
   out << "]}";

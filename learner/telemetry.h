@@ -1,5 +1,7 @@
 // What the learner shows of itself while it runs: the actors it hears from (their latest
-// status and when it came: live while seen within actor_timeout, else lost), the metrics
+// status and when it came: live while seen within actor_timeout, else lost; forgotten when
+// silent for forget_after, and at most max_actors of them, the least recently seen going
+// first; a status that fails dds::CheckActorStatus is refused and counted), the metrics
 // lines it reported (the last 2000, for the dashboard's charts), the CFS mask lines (the last
 // 1000, for its mask image), and the Prometheus registry (learner/http/dashboard_server.h
 // serves them).
@@ -37,13 +39,22 @@ struct ReportValues {
   ingest::IngestCounters ingest;
 };
 
+struct TelemetryOptions {
+  std::chrono::milliseconds actor_timeout{5000};    // live while seen within it
+  std::chrono::milliseconds forget_after{3600000};  // listed, lost, until silent this long
+  std::size_t max_actors = 1024;                    // in the table and the per-actor gauges
+  int64_t replay_capacity = 0;
+  // This learner's (common/dds/wire.h), which each actor's policy is compared with.
+  uint64_t learner_incarnation = 0;
+};
+
 class Telemetry {
  public:
-  // learner_incarnation: this learner's (common/dds/wire.h), which each actor's policy is
-  // compared with on the status page.
-  Telemetry(std::chrono::milliseconds actor_timeout, int64_t replay_capacity, uint64_t learner_incarnation);
+  explicit Telemetry(const TelemetryOptions& options);
 
-  void OnActorStatus(const dds::ActorStatusMsg& status);
+  // kInvalidArgument (naming the field) for a status dds::CheckActorStatus refuses: not kept,
+  // counted in cfsnav_actor_status_refused_total.
+  Status OnActorStatus(const dds::ActorStatusMsg& status);
   void OnUpdate(double seconds);
   // `record` is kept as its JSON line (valid JSON whatever its values: common/metrics).
   void OnReport(const metrics::MetricsRecord& record, const ReportValues& values);
@@ -84,9 +95,11 @@ class Telemetry {
   static void Keep(Lines* lines, std::size_t most, int64_t update, std::string line);
   static std::string LinesAfter(const Lines& lines, int64_t since);
   bool Live(const Seen& seen, std::chrono::steady_clock::time_point now) const;  // seen within actor_timeout_
+  // Drops the actors silent for forget_after, then the least recently seen beyond max_actors,
+  // with their per-actor gauges.
+  void Forget(std::chrono::steady_clock::time_point now) CFSNAV_REQUIRES(mu_);
 
-  const std::chrono::milliseconds actor_timeout_;
-  const uint64_t learner_incarnation_;
+  const TelemetryOptions options_;
   metrics::Registry registry_;
   metrics::Histogram* update_seconds_;
   mutable Mutex mu_;

@@ -105,6 +105,49 @@ Status CheckPolicySuccession(const PolicyMsg& msg, const PolicyInUse& in_use, do
   return Status::Ok();
 }
 
+Status CheckActorStatus(const ActorStatusMsg& s) {
+  const std::string who = "actor status of actor " + std::to_string(s.actor_id);
+  if (s.schema_version != kSchemaVersion) {
+    return InvalidArgument(who + ": schema version " + std::to_string(s.schema_version) + ", expected " +
+                           std::to_string(kSchemaVersion));
+  }
+  if (s.host.size() > kMaxHostLength) {
+    return InvalidArgument(who + ": host is " + std::to_string(s.host.size()) + " characters (at most " +
+                           std::to_string(kMaxHostLength) + ")");
+  }
+  for (const char c : s.host) {
+    if (c < 0x20 || c > 0x7e) return InvalidArgument(who + ": host has a character that is not printable ASCII");
+  }
+  struct Bound {
+    const char* field;
+    double value, low, high;
+  };
+  constexpr double kAny = 1e12;
+  const Bound bounds[] = {
+      {"steps_per_second", s.steps_per_second, 0, kAny},
+      {"success_rate", s.success_rate, 0, 1},
+      {"spl", s.spl, 0, 1},
+      {"extra_distance", s.extra_distance, -kAny, kAny},
+      {"average_speed", s.average_speed, 0, kAny},
+      {"episode_return", s.episode_return, -kAny, kAny},
+      {"policy_latency_ms", s.policy_latency_ms, -kAny, kAny},  // across hosts: their clock offset
+      {"uav_collision_rate", s.uav_collision_rate, 0, 1},
+      {"obstacle_collision_rate", s.obstacle_collision_rate, 0, 1},
+      {"scenery_collision_rate", s.scenery_collision_rate, 0, 1},
+      {"ground_contact_rate", s.ground_contact_rate, 0, 1},
+      {"left_volume_rate", s.left_volume_rate, 0, 1},
+      {"timeout_rate", s.timeout_rate, 0, 1},
+  };
+  for (const Bound& b : bounds) {
+    if (!(b.value >= b.low && b.value <= b.high)) {  // NaN fails both
+      char text[160];
+      std::snprintf(text, sizeof text, ": %s = %g is not in [%g, %g]", b.field, b.value, b.low, b.high);
+      return InvalidArgument(who + text);
+    }
+  }
+  return Status::Ok();
+}
+
 std::string IncarnationName(uint64_t id) {
   char text[24];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(id));

@@ -56,6 +56,13 @@ inline constexpr double kMinVersionWindowS = 10;
 // more than kMaxLearnerClockAheadNs ahead of now. Called before CheckPolicy: it reads no data.
 Status CheckPolicySuccession(const PolicyMsg& msg, const PolicyInUse& in_use, double max_versions_per_s,
                              int64_t now_unix_ns);
+// What an actor's status may say before the learner's telemetry keeps it: the schema version,
+// a host name of at most kMaxHostLength printable ASCII characters, and every number finite
+// and in its range (fractions in [0, 1], rates and speeds not negative). The error names the
+// field and the value.
+inline constexpr std::size_t kMaxHostLength = 253;
+Status CheckActorStatus(const ActorStatusMsg& status);
+
 // An incarnation id as logs and status pages write it: 16 hex digits.
 std::string IncarnationName(uint64_t id);
 // The wall clock now, in nanoseconds since the Unix epoch.

@@ -112,6 +112,28 @@ TEST(LearnerIncarnationTest, EachDrawIsANewNonZeroIdStartedNow) {
   EXPECT_EQ(IncarnationName(0x1234), "0000000000001234");
 }
 
+TEST(ActorStatusWireTest, EachFieldOutOfItsRangeIsRefusedByName) {
+  ActorStatusMsg ok;
+  ok.host = "actor-3.cluster.local";
+  ok.success_rate = 0.5;
+  ok.policy_latency_ms = -3;  // another host's clock
+  EXPECT_TRUE(CheckActorStatus(ok).ok());
+  const auto refused = [&](auto change, const std::string& why) {
+    ActorStatusMsg s = ok;
+    change(&s);
+    const Status status = CheckActorStatus(s);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << why;
+    EXPECT_NE(status.message().find(why), std::string::npos) << status.message();
+  };
+  refused([](ActorStatusMsg* s) { s->spl = std::nan(""); }, "spl = nan is not in [0, 1]");
+  refused([](ActorStatusMsg* s) { s->timeout_rate = 1.5; }, "timeout_rate = 1.5 is not in [0, 1]");
+  refused([](ActorStatusMsg* s) { s->steps_per_second = -1; }, "steps_per_second = -1");
+  refused([](ActorStatusMsg* s) { s->episode_return = INFINITY; }, "episode_return = inf");
+  refused([](ActorStatusMsg* s) { s->host = std::string(254, 'a'); }, "host is 254 characters (at most 253)");
+  refused([](ActorStatusMsg* s) { s->host = "bad\nhost"; }, "not printable ASCII");
+  refused([](ActorStatusMsg* s) { s->schema_version = 7; }, "schema version 7");
+}
+
 class TransitionWireTest : public ::testing::Test {
  protected:
   void SetUp() override {
