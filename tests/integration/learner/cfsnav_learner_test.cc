@@ -74,6 +74,17 @@ class CfsnavLearnerTest : public ::testing::Test {
     return Spawn("cfsnav-actor", args, dir_ / ("actor" + (id == 0 ? std::string() : std::to_string(id)) + ".log"));
   }
 
+  // A learner and one actor until the learner stops at `updates` (first.log, actor.log).
+  void TrainTo(int updates) {
+    const pid_t learner = StartLearner(updates, "first.log");
+    const pid_t actor = StartActor();
+    ASSERT_TRUE(learner > 0 && actor > 0);
+    const int learner_exit = WaitExit(learner, 120s);
+    ::kill(actor, SIGTERM);
+    EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
+    ASSERT_EQ(learner_exit, 0) << ReadFile(dir_ / "first.log");
+  }
+
   fs::path dir_, config_, run_;
   std::vector<std::string> overrides_;  // --set flags of every process started
 };
@@ -117,13 +128,7 @@ TEST_F(CfsnavLearnerTest, RefusesEveryRogueBatchByReasonAndTrainsOn) {
 }
 
 TEST_F(CfsnavLearnerTest, ResumesFromThePreviousCheckpointWhenTheNewestIsCorrupt) {
-  const pid_t learner = StartLearner(200, "first.log");
-  const pid_t actor = StartActor();
-  ASSERT_TRUE(learner > 0 && actor > 0);
-  const int first_exit = WaitExit(learner, 120s);
-  ::kill(actor, SIGTERM);
-  EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
-  ASSERT_EQ(first_exit, 0) << ReadFile(dir_ / "first.log");
+  ASSERT_NO_FATAL_FAILURE(TrainTo(200));  // checkpoints at 100 and 200
   const fs::path newest = run_ / "checkpoints" / "ckpt-000000000200.pb";
   ASSERT_TRUE(fs::exists(newest) && fs::exists(run_ / "checkpoints" / "ckpt-000000000100.pb"));
   {
@@ -148,13 +153,7 @@ TEST_F(CfsnavLearnerTest, ResumesFromThePreviousCheckpointWhenTheNewestIsCorrupt
 // nothing; with --fresh it sets them aside as <name>.corrupt, kept, and trains from update 0
 // without keep-last deleting its new checkpoints as older than the corrupt ones.
 TEST_F(CfsnavLearnerTest, WithEveryCheckpointCorruptItRefusesToStartUnlessFresh) {
-  const pid_t learner = StartLearner(200, "first.log");
-  const pid_t actor = StartActor();
-  ASSERT_TRUE(learner > 0 && actor > 0);
-  const int first_exit = WaitExit(learner, 120s);
-  ::kill(actor, SIGTERM);
-  EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
-  ASSERT_EQ(first_exit, 0) << ReadFile(dir_ / "first.log");
+  ASSERT_NO_FATAL_FAILURE(TrainTo(200));  // checkpoints at 100 and 200
   std::vector<fs::path> corrupt;
   for (const auto& e : fs::directory_iterator(run_ / "checkpoints")) {
     if (e.path().filename().string().starts_with("ckpt-")) corrupt.push_back(e.path());
