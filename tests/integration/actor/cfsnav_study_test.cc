@@ -112,8 +112,9 @@ TEST(CfsnavStudyTest, TheSmokeStudyRunsEndToEndAndAResumeRedoesNothing) {
 // and study.json that are committed beside it, so the tables in docs are regenerated, not typed.
 TEST(CfsnavStudyTest, TheStudiesKeptInDocsRegenerateTheirTables) {
   const fs::path dir = FreshTempDir("cfsnav_study_docs_");
-  for (const char* name : {"level_pairs", "quickstart", "level_pairs_vs_cfs", "quickstart_10_seeds", "table3",
-                           "table3_action_space", "table3_trained", "table3_profile_long", "table3_paper", "table3_disc_trained"}) {
+  for (const char* name :
+       {"level_pairs", "quickstart", "level_pairs_vs_cfs", "quickstart_10_seeds", "table3", "table3_action_space",
+        "table3_trained", "table3_profile_long", "table3_paper", "table3_disc_trained"}) {
     const fs::path kept = fs::path("docs/data") / name, copy = dir / name;
     fs::create_directories(copy);
     for (const char* part : {"study.pbtxt", "eval", "runs"}) {
