@@ -74,7 +74,8 @@ Status ActorLoop::PollPolicy() {
                                                      "'s version " + std::to_string(in_use_.version));
     }
     in_use_ = {{msg.incarnation, msg.incarnation_started_unix_ns}, msg.version, now};
-    policy_latency_ms_ = static_cast<double>(now - msg.published_unix_ns) / 1e6;
+    // In double: a sender's clock is any int64, and their difference may not fit one.
+    policy_latency_ms_ = (static_cast<double>(now) - static_cast<double>(msg.published_unix_ns)) / 1e6;
   });
   if (!taken.ok() && taken.status().code() != StatusCode::kDeadlineExceeded) return taken.status();
   return Status::Ok();
