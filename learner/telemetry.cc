@@ -1,6 +1,7 @@
 #include "learner/telemetry.h"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 #include <tuple>
 
@@ -36,13 +37,19 @@ Status Telemetry::OnActorStatus(const dds::ActorStatusMsg& status) {
   const auto now = std::chrono::steady_clock::now();
   MutexLock lock(&mu_);
   const auto it = actors_.find(status.actor_id);
+  // Counts are at most dds::kMaxStatusCount each, but a sender alternating a huge count with a
+  // "restart" adds one every second status: the total saturates rather than overflows.
+  const auto add = [&](uint64_t episodes) {
+    episodes_total_ = static_cast<int64_t>(
+        std::min<uint64_t>(static_cast<uint64_t>(episodes_total_) + episodes, std::numeric_limits<int64_t>::max()));
+  };
   if (it != actors_.end()) {
     const uint64_t before = it->second.status.episodes;
-    episodes_total_ += static_cast<int64_t>(status.episodes >= before ? status.episodes - before : status.episodes);
+    add(status.episodes >= before ? status.episodes - before : status.episodes);
   } else if (!resumed_ && now - started_ < options_.forget_after) {
     // An actor's first status in a fresh run counts what it did before this learner heard it;
     // one that comes back after being forgotten only sets where its count starts.
-    episodes_total_ += static_cast<int64_t>(status.episodes);
+    add(status.episodes);
   }
   actors_[status.actor_id] = {status, now};
   Forget(now);

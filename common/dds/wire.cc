@@ -118,6 +118,11 @@ Status CheckActorStatus(const ActorStatusMsg& s) {
   for (const char c : s.host) {
     if (c < 0x20 || c > 0x7e) return InvalidArgument(who + ": host has a character that is not printable ASCII");
   }
+  for (const auto& [field, count] : {std::pair{"env_steps", s.env_steps}, std::pair{"episodes", s.episodes}}) {
+    if (count > kMaxStatusCount) {
+      return InvalidArgument(who + ": " + field + " = " + std::to_string(count) + " is more than 2^53");
+    }
+  }
   struct Bound {
     const char* field;
     double value, low, high;

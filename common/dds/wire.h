@@ -57,10 +57,13 @@ inline constexpr double kMinVersionWindowS = 10;
 Status CheckPolicySuccession(const PolicyMsg& msg, const PolicyInUse& in_use, double max_versions_per_s,
                              int64_t now_unix_ns);
 // What an actor's status may say before the learner's telemetry keeps it: the schema version,
-// a host name of at most kMaxHostLength printable ASCII characters, and every number finite
-// and in its range (fractions in [0, 1], rates and speeds not negative). The error names the
+// a host name of at most kMaxHostLength printable ASCII characters, counts up to
+// kMaxStatusCount, and every number finite and in its range (fractions in [0, 1], rates and
+// speeds not negative). The error names the
 // field and the value.
 inline constexpr std::size_t kMaxHostLength = 253;
+// env_steps and episodes: no actor counts past 2^53 (exact in a double, as metrics carry them).
+inline constexpr uint64_t kMaxStatusCount = uint64_t{1} << 53;
 Status CheckActorStatus(const ActorStatusMsg& status);
 
 // An incarnation id as logs and status pages write it: 16 hex digits.

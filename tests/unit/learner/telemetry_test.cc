@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include "common/dds/wire.h"
 #include "tests/fuzz/actor_status_input.h"
 
 namespace cfsnav::learner {
@@ -93,6 +95,21 @@ TEST(TelemetryTest, AStatusWithANonFiniteOrOutOfRangeFieldIsRefusedAndCounted) {
   EXPECT_FALSE(t.OnActorStatus(long_host).ok());
   EXPECT_TRUE(t.Actors().empty());
   EXPECT_NE(t.registry().Text().find("cfsnav_actor_status_refused_total 2"), std::string::npos) << t.registry().Text();
+}
+
+// A sender alternating the largest count a status may carry with a "restart" to 0 adds 2^53
+// every second status: the run's total saturates instead of overflowing (actor_status_fuzz
+// found it; tests/fuzz/regressions/actor_status_fuzz/episodes_overflow).
+TEST(TelemetryTest, TheEpisodeTotalSaturatesUnderHugeCounts) {
+  Telemetry t(Options(1s, 1000));
+  dds::ActorStatusMsg s = Status(0, 1);
+  for (int k = 0; k < 2100; ++k) {
+    s.episodes = k % 2 == 0 ? dds::kMaxStatusCount : 0;
+    ASSERT_TRUE(t.OnActorStatus(s).ok());
+  }
+  EXPECT_EQ(t.EpisodesTotal(), std::numeric_limits<int64_t>::max());
+  s.episodes = dds::kMaxStatusCount + 1;
+  EXPECT_FALSE(t.OnActorStatus(s).ok());
 }
 
 // Statuses under ever new ids (a rogue sender, or actors restarted with new ids for days): the

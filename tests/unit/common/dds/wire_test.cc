@@ -132,6 +132,8 @@ TEST(ActorStatusWireTest, EachFieldOutOfItsRangeIsRefusedByName) {
   refused([](ActorStatusMsg* s) { s->host = std::string(254, 'a'); }, "host is 254 characters (at most 253)");
   refused([](ActorStatusMsg* s) { s->host = "bad\nhost"; }, "not printable ASCII");
   refused([](ActorStatusMsg* s) { s->schema_version = 7; }, "schema version 7");
+  refused([](ActorStatusMsg* s) { s->episodes = kMaxStatusCount + 1; },
+          "episodes = 9007199254740993 is more than 2^53");
 }
 
 class TransitionWireTest : public ::testing::Test {
