@@ -15,6 +15,13 @@ double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 
 metrics::Labels Actor(uint32_t id) { return {{"actor", std::to_string(id)}}; }
 
+// Counts are at most dds::kMaxStatusCount each, but a sender alternating a huge count with a
+// "restart" adds one every second status: the total saturates rather than overflows.
+int64_t SaturatingAdd(int64_t total, uint64_t episodes) {
+  return static_cast<int64_t>(
+      std::min<uint64_t>(static_cast<uint64_t>(total) + episodes, std::numeric_limits<int64_t>::max()));
+}
+
 // The per-actor gauges (RefreshActorGauges), removed with a forgotten actor.
 constexpr const char* kActorGauges[] = {"cfsnav_actor_live", "cfsnav_actor_last_seen_seconds",
                                         "cfsnav_actor_steps_per_second", "cfsnav_actor_policy_version",
@@ -37,19 +44,14 @@ Status Telemetry::OnActorStatus(const dds::ActorStatusMsg& status) {
   const auto now = std::chrono::steady_clock::now();
   MutexLock lock(&mu_);
   const auto it = actors_.find(status.actor_id);
-  // Counts are at most dds::kMaxStatusCount each, but a sender alternating a huge count with a
-  // "restart" adds one every second status: the total saturates rather than overflows.
-  const auto add = [&](uint64_t episodes) {
-    episodes_total_ = static_cast<int64_t>(
-        std::min<uint64_t>(static_cast<uint64_t>(episodes_total_) + episodes, std::numeric_limits<int64_t>::max()));
-  };
   if (it != actors_.end()) {
     const uint64_t before = it->second.status.episodes;
-    add(status.episodes >= before ? status.episodes - before : status.episodes);
+    episodes_total_ =
+        SaturatingAdd(episodes_total_, status.episodes >= before ? status.episodes - before : status.episodes);
   } else if (!resumed_ && now - started_ < options_.forget_after) {
     // An actor's first status in a fresh run counts what it did before this learner heard it;
     // one that comes back after being forgotten only sets where its count starts.
-    add(status.episodes);
+    episodes_total_ = SaturatingAdd(episodes_total_, status.episodes);
   }
   actors_[status.actor_id] = {status, now};
   Forget(now);
