@@ -50,8 +50,7 @@ void ActorLoop::LogRefusal(const std::string& why) {
   int64_t held_back = 0;
   if (!refusal_log_.Allow(std::chrono::steady_clock::now(), &held_back)) return;
   spdlog::warn("refused {}; keeping version {} of learner incarnation {}{}", why, in_use_.version,
-               dds::IncarnationName(in_use_.incarnation.id),
-               held_back > 0 ? " (" + std::to_string(held_back) + " more refused since the last such line)" : "");
+               dds::IncarnationName(in_use_.incarnation.id), LogLimiter::HeldBackNote(held_back));
 }
 
 Status ActorLoop::PollPolicy() {

@@ -279,8 +279,7 @@ void Learner::PollStatuses() {
     const Status kept = telemetry_->OnActorStatus(s);
     int64_t held_back = 0;
     if (!kept.ok() && status_refusal_log_.Allow(std::chrono::steady_clock::now(), &held_back)) {
-      spdlog::warn("refused {}{}", kept.message(),
-                   held_back > 0 ? " (" + std::to_string(held_back) + " more refused since the last such line)" : "");
+      spdlog::warn("refused {}{}", kept.message(), LogLimiter::HeldBackNote(held_back));
     }
   });
 }

@@ -51,4 +51,8 @@ bool LogLimiter::Allow(std::chrono::steady_clock::time_point now, int64_t* held_
   return true;
 }
 
+std::string LogLimiter::HeldBackNote(int64_t held_back) {
+  return held_back > 0 ? " (" + std::to_string(held_back) + " more refused since the last such line)" : "";
+}
+
 }  // namespace cfsnav

@@ -37,6 +37,9 @@ class LogLimiter {
   explicit LogLimiter(std::chrono::steady_clock::duration period) : period_(period) {}
   // True: log this event now; *held_back is the number not logged since the last logged one.
   bool Allow(std::chrono::steady_clock::time_point now, int64_t* held_back);
+  // What a logged refusal adds for `held_back`: "" for none, else " (N more refused since the last
+  // such line)".
+  static std::string HeldBackNote(int64_t held_back);
 
  private:
   std::chrono::steady_clock::duration period_;

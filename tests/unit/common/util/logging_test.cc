@@ -54,6 +54,8 @@ TEST(LogLimiterTest, OneLinePerPeriodSayingHowManyWereHeldBack) {
   EXPECT_EQ(held_back, 6);
   EXPECT_TRUE(limiter.Allow(t0 + 30s, &held_back));  // a quiet period: nothing held back
   EXPECT_EQ(held_back, 0);
+  EXPECT_EQ(LogLimiter::HeldBackNote(0), "");
+  EXPECT_EQ(LogLimiter::HeldBackNote(6), " (6 more refused since the last such line)");
 }
 
 }  // namespace
