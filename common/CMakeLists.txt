@@ -47,7 +47,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 # The shapes of what a UAV observes and does, and the depth frames' encoding.
-add_library(cfsnav_obs STATIC obs/observation_spec.cc)
+add_library(cfsnav_obs STATIC obs/observation_spec.cc obs/transition_bounds.cc)
 target_link_libraries(cfsnav_obs PUBLIC cfsnav_util cfsnav_proto)
 
 cfsnav_add_scalar_library(NAME cfsnav_nn

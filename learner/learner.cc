@@ -87,7 +87,7 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
   CFSNAV_ASSIGN_OR_RETURN(l->statuses_, dds::Subscriber<dds::ActorStatusMsg>::Create(l->connection_.get()));
   const dds::BatchExpectation expect{observation,
                                      static_cast<uint32_t>(c.env().num_uavs() * c.actor().steps_per_batch()),
-                                     static_cast<uint32_t>(c.env().num_uavs())};
+                                     static_cast<uint32_t>(c.env().num_uavs()), obs::TransitionBounds::FromConfig(c)};
   l->ingest_ = std::make_unique<ingest::Ingest>(l->transitions_.get(), l->replay_.get(), l->limiter_.get(), expect);
   l->checkpoints_ = std::make_unique<checkpoint::CheckpointStore>(c.learner().run_dir(), c.checkpoint().keep_last());
   CFSNAV_RETURN_IF_ERROR(l->Resume(start));

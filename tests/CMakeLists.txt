@@ -82,6 +82,7 @@ cfsnav_add_test(NAME env_test LABEL unit
           unit/actor/env/camera_model_test.cc unit/actor/env/terrain_test.cc
           unit/actor/env/hazard_depth_test.cc unit/actor/env/reachability_test.cc
           unit/actor/env/quadrotor_test.cc unit/actor/env/realism_test.cc
+          unit/actor/env/transition_bounds_test.cc
   LIBS cfsnav_env cfsnav_config)
 
 # Under ASan, Mesa's llvmpipe leaves a few blocks allocated from its JIT-compiled shaders at
@@ -191,6 +192,10 @@ cfsnav_add_test(NAME dashboard_integration_test LABEL integration
   LIBS cfsnav_metrics protobuf::libprotobuf PkgConfig::HTTPLIB)
 target_compile_definitions(dashboard_integration_test PRIVATE CFSNAV_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/tests/output")
 add_dependencies(dashboard_integration_test cfsnav-launch cfsnav-learner cfsnav-actor)
+
+cfsnav_add_test(NAME access_token_test LABEL unit
+  SOURCES unit/learner/http/access_token_test.cc
+  LIBS cfsnav_dashboard)
 
 cfsnav_add_test(NAME telemetry_test LABEL unit CONCURRENCY
   SOURCES unit/learner/telemetry_test.cc

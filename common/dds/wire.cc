@@ -20,6 +20,15 @@ bool Finite(const std::array<float, N>& v) {
   return true;
 }
 
+// A vector observation (goal in the body frame, then velocity) inside `b`; finite already.
+bool WithinBounds(const std::array<float, obs::kVectorObsDim>& v, const obs::TransitionBounds& b) {
+  if (std::hypot(double{v[0]}, double{v[1]}, double{v[2]}) > b.max_goal_distance) return false;
+  for (int d = 0; d < 3; ++d) {
+    if (std::abs(double{v[3 + d]}) > b.max_abs_velocity[d]) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int64_t UnixNanosNow() {
@@ -173,6 +182,8 @@ const char* RejectionName(Rejection r) {
       return "action_bounds";
     case Rejection::kOversized:
       return "oversized";
+    case Rejection::kOutOfBounds:
+      return "out_of_bounds";
   }
   return "unknown";
 }
@@ -193,6 +204,10 @@ Rejection CheckTransitions(const TransitionBatchMsg& b, const BatchExpectation& 
     }
     for (float a : s.action) {
       if (a < -1.0f || a > 1.0f) return Rejection::kActionBounds;
+    }
+    if (!WithinBounds(s.next_vec, e.bounds) || (s.episode_start && !WithinBounds(s.first_vec, e.bounds)) ||
+        std::abs(s.reward) > e.bounds.max_abs_reward) {
+      return Rejection::kOutOfBounds;
     }
   }
   return Rejection::kNone;

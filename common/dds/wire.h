@@ -12,6 +12,7 @@
 
 #include "common/dds/messages.h"
 #include "common/obs/observation_spec.h"
+#include "common/obs/transition_bounds.h"
 #include "common/util/status.h"
 
 namespace cfsnav::dds {
@@ -79,14 +80,16 @@ enum class Rejection {
   kNonFinite,     // NaN or infinity in a vector, action or reward
   kActionBounds,  // an action outside [-1, 1]
   kOversized,     // more steps than any actor sends
+  kOutOfBounds,   // a reward, goal distance or velocity beyond obs::TransitionBounds
 };
-inline constexpr int kRejectionKinds = 6;
+inline constexpr int kRejectionKinds = 7;
 const char* RejectionName(Rejection r);
 
 struct BatchExpectation {
   obs::ObservationSpec observation;  // the frames' shape and encoding a batch must declare
   uint32_t max_steps = 64 * 10000;
-  uint32_t num_uavs = 0;  // env.num_uavs: every step's `uav` is below it
+  uint32_t num_uavs = 0;         // env.num_uavs: every step's `uav` is below it
+  obs::TransitionBounds bounds;  // from the config (all 0 until set: only zeros pass)
 };
 
 Rejection CheckTransitions(const TransitionBatchMsg& batch, const BatchExpectation& expect);

@@ -169,7 +169,8 @@ IngestPoint MeasureIngest(const config::Config& base, const fs::path& config_pat
       {.samples_per_insert = 1, .min_size_to_sample = int64_t{1} << 60, .error_buffer = 0});
   BatchBuilder shape(c, 0);
   learner::ingest::Ingest ingest(input->get(), &replay, &limiter,
-                                 {observation, static_cast<uint32_t>(shape.steps.size())});
+                                 {observation, static_cast<uint32_t>(shape.steps.size()),
+                                  static_cast<uint32_t>(c.env().num_uavs()), obs::TransitionBounds::FromConfig(c)});
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> raw_batches{0}, raw_steps{0};
   std::thread taker([&] {

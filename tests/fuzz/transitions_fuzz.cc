@@ -5,7 +5,7 @@
 // the learner's image shape, step count and a frames length that matches the steps, so that
 // the checks after those are reached too.
 // Properties: no crash, leak or hang; whatever replay hands the trainer is finite, frames in
-// [0, 1], actions in [-1, 1].
+// [0, 1], actions in [-1, 1], rewards and velocities inside the config's obs::TransitionBounds.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <atomic>
@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/dds/topic_codecs.h"
+#include "common/obs/transition_bounds.h"
 #include "learner/ingest/ingest.h"
 
 namespace {
@@ -48,8 +49,9 @@ struct Fixture {
   learner::replay::RateLimiter limiter{
       learner::replay::RateLimiterOptions{.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e15}};
   OneSample input;
+  const obs::TransitionBounds bounds = obs::TransitionBounds::FromConfig(config::Config{});
   learner::ingest::Ingest ingest{&input, &replay, &limiter,
-                                 dds::BatchExpectation{observation, kUavs* kStepsPerBatch, kUavs}};
+                                 dds::BatchExpectation{observation, kUavs* kStepsPerBatch, kUavs, bounds}};
   std::mt19937_64 rng{1};
   std::atomic<bool> stop{false};
 };
@@ -115,6 +117,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
           batch->next_frames.allFinite() && batch->next_vec.allFinite() && batch->not_done.allFinite());
     Check(batch->frames.minCoeff() >= 0 && batch->frames.maxCoeff() <= 1);
     Check(batch->action.allFinite() && batch->action.cwiseAbs().maxCoeff() <= 1);
+    Check(batch->reward.cwiseAbs().maxCoeff() <= fixture->bounds.max_abs_reward);
+    for (int d = 0; d < 3; ++d) {
+      Check(batch->vec.col(3 + d).cwiseAbs().maxCoeff() <= fixture->bounds.max_abs_velocity[d]);
+      Check(batch->next_vec.col(3 + d).cwiseAbs().maxCoeff() <= fixture->bounds.max_abs_velocity[d]);
+    }
   }
   return 0;
 }

@@ -1,7 +1,8 @@
 // What the learner's integration test and the chaos soak share: a DDS connection as a given
 // identity of a test's config, and a rogue publisher that sends every kind of bad transition
 // batch into the learner's topic (NaN, an action out of bounds, a short frame, a wrong image
-// size, a wrong schema, more steps than any actor sends). Header-only; for tests only.
+// size, a wrong schema, more steps than any actor sends, a finite reward no step can earn).
+// Header-only; for tests only.
 #pragma once
 
 #include <cstdio>
@@ -49,7 +50,7 @@ inline int PublishRogueBatches(const std::filesystem::path& config_path, int sid
   good.next_frame = frame;
   good.action = {0.1f, 0.2f, 0.3f};
   std::vector<std::vector<dds::UavStepMsg>> storage;  // what the batches' step spans point to
-  storage.reserve(6);
+  storage.reserve(7);
   std::vector<dds::TransitionBatchMsg> rogue;
   const auto add = [&](int steps,
                        const std::function<void(dds::TransitionBatchMsg&, std::vector<dds::UavStepMsg>&)>& spoil) {
@@ -66,7 +67,8 @@ inline int PublishRogueBatches(const std::filesystem::path& config_path, int sid
   add(2, [&](auto&, auto& s) { s[0].next_frame = short_frame; });
   add(2, [side](auto& b, auto&) { b.width = side + 1; });
   add(2, [](auto& b, auto&) { b.schema_version = 99; });
-  add(most_steps + 1, [](auto&, auto&) {});  // more steps than any actor sends
+  add(most_steps + 1, [](auto&, auto&) {});             // more steps than any actor sends
+  add(2, [](auto&, auto& s) { s[1].reward = 1e30f; });  // finite, beyond obs::TransitionBounds
   const std::atomic<bool>& stop = InstallStopSignal();
   for (uint64_t seq = 0; !stop;) {
     for (dds::TransitionBatchMsg& b : rogue) {

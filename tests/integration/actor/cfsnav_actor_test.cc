@@ -62,7 +62,9 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
                   .ok());  // another architecture
   ASSERT_TRUE((*policy_writer)->Write(dds::PackPolicy(first, 5, 50, learner_policy.fingerprint(), flat)).ok());
 
-  const dds::BatchExpectation expect{{.frames = 2, .height = 32, .width = 32, .depth_bits = 8}, 1000, 3};
+  // The learner's checks, bounds from this config included: what the real actor sends passes them.
+  const dds::BatchExpectation expect{
+      {.frames = 2, .height = 32, .width = 32, .depth_bits = 8}, 1000, 3, obs::TransitionBounds::FromConfig(*cfg)};
   int batches = 0, invalid = 0, episode_starts = 0, with_policy = 0, refused_version = 0, forged_version = 0,
       restarted_version = 0;
   uint64_t last_seq = 0;

@@ -116,12 +116,12 @@ TEST_F(CfsnavLearnerTest, RefusesEveryRogueBatchByReasonAndTrainsOn) {
   // the one round the last metrics line may not have seen whole.
   const double rounds = refused(last, "oversized");
   EXPECT_GE(rounds, kRogueRounds) << last;
-  for (const char* reason : {"non_finite", "action_bounds", "schema_version"}) {
+  for (const char* reason : {"non_finite", "action_bounds", "schema_version", "out_of_bounds"}) {
     EXPECT_NEAR(refused(last, reason), rounds, 1) << reason << ": " << last;
   }
   EXPECT_NEAR(refused(last, "shape"), 2 * rounds, 2) << last;  // a short frame, another image size
   const double all = refused(last, "non_finite") + refused(last, "action_bounds") + refused(last, "schema_version") +
-                     refused(last, "oversized") + refused(last, "shape");
+                     refused(last, "oversized") + refused(last, "shape") + refused(last, "out_of_bounds");
   EXPECT_EQ(Field(last, "refused"), all) << last;
   EXPECT_GT(ActorField(last, 0, "ingested_steps"), 0) << last;
   EXPECT_EQ(ActorField(last, 77, "ingested_steps"), -1) << last;  // nothing of the rogue's got in

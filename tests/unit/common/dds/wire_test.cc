@@ -150,7 +150,10 @@ class TransitionWireTest : public ::testing::Test {
     batch_.width = 5;
     batch_.depth_bits = 8;
     batch_.steps = steps_;
-    expect_ = {{.frames = 1, .height = 4, .width = 5, .depth_bits = 8}, 100, 8};
+    expect_ = {{.frames = 1, .height = 4, .width = 5, .depth_bits = 8},
+               100,
+               8,
+               {.max_abs_reward = 60, .max_goal_distance = 30, .max_abs_velocity = {1.5, 0.5, 0.5}}};
   }
   std::vector<uint8_t> frame_;
   std::vector<UavStepMsg> steps_;
@@ -185,6 +188,24 @@ TEST_F(TransitionWireTest, EveryKindOfMalformedBatchIsRefusedByReason) {
   steps_[1].uav = 8;  // the swarm has UAVs 0-7
   EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kShape);
   steps_[1].uav = 7;
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kNone);
+  // Finite but beyond what any step of the config can hold.
+  steps_[0].reward = -60.5f;
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kOutOfBounds);
+  steps_[0].reward = -60;
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kNone);
+  steps_[2].next_vec = {20, 20, 11, 0, 0, 0};  // a goal 30.3 m away
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kOutOfBounds);
+  steps_[2].next_vec = {20, 20, 0, -1.5f, 0.5f, -0.5f};  // every velocity at its bound
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kNone);
+  steps_[2].next_vec[4] = 0.6f;  // climbing faster than the config allows
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kOutOfBounds);
+  steps_[2].next_vec[4] = 0;
+  steps_[2].episode_start = true;  // the first observation is held to the same bounds
+  steps_[2].first_frame = frame_;
+  steps_[2].first_vec = {0, 0, 0, 2, 0, 0};
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kOutOfBounds);
+  steps_[2].first_vec[3] = 0;
   EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kNone);
   std::vector<UavStepMsg> many(101, steps_[0]);
   batch_.steps = many;
