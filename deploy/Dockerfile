@@ -42,6 +42,13 @@ COPY --from=build /out/bin/ /opt/cfsnav/bin/
 COPY configs/ /opt/cfsnav/configs/
 COPY deploy/cyclonedds.xml deploy/cyclonedds-compose.xml /opt/cfsnav/deploy/
 ENV PATH=/opt/cfsnav/bin:$PATH
+# An unprivileged user of its own, owning only the run directory's mount point (a new named
+# volume there takes this owner). HOME on /tmp: Mesa and Cyclone write nothing else, and
+# deploy/docker-compose.yml makes the root file system read-only with /tmp a tmpfs.
+RUN useradd --system --uid 10001 --user-group --no-create-home --home-dir /tmp --shell /usr/sbin/nologin cfsnav \
+ && install -d -o cfsnav -g cfsnav /runs
+ENV HOME=/tmp
+USER 10001:10001
 WORKDIR /opt/cfsnav
 CMD ["cfsnav-learner", "--help"]
 

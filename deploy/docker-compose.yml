@@ -3,9 +3,18 @@
 # each eval.every_updates checkpoint on the learner's volume validated, results in eval.jsonl,
 # best.pb, the dashboard):
 #   deploy/make-base-image.sh                       # only where the engine reaches no registry
-#   CFSNAV_DASHBOARD_TOKEN=... docker-compose -f deploy/docker-compose.yml up -d --build --scale actor=3
-#   open http://127.0.0.1:8080/?token=...           # the dashboard
+#   install -d -m 700 secrets && openssl rand -hex 24 > secrets/token && chmod 644 secrets/token
+#   CFSNAV_DASHBOARD_TOKEN_FILE=secrets/token \
+#     docker-compose -f deploy/docker-compose.yml up -d --build --scale actor=3
+#   open http://127.0.0.1:8080/#token=$(cat secrets/token)   # the dashboard (the fragment is never sent)
 #   docker-compose -f deploy/docker-compose.yml --profile prometheus up -d   # also Prometheus on :9090
+# The dashboard's token is a compose secret (/run/secrets/dashboard_token), never on a command
+# line or in a written config; compose refuses to start without CFSNAV_DASHBOARD_TOKEN_FILE.
+# docker-compose (v1) mounts a secret's file as it is on the host: it must be readable by the
+# containers' user (uid 10001), so keep it in a directory only you can enter (mode 700), the
+# file itself 644.
+# Every container runs as that unprivileged user, with no capabilities, a read-only root file
+# system (/tmp a tmpfs) and no-new-privileges.
 # DDS discovery: deploy/cyclonedds-compose.xml (mounted, chosen by CYCLONEDDS_URI): eth0 of the
 # compose network, the learner's service name as the peer. CFSNAV_CONFIG picks the training
 # config inside the image (default configs/quickstart.pbtxt).
@@ -18,6 +27,13 @@ x-cfsnav: &cfsnav
   volumes:
     - ./cyclonedds-compose.xml:/etc/cfsnav/cyclonedds.xml:ro
   restart: unless-stopped
+  read_only: true
+  tmpfs:
+    - /tmp
+  cap_drop:
+    - ALL
+  security_opt:
+    - no-new-privileges:true
 
 services:
   learner:
@@ -36,7 +52,9 @@ services:
       - --set
       - dashboard.bind_address="0.0.0.0"
       - --set
-      - dashboard.access_token="${CFSNAV_DASHBOARD_TOKEN:-change-me}"
+      - dashboard.access_token_file="/run/secrets/dashboard_token"
+    secrets:
+      - dashboard_token
     ports:
       - "127.0.0.1:${CFSNAV_DASHBOARD_PORT:-8080}:8080"
     volumes:
@@ -80,11 +98,22 @@ services:
       dockerfile: deploy/prometheus.Dockerfile
     image: cfsnav-prometheus:latest
     profiles: ["prometheus"]
-    environment:
-      CFSNAV_DASHBOARD_TOKEN: ${CFSNAV_DASHBOARD_TOKEN:-change-me}
+    secrets:
+      - dashboard_token
     ports:
       - "127.0.0.1:9090:9090"
     restart: unless-stopped
+    read_only: true
+    tmpfs:
+      - /prometheus  # its time series: scraped again after a restart
+    cap_drop:
+      - ALL
+    security_opt:
+      - no-new-privileges:true
+
+secrets:
+  dashboard_token:
+    file: ${CFSNAV_DASHBOARD_TOKEN_FILE:?set CFSNAV_DASHBOARD_TOKEN_FILE to a file holding the dashboard token (deploy/docker-compose.yml says how)}
 
 volumes:
   runs:

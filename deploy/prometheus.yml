@@ -5,6 +5,6 @@ global:
 scrape_configs:
   - job_name: cfsnav-learner
     authorization:
-      credentials_file: /etc/prometheus/token  # the dashboard's access token, written at start
+      credentials_file: /run/secrets/dashboard_token  # the dashboard's access token (a compose secret)
     static_configs:
       - targets: ["learner:8080"]

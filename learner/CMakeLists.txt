@@ -23,9 +23,9 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # GLOBAL
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/http/dashboard.html CFSNAV_DASHBOARD_HTML)
 configure_file(http/dashboard_page.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/learner/http/dashboard_page.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/http/dashboard.html)
-add_library(cfsnav_dashboard STATIC http/dashboard_server.cc)
+add_library(cfsnav_dashboard STATIC http/dashboard_server.cc http/access_token.cc)
 target_include_directories(cfsnav_dashboard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(cfsnav_dashboard PUBLIC cfsnav_metrics cfsnav_proto PRIVATE PkgConfig::HTTPLIB)
+target_link_libraries(cfsnav_dashboard PUBLIC cfsnav_metrics cfsnav_config cfsnav_proto PRIVATE PkgConfig::HTTPLIB)
 
 add_library(cfsnav_telemetry STATIC telemetry.cc)
 target_link_libraries(cfsnav_telemetry PUBLIC cfsnav_ingest cfsnav_metrics)

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
                     return InvalidArgument("learner.run_dir = \"" + cfg.learner().run_dir() + "\": " + ec.message());
                   // Before anything in the run directory is touched.
                   CFSNAV_ASSIGN_OR_RETURN(const auto lock, RunDirLock::Acquire(cfg.learner().run_dir(), "learner"));
-                  const std::string text = EffectiveConfigText(cfg);
+                  // What the run directory and every checkpoint record: the token is not in it.
+                  const std::string text = EffectiveConfigText(WithSecretsRedacted(cfg));
                   // A file-size limit (RLIMIT_FSIZE) makes writes fail with EFBIG, handled as a
                   // full disk is, instead of killing the learner.
                   std::signal(SIGXFSZ, SIG_IGN);

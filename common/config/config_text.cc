@@ -70,4 +70,10 @@ std::string EffectiveConfigText(const config::Config& config) {
   return text;
 }
 
+config::Config WithSecretsRedacted(const config::Config& config) {
+  config::Config redacted = config;
+  if (!config.dashboard().access_token().empty()) redacted.mutable_dashboard()->set_access_token(kRedactedSecret);
+  return redacted;
+}
+
 }  // namespace cfsnav

@@ -250,9 +250,13 @@ Status CheckRest(const config::Config& c) {
                            "\": must be non-empty letters, digits, '_' or '/'");
   }
   const auto& d = c.dashboard();
-  if (d.enabled() && !IsLoopback(d.bind_address()) && d.access_token().empty()) {
+  if (!d.access_token().empty() && !d.access_token_file().empty()) {
+    return InvalidArgument("dashboard.access_token_file = \"" + d.access_token_file() +
+                           "\": give the token either there or in dashboard.access_token, not both");
+  }
+  if (d.enabled() && !IsLoopback(d.bind_address()) && d.access_token().empty() && d.access_token_file().empty()) {
     return InvalidArgument("dashboard.bind_address = \"" + d.bind_address() +
-                           "\": a non-loopback address needs dashboard.access_token");
+                           "\": a non-loopback address needs dashboard.access_token_file (or access_token)");
   }
   if (const auto level = ParseLogLevel(c.logging().level()); !level.ok()) {
     return InvalidArgument("logging.level = \"" + c.logging().level() +

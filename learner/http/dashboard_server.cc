@@ -7,6 +7,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "learner/http/access_token.h"
 #include "learner/http/dashboard_page.h"
 
 namespace cfsnav::learner::http {
@@ -14,6 +15,11 @@ namespace {
 
 // Debian's libjs-chart.js (a UMD build that defines window.Chart).
 constexpr const char* kChartJs = "/usr/share/javascript/chart.js/chart.min.js";
+
+bool IsPublic(const httplib::Request& req) {
+  return (req.method == "GET" && (req.path == "/" || req.path == "/chart.js")) ||
+         (req.method == "POST" && req.path == "/login");
+}
 
 }  // namespace
 
@@ -30,19 +36,32 @@ Status DashboardServer::Start(const config::DashboardConfig& config) {
   } else {
     spdlog::warn("dashboard: {} not found (Debian package libjs-chart.js): the page shows numbers only", kChartJs);
   }
+  CFSNAV_ASSIGN_OR_RETURN(const std::string token, ResolveAccessToken(config));
   server_ = std::make_unique<httplib::Server>();
-  const std::string token = config.access_token();
+  // No route takes a body but the sign-in's: a larger one is refused (413) before it is read.
+  server_->set_payload_max_length(kMaxRequestBodyBytes);
   server_->set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
-    // Chart.js is a public library file, not data: a <script> tag cannot send the token.
-    if (token.empty() || req.path == "/chart.js") return httplib::Server::HandlerResponse::Unhandled;
-    const bool bearer = req.get_header_value("Authorization") == "Bearer " + token;
-    const bool query = req.has_param("token") && req.get_param_value("token") == token;
-    if (bearer || query) return httplib::Server::HandlerResponse::Unhandled;
+    // The page and Chart.js are files, not data (a <script> tag cannot send a header); the
+    // sign-in checks the token it is given.
+    if (token.empty() || IsPublic(req)) return httplib::Server::HandlerResponse::Unhandled;
+    if (TokenMatches(PresentedToken(req.get_header_value("Authorization"), req.get_header_value("Cookie")), token)) {
+      return httplib::Server::HandlerResponse::Unhandled;
+    }
     res.status = 401;
     res.set_header("WWW-Authenticate", "Bearer");
-    res.set_content("401: this dashboard needs its access token (Authorization: Bearer ..., or ?token=...)\n",
+    res.set_content("401: this dashboard needs its access token (Authorization: Bearer ..., or sign in on the page)\n",
                     "text/plain");
     return httplib::Server::HandlerResponse::Handled;
+  });
+  server_->Post("/login", [token](const httplib::Request& req, httplib::Response& res) {
+    const std::string given = req.has_param("token") ? req.get_param_value("token") : "";
+    if (token.empty() || !TokenMatches(given, token)) {
+      res.status = 401;
+      res.set_content("401: not the access token\n", "text/plain");
+      return;
+    }
+    res.status = 204;
+    res.set_header("Set-Cookie", SignInCookie(token));
   });
   server_->Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(kDashboardPage, "text/html; charset=utf-8");

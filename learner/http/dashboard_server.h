@@ -7,12 +7,17 @@
 //   GET /api/history?since=U   the metrics lines after update U (at most 2000 kept), as a list
 //   GET /api/masks?since=U     the CFS mask lines after update U (common/metrics/mask_log.h; at
 //                              most 1000 kept), as a list: the page's mask image
+//   POST /login       form field token=<token>: 204 and the sign-in cookie when it is the
+//                     token (the page's sign-in), else 401
 // Bound to dashboard.bind_address:port (port 0: any free one; port() says which). With an
-// access token every request but /chart.js needs "Authorization: Bearer <token>" or
-// ?token=<token>, else 401. Query parameters are checked (a bad `since` is 400). Start() and Stop() from one
-// thread; the sources are called from the server's threads and must be thread-safe.
+// access token (learner/http/access_token.h) every request for data (all but the page,
+// Chart.js and the sign-in) needs it as a bearer token or the sign-in cookie, else 401; a token
+// in the URL is not looked at. Query parameters are checked (a bad `since` is 400); a request
+// body over kMaxRequestBodyBytes is refused (413). Start() and Stop() from one thread; the
+// sources are called from the server's threads and must be thread-safe.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -28,6 +33,8 @@ class Server;
 
 namespace cfsnav::learner::http {
 
+inline constexpr std::size_t kMaxRequestBodyBytes = 4096;
+
 struct DashboardSources {
   const metrics::Registry* registry = nullptr;
   std::function<void()> refresh_metrics;                  // before each /metrics scrape
@@ -42,7 +49,7 @@ class DashboardServer {
   ~DashboardServer();
 
   // Binds and starts serving; kInvalidArgument naming dashboard.bind_address/port when the
-  // address cannot be bound (in use, not local).
+  // address cannot be bound (in use, not local), or the token field (ResolveAccessToken).
   Status Start(const config::DashboardConfig& config);
   void Stop();
   int port() const { return port_; }

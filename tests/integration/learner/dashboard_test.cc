@@ -2,7 +2,9 @@
 // loopback, the dashboard on a free port with an access token): /api/status shows both actors
 // live and a rising update count; /metrics passes `promtool check metrics`; headless Chromium
 // renders the page with live values (charts fed, the actor table filled) and saves a
-// screenshot; requests without the token get 401 and a bad parameter 400.
+// screenshot; requests for data without the token get 401 (one in the URL does not count), the
+// page's sign-in sets an HttpOnly cookie, a large body gets 413 and a bad parameter 400; the
+// token is in no file of the run directory.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -74,15 +76,39 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   client.set_read_timeout(10, 0);
   const httplib::Headers auth = {{"Authorization", std::string("Bearer ") + kToken}};
 
-  // Without the token: 401 on every path; a bad parameter: 400.
-  for (const char* path : {"/", "/metrics", "/api/status"}) {
+  // Without the token: 401 for every piece of data, the token in the URL not looked at; the
+  // page itself (no data) is served. A bad parameter: 400.
+  for (const std::string& path : std::vector<std::string>{"/metrics", "/api/status", "/api/history?since=0",
+                                                          "/api/masks", std::string("/api/status?token=") + kToken}) {
     auto res = client.Get(path);
     ASSERT_TRUE(res) << path;
     EXPECT_EQ(res->status, 401) << path;
   }
+  auto page_without_token = client.Get("/");
+  ASSERT_TRUE(page_without_token);
+  EXPECT_EQ(page_without_token->status, 200);
   auto bad = client.Get("/api/history?since=abc", auth);
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
+  // The page's sign-in: a wrong token gets 401 and no cookie; the right one an HttpOnly,
+  // SameSite cookie, which then opens the data.
+  auto wrong = client.Post("/login", "token=not-it", "application/x-www-form-urlencoded");
+  ASSERT_TRUE(wrong);
+  EXPECT_EQ(wrong->status, 401);
+  EXPECT_FALSE(wrong->has_header("Set-Cookie"));
+  auto signed_in = client.Post("/login", std::string("token=") + kToken, "application/x-www-form-urlencoded");
+  ASSERT_TRUE(signed_in);
+  EXPECT_EQ(signed_in->status, 204);
+  const std::string cookie = signed_in->get_header_value("Set-Cookie");
+  EXPECT_NE(cookie.find("HttpOnly"), std::string::npos) << cookie;
+  EXPECT_NE(cookie.find("SameSite=Strict"), std::string::npos) << cookie;
+  auto with_cookie = client.Get("/api/status", {{"Cookie", cookie.substr(0, cookie.find(';'))}});
+  ASSERT_TRUE(with_cookie);
+  EXPECT_EQ(with_cookie->status, 200);
+  // A body over the server's limit is refused before it is read.
+  auto huge = client.Post("/login", std::string(1 << 20, 'x'), "application/x-www-form-urlencoded");
+  ASSERT_TRUE(huge);
+  EXPECT_EQ(huge->status, 413);
 
   // Both actors live, updates rising.
   const auto status = [&] {
@@ -156,7 +182,8 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   // The page in headless Chromium: after its scripts ran, the charts hold points and the actor
   // table has both actors, live; and a screenshot for people.
   ASSERT_TRUE(Have("chromium")) << "chromium is not installed: deploy/setup.sh installs it";
-  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/?token=" + kToken;
+  // The token in the link's fragment, which the browser never sends: the page signs in with it.
+  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/#token=" + kToken;
   const std::string chromium =
       "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run "
       "--disable-background-networking --user-data-dir='" +
@@ -182,6 +209,16 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   std::printf("dashboard screenshot: %s\n", png.c_str());
 
   EXPECT_EQ(launcher.Stop(), 0) << ReadFile(log);
+  // The token is in no file of the run directory: config.pbtxt and the checkpoints' config
+  // hold it redacted.
+  EXPECT_NE(ReadFile(run / "config.pbtxt").find("access_token: \"<redacted>\""), std::string::npos);
+  int checkpoints = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(run)) {
+    if (!entry.is_regular_file()) continue;
+    checkpoints += entry.path().extension() == ".pb";
+    EXPECT_EQ(ReadFile(entry.path()).find(kToken), std::string::npos) << entry.path();
+  }
+  EXPECT_GT(checkpoints, 0);
   if (!HasFailure()) fs::remove_all(dir);
 }
 

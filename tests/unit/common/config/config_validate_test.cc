@@ -109,8 +109,13 @@ TEST(ConfigValidateTest, CrossFieldRules) {
       "OK");
   EXPECT_EQ(ErrorWith({"network.cfs.gate=STRAIGHT_THROUGH"}), "OK");
   EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0"}),
-            "dashboard.bind_address = \"0.0.0.0\": a non-loopback address needs dashboard.access_token");
+            "dashboard.bind_address = \"0.0.0.0\": a non-loopback address needs dashboard.access_token_file (or "
+            "access_token)");
   EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0", "dashboard.access_token=s3cret"}), "OK");
+  EXPECT_EQ(ErrorWith({"dashboard.bind_address=0.0.0.0", "dashboard.access_token_file=/run/secrets/token"}), "OK");
+  EXPECT_EQ(ErrorWith({"dashboard.access_token=s3cret", "dashboard.access_token_file=/run/secrets/token"}),
+            "dashboard.access_token_file = \"/run/secrets/token\": give the token either there or in "
+            "dashboard.access_token, not both");
   EXPECT_EQ(ErrorWith({"logging.level=loud"}),
             "logging.level = \"loud\": must be one of trace, debug, info, warn, error, critical, off");
   EXPECT_EQ(ErrorWith({"transport.topic_prefix=a b"}),
