@@ -157,7 +157,7 @@ cfsnav_add_bench(NAME cfsnav-bench-transport SOURCES bench/transport_bench.cc
 add_dependencies(cfsnav-bench-transport cfsnav-actor)
 
 cfsnav_add_bench(NAME cfsnav-bench-load SOURCES bench/load_bench.cc
-  LIBS cfsnav_config cfsnav_metrics cfsnav_obs PkgConfig::HTTPLIB ARGS --publishers 2 --minutes 0.5 --out runs/load-smoke)
+  LIBS cfsnav_config cfsnav_metrics cfsnav_obs PkgConfig::HTTPLIB ARGS --publishers 2 --minutes 0.5 --replay-capacity 2000 --out runs/load-smoke)
 add_dependencies(cfsnav-bench-load cfsnav-learner cfsnav-bench-transport)
 
 cfsnav_add_bench(NAME cfsnav-stats-check SOURCES bench/stats_check.cc

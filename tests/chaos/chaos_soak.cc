@@ -2,7 +2,7 @@
 // learner and actors, real DDS on loopback) trains for --minutes while faults hit it at random,
 // seeded by --seed:
 //   actor_kill     kill -9 of a random actor (the launcher restarts it)
-//   actor_stop     SIGSTOP of a random actor for 5-15 s, then SIGCONT
+//   actor_stop     SIGSTOP of a random actor for 8-15 s, then SIGCONT
 //   learner_kill   kill -9 of the learner (the launcher restarts it; it restores its replay)
 //   launcher_kill  kill -9 of the launcher (its children stop with it); the soak starts a new one
 //   disk_full      the run directory's file system filled for 20 s: a size-limited tmpfs
@@ -13,7 +13,10 @@
 // (common/checkpoint, VerifyReplayDirectory), every metrics.jsonl line is valid JSON, env_steps,
 // episodes and wall_time never go back and `update` never below the newest checkpoint that
 // existed, the dashboard answers while a learner has been up for 15 s, and training makes
-// progress after every fault (recovery: two new metrics lines with increasing update).
+// progress after every fault (recovery: two new metrics lines with increasing update). Each
+// fault must be detected (ExpectDetected), and a learner or launcher kill may lose at most one
+// persist period of transitions at the ingest rate measured before it (plus a batch per actor);
+// either failing is a violation, and any violation fails the soak (exit 1).
 // Prints, and writes to --report, a markdown table: faults by kind, recoveries, the longest
 // recovery, transitions lost per learner or launcher fault, invariant violations (target 0).
 #include <sys/mount.h>
@@ -55,6 +58,7 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 constexpr int kSide = 32, kUavs = 3, kStepsPerBatch = 5, kActors = 2;
+constexpr double kPersistPeriodS = 5;  // replay.persist_period_s of the soak's config
 const std::vector<std::string> kKinds = {"actor_kill",    "actor_stop", "learner_kill",
                                          "launcher_kill", "disk_full",  "rogue"};
 
@@ -63,10 +67,16 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 struct FaultStats {
   int injected = 0, recovered = 0;
   double longest_recovery_s = 0;
-  std::vector<double> lost;  // transitions, per learner or launcher fault
+  std::vector<double> lost;        // transitions, per learner or launcher fault
+  std::vector<double> lost_bound;  // what one persist period ingests, per such fault
 };
 
 class Soak {
+  // One metrics line's numbers that the soak follows.
+  struct Sample {
+    double update = -1, env_steps = 0, episodes = 0, wall_time = 0, replay_size = 0, refused = 0, actors = 0;
+  };
+
  public:
   Soak(fs::path dir, int port, int domain) : dir_(std::move(dir)), run_(dir_ / "run"), port_(port) {
     config_ = dir_ / "soak.pbtxt";
@@ -75,7 +85,8 @@ class Soak {
                            << "network { hidden_dim: 32 num_filters: 8 cfs { mlp_hidden: 8 } }\n"
                            << "sac { batch_size: 32 }\n"
                            << "replay { capacity: 20000 min_size_to_sample: 200 samples_per_insert: 4 "
-                              "persist_period_s: 5 }\n"
+                              "persist_period_s: "
+                           << kPersistPeriodS << " }\n"
                            << "actor { steps_per_batch: " << kStepsPerBatch << " random_steps: 50 }\n"
                            << "learner { broadcast_every_updates: 20 metrics_every_updates: 20 }\n"
                            << "checkpoint { every_updates: 300 keep_last: 3 }\n"
@@ -122,6 +133,10 @@ class Soak {
   void Inject(const std::string& kind, std::mt19937_64* rng) {
     CheckInvariants();  // every line written before the fault is read
     const Sample before = latest_;
+    const double ingest_rate = IngestRate(30s);
+    const auto started = Clock::now();
+    const int restarts_before = LauncherLines("ended (signal 9); restarting"),
+              refused_writes_before = RefusedWriteLines();
     stats_[kind].injected++;
     const pid_t learner_before = Learner();
     const bool learner_dies = kind == "learner_kill" || kind == "launcher_kill";
@@ -132,8 +147,9 @@ class Soak {
         if (kind == "actor_kill") {
           ::kill(victim, SIGKILL);
         } else {
+          // Longer than the learner's actor timeout (5 s), so that the stall is seen.
           ::kill(victim, SIGSTOP);
-          Watch(std::chrono::seconds(std::uniform_int_distribution<int>(5, 15)(*rng)));
+          Watch(std::chrono::seconds(std::uniform_int_distribution<int>(8, 15)(*rng)));
           ::kill(victim, SIGCONT);
         }
       }
@@ -174,8 +190,48 @@ class Soak {
     } else {
       Violation(kind + " at " + std::to_string(static_cast<int>(Elapsed())) + " s: no progress within 180 s");
     }
-    // Transitions the learner had accepted (as of its last line) that the restored replay lacks.
-    if (learner_dies && recovered) f.lost.push_back(std::max(0.0, before.env_steps - restored_at_env_steps_));
+    // Transitions the learner had accepted (as of its last line) that the restored replay lacks:
+    // at most what one persist period ingests (replay.persist_period_s) at the rate measured
+    // before the fault, plus a batch of each actor in flight.
+    if (learner_dies && recovered) {
+      const double lost = std::max(0.0, before.env_steps - restored_at_env_steps_);
+      const double bound = ingest_rate * kPersistPeriodS + kActors * kUavs * kStepsPerBatch;
+      f.lost.push_back(lost);
+      f.lost_bound.push_back(bound);
+      if (lost > bound) {
+        Violation(kind + " at " + std::to_string(static_cast<int>(Elapsed())) + " s: " + std::to_string(lost) +
+                  " transitions lost, more than one persist period's " + std::to_string(bound) + " (ingest " +
+                  std::to_string(ingest_rate) + " steps/s)");
+      }
+    }
+    ExpectDetected(kind, started, restarts_before, refused_writes_before, before);
+  }
+
+  // Each fault leaves the trace it should: a kill, the launcher's restart line; a stall, the
+  // learner counting the actor lost; a full disk, a refused write in the learner's log; a rogue
+  // publisher, refused batches.
+  void ExpectDetected(const std::string& kind, Clock::time_point started, int restarts_before,
+                      int refused_writes_before, const Sample& before) {
+    const auto during = [&](const std::function<bool(const Sample&)>& seen) {
+      for (const auto& [t, line] : lines_seen_) {
+        if (t >= started && seen(line)) return true;
+      }
+      return false;
+    };
+    std::string missed;
+    if ((kind == "actor_kill" || kind == "learner_kill") &&
+        LauncherLines("ended (signal 9); restarting") <= restarts_before) {
+      missed = "the launcher never said it restarted the killed process";
+    } else if (kind == "actor_stop" && !during([](const Sample& l) { return l.actors < kActors; })) {
+      missed = "the learner never counted the stopped actor lost";
+    } else if (kind == "disk_full" && RefusedWriteLines() <= refused_writes_before) {
+      missed = "the learner logged no write the full disk refused";
+    } else if (kind == "rogue" && !during([&](const Sample& l) { return l.refused > before.refused; })) {
+      missed = "the learner refused none of the rogue's batches";
+    }
+    if (!missed.empty()) {
+      Violation(kind + " at " + std::to_string(static_cast<int>(Elapsed())) + " s not detected: " + missed);
+    }
   }
 
   // Checks the invariants every 2 s for `d`.
@@ -199,31 +255,25 @@ class Soak {
     std::ostringstream r;
     r << "Chaos soak: " << minutes << " min, seed " << seed << ", disk full by " << DiskMode() << ", " << checks_
       << " invariant checks, " << lines_ << " metrics lines read\n\n"
-      << "| fault | injected | recovered | longest recovery (s) | transitions lost per fault (mean / max) |\n"
-      << "|---|---|---|---|---|\n";
+      << "| fault | injected | recovered | longest recovery (s) | transitions lost per fault (mean / max) | "
+         "bound: one persist period (smallest) |\n"
+      << "|---|---|---|---|---|---|\n";
     for (const std::string& k : kKinds) {
       const auto it = stats_.find(k);
       const FaultStats s = it == stats_.end() ? FaultStats{} : it->second;
       r << "| " << k << " | " << s.injected << " | " << s.recovered << " | " << std::fixed << std::setprecision(1)
         << s.longest_recovery_s << " | ";
       if (s.lost.empty()) {
-        r << "- |\n";
+        r << "- | - |\n";
       } else {
-        double sum = 0, most = 0;
+        double sum = 0, most = 0, tightest = s.lost_bound.front();
         for (double l : s.lost) sum += l, most = std::max(most, l);
-        r << std::setprecision(0) << sum / static_cast<double>(s.lost.size()) << " / " << most << " |\n";
+        for (double b : s.lost_bound) tightest = std::min(tightest, b);
+        r << std::setprecision(0) << sum / static_cast<double>(s.lost.size()) << " / " << most << " | " << tightest
+          << " |\n";
       }
     }
-    // What the full disk did: the learner's lines about writes the disk refused.
-    int refused_writes = 0;
-    for (int i = 0; i < launches_; ++i) {
-      std::istringstream log(ReadFile(dir_ / ("launch-" + std::to_string(i) + ".log")));
-      for (std::string line; std::getline(log, line);) {
-        refused_writes += line.find("No space left on device") != std::string::npos ||
-                          line.find("File too large") != std::string::npos;
-      }
-    }
-    r << "\nLearner log lines about writes the full disk refused (checkpoint, replay, metrics): " << refused_writes
+    r << "\nLearner log lines about writes the full disk refused (checkpoint, replay, metrics): " << RefusedWriteLines()
       << "\n";
     r << "\nInvariant violations: " << violations_.size() << "\n";
     for (const std::string& v : violations_) r << "- " << v << "\n";
@@ -232,10 +282,6 @@ class Soak {
   int violations() const { return static_cast<int>(violations_.size()); }
 
  private:
-  struct Sample {
-    double update = -1, env_steps = 0, episodes = 0, wall_time = 0, replay_size = 0;
-  };
-
   double NewestCheckpoint() const {
     const auto files = checkpoint::CheckpointStore(run_.string(), 3).List();
     return files.empty() ? 0 : std::stod(fs::path(files.back()).stem().string().substr(5));
@@ -252,6 +298,32 @@ class Soak {
     }
     return n;
   }
+
+  // env steps/s over the lines read in the last `window` (0 with fewer than two).
+  double IngestRate(std::chrono::seconds window) const {
+    const auto from = Clock::now() - window;
+    const std::pair<Clock::time_point, Sample>* first = nullptr;
+    for (const auto& entry : lines_seen_) {
+      if (entry.first >= from && first == nullptr) first = &entry;
+    }
+    if (first == nullptr || lines_seen_.empty()) return 0;
+    const auto& last = lines_seen_.back();
+    const double dt = std::chrono::duration<double>(last.first - first->first).count();
+    return dt > 0 ? std::max(0.0, last.second.env_steps - first->second.env_steps) / dt : 0;
+  }
+
+  // Lines of every launcher's log holding `text`.
+  int LauncherLines(const std::string& text) const {
+    int n = 0;
+    for (int i = 0; i < launches_; ++i) {
+      std::istringstream log(ReadFile(dir_ / ("launch-" + std::to_string(i) + ".log")));
+      for (std::string line; std::getline(log, line);) n += line.find(text) != std::string::npos;
+    }
+    return n;
+  }
+  // The learner's lines about writes the full disk refused (ENOSPC on the tmpfs, EFBIG under
+  // RLIMIT_FSIZE).
+  int RefusedWriteLines() const { return LauncherLines("No space left on device") + LauncherLines("File too large"); }
 
   void Violation(const std::string& what) {
     std::cout << "VIOLATION: " << what << std::endl;
@@ -327,8 +399,9 @@ class Soak {
         Violation("metrics.jsonl line " + std::to_string(lines_) + " is not valid JSON: " + r.status().message());
         continue;
       }
-      Sample s{r->Get("update").value_or(-1), r->Get("env_steps").value_or(0), r->Get("episodes").value_or(0),
-               r->Get("wall_time").value_or(0), r->Get("replay_size").value_or(0)};
+      Sample s{r->Get("update").value_or(-1),     r->Get("env_steps").value_or(0),   r->Get("episodes").value_or(0),
+               r->Get("wall_time").value_or(0),   r->Get("replay_size").value_or(0), r->Get("refused").value_or(0),
+               r->Get("actors").value_or(kActors)};
       restored_at_env_steps_ = r->Get("replay_restored_at_env_steps").value_or(restored_at_env_steps_);
       for (const auto& [name, now, was] : {std::tuple{"env_steps", s.env_steps, latest_.env_steps},
                                            std::tuple{"episodes", s.episodes, latest_.episodes},
@@ -344,6 +417,7 @@ class Soak {
       }
       latest_ = s;
       line_times_.emplace_back(Clock::now(), s.update);
+      lines_seen_.push_back({Clock::now(), s});
     }
   }
 
@@ -357,6 +431,7 @@ class Soak {
   std::map<std::string, FaultStats> stats_;
   std::vector<std::string> violations_;
   std::vector<std::pair<Clock::time_point, double>> line_times_;
+  std::vector<std::pair<Clock::time_point, Sample>> lines_seen_;  // every line, as read
   std::size_t offset_ = 0;
   int64_t lines_ = 0, checks_ = 0;
   Sample latest_;
