@@ -8,9 +8,10 @@
 #                               discovery, liveliness and every sample encrypted (AES-GCM),
 #                               submessages signed; every topic's readers and writers checked
 #   DIR/learner/                cert.pem, key.pem, permissions.p7s: may publish <prefix>/policy,
-#                               subscribe <prefix>/transitions and <prefix>/actor_status
-#   DIR/actor-<i>/, i < N       may publish <prefix>/transitions and <prefix>/actor_status,
-#                               subscribe <prefix>/policy; nothing else
+#                               subscribe <prefix>/transitions (every actor's partition) and
+#                               <prefix>/actor_status
+#   DIR/actor-<i>/, i < N       may publish <prefix>/transitions in partition actor-<i> only
+#                               and <prefix>/actor_status, subscribe <prefix>/policy; nothing else
 #
 # Defaults: DIR certs, N 4, D 365, domains 0-230. The keys are EC P-256, unencrypted and readable
 # by the owner only: a development PKI. For a real deployment keep ca.key off the training hosts
@@ -78,6 +79,18 @@ cat > "$work/governance.xml" <<XML
 XML
 sign "$work/governance.xml" "$out/governance.p7s"
 
+# criteria publish|subscribe TOPIC[:PARTITION]...: one element per topic; with a partition, only
+# that partition (wildcards allowed), else only the default one.
+criteria() {
+  local kind=$1 t
+  shift
+  for t in "$@"; do
+    printf '<%s><topics><topic>*/%s</topic></topics>' "$kind" "${t%%:*}"
+    [[ "$t" == *:* ]] && printf '<partitions><partition>%s</partition></partitions>' "${t#*:}"
+    printf '</%s>' "$kind"
+  done
+}
+
 # identity NAME PUBLISH SUBSCRIBE: a key, a certificate of the CA and signed permissions.
 identity() {
   local name=$1 publish=$2 subscribe=$3 dir="$out/$1"
@@ -86,10 +99,10 @@ identity() {
   openssl req -new -key "$dir/key.pem" -subj "/O=cfsnav/CN=$name" -out "$work/$name.csr" 2>/dev/null
   openssl x509 -req -in "$work/$name.csr" -CA "$out/ca.pem" -CAkey "$out/ca.key" -CAcreateserial \
     -CAserial "$work/ca.srl" -days "$days" -out "$dir/cert.pem" 2>/dev/null
-  local subject topics_pub="" topics_sub="" t
+  local subject rules=""
   subject=$(openssl x509 -in "$dir/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')
-  for t in $publish; do topics_pub+="<topic>*/$t</topic>"; done
-  for t in $subscribe; do topics_sub+="<topic>*/$t</topic>"; done
+  rules+=$(criteria publish $publish)
+  rules+=$(criteria subscribe $subscribe)
   cat > "$work/$name.xml" <<XML
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -100,8 +113,7 @@ identity() {
       <validity><not_before>$not_before</not_before><not_after>$not_after</not_after></validity>
       <allow_rule>
         <domains><id_range><min>$domain_min</min><max>$domain_max</max></id_range></domains>
-        <publish><topics>$topics_pub</topics></publish>
-        <subscribe><topics>$topics_sub</topics></subscribe>
+        $rules
       </allow_rule>
       <default>DENY</default>
     </grant>
@@ -112,9 +124,11 @@ XML
   echo "make-certs.sh: identity $name in $dir ($subject)"
 }
 
-identity learner "policy" "transitions actor_status"
+# Transitions travel in a partition per actor (common/dds/topics.h, ActorPartition): an actor may
+# write only its own, so no identity can publish as another actor.
+identity learner "policy" "transitions:actor-* actor_status"
 for ((i = 0; i < actors; i++)); do
-  identity "actor-$i" "transitions actor_status" "policy"
+  identity "actor-$i" "transitions:actor-$i actor_status" "policy"
 done
 chmod -R go-rwx "$out"
 echo "make-certs.sh: done; use it with --set transport.security.enabled=true --set transport.security.certs_dir=$out"

@@ -67,9 +67,12 @@ Expected<dds_entity_t> Domain::Topic(const dds_topic_descriptor_t* desc, const s
   return topic;  // owned by the participant
 }
 
-Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::milliseconds max_blocking_time) {
+Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::milliseconds max_blocking_time,
+                             const std::string& partition) {
   dds_qos_t* q = dds_create_qos();
   if (q == nullptr) return ResourceExhausted("dds_create_qos");
+  // On an endpoint's QoS, Cyclone gives it to the implicit publisher or subscriber it creates.
+  if (!partition.empty()) dds_qset_partition1(q, partition.c_str());
   switch (profile) {
     case Profile::kTransitions:
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(max_blocking_time.count()));
@@ -94,27 +97,46 @@ Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::mill
 namespace {
 
 Expected<Entity> MakeEndpoint(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic_name,
-                              Profile profile, int queue_depth, std::chrono::milliseconds max_blocking, bool writer) {
+                              Profile profile, int queue_depth, std::chrono::milliseconds max_blocking,
+                              const std::string& partition, bool writer) {
   CFSNAV_ASSIGN_OR_RETURN(const dds_entity_t topic, domain->Topic(desc, topic_name));
-  CFSNAV_ASSIGN_OR_RETURN(dds_qos_t * qos, MakeQos(profile, queue_depth, max_blocking));
+  CFSNAV_ASSIGN_OR_RETURN(dds_qos_t * qos, MakeQos(profile, queue_depth, max_blocking, partition));
   const dds_entity_t e = writer ? dds_create_writer(domain->participant(), topic, qos, nullptr)
                                 : dds_create_reader(domain->participant(), topic, qos, nullptr);
   dds_delete_qos(qos);
-  if (e < 0)
-    return FromRetcode(e, std::string(writer ? "dds_create_writer(" : "dds_create_reader(") + topic_name + ")");
+  if (e < 0) {
+    return FromRetcode(e, std::string(writer ? "dds_create_writer(" : "dds_create_reader(") + topic_name +
+                              (partition.empty() ? "" : ", partition " + partition) + ")");
+  }
   return Entity(e);
 }
 
 }  // namespace
 
 Expected<Entity> EndpointBase::MakeWriter(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
-                                          Profile profile, int queue_depth, std::chrono::milliseconds max_blocking) {
-  return MakeEndpoint(domain, desc, topic, profile, queue_depth, max_blocking, true);
+                                          Profile profile, int queue_depth, std::chrono::milliseconds max_blocking,
+                                          const std::string& partition) {
+  return MakeEndpoint(domain, desc, topic, profile, queue_depth, max_blocking, partition, true);
 }
 
 Expected<Entity> EndpointBase::MakeReader(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
-                                          Profile profile, int queue_depth) {
-  return MakeEndpoint(domain, desc, topic, profile, queue_depth, std::chrono::milliseconds(0), false);
+                                          Profile profile, int queue_depth, const std::string& partition) {
+  return MakeEndpoint(domain, desc, topic, profile, queue_depth, std::chrono::milliseconds(0), partition, false);
+}
+
+std::string EndpointBase::WriterPartition(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* writer = dds_get_matched_publication_data(reader, publication);
+  if (writer == nullptr) return "";
+  std::string first;
+  uint32_t n = 0;
+  char** names = nullptr;
+  if (writer->qos != nullptr && dds_qget_partition(writer->qos, &n, &names)) {
+    if (n > 0 && names[0] != nullptr) first = names[0];
+    for (uint32_t i = 0; i < n; ++i) dds_free(names[i]);
+    dds_free(names);
+  }
+  dds_builtintopic_free_endpoint(writer);
+  return first;
 }
 
 Status EndpointBase::WaitForData(dds_entity_t reader, Entity* waitset, std::chrono::milliseconds timeout) {

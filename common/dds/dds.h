@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -66,15 +67,22 @@ class Domain {
   Entity participant_;
 };
 
-// The QoS of a profile; max_blocking_time applies to kTransitions writers.
-Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::milliseconds max_blocking_time);
+// The QoS of a profile; max_blocking_time applies to kTransitions writers. A non-empty
+// `partition` puts the endpoint in that partition (a reader's may hold '*' wildcards), else in
+// the default one.
+Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::milliseconds max_blocking_time,
+                             const std::string& partition = "");
 
 class EndpointBase {
  protected:
   static Expected<Entity> MakeWriter(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
-                                     Profile profile, int queue_depth, std::chrono::milliseconds max_blocking);
+                                     Profile profile, int queue_depth, std::chrono::milliseconds max_blocking,
+                                     const std::string& partition);
   static Expected<Entity> MakeReader(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
-                                     Profile profile, int queue_depth);
+                                     Profile profile, int queue_depth, const std::string& partition);
+  // The first partition of the matched writer `publication` of `reader` ("" for the default
+  // one, or when the writer is no longer matched).
+  static std::string WriterPartition(dds_entity_t reader, dds_instance_handle_t publication);
   // Blocks until `reader` has data or timeout passes (kDeadlineExceeded); *waitset is created on
   // first use.
   static Status WaitForData(dds_entity_t reader, Entity* waitset, std::chrono::milliseconds timeout);
@@ -84,8 +92,9 @@ template <typename T>
 class Writer : EndpointBase {
  public:
   static Expected<Writer> Create(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
-                                 Profile profile, int queue_depth, std::chrono::milliseconds max_blocking) {
-    CFSNAV_ASSIGN_OR_RETURN(Entity w, MakeWriter(domain, desc, topic, profile, queue_depth, max_blocking));
+                                 Profile profile, int queue_depth, std::chrono::milliseconds max_blocking,
+                                 const std::string& partition = "") {
+    CFSNAV_ASSIGN_OR_RETURN(Entity w, MakeWriter(domain, desc, topic, profile, queue_depth, max_blocking, partition));
     return Writer(std::move(w));
   }
   // kDeadlineExceeded when the reader's resource limits stayed full for max_blocking_time.
@@ -111,13 +120,15 @@ template <typename T>
 class Reader : EndpointBase {
  public:
   static Expected<Reader> Create(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
-                                 Profile profile, int queue_depth) {
-    CFSNAV_ASSIGN_OR_RETURN(Entity r, MakeReader(domain, desc, topic, profile, queue_depth));
+                                 Profile profile, int queue_depth, const std::string& partition = "") {
+    CFSNAV_ASSIGN_OR_RETURN(Entity r, MakeReader(domain, desc, topic, profile, queue_depth, partition));
     return Reader(std::move(r));
   }
   // Waits up to `timeout` for data, then hands every valid sample taken (up to max) to
-  // `visit` (borrowed memory: copy what you keep). Returns how many were visited.
-  Expected<int> Take(std::chrono::milliseconds timeout, int max, const std::function<void(const T&)>& visit) {
+  // `visit` with the partition of the writer that sent it (borrowed memory: copy what you
+  // keep). Returns how many were visited.
+  Expected<int> Take(std::chrono::milliseconds timeout, int max,
+                     const std::function<void(const T&, const std::string& writer_partition)>& visit) {
     CFSNAV_RETURN_IF_ERROR(Wait(timeout));
     constexpr int kBatch = 16;
     void* samples[kBatch] = {};
@@ -129,7 +140,7 @@ class Reader : EndpointBase {
       if (n == 0) break;
       for (int i = 0; i < n; ++i) {
         if (infos[i].valid_data) {
-          visit(*static_cast<const T*>(samples[i]));
+          visit(*static_cast<const T*>(samples[i]), PartitionOf(infos[i].publication_handle));
           ++visited;
         }
       }
@@ -142,8 +153,21 @@ class Reader : EndpointBase {
  private:
   explicit Reader(Entity r) : reader_(std::move(r)) {}
   Status Wait(std::chrono::milliseconds timeout) { return WaitForData(reader_.get(), &waitset_, timeout); }
+  // Looked up once per writer (an allocation in Cyclone); the cache holds at most the writers of
+  // kMaxWritersCached, then starts again, so that writers come and go without bound.
+  const std::string& PartitionOf(dds_instance_handle_t publication) {
+    constexpr std::size_t kMaxWritersCached = 4096;
+    if (const auto it = partitions_.find(publication); it != partitions_.end()) return it->second;
+    if (partitions_.size() >= kMaxWritersCached) partitions_.clear();
+    std::string partition = WriterPartition(reader_.get(), publication);
+    // Not cached: a writer gone already (or in the default partition) is looked up again.
+    if (partition.empty()) return unknown_ = std::move(partition);
+    return partitions_.emplace(publication, std::move(partition)).first->second;
+  }
   Entity reader_;
   Entity waitset_;
+  std::unordered_map<dds_instance_handle_t, std::string> partitions_;
+  std::string unknown_;
 };
 
 }  // namespace cfsnav::dds

@@ -34,6 +34,9 @@ struct TransitionBatchMsg {
   uint16_t height = 0, width = 0;
   uint8_t depth_bits = 8;
   std::span<const UavStepMsg> steps;
+  // Not on the wire: the partition of the writer that sent it, as the reader saw it (topics.h);
+  // a batch is its writer's only when this is ActorPartition(actor_id).
+  std::string writer_partition;
 };
 
 struct PolicyMsg {

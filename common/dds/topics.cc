@@ -29,7 +29,11 @@ class TopicSubscriber : public Subscriber<typename Topic::Msg> {
   explicit TopicSubscriber(Reader<typename Topic::Wire> reader) : reader_(std::move(reader)) {}
   Expected<int> Take(std::chrono::milliseconds timeout, int max,
                      const std::function<void(const typename Topic::Msg&)>& visit) override {
-    return reader_.Take(timeout, max, [&](const typename Topic::Wire& w) { visit(topic_.FromWire(w)); });
+    return reader_.Take(timeout, max, [&](const typename Topic::Wire& w, const std::string& writer_partition) {
+      typename Topic::Msg msg = topic_.FromWire(w);
+      if constexpr (requires { msg.writer_partition; }) msg.writer_partition = writer_partition;
+      visit(msg);
+    });
   }
 
  private:
@@ -38,22 +42,26 @@ class TopicSubscriber : public Subscriber<typename Topic::Msg> {
 };
 
 template <typename Topic>
-Expected<std::unique_ptr<Publisher<typename Topic::Msg>>> MakePublisher(Connection* c) {
-  CFSNAV_ASSIGN_OR_RETURN(auto w,
-                          Writer<typename Topic::Wire>::Create(c->domain(), Topic::Desc(), c->prefix() + Topic::kName,
-                                                               Topic::kProfile, c->queue_depth(), c->max_blocking()));
+Expected<std::unique_ptr<Publisher<typename Topic::Msg>>> MakePublisher(Connection* c,
+                                                                        const std::string& partition = "") {
+  CFSNAV_ASSIGN_OR_RETURN(
+      auto w, Writer<typename Topic::Wire>::Create(c->domain(), Topic::Desc(), c->prefix() + Topic::kName,
+                                                   Topic::kProfile, c->queue_depth(), c->max_blocking(), partition));
   return std::unique_ptr<Publisher<typename Topic::Msg>>(new TopicPublisher<Topic>(std::move(w)));
 }
 
 template <typename Topic>
-Expected<std::unique_ptr<Subscriber<typename Topic::Msg>>> MakeSubscriber(Connection* c) {
+Expected<std::unique_ptr<Subscriber<typename Topic::Msg>>> MakeSubscriber(Connection* c,
+                                                                          const std::string& partition = "") {
   CFSNAV_ASSIGN_OR_RETURN(auto r,
                           Reader<typename Topic::Wire>::Create(c->domain(), Topic::Desc(), c->prefix() + Topic::kName,
-                                                               Topic::kProfile, c->queue_depth()));
+                                                               Topic::kProfile, c->queue_depth(), partition));
   return std::unique_ptr<Subscriber<typename Topic::Msg>>(new TopicSubscriber<Topic>(std::move(r)));
 }
 
 }  // namespace
+
+std::string ActorPartition(uint32_t actor_id) { return "actor-" + std::to_string(actor_id); }
 
 Expected<std::unique_ptr<Connection>> Connection::Open(const config::TransportConfig& t,
                                                        const std::string& role_identity) {
@@ -69,12 +77,13 @@ Expected<std::unique_ptr<Connection>> Connection::Open(const config::TransportCo
 Connection::~Connection() = default;
 
 template <>
-Expected<std::unique_ptr<Publisher<TransitionBatchMsg>>> Publisher<TransitionBatchMsg>::Create(Connection* c) {
-  return MakePublisher<TransitionsTopic>(c);
+Expected<std::unique_ptr<Publisher<TransitionBatchMsg>>> Publisher<TransitionBatchMsg>::Create(Connection* c,
+                                                                                               uint32_t actor_id) {
+  return MakePublisher<TransitionsTopic>(c, ActorPartition(actor_id));
 }
 template <>
 Expected<std::unique_ptr<Subscriber<TransitionBatchMsg>>> Subscriber<TransitionBatchMsg>::Create(Connection* c) {
-  return MakeSubscriber<TransitionsTopic>(c);
+  return MakeSubscriber<TransitionsTopic>(c, kAnyActorPartition);
 }
 template <>
 Expected<std::unique_ptr<Publisher<PolicyMsg>>> Publisher<PolicyMsg>::Create(Connection* c) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "common/dds/topics.h"
 #include "common/util/crc32.h"
 
 namespace cfsnav::dds {
@@ -184,11 +185,14 @@ const char* RejectionName(Rejection r) {
       return "oversized";
     case Rejection::kOutOfBounds:
       return "out_of_bounds";
+    case Rejection::kIdentity:
+      return "identity";
   }
   return "unknown";
 }
 
 Rejection CheckTransitions(const TransitionBatchMsg& b, const BatchExpectation& e) {
+  if (b.writer_partition != ActorPartition(b.actor_id)) return Rejection::kIdentity;
   if (b.schema_version != kSchemaVersion) return Rejection::kSchemaVersion;
   if (b.steps.size() > e.max_steps) return Rejection::kOversized;
   const obs::ObservationSpec& o = e.observation;

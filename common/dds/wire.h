@@ -81,8 +81,9 @@ enum class Rejection {
   kActionBounds,  // an action outside [-1, 1]
   kOversized,     // more steps than any actor sends
   kOutOfBounds,   // a reward, goal distance or velocity beyond obs::TransitionBounds
+  kIdentity,      // an actor_id other than its writer's (ActorPartition, topics.h)
 };
-inline constexpr int kRejectionKinds = 7;
+inline constexpr int kRejectionKinds = 8;
 const char* RejectionName(Rejection r);
 
 struct BatchExpectation {
@@ -92,6 +93,8 @@ struct BatchExpectation {
   obs::TransitionBounds bounds;  // from the config (all 0 until set: only zeros pass)
 };
 
+// First the writer's identity (its partition is ActorPartition(actor_id)), then the schema
+// and everything else.
 Rejection CheckTransitions(const TransitionBatchMsg& batch, const BatchExpectation& expect);
 
 }  // namespace cfsnav::dds

@@ -107,7 +107,7 @@ struct BatchBuilder {
 int Publish(const config::Config& c, uint32_t actor_id, double seconds, const fs::path& result) {
   auto connection = dds::Connection::Open(c.transport(), "actor-" + std::to_string(actor_id));
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 3;
-  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
+  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get(), actor_id);
   if (!out.ok()) return std::fprintf(stderr, "%s\n", out.status().message().c_str()), 3;
   const auto deadline = Clock::now() + 30s;
   while (Clock::now() < deadline) {

@@ -1,6 +1,7 @@
 // Fuzzes what the learner does with a transition batch from the network: the wire struct as
-// Cyclone hands it over (any lengths and values), TransitionsTopic::FromWire, then Ingest
-// (CheckTransitions, seq accounting, the rate limiter, episodes into replay), then sampling a
+// Cyclone hands it over (any lengths and values) and its writer's partition,
+// TransitionsTopic::FromWire, then Ingest (CheckTransitions, seq accounting, the rate limiter,
+// episodes into replay), then sampling a
 // training batch from replay as the trainer does. The input chooses every field; it may choose
 // the learner's image shape, step count and a frames length that matches the steps, so that
 // the checks after those are reached too.
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "common/dds/topic_codecs.h"
+#include "common/dds/topics.h"
 #include "common/obs/transition_bounds.h"
 #include "learner/ingest/ingest.h"
 
@@ -105,7 +107,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   wire.frames._length = wire.frames._maximum = static_cast<uint32_t>(frames.size());
 
   dds::TransitionsTopic codec;
-  const dds::TransitionBatchMsg msg = codec.FromWire(wire);
+  dds::TransitionBatchMsg msg = codec.FromWire(wire);
+  // What the reader saw of the writer: mostly the partition of the actor the batch claims.
+  msg.writer_partition = in.ConsumeBool() ? dds::ActorPartition(wire.actor_id) : in.ConsumeRandomLengthString(16);
   fixture->input.msg = &msg;
   const Status polled = fixture->ingest.PollOnce(std::chrono::milliseconds(0), fixture->stop);
   Check(polled.ok() || polled.code() == StatusCode::kDeadlineExceeded);

@@ -20,6 +20,9 @@
 
 namespace cfsnav::testing {
 
+// The actor id the rogue publishes as (in its partition, so that the learner reads its batches).
+inline constexpr uint32_t kRogueActor = 77;
+
 // A child process's connection: the test's config with `overrides`, as `identity`.
 inline Expected<std::unique_ptr<dds::Connection>> ConnectAs(const std::filesystem::path& config_path,
                                                             const std::vector<std::string>& overrides,
@@ -36,7 +39,7 @@ inline Expected<std::unique_ptr<dds::Connection>> ConnectAs(const std::filesyste
 inline int PublishRogueBatches(const std::filesystem::path& config_path, int side, int most_steps) {
   auto connection = ConnectAs(config_path, {}, "rogue");
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
-  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
+  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get(), kRogueActor);
   if (!out.ok()) return 12;
   if (!WaitFor(
           [&] {
@@ -56,7 +59,7 @@ inline int PublishRogueBatches(const std::filesystem::path& config_path, int sid
                        const std::function<void(dds::TransitionBatchMsg&, std::vector<dds::UavStepMsg>&)>& spoil) {
     std::vector<dds::UavStepMsg>& s = storage.emplace_back(steps, good);
     dds::TransitionBatchMsg b;
-    b.actor_id = 77;
+    b.actor_id = kRogueActor;
     b.height = b.width = side;
     spoil(b, s);
     b.steps = s;

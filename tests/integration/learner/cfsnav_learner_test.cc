@@ -9,7 +9,8 @@
 // actors follow its policy although its version is below theirs. A stopped, then
 // dead, actor holds back neither the learner nor the other actor. With DDS Security on, the
 // authorised actor trains; a participant with another CA's certificate, or none, gets nothing in
-// or out, and an actor's identity may not publish policies.
+// or out; an actor's identity may not publish policies nor write in another actor's partition,
+// and its batches claiming another actor's id are refused and counted.
 #include <sys/mount.h>
 
 #include <cmath>
@@ -406,21 +407,26 @@ TEST_F(CfsnavLearnerTest, AStalledThenDeadActorHoldsBackNeitherTheLearnerNorTheO
   EXPECT_EQ(WaitExit(actor0, 30s), 0) << ReadFile(dir_ / "actor.log");
 }
 
-// A participant that is not the run's: it publishes well-formed batches as actor 77 and reads
-// policies for 12 s, then writes "matched <max readers matched> policies <taken>" to
-// `result`. Returns the child's exit code.
-int Intrude(const fs::path& config_path, const std::vector<std::string>& overrides, const fs::path& result) {
-  auto connection = ConnectAs(config_path, overrides, "actor-0");
+// A participant of identity `identity` that publishes well-formed batches claiming actor
+// `claimed` from actor `writer`'s partition and reads policies for 12 s, then writes "matched
+// <max readers matched> policies <taken>" to `result` (or the error creating its endpoints).
+// Returns the child's exit code.
+int Intrude(const fs::path& config_path, const std::vector<std::string>& overrides, const std::string& identity,
+            uint32_t writer, uint32_t claimed, const fs::path& result) {
+  auto connection = ConnectAs(config_path, overrides, identity);
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
-  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get());
+  auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get(), writer);
   auto in = dds::Subscriber<dds::PolicyMsg>::Create(connection->get());
-  if (!out.ok() || !in.ok()) return 12;
+  if (!out.ok() || !in.ok()) {
+    std::ofstream(result) << (out.ok() ? in.status() : out.status()).message();
+    return 0;
+  }
   const std::vector<uint8_t> frame(kSide * kSide, 100);
   std::vector<dds::UavStepMsg> steps(1);
   steps[0].episode_start = true;
   steps[0].first_frame = steps[0].next_frame = frame;
   dds::TransitionBatchMsg batch;
-  batch.actor_id = 77;
+  batch.actor_id = claimed;
   batch.height = batch.width = kSide;
   batch.steps = steps;
   int matched = 0, policies = 0;
@@ -449,7 +455,7 @@ TEST_F(CfsnavLearnerTest, WithDdsSecurityOnlyTheRunsIdentitiesTakePart) {
   const fs::path certs = dir_ / "certs", foreign = dir_ / "foreign";
   for (const fs::path& pki : {certs, foreign}) {
     const std::string make =
-        "deploy/make-certs.sh --out " + pki.string() + " --actors 1 > " + pki.string() + ".log 2>&1";
+        "deploy/make-certs.sh --out " + pki.string() + " --actors 2 > " + pki.string() + ".log 2>&1";
     ASSERT_EQ(std::system(make.c_str()), 0) << ReadFile(pki.string() + ".log");
   }
   overrides_ = {"--set", "transport.security.enabled=true", "--set", "transport.security.certs_dir=" + certs.string()};
@@ -465,20 +471,25 @@ TEST_F(CfsnavLearnerTest, WithDdsSecurityOnlyTheRunsIdentitiesTakePart) {
       120s);
   EXPECT_TRUE(trains) << LastLine(metrics) << ReadFile(dir_ / "learner.log") << ReadFile(dir_ / "actor.log");
 
-  // Children (this process never opened DDS): another CA's "actor-0", one without security, and
-  // the run's own actor-0 asking for a policy writer.
+  // Children (this process never opened DDS): another CA's "actor-1" and one without security,
+  // each as actor 1; the run's own actor-0 asking for a policy writer; the run's own actor-1
+  // publishing batches that claim to be actor 0's, from its own partition, and asking for a
+  // writer in actor 0's partition.
   const std::vector<std::string> other_ca = {"transport.security.enabled=true",
                                              "transport.security.certs_dir=" + foreign.string()};
   const std::vector<std::string> no_security = {"transport.security.enabled=false"};
   const std::vector<std::string> own = {"transport.security.enabled=true",
                                         "transport.security.certs_dir=" + certs.string()};
   const fs::path foreign_result = dir_ / "foreign.result", plain_result = dir_ / "plain.result",
-                 writer_result = dir_ / "writer.result";
+                 writer_result = dir_ / "writer.result", forged_result = dir_ / "forged.result",
+                 partition_result = dir_ / "partition.result";
   std::vector<pid_t> children;
   for (const auto& run :
-       std::vector<std::function<int()>>{[&] { return Intrude(config_, other_ca, foreign_result); },
-                                         [&] { return Intrude(config_, no_security, plain_result); },
-                                         [&] { return PublishPolicyAsActor(config_, own, writer_result); }}) {
+       std::vector<std::function<int()>>{[&] { return Intrude(config_, other_ca, "actor-1", 1, 1, foreign_result); },
+                                         [&] { return Intrude(config_, no_security, "actor-1", 1, 1, plain_result); },
+                                         [&] { return PublishPolicyAsActor(config_, own, writer_result); },
+                                         [&] { return Intrude(config_, own, "actor-1", 1, 0, forged_result); },
+                                         [&] { return Intrude(config_, own, "actor-1", 0, 0, partition_result); }}) {
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
@@ -495,6 +506,12 @@ TEST_F(CfsnavLearnerTest, WithDdsSecurityOnlyTheRunsIdentitiesTakePart) {
   const std::string refused = ReadFile(writer_result);
   EXPECT_NE(refused.find("dds_create_writer(learner_test/policy)"), std::string::npos) << refused;
   EXPECT_NE(refused.find("Not Allowed By Security"), std::string::npos) << refused;
+  // actor-1's batches as actor 0 reached the learner (matched), which refused them all.
+  EXPECT_EQ(ReadFile(forged_result).rfind("matched 1 policies ", 0), 0u) << ReadFile(forged_result);
+  const std::string other_partition = ReadFile(partition_result);
+  EXPECT_NE(other_partition.find("dds_create_writer(learner_test/transitions, partition actor-0)"), std::string::npos)
+      << other_partition;
+  EXPECT_NE(other_partition.find("Not Allowed By Security"), std::string::npos) << other_partition;
 
   ::kill(learner, SIGTERM);
   EXPECT_EQ(WaitExit(learner, 60s), 0) << ReadFile(dir_ / "learner.log");
@@ -502,8 +519,10 @@ TEST_F(CfsnavLearnerTest, WithDdsSecurityOnlyTheRunsIdentitiesTakePart) {
   EXPECT_EQ(WaitExit(actor, 30s), 0) << ReadFile(dir_ / "actor.log");
   const std::string last = LastLine(metrics);
   EXPECT_GT(ActorField(last, 0, "ingested_steps"), 0) << last;
-  EXPECT_EQ(ActorField(last, 77, "ingested_steps"), -1) << last;  // nothing foreign got in
-  EXPECT_EQ(Field(last, "refused"), 0) << last;
+  EXPECT_EQ(ActorField(last, 1, "ingested_steps"), -1) << last;  // nothing foreign got in
+  // Every refusal is one of actor-1's batches claiming actor 0.
+  EXPECT_GT(Field(last, "refused_identity"), 0) << last;
+  EXPECT_EQ(Field(last, "refused"), Field(last, "refused_identity")) << last;
 }
 
 }  // namespace

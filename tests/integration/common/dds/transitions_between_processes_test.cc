@@ -74,7 +74,7 @@ TEST(TransitionsBetweenProcessesTest, EveryBatchArrivesIntactAndInOrder) {
   bool intact = true;
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while (received < kBatches && std::chrono::steady_clock::now() < deadline) {
-    auto n = reader->Take(500ms, 16, [&](const cfsnav_msg_TransitionBatch& b) {
+    auto n = reader->Take(500ms, 16, [&](const cfsnav_msg_TransitionBatch& b, const std::string&) {
       intact = intact && b.seq == expected_seq && b.steps._length == kSteps && b.frames._length == kSteps * kPixels &&
                b.frames._buffer[(kSteps - 1) * kPixels + kPixels / 2] == static_cast<uint8_t>(b.seq + kSteps - 1) &&
                b.steps._buffer[5].reward == static_cast<float>(b.seq * 1000 + 5);

@@ -53,7 +53,7 @@ TEST(DdsTest, ALateReaderGetsTheNewestPolicyAtOnce) {
   uint64_t newest = 0;
   int seen = 0;
   for (int tries = 0; tries < 50 && seen == 0; ++tries) {
-    auto n = reader->Take(100ms, 10, [&](const cfsnav_msg_PolicyParameters& p) {
+    auto n = reader->Take(100ms, 10, [&](const cfsnav_msg_PolicyParameters& p, const std::string&) {
       newest = p.version;
       EXPECT_EQ(p.data._length, 3u);
     });
@@ -69,7 +69,35 @@ TEST(DdsTest, TakeTimesOutWhenNothingArrives) {
   auto reader = Reader<cfsnav_msg_PolicyParameters>::Create(domain->get(), &cfsnav_msg_PolicyParameters_desc,
                                                             "test/quiet", Profile::kPolicy, 1);
   ASSERT_TRUE(reader.ok());
-  EXPECT_EQ(reader->Take(20ms, 1, [](const auto&) {}).status().code(), StatusCode::kDeadlineExceeded);
+  EXPECT_EQ(reader->Take(20ms, 1, [](const auto&, const auto&) {}).status().code(), StatusCode::kDeadlineExceeded);
+}
+
+// A writer in an actor's partition reaches a reader of every actor's partition, which is told
+// which partition it came from, and no reader of the default partition.
+TEST(DdsTest, AReaderOfAPartitionPatternLearnsEachSamplesWriterPartition) {
+  auto domain = Domain::Create(TestDomain(4), LoopbackXml());
+  ASSERT_TRUE(domain.ok());
+  const auto* desc = &cfsnav_msg_PolicyParameters_desc;
+  auto any_actor = Reader<cfsnav_msg_PolicyParameters>::Create(domain->get(), desc, "test/parts", Profile::kPolicy, 1,
+                                                               kAnyActorPartition);
+  auto plain = Reader<cfsnav_msg_PolicyParameters>::Create(domain->get(), desc, "test/parts", Profile::kPolicy, 1);
+  auto writer = Writer<cfsnav_msg_PolicyParameters>::Create(domain->get(), desc, "test/parts", Profile::kPolicy, 1,
+                                                            std::chrono::milliseconds(100), ActorPartition(3));
+  ASSERT_TRUE(any_actor.ok() && plain.ok() && writer.ok());
+  cfsnav_msg_PolicyParameters p{};
+  p.version = 9;
+  ASSERT_TRUE(writer->Write(p).ok());
+  std::string partition;
+  uint64_t version = 0;
+  for (int tries = 0; tries < 50 && version == 0; ++tries) {
+    (void)any_actor->Take(100ms, 1, [&](const cfsnav_msg_PolicyParameters& s, const std::string& from) {
+      version = s.version;
+      partition = from;
+    });
+  }
+  EXPECT_EQ(version, 9u);
+  EXPECT_EQ(partition, "actor-3");
+  EXPECT_EQ(plain->Take(200ms, 1, [](const auto&, const auto&) {}).status().code(), StatusCode::kDeadlineExceeded);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/dds/topics.h"
+
 namespace cfsnav::dds {
 namespace {
 
@@ -150,6 +152,7 @@ class TransitionWireTest : public ::testing::Test {
     batch_.width = 5;
     batch_.depth_bits = 8;
     batch_.steps = steps_;
+    batch_.writer_partition = ActorPartition(0);  // actor 0's, as its reader saw it
     expect_ = {{.frames = 1, .height = 4, .width = 5, .depth_bits = 8},
                100,
                8,
@@ -162,6 +165,19 @@ class TransitionWireTest : public ::testing::Test {
 };
 
 TEST_F(TransitionWireTest, AWellFormedBatchPasses) { EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kNone); }
+
+TEST_F(TransitionWireTest, ABatchFromAnotherActorsPartitionIsRefusedFirst) {
+  batch_.writer_partition = ActorPartition(1);
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kIdentity);
+  batch_.writer_partition = "";  // a writer in the default partition, or already gone
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kIdentity);
+  batch_.actor_id = 1;
+  batch_.writer_partition = "actor-1";
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kNone);
+  batch_.schema_version = 9;  // before anything else
+  batch_.actor_id = 2;
+  EXPECT_EQ(CheckTransitions(batch_, expect_), Rejection::kIdentity);
+}
 
 TEST_F(TransitionWireTest, EveryKindOfMalformedBatchIsRefusedByReason) {
   batch_.schema_version = 9;

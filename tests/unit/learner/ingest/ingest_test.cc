@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -25,10 +26,8 @@ class IngestTest : public ::testing::Test {
     auto c = dds::Connection::Open(transport, "ingest-test");
     ASSERT_TRUE(c.ok()) << c.status().message();
     connection_ = std::move(*c);
-    auto pub = dds::Publisher<dds::TransitionBatchMsg>::Create(connection_.get());
     auto sub = dds::Subscriber<dds::TransitionBatchMsg>::Create(connection_.get());
-    ASSERT_TRUE(pub.ok() && sub.ok());
-    publisher_ = std::move(*pub);
+    ASSERT_TRUE(sub.ok());
     subscriber_ = std::move(*sub);
     frame_.assign(kH * kW, 9);
   }
@@ -53,11 +52,22 @@ class IngestTest : public ::testing::Test {
     return b;
   }
 
-  // Publishes, then ingests until `batches` have been taken (or a time limit).
-  void Send(const dds::TransitionBatchMsg& b) { ASSERT_TRUE(publisher_->Write(b).ok()); }
+  // Publishes `b` as its actor does: in the actor's partition (a writer of each actor's, made
+  // on its first batch).
+  void Send(const dds::TransitionBatchMsg& b) { SendAs(b.actor_id, b); }
+  // Publishes `b` from actor `writer`'s partition, whatever actor it claims to be.
+  void SendAs(uint32_t writer, const dds::TransitionBatchMsg& b) {
+    auto& publisher = publishers_[writer];
+    if (publisher == nullptr) {
+      auto created = dds::Publisher<dds::TransitionBatchMsg>::Create(connection_.get(), writer);
+      ASSERT_TRUE(created.ok()) << created.status().message();
+      publisher = std::move(*created);
+    }
+    ASSERT_TRUE(publisher->Write(b).ok());
+  }
 
   std::unique_ptr<dds::Connection> connection_;
-  std::unique_ptr<dds::Publisher<dds::TransitionBatchMsg>> publisher_;
+  std::map<uint32_t, std::unique_ptr<dds::Publisher<dds::TransitionBatchMsg>>> publishers_;
   std::unique_ptr<dds::Subscriber<dds::TransitionBatchMsg>> subscriber_;
   std::vector<uint8_t> frame_;
   std::vector<dds::UavStepMsg> steps_;
@@ -118,7 +128,8 @@ TEST_F(IngestTest, ValidBatchesReachReplayAndEveryRogueOneIsRefusedAndCounted) {
 
 // A refused batch carrying a real actor's id and a seq far ahead: before the checks came first
 // it ended that actor's open episodes and moved its sequence, so its next real batch was a
-// "restart" and its steps orphans. Now the actor's episode goes on as if it had never come.
+// "restart" and its steps orphans. Now the actor's episode goes on as if it had never come; so
+// it does after a well-formed batch under its id from another actor's partition.
 TEST_F(IngestTest, ARefusedBatchUnderARealActorsIdLeavesItsEpisodesAndSequenceAlone) {
   replay::ReplayBuffer replay({.capacity = 1000, .observation = kObservation});
   replay::RateLimiter limiter({.samples_per_insert = 1, .min_size_to_sample = 1, .error_buffer = 1e9});
@@ -131,12 +142,14 @@ TEST_F(IngestTest, ARefusedBatchUnderARealActorsIdLeavesItsEpisodesAndSequenceAl
   auto other_uav = Batch(4, 2000, 1, false);
   steps_[0].uav = 1;  // actor 4 flies one UAV
   Send(other_uav);
-  Send(Batch(4, 1, 2, false));  // the real next batch
-  for (int i = 0; i < 200 && Taken(ingest.counters()) < 4; ++i) ASSERT_TRUE(ingest.PollOnce(100ms, stop).ok());
+  SendAs(5, Batch(4, 3000, 1, false));  // well-formed, but from actor 5's partition
+  Send(Batch(4, 1, 2, false));          // the real next batch
+  for (int i = 0; i < 200 && Taken(ingest.counters()) < 5; ++i) ASSERT_TRUE(ingest.PollOnce(100ms, stop).ok());
   const IngestCounters c = ingest.counters();
   EXPECT_EQ(c.batches, 2u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kNonFinite)], 1u);
   EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kShape)], 1u);
+  EXPECT_EQ(c.refused[static_cast<int>(dds::Rejection::kIdentity)], 1u);
   EXPECT_EQ(c.seq_gaps, 0u);
   EXPECT_EQ(c.actor_restarts, 0u);
   EXPECT_EQ(c.orphan_steps, 0u);
