@@ -1,11 +1,11 @@
-# The two helpers every test and benchmark goes through.
+# The helpers every test, benchmark and sanitized process goes through.
 #
 # cfsnav_add_test(NAME <name> SOURCES <files...> [LIBS <targets...>] LABEL unit|integration|docker
 #                 [CONCURRENCY] [ENVIRONMENT_MODIFICATION <CTest's VAR=op:value...>] [TEST_PREFIX <p>])
 #   A GoogleTest executable whose cases are discovered into CTest, each labelled LABEL
 #   (LABEL-concurrency when CONCURRENCY is given: the TSan run selects -L concurrency). The target
-#   tests-<label> builds every test executable of a label (cfsnav_add_test_groups). Under
-#   CFSNAV_SANITIZE=thread it carries TSan's suppressions (tests/support/tsan_suppressions.cc).
+#   tests-<label> builds every test executable of a label (cfsnav_add_test_groups). It carries
+#   the sanitizer runtime's settings (cfsnav_add_sanitizer_runtime).
 #   Tests and benchmarks know build/bin as CFSNAV_BIN_DIR (tests/support/processes.h's Spawn).
 #   TEST_PREFIX names the cases <p><suite>.<case>: needed when another executable holds the same
 #   cases (CTest would apply one's properties to both).
@@ -14,6 +14,17 @@
 #   A Google Benchmark (or end-to-end throughput) executable in build/bin, registered with CTest
 #   under the label `bench` in a configuration of its own, so `ctest` and CI skip it and
 #   `ctest -C bench -L bench` runs it.
+
+# cfsnav_add_sanitizer_runtime(<target>)
+#   Under CFSNAV_SANITIZE=thread, <target> carries TSan's suppressions
+#   (tests/support/tsan_suppressions.cc), so that no run needs TSAN_OPTIONS to be right: every
+#   test and the processes that integration tests run under the sanitizers (cfsnav-learner,
+#   cfsnav-actor, cfsnav-launch, cfsnav-eval).
+function(cfsnav_add_sanitizer_runtime target)
+  if(CFSNAV_SANITIZE STREQUAL "thread")
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/tsan_suppressions.cc)
+  endif()
+endfunction()
 
 function(cfsnav_add_test)
   cmake_parse_arguments(T "CONCURRENCY" "NAME;LABEL;TEST_PREFIX" "SOURCES;LIBS;ENVIRONMENT_MODIFICATION" ${ARGN})
@@ -24,9 +35,7 @@ function(cfsnav_add_test)
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE CFSNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  if(CFSNAV_SANITIZE STREQUAL "thread")
-    target_sources(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/tsan_suppressions.cc)
-  endif()
+  cfsnav_add_sanitizer_runtime(${T_NAME})
   # One label per test: gtest_discover_tests writes properties out flat, so a list of labels
   # would read as "LABELS unit" plus a property named after the second. A CONCURRENCY test is
   # labelled unit-concurrency, which both `ctest -L unit` and `ctest -L concurrency` select

@@ -5,4 +5,5 @@ target_link_libraries(cfsnav_deploy PUBLIC cfsnav_config cfsnav_metrics cfsnav_c
 
 add_executable(cfsnav-launch cfsnav_launch_main.cc)
 target_link_libraries(cfsnav-launch PRIVATE cfsnav_deploy)
+cfsnav_add_sanitizer_runtime(cfsnav-launch)
 add_dependencies(cfsnav-launch cfsnav-learner cfsnav-actor cfsnav-eval)

@@ -7,6 +7,7 @@ add_library(cfsnav_eval_command STATIC eval_command.cc)
 target_link_libraries(cfsnav_eval_command PUBLIC cfsnav_eval cfsnav_env_view cfsnav_plot cfsnav_metrics)
 add_executable(cfsnav-eval cfsnav_eval_main.cc)
 target_link_libraries(cfsnav-eval PRIVATE cfsnav_eval_command)
+cfsnav_add_sanitizer_runtime(cfsnav-eval)
 # UAVs seen by UAVs: pixel coverage and a policy's reaction (issue 31).
 add_executable(cfsnav-perception cfsnav_perception_main.cc)
 target_link_libraries(cfsnav-perception PRIVATE cfsnav_eval cfsnav_env_view)

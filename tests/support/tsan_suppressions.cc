@@ -1,5 +1,5 @@
-// Linked into every test executable of a -DCFSNAV_SANITIZE=thread tree (cmake/CfsnavTargets.cmake),
-// so a TSan run needs no TSAN_OPTIONS to be right, by hand or in CI.
+// Linked into every test executable and the processes of a -DCFSNAV_SANITIZE=thread tree
+// (cmake/CfsnavTargets.cmake), so a TSan run needs no TSAN_OPTIONS to be right, by hand or in CI.
 //
 // Cyclone DDS (Debian's libddsc, not instrumented) frees its transmit buffers and address sets
 // from its "gc" thread once every other DDS thread has moved past them, a hand-off it makes with
