@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "actor/env/render/cameras_for_config.h"
 
@@ -135,8 +136,26 @@ Status ActorLoop::Flush(const std::atomic<bool>& stop) {
   batch.width = static_cast<uint16_t>(o.width);
   batch.depth_bits = static_cast<uint8_t>(o.depth_bits);
   batch.steps = wire_steps_;
-  // Backpressure: a full learner blocks the write; keep the batch and try again.
+  // Backpressure: a full learner blocks the write; keep the batch and try again. With no
+  // learner reading (not started yet, restarting, or cut off by the network) a write would be
+  // dropped: hold the batch, and the simulation with it, until one reads again.
   while (true) {
+    CFSNAV_ASSIGN_OR_RETURN(const int readers, transitions_->Matched());
+    if (readers == 0) {
+      if (stop) {
+        spdlog::warn("stopping with an unsent batch of {} steps (no learner reads them)", wire_steps_.size());
+        break;
+      }
+      if (!waiting_for_learner_)
+        spdlog::info("no learner reads transitions: holding batch {} until one does", batch.seq);
+      waiting_for_learner_ = true;
+      CFSNAV_RETURN_IF_ERROR(PublishStatusWhenDue());
+      CFSNAV_RETURN_IF_ERROR(PollPolicy());
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
+    if (waiting_for_learner_) spdlog::info("a learner reads transitions again: sending batch {}", batch.seq);
+    waiting_for_learner_ = false;
     const Status s = transitions_->Write(batch);
     if (s.ok()) break;
     if (s.code() != StatusCode::kDeadlineExceeded) return s;

@@ -7,7 +7,8 @@
 //   |   actor.random_steps swarm steps and until a policy arrives) --> SwarmEnv::Step
 //   +--> per-UAV steps (quantised next frame, first frame at episode start)
 //        --every actor.steps_per_batch swarm steps--> transitions topic (a full learner blocks
-//        the write: retried, never dropped)
+//        the write: retried, never dropped; with no learner reading, the batch and the
+//        simulation wait until one does)
 //   every actor.status_period_s --> actor_status topic
 //
 // Actor K seeds everything with seed + K. Not thread-safe: one loop per process; Run() returns
@@ -77,6 +78,7 @@ class ActorLoop {
   dds::PolicyInUse in_use_;       // version 0: none yet
   double policy_latency_ms_ = 0;  // publish to applied, of in_use_
   LogLimiter refusal_log_{std::chrono::seconds(10)};
+  bool waiting_for_learner_ = false;  // holding a batch: no reader of transitions is matched
   uint64_t seq_ = 0, episode_ = 0, episodes_done_ = 0, uav_steps_ = 0;
   int64_t swarm_steps_ = 0, steps_in_batch_ = 0;
   std::vector<env::UavEpisode> recent_;  // last episodes' metrics, for the status

@@ -1,5 +1,6 @@
-// cfsnav-actor as a process, against the learner's side of real DDS on loopback: it publishes
-// valid transition batches, refuses a policy of another architecture, takes the right one (and
+// cfsnav-actor as a process, against the learner's side of real DDS on loopback: with no
+// reader it holds its first batch instead of sending it into nothing; it publishes valid
+// transition batches (within the learner's bounds), refuses a policy of another architecture, takes the right one (and
 // acts with it), reports its status, refuses a forged version far ahead, follows a restarted
 // learner (a later incarnation) whose version is lower, ignores an older learner, and exits 0
 // on SIGTERM.
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -40,8 +42,14 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
   std::ofstream(path) << ConfigText(domain);
   const std::filesystem::path log = dir / "actor.log";
   const pid_t child =
-      testing::Spawn("cfsnav-actor", {"--config", path.string(), "--actor-id", "2", "--log-level", "warn"}, log);
+      testing::Spawn("cfsnav-actor", {"--config", path.string(), "--actor-id", "2", "--log-level", "info"}, log);
   ASSERT_GT(child, 0);
+  // With no learner reading, the actor holds its first batch (a write would be dropped): 2 s
+  // after it runs, the first batch a reader gets is still seq 0.
+  ASSERT_TRUE(testing::WaitFor([&] { return testing::ReadFile(log).find("holding batch 0") != std::string::npos; },
+                               std::chrono::seconds(60)))
+      << testing::ReadFile(log);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
   auto cfg = LoadConfigFile(path.string());
   ASSERT_TRUE(cfg.ok()) << cfg.status().message();
   auto connection = dds::Connection::Open(cfg->transport(), "test");
@@ -67,11 +75,12 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
       {.frames = 2, .height = 32, .width = 32, .depth_bits = 8}, 1000, 3, obs::TransitionBounds::FromConfig(*cfg)};
   int batches = 0, invalid = 0, episode_starts = 0, with_policy = 0, refused_version = 0, forged_version = 0,
       restarted_version = 0;
-  uint64_t last_seq = 0;
+  uint64_t last_seq = 0, first_seq = 1;
   bool in_order = true;
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while ((batches < 30 || with_policy < 5) && std::chrono::steady_clock::now() < deadline) {
     auto n = (*transitions)->Take(500ms, 16, [&](const dds::TransitionBatchMsg& b) {
+      if (batches == 0) first_seq = b.seq;
       invalid += dds::CheckTransitions(b, expect) != dds::Rejection::kNone;
       in_order = in_order && (batches == 0 || b.seq == last_seq + 1);
       last_seq = b.seq;
@@ -128,6 +137,7 @@ TEST(CfsnavActorTest, PublishesValidBatchesTakesTheRightPolicyAndStopsOnSigterm)
 
   EXPECT_GE(batches, 30);
   EXPECT_EQ(invalid, 0);
+  EXPECT_EQ(first_seq, 0u);  // nothing sent before a reader was there
   EXPECT_TRUE(in_order);
   EXPECT_GT(episode_starts, 0);
   EXPECT_GE(with_policy, 5);      // it acts with version 5 ...
