@@ -44,5 +44,22 @@ TEST(ConfigTextTest, ExplicitDefaultsDoNotChangeAnyValue) {
   EXPECT_FLOAT_EQ(full.env().arena_x(), cfg.env().arena_x());
 }
 
+// What is written down of a config holds no secret, and still loads and validates.
+TEST(ConfigTextTest, TheWrittenConfigHoldsTheTokenRedactedAndStillLoads) {
+  config::Config cfg;
+  ASSERT_TRUE(ApplyOverrides({"dashboard.bind_address=0.0.0.0", "dashboard.access_token=s3cret-token"}, &cfg).ok());
+  const std::string text = EffectiveConfigText(WithSecretsRedacted(cfg));
+  EXPECT_EQ(text.find("s3cret-token"), std::string::npos) << text;
+  EXPECT_NE(text.find("access_token: \"<redacted>\""), std::string::npos) << text;
+  const auto reloaded = ParseConfigText(text, "config.pbtxt");
+  ASSERT_TRUE(reloaded.ok()) << reloaded.status().message();
+  EXPECT_EQ(reloaded->dashboard().access_token(), kRedactedSecret);
+  EXPECT_EQ(cfg.dashboard().access_token(), "s3cret-token");  // the running config keeps it
+  config::Config by_file;
+  ASSERT_TRUE(ApplyOverrides({"dashboard.access_token_file=/run/secrets/token"}, &by_file).ok());
+  EXPECT_EQ(WithSecretsRedacted(by_file).dashboard().access_token_file(), "/run/secrets/token");
+  EXPECT_FALSE(WithSecretsRedacted(by_file).dashboard().has_access_token());
+}
+
 }  // namespace
 }  // namespace cfsnav
