@@ -153,21 +153,18 @@ class Reader : EndpointBase {
  private:
   explicit Reader(Entity r) : reader_(std::move(r)) {}
   Status Wait(std::chrono::milliseconds timeout) { return WaitForData(reader_.get(), &waitset_, timeout); }
-  // Looked up once per writer (an allocation in Cyclone); the cache holds at most the writers of
-  // kMaxWritersCached, then starts again, so that writers come and go without bound.
+  // Looked up once per writer (an allocation in Cyclone; instance handles are never reused); the
+  // cache holds at most kMaxWritersCached writers, then starts again, so that writers may come
+  // and go without bound.
   const std::string& PartitionOf(dds_instance_handle_t publication) {
     constexpr std::size_t kMaxWritersCached = 4096;
     if (const auto it = partitions_.find(publication); it != partitions_.end()) return it->second;
     if (partitions_.size() >= kMaxWritersCached) partitions_.clear();
-    std::string partition = WriterPartition(reader_.get(), publication);
-    // Not cached: a writer gone already (or in the default partition) is looked up again.
-    if (partition.empty()) return unknown_ = std::move(partition);
-    return partitions_.emplace(publication, std::move(partition)).first->second;
+    return partitions_.emplace(publication, WriterPartition(reader_.get(), publication)).first->second;
   }
   Entity reader_;
   Entity waitset_;
   std::unordered_map<dds_instance_handle_t, std::string> partitions_;
-  std::string unknown_;
 };
 
 }  // namespace cfsnav::dds
