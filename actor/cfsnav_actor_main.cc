@@ -39,8 +39,9 @@ int main(int argc, char** argv) {
                   const std::atomic<bool>& stop = InstallStopSignal();
                   nn::SetThreads(cfg.actor().num_threads());
                   CFSNAV_ASSIGN_OR_RETURN(auto loop, actor::ActorLoop::Create(cfg, static_cast<int>(actor_id)));
-                  spdlog::info("actor {} running ({} UAVs, domain {})", actor_id, cfg.env().num_uavs(),
-                               cfg.transport().domain_id());
+                  spdlog::info("actor {} running ({} UAVs, domain {}{})", actor_id, cfg.env().num_uavs(),
+                               cfg.transport().domain_id(),
+                               cfg.transport().security().enabled() ? ", DDS Security on" : "");
                   CFSNAV_RETURN_IF_ERROR(loop->Run(stop, max_steps));
                   spdlog::info("actor {} done: {} swarm steps, policy version {}", actor_id, loop->swarm_steps(),
                                loop->policy_version());

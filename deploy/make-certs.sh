@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A development PKI for cfsnav's DDS Security (transport.security), made with openssl:
 #
-#   deploy/make-certs.sh [--out DIR] [--actors N] [--days D] [--domains MIN-MAX]
+#   deploy/make-certs.sh [--out DIR] [--actors N] [--days D] [--domains MIN-MAX] [--owner UID:GID]
 #
 #   DIR/ca.pem, ca.key          the CA that signs identities and the two kinds of documents
 #   DIR/governance.p7s          the domain's rules, signed: only authenticated participants join;
@@ -14,16 +14,18 @@
 #                               and <prefix>/actor_status, subscribe <prefix>/policy; nothing else
 #
 # Defaults: DIR certs, N 4, D 365, domains 0-230. The keys are EC P-256, unencrypted and readable
-# by the owner only: a development PKI. For a real deployment keep ca.key off the training hosts
+# by the owner only: a development PKI. --owner (as root) gives the files to that user, as the
+# containers' user (10001:10001) needs them for deploy/docker-compose.secure.yml. For a real deployment keep ca.key off the training hosts
 # and give each host only its own identity directory (README, "Running securely across hosts").
 set -euo pipefail
 
-out=certs actors=4 days=365 domains=0-230
+out=certs actors=4 days=365 domains=0-230 owner=
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
     --actors) actors=$2; shift 2 ;;
     --days) days=$2; shift 2 ;;
+    --owner) owner=$2; shift 2 ;;
     --domains) domains=$2; shift 2 ;;
     -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "make-certs.sh: unknown argument \"$1\" (see --help)" >&2; exit 2 ;;
@@ -33,6 +35,7 @@ done
 [[ "$days" =~ ^[1-9][0-9]*$ ]] || { echo "make-certs.sh: --days \"$days\": must be a positive number" >&2; exit 2; }
 [[ "$domains" =~ ^([0-9]+)-([0-9]+)$ ]] || { echo "make-certs.sh: --domains \"$domains\": must be MIN-MAX" >&2; exit 2; }
 domain_min=${BASH_REMATCH[1]} domain_max=${BASH_REMATCH[2]}
+[[ -z "$owner" || "$owner" =~ ^[0-9]+:[0-9]+$ ]] || { echo "make-certs.sh: --owner \"$owner\": must be UID:GID" >&2; exit 2; }
 command -v openssl >/dev/null || { echo "make-certs.sh: openssl is not installed (apt-get install openssl)" >&2; exit 1; }
 
 umask 077
@@ -131,4 +134,5 @@ for ((i = 0; i < actors; i++)); do
   identity "actor-$i" "transitions:actor-$i actor_status" "policy"
 done
 chmod -R go-rwx "$out"
+if [ -n "$owner" ]; then chown -R "$owner" "$out"; fi
 echo "make-certs.sh: done; use it with --set transport.security.enabled=true --set transport.security.certs_dir=$out"

@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
                   const std::atomic<bool>& stop = InstallStopSignal();
                   nn::SetThreads(cfg.sac().num_threads());
                   CFSNAV_ASSIGN_OR_RETURN(auto learner, learner::Learner::Create(cfg, text, start));
-                  spdlog::info("learner on {} (domain {})", cfg.learner().run_dir(), cfg.transport().domain_id());
+                  spdlog::info("learner on {} (domain {}{})", cfg.learner().run_dir(), cfg.transport().domain_id(),
+                               cfg.transport().security().enabled() ? ", DDS Security on" : "");
                   CFSNAV_RETURN_IF_ERROR(learner->Run(stop));
                   // Everything is on disk (final checkpoint, metrics). Exit without tearing DDS
                   // down: after a learner restart, Cyclone 0.10 was seen to block forever in
