@@ -54,8 +54,8 @@ Status DashboardServer::Start(const config::DashboardConfig& config) {
     return httplib::Server::HandlerResponse::Handled;
   });
   server_->Post("/login", [token](const httplib::Request& req, httplib::Response& res) {
-    const std::string given = req.has_param("token") ? req.get_param_value("token") : "";
-    if (token.empty() || !TokenMatches(given, token)) {
+    // The token is the whole body: never a parameter, which a URL could carry.
+    if (token.empty() || !TokenMatches(req.body, token)) {
       res.status = 401;
       res.set_content("401: not the access token\n", "text/plain");
       return;

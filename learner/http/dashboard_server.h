@@ -7,7 +7,7 @@
 //   GET /api/history?since=U   the metrics lines after update U (at most 2000 kept), as a list
 //   GET /api/masks?since=U     the CFS mask lines after update U (common/metrics/mask_log.h; at
 //                              most 1000 kept), as a list: the page's mask image
-//   POST /login       form field token=<token>: 204 and the sign-in cookie when it is the
+//   POST /login       the token as the whole body: 204 and the sign-in cookie when it is the
 //                     token (the page's sign-in), else 401
 // Bound to dashboard.bind_address:port (port 0: any free one; port() says which). With an
 // access token (learner/http/access_token.h) every request for data (all but the page,

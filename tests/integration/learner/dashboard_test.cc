@@ -90,13 +90,16 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   auto bad = client.Get("/api/history?since=abc", auth);
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
-  // The page's sign-in: a wrong token gets 401 and no cookie; the right one an HttpOnly,
-  // SameSite cookie, which then opens the data.
-  auto wrong = client.Post("/login", "token=not-it", "application/x-www-form-urlencoded");
-  ASSERT_TRUE(wrong);
-  EXPECT_EQ(wrong->status, 401);
-  EXPECT_FALSE(wrong->has_header("Set-Cookie"));
-  auto signed_in = client.Post("/login", std::string("token=") + kToken, "application/x-www-form-urlencoded");
+  // The page's sign-in: a wrong token, or the right one in the URL, gets 401 and no cookie; the
+  // right one as the body an HttpOnly, SameSite cookie, which then opens the data.
+  for (const auto& [path, body] : std::vector<std::pair<std::string, std::string>>{
+           {"/login", "not-it"}, {std::string("/login?token=") + kToken, ""}}) {
+    auto wrong = client.Post(path, body, "text/plain");
+    ASSERT_TRUE(wrong) << path;
+    EXPECT_EQ(wrong->status, 401) << path;
+    EXPECT_FALSE(wrong->has_header("Set-Cookie")) << path;
+  }
+  auto signed_in = client.Post("/login", kToken, "text/plain");
   ASSERT_TRUE(signed_in);
   EXPECT_EQ(signed_in->status, 204);
   const std::string cookie = signed_in->get_header_value("Set-Cookie");
@@ -106,7 +109,7 @@ TEST(DashboardTest, LiveStatusMetricsAndThePageInChromium) {
   ASSERT_TRUE(with_cookie);
   EXPECT_EQ(with_cookie->status, 200);
   // A body over the server's limit is refused before it is read.
-  auto huge = client.Post("/login", std::string(1 << 20, 'x'), "application/x-www-form-urlencoded");
+  auto huge = client.Post("/login", std::string(1 << 20, 'x'), "text/plain");
   ASSERT_TRUE(huge);
   EXPECT_EQ(huge->status, 413);
 
