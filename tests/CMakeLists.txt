@@ -209,7 +209,9 @@ cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
 
 # The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).
 add_test(NAME DockerComposeTest COMMAND ${PROJECT_SOURCE_DIR}/tests/docker/compose_test.sh)
-set_tests_properties(DockerComposeTest PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77)
+# COST: started first, so that its image build (about 9 of CI's minutes) overlaps the other tests
+# instead of running alone after them.
+set_tests_properties(DockerComposeTest PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77 COST 10000)
 
 # The rooms' dependency rules (docs/architecture.md): every include and every target's links,
 # and the checker's own test on small trees with each kind of violation.
