@@ -2,7 +2,7 @@
 # each actor may write only its own partition (README, "Faults, bad input and trust"). Over
 # deploy/docker-compose.yml:
 #   deploy/make-certs.sh --out secrets/certs --actors 3 --owner 10001:10001   # as root
-#   CFSNAV_DASHBOARD_TOKEN_FILE=secrets/token CFSNAV_CERTS=secrets/certs \
+#   CFSNAV_DASHBOARD_TOKEN_FILE=$PWD/secrets/token CFSNAV_CERTS=$PWD/secrets/certs \
 #     docker-compose -f deploy/docker-compose.yml -f deploy/docker-compose.secure.yml up -d
 # The certificates are compose secrets: each process gets the CA, the governance and its own
 # identity only, in the layout transport.security.certs_dir reads (/run/secrets). An actor's

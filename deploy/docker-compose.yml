@@ -4,12 +4,13 @@
 # best.pb, the dashboard):
 #   deploy/make-base-image.sh                       # only where the engine reaches no registry
 #   install -d -m 700 secrets && openssl rand -hex 24 > secrets/token && chmod 644 secrets/token
-#   CFSNAV_DASHBOARD_TOKEN_FILE=secrets/token \
+#   CFSNAV_DASHBOARD_TOKEN_FILE=$PWD/secrets/token \
 #     docker-compose -f deploy/docker-compose.yml up -d --build --scale actor=3
 #   open http://127.0.0.1:8080/#token=$(cat secrets/token)   # the dashboard (the fragment is never sent)
 #   docker-compose -f deploy/docker-compose.yml --profile prometheus up -d   # also Prometheus on :9090
 # The dashboard's token is a compose secret (/run/secrets/dashboard_token), never on a command
-# line or in a written config; compose refuses to start without CFSNAV_DASHBOARD_TOKEN_FILE.
+# line or in a written config; compose refuses to start without CFSNAV_DASHBOARD_TOKEN_FILE
+# (an absolute path: compose reads a relative one from this file's directory).
 # docker-compose (v1) mounts a secret's file as it is on the host: it must be readable by the
 # containers' user (uid 10001), so keep it in a directory only you can enter (mode 700), the
 # file itself 644.
