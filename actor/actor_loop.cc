@@ -32,8 +32,7 @@ Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& con
   if (!precision.fallback.empty()) spdlog::warn("actor.precision: {}", precision.fallback);
   a->fingerprint_ = a->policy_->fingerprint();
   a->policy_size_ = static_cast<std::size_t>(nn::ParameterCount(a->policy_->Parameters()));
-  CFSNAV_ASSIGN_OR_RETURN(a->connection_,
-                          dds::Connection::Open(config.transport(), "actor-" + std::to_string(actor_id)));
+  CFSNAV_ASSIGN_OR_RETURN(a->connection_, dds::Connection::Open(config.transport(), dds::ActorPartition(actor_id)));
   CFSNAV_ASSIGN_OR_RETURN(a->transitions_,
                           dds::Publisher<dds::TransitionBatchMsg>::Create(a->connection_.get(), actor_id));
   CFSNAV_ASSIGN_OR_RETURN(a->policy_in_, dds::Subscriber<dds::PolicyMsg>::Create(a->connection_.get()));

@@ -25,7 +25,9 @@ namespace cfsnav::dds {
 
 class Domain;
 
-// The partition an actor's transitions travel in, and the pattern the learner reads.
+// The partition an actor's transitions travel in, and the pattern the learner reads. The same
+// name is the actor's identity (its role in Connection::Open, its certificate's directory in
+// deploy/make-certs.sh's layout): its permissions grant it this partition.
 std::string ActorPartition(uint32_t actor_id);
 inline constexpr const char* kAnyActorPartition = "actor-*";
 

@@ -105,7 +105,7 @@ struct BatchBuilder {
 // writes held back past transport.max_blocking_time_ms, then retried with the same seq as an
 // actor retries them; a seq gap would end the stream's episode at the learner).
 int Publish(const config::Config& c, uint32_t actor_id, double seconds, const fs::path& result) {
-  auto connection = dds::Connection::Open(c.transport(), "actor-" + std::to_string(actor_id));
+  auto connection = dds::Connection::Open(c.transport(), dds::ActorPartition(actor_id));
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 3;
   auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get(), actor_id);
   if (!out.ok()) return std::fprintf(stderr, "%s\n", out.status().message().c_str()), 3;
