@@ -29,11 +29,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <map>
 #include <random>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <iomanip>
@@ -135,7 +137,7 @@ class Soak {
     const Sample before = latest_;
     const double ingest_rate = IngestRate(30s);
     const auto started = Clock::now();
-    const int restarts_before = LauncherLines("ended (signal 9); restarting"),
+    const int restarts_before = LauncherLines({"ended (signal 9); restarting"}),
               refused_writes_before = RefusedWriteLines();
     stats_[kind].injected++;
     const pid_t learner_before = Learner();
@@ -220,7 +222,7 @@ class Soak {
     };
     std::string missed;
     if ((kind == "actor_kill" || kind == "learner_kill") &&
-        LauncherLines("ended (signal 9); restarting") <= restarts_before) {
+        LauncherLines({"ended (signal 9); restarting"}) <= restarts_before) {
       missed = "the launcher never said it restarted the killed process";
     } else if (kind == "actor_stop" && !during([](const Sample& l) { return l.actors < kActors; })) {
       missed = "the learner never counted the stopped actor lost";
@@ -291,10 +293,10 @@ class Soak {
   int ProgressSince(Clock::time_point at) const {
     int n = 0;
     double previous = -1;
-    for (const auto& [t, update] : line_times_) {
+    for (const auto& [t, line] : lines_seen_) {
       if (t <= at) continue;
-      if (previous >= 0 && update > previous) ++n;
-      previous = update;
+      if (previous >= 0 && line.update > previous) ++n;
+      previous = line.update;
     }
     return n;
   }
@@ -302,28 +304,29 @@ class Soak {
   // env steps/s over the lines read in the last `window` (0 with fewer than two).
   double IngestRate(std::chrono::seconds window) const {
     const auto from = Clock::now() - window;
-    const std::pair<Clock::time_point, Sample>* first = nullptr;
-    for (const auto& entry : lines_seen_) {
-      if (entry.first >= from && first == nullptr) first = &entry;
-    }
-    if (first == nullptr || lines_seen_.empty()) return 0;
+    const auto first =
+        std::find_if(lines_seen_.begin(), lines_seen_.end(), [&](const auto& e) { return e.first >= from; });
+    if (first == lines_seen_.end()) return 0;
     const auto& last = lines_seen_.back();
     const double dt = std::chrono::duration<double>(last.first - first->first).count();
     return dt > 0 ? std::max(0.0, last.second.env_steps - first->second.env_steps) / dt : 0;
   }
 
-  // Lines of every launcher's log holding `text`.
-  int LauncherLines(const std::string& text) const {
+  // Lines of every launcher's log holding any of `texts`.
+  int LauncherLines(std::initializer_list<std::string_view> texts) const {
     int n = 0;
     for (int i = 0; i < launches_; ++i) {
       std::istringstream log(ReadFile(dir_ / ("launch-" + std::to_string(i) + ".log")));
-      for (std::string line; std::getline(log, line);) n += line.find(text) != std::string::npos;
+      for (std::string line; std::getline(log, line);) {
+        n += std::any_of(texts.begin(), texts.end(),
+                         [&](std::string_view t) { return line.find(t) != std::string::npos; });
+      }
     }
     return n;
   }
   // The learner's lines about writes the full disk refused (ENOSPC on the tmpfs, EFBIG under
   // RLIMIT_FSIZE).
-  int RefusedWriteLines() const { return LauncherLines("No space left on device") + LauncherLines("File too large"); }
+  int RefusedWriteLines() const { return LauncherLines({"No space left on device", "File too large"}); }
 
   void Violation(const std::string& what) {
     std::cout << "VIOLATION: " << what << std::endl;
@@ -416,7 +419,6 @@ class Soak {
                   std::to_string(newest_checkpoint_at_kill_));
       }
       latest_ = s;
-      line_times_.emplace_back(Clock::now(), s.update);
       lines_seen_.push_back({Clock::now(), s});
     }
   }
@@ -430,7 +432,6 @@ class Soak {
   std::optional<Clock::time_point> learner_seen_at_;
   std::map<std::string, FaultStats> stats_;
   std::vector<std::string> violations_;
-  std::vector<std::pair<Clock::time_point, double>> line_times_;
   std::vector<std::pair<Clock::time_point, Sample>> lines_seen_;  // every line, as read
   std::size_t offset_ = 0;
   int64_t lines_ = 0, checks_ = 0;
