@@ -1,5 +1,6 @@
 #include "actor/env/bullet_world.h"
 
+#include <BulletCollision/NarrowPhaseCollision/btRaycastCallback.h>
 #include <btBulletCollisionCommon.h>
 
 #include <cmath>
@@ -11,7 +12,8 @@ namespace {
 
 // Collision filter groups: rays see UAVs and statics.
 constexpr int kUavGroup = 1, kStaticGroup = 2, kRayGroup = 8;
-// userIndex tags (a static's is its ContactKind); a UAV's userIndex2 is its index.
+// userIndex tags (a static's is its ContactKind); userIndex2 is a UAV's index, a static's index
+// in the background, then the obstacles.
 constexpr int kUavTag = static_cast<int>(ContactKind::kUav);
 
 btVector3 Bt(const Eigen::Vector3d& v) {
@@ -129,17 +131,24 @@ OwnedShape MakeShape(const Primitive& p) {
 }
 
 struct IgnoreSelfRay : btCollisionWorld::ClosestRayResultCallback {
-  IgnoreSelfRay(const btVector3& from, const btVector3& to, int self_uav)
+  IgnoreSelfRay(const btVector3& from, const btVector3& to, int self_uav, bool gjk)
       : ClosestRayResultCallback(from, to), self(self_uav) {
     m_collisionFilterGroup = kRayGroup;
     m_collisionFilterMask = kUavGroup | kStaticGroup;
+    if (gjk) m_flags |= btTriangleRaycastCallback::kF_UseGjkConvexCastRaytest;
   }
   bool needsCollision(btBroadphaseProxy* proxy) const override {
     if (!ClosestRayResultCallback::needsCollision(proxy)) return false;
     const auto* obj = static_cast<const btCollisionObject*>(proxy->m_clientObject);
     return !(obj->getUserIndex() == kUavTag && obj->getUserIndex2() == self);
   }
+  // Bullet reports only hits closer than the closest so far: the latest is the closest.
+  btScalar addSingleResult(btCollisionWorld::LocalRayResult& result, bool normal_in_world_space) override {
+    part = result.m_localShapeInfo != nullptr ? result.m_localShapeInfo->m_triangleIndex : -1;
+    return ClosestRayResultCallback::addSingleResult(result, normal_in_world_space);
+  }
   int self;
+  int part = -1;
 };
 
 }  // namespace
@@ -173,7 +182,7 @@ BulletWorld::BulletWorld(const Geometry& background, int num_uavs, double uav_ra
     world_->addCollisionObject(&o->object, o->group, o->mask);
     uavs_.push_back(std::move(o));
   }
-  for (const Primitive& p : background) background_.push_back(AddStatic(p));
+  for (const Primitive& p : background) background_.push_back(AddStatic(p, static_cast<int>(background_.size())));
 }
 
 BulletWorld::~BulletWorld() {
@@ -184,7 +193,7 @@ BulletWorld::~BulletWorld() {
   }
 }
 
-std::unique_ptr<BulletWorld::Object> BulletWorld::AddStatic(const Primitive& p) {
+std::unique_ptr<BulletWorld::Object> BulletWorld::AddStatic(const Primitive& p, int index) {
   auto o = std::make_unique<Object>();
   o->own_shape = MakeShape(p);
   o->object.setCollisionShape(o->own_shape.shape.get());
@@ -194,6 +203,7 @@ std::unique_ptr<BulletWorld::Object> BulletWorld::AddStatic(const Primitive& p) 
   o->object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
   o->object.setActivationState(ISLAND_SLEEPING);  // its box is computed once, when added
   o->object.setUserIndex(static_cast<int>(KindOf(p.role)));
+  o->object.setUserIndex2(index);
   o->group = kStaticGroup;
   o->mask = kUavGroup | kRayGroup;
   world_->addCollisionObject(&o->object, o->group, o->mask);
@@ -203,7 +213,9 @@ std::unique_ptr<BulletWorld::Object> BulletWorld::AddStatic(const Primitive& p) 
 void BulletWorld::SetObstacles(const Geometry& obstacles) {
   for (auto& o : obstacles_) world_->removeCollisionObject(&o->object);
   obstacles_.clear();
-  for (const Primitive& p : obstacles) obstacles_.push_back(AddStatic(p));
+  for (const Primitive& p : obstacles) {
+    obstacles_.push_back(AddStatic(p, static_cast<int>(background_.size() + obstacles_.size())));
+  }
 }
 
 void BulletWorld::SetUavPose(int uav, const Eigen::Vector3d& position, double yaw) {
@@ -261,11 +273,25 @@ std::vector<Contact> BulletWorld::DetectContacts() {
   return contacts;
 }
 
-double BulletWorld::RayFraction(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int self) const {
+RayHit BulletWorld::CastRay(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int self) const {
   const btVector3 f = Bt(from), t = Bt(to);
-  IgnoreSelfRay callback(f, t, self);
+  // Bullet's default ray test against convex shapes (the sub-simplex cast) is approximate: the
+  // depth sweep (depth_sweep.h) found it hitting a prism a ray passed 1.4 cm beside, and the
+  // ground slab centimetres off its plane. GJK's cast is exact where it hits, but now and then
+  // misses a solid (a rock at 6.6 m): where it sees nothing, the sub-simplex cast looks again.
+  IgnoreSelfRay callback(f, t, self, /*gjk=*/true);
   world_->rayTest(f, t, callback);
-  return callback.hasHit() ? callback.m_closestHitFraction : 1.0;
+  if (!callback.hasHit()) {
+    callback = IgnoreSelfRay(f, t, self, /*gjk=*/false);
+    world_->rayTest(f, t, callback);
+  }
+  RayHit hit;
+  if (!callback.hasHit()) return hit;
+  hit.fraction = callback.m_closestHitFraction;
+  hit.part = callback.part;
+  const btCollisionObject* object = callback.m_collisionObject;
+  (object->getUserIndex() == kUavTag ? hit.uav : hit.primitive) = object->getUserIndex2();
+  return hit;
 }
 
 }  // namespace cfsnav::actor::env

@@ -32,6 +32,15 @@ struct Contact {
   int other_uav = -1;  // for kUav
 };
 
+// The closest thing a ray met: a UAV, a static primitive, or nothing.
+struct RayHit {
+  double fraction = 1;  // in (0, 1] along from -> to; 1 when nothing is hit
+  int uav = -1;         // the UAV hit, or -1
+  int primitive = -1;   // the static hit, or -1: its index in the background, then the obstacles
+  int part = -1;        // a compound's child (quadrotor.h's parts) or a terrain's triangle; -1 otherwise
+  bool hit() const { return uav >= 0 || primitive >= 0; }
+};
+
 class BulletWorld {
  public:
   // `background` (ground, terrain, scenery) stays for the world's life.
@@ -52,9 +61,8 @@ class BulletWorld {
   // that is active).
   std::vector<Contact> DetectContacts();
 
-  // Fraction t in (0, 1] of the closest hit on from -> to against statics and enabled UAVs
-  // other than `self`; 1 when nothing is hit.
-  double RayFraction(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int self) const;
+  // The closest hit on from -> to against statics and enabled UAVs other than `self`.
+  RayHit CastRay(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int self) const;
 
   int num_uavs() const { return static_cast<int>(uavs_.size()); }
 
@@ -62,7 +70,7 @@ class BulletWorld {
 
  private:
   struct Object;
-  std::unique_ptr<Object> AddStatic(const Primitive& p);
+  std::unique_ptr<Object> AddStatic(const Primitive& p, int index);
 
   std::unique_ptr<btCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;

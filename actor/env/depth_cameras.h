@@ -11,13 +11,12 @@
 
 #include <Eigen/Core>
 
+#include "actor/env/bullet_world.h"
 #include "actor/env/camera_model.h"
 #include "actor/env/geometry.h"
 #include "common/util/status.h"
 
 namespace cfsnav::actor::env {
-
-class BulletWorld;
 
 struct CameraPose {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
@@ -50,7 +49,9 @@ class RayCastCameras : public DepthCameras {
  public:
   RayCastCameras(const BulletWorld* world, CameraModel model);
   Status SetStatics(const Geometry&) override { return Status::Ok(); }
-  Status Render(const SwarmView& view, std::span<float> out) override;
+  Status Render(const SwarmView& view, std::span<float> out) override { return Render(view, out, {}); }
+  // Also what each pixel's ray hit, in the same layout as out (hits: empty, or out's size).
+  Status Render(const SwarmView& view, std::span<float> out, std::span<RayHit> hits);
 
  private:
   const BulletWorld* world_;

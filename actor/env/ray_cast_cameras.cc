@@ -13,11 +13,15 @@ RayCastCameras::RayCastCameras(const BulletWorld* world, CameraModel model) : wo
   }
 }
 
-Status RayCastCameras::Render(const SwarmView& view, std::span<float> out) {
+Status RayCastCameras::Render(const SwarmView& view, std::span<float> out, std::span<RayHit> hits) {
   const std::size_t pixels = directions_.size();
   if (out.size() != view.cameras.size() * pixels) {
     return InvalidArgument("RayCastCameras::Render: output holds " + std::to_string(out.size()) + " values, need " +
                            std::to_string(view.cameras.size() * pixels));
+  }
+  if (!hits.empty() && hits.size() != out.size()) {
+    return InvalidArgument("RayCastCameras::Render: " + std::to_string(hits.size()) + " hits for " +
+                           std::to_string(out.size()) + " pixels");
   }
   for (std::size_t i = 0; i < view.cameras.size(); ++i) {
     const CameraPose& cam = view.cameras[i];
@@ -26,8 +30,10 @@ Status RayCastCameras::Render(const SwarmView& view, std::span<float> out) {
       const Eigen::Vector3d& d = directions_[p];
       // A ray of forward extent max_range: hit fraction t means z-depth t * max_range.
       const Eigen::Vector3d world_dir(c * d.x() - s * d.y(), s * d.x() + c * d.y(), d.z());
-      const double t = world_->RayFraction(cam.position, cam.position + model_.max_range * world_dir, cam.uav);
-      out[i * pixels + p] = static_cast<float>(std::clamp(t * model_.max_range, model_.min_range, model_.max_range));
+      const RayHit hit = world_->CastRay(cam.position, cam.position + model_.max_range * world_dir, cam.uav);
+      out[i * pixels + p] =
+          static_cast<float>(std::clamp(hit.fraction * model_.max_range, model_.min_range, model_.max_range));
+      if (!hits.empty()) hits[i * pixels + p] = hit;
     }
   }
   return Status::Ok();

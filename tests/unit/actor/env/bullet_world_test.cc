@@ -93,7 +93,7 @@ TEST(BulletWorldTest, TerrainCollidesAndIsSeenWhereItsHeightFieldSays) {
   BulletWorld world({Ground(arena, terrain->MinHeight()), TerrainPrimitive(terrain)}, 1, 0.25);
   for (const auto& [x, y] : {std::pair{-3.3, 1.2}, {0.4, -2.7}, {2.6, 3.9}}) {
     const double surface = terrain->HeightAt(x, y);
-    EXPECT_NEAR(10.0 - world.RayFraction({x, y, 10.0}, {x, y, 0.0}, -1) * 10.0, surface, 1e-3) << x << ", " << y;
+    EXPECT_NEAR(10.0 - world.CastRay({x, y, 10.0}, {x, y, 0.0}, -1).fraction * 10.0, surface, 1e-3) << x << ", " << y;
     auto down = FlyUntilContact(&world, {x, y, surface + 1.0}, {x, y, surface - 1.0});
     ASSERT_TRUE(down.has_value());
     EXPECT_EQ(down->kind, ContactKind::kGround);
@@ -121,9 +121,27 @@ TEST(BulletWorldTest, RaysSeeSolidsAndOtherUavsButNotThemselves) {
   BulletWorld world({wall}, 2, 0.25);
   world.SetUavPose(0, {0, 0, 2}, 0.0);
   world.SetUavPose(1, {0, 5, 2}, 0.0);
-  EXPECT_NEAR(world.RayFraction({0, 0, 2}, {10, 0, 2}, 0) * 10, 4.5, 1e-3);   // the wall's face
-  EXPECT_NEAR(world.RayFraction({0, 0, 2}, {0, 10, 2}, 0) * 10, 4.93, 5e-3);  // UAV 1's hub (0.14 m wide)
-  EXPECT_EQ(world.RayFraction({0, 0, 2}, {0, -10, 2}, 0), 1.0);               // nothing; own sphere ignored
+  EXPECT_NEAR(world.CastRay({0, 0, 2}, {10, 0, 2}, 0).fraction * 10, 4.5, 1e-3);   // the wall's face
+  EXPECT_NEAR(world.CastRay({0, 0, 2}, {0, 10, 2}, 0).fraction * 10, 4.93, 5e-3);  // UAV 1's hub (0.14 m wide)
+  EXPECT_EQ(world.CastRay({0, 0, 2}, {0, -10, 2}, 0).fraction, 1.0);               // nothing; own sphere ignored
+}
+
+TEST(BulletWorldTest, ARayNamesWhatItHit) {
+  const Primitive ground{PrimitiveKind::kBox, PrimitiveRole::kGround, {0, 0, -0.5}, {40, 40, 1}, 0};
+  const Primitive wall{PrimitiveKind::kBox, PrimitiveRole::kObstacle, {5, 0, 2}, {1, 10, 4}, 0};
+  BulletWorld world({ground}, 2, 0.25);
+  world.SetObstacles({wall});
+  world.SetUavPose(0, {0, 0, 2}, 0.0);
+  world.SetUavPose(1, {0, 5, 2}, 0.0);
+  const RayHit on_wall = world.CastRay({0, 0, 2}, {10, 0, 2}, 0);
+  EXPECT_EQ(on_wall.primitive, 1);  // after the background's one
+  EXPECT_EQ(on_wall.uav, -1);
+  const RayHit on_ground = world.CastRay({0, 0, 2}, {0, 0, -8}, 0);
+  EXPECT_EQ(on_ground.primitive, 0);
+  const RayHit on_uav = world.CastRay({0, 0, 2}, {0, 10, 2}, 0);
+  EXPECT_EQ(on_uav.uav, 1);
+  EXPECT_EQ(on_uav.part, 0);  // quadrotor.h's first part: the hub
+  EXPECT_FALSE(world.CastRay({0, 0, 2}, {0, -10, 2}, 0).hit());
 }
 
 }  // namespace

@@ -33,12 +33,14 @@ TEST(QuadrotorTest, TheBulletBodyIsItsParts) {
     BulletWorld world({Quadrotor({0, 0, 2}, 0.5, yaw, PrimitiveRole::kObstacle)}, 0, 0.25);
     const auto depth_from_above = [&](double r, double bearing) {
       const double x = r * std::cos(bearing + yaw), y = r * std::sin(bearing + yaw);
-      return 10.0 * world.RayFraction({x, y, 12}, {x, y, 2}, -1);
+      return 10.0 * world.CastRay({x, y, 12}, {x, y, 2}, -1).fraction;
     };
     EXPECT_NEAR(depth_from_above(0.0, 0.0), 10.0 - 0.03, 5e-3);         // the hub's top: 0.2 x 0.15 up
     EXPECT_NEAR(depth_from_above(0.15, M_PI / 4), 10.0 - 0.075, 5e-3);  // a rotor's top
-    EXPECT_EQ(world.RayFraction({0.2 * std::cos(yaw), 0.2 * std::sin(yaw), 12},
-                                {0.2 * std::cos(yaw), 0.2 * std::sin(yaw), 1.9}, -1),
+    EXPECT_EQ(world
+                  .CastRay({0.2 * std::cos(yaw), 0.2 * std::sin(yaw), 12},
+                           {0.2 * std::cos(yaw), 0.2 * std::sin(yaw), 1.9}, -1)
+                  .fraction,
               1.0);  // between two arms, inside no rotor
   }
 }
