@@ -32,6 +32,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools                        # DDS C API, idlc, ddsperf
   libbullet-dev                                          # physics and collisions
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # headless EGL + GL (Mesa llvmpipe)
+  libembree-dev                                          # Embree: the CPU depth cameras (camera.backend)
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # images and plots
   libprotobuf-dev protobuf-compiler                      # configs, checkpoints
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32

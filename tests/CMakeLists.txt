@@ -89,7 +89,8 @@ cfsnav_add_test(NAME env_test LABEL unit
 # exit: frames of no module, which no LSan suppression can name. Leak checks are off for this
 # test only (appended to what the environment sets); every other ASan check stays on.
 cfsnav_add_test(NAME render_test LABEL unit
-  SOURCES unit/actor/env/render/depth_renderer_test.cc unit/actor/env/scene_stats_test.cc
+  SOURCES unit/actor/env/render/depth_renderer_test.cc unit/actor/env/render/depth_sweep_test.cc
+          unit/actor/env/scene_stats_test.cc
           unit/actor/env/uav_coverage_test.cc
   LIBS cfsnav_env_render
   ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")

@@ -33,20 +33,27 @@ add_library(cfsnav_env STATIC
   reachability.cc
   episode_metrics.cc
   swarm_env.cc
+  depth_sweep.cc
   scene_stats.cc
   uav_coverage.cc
   scenario.cc)
 target_include_directories(cfsnav_env SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(cfsnav_env PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE cfsnav_config ${BULLET_LIBRARIES})
 
-# The only target that includes EGL/GL.
+# The only target that includes EGL/GL or Embree: the depth cameras (camera.backend).
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(embree 3 REQUIRED CONFIG)  # Debian's libembree-dev
 add_library(cfsnav_env_render STATIC
   render/egl_context.cc
   render/meshes.cc
   render/depth_renderer.cc
+  render/embree_depth_cameras.cc
   render/cameras_for_config.cc)
-target_link_libraries(cfsnav_env_render PUBLIC cfsnav_env PRIVATE OpenGL::OpenGL OpenGL::EGL)
+target_link_libraries(cfsnav_env_render PUBLIC cfsnav_env PRIVATE OpenGL::OpenGL OpenGL::EGL embree spdlog::spdlog)
+
+# cfsnav-depth-sweep: every camera backend against Bullet's ray cast (actor/env/depth_sweep.h).
+add_executable(cfsnav-depth-sweep render/cfsnav_depth_sweep_main.cc)
+target_link_libraries(cfsnav-depth-sweep PRIVATE cfsnav_env_render cfsnav_config)
 
 # Scene and trajectory views and depth grids: projections drawn with OpenCV. Only the modules
 # used (Debian's per-module -dev packages); OpenCV's CMake config comes with libopencv-dev, which

@@ -1,8 +1,9 @@
 // cfsnav-bench-env: the simulator on one thread. UAV-steps/s (physics + depth cameras + reward)
 // for 8 and 14 UAVs at 64x64 and 84x84, in the playground and in every test scene (grassland,
-// snow mountain, forest: their scenery and terrain) with 4 obstacles, with
-// EGL rendering and with the Bullet ray-cast cameras (the baseline) in the same run; and the
-// cameras alone (frames/s). Prints the EGL / ray-cast ratios. Then the world beyond lockstep
+// snow mountain, forest: their scenery and terrain) with 4 obstacles, with EGL rendering (the
+// baseline), Embree ray casting and the Bullet ray-cast cameras in the same run; and the
+// cameras alone (frames/s). Prints the Embree / EGL ratios with issue 33's targets (at least
+// 3x in the test scenes, no slower in the playground). Then the world beyond lockstep
 // (issue 31): a step in the forest with 8 UAVs at 48 and 84 px under the realism profile
 // configs/realism/airsim_ros.pbtxt and with 4 x 4 rays per pixel (camera.samples_per_pixel),
 // each against the lockstep step of the same run; the profile's target is at most 10 % more
@@ -27,7 +28,7 @@ namespace {
 using namespace cfsnav;
 
 struct Case {
-  bool egl;
+  config::CameraConfig::Backend backend;
   config::EnvConfig::Scene scene;
   int uavs;
   int size;
@@ -41,9 +42,11 @@ struct Case {
   }
   std::string Name(const char* what) const {
     // The variant is part of the first segment: names are matched by prefix.
+    std::string camera = config::CameraConfig::Backend_Name(backend);
+    for (char& ch : camera) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     return std::string(what) + (samples > 1 ? "+area" + std::to_string(samples) : "") + (profile ? "+airsim_ros" : "") +
-           "/" + (egl ? "egl" : "raycast") + "/" + SceneName() + (obstacles() ? "4" : "") + "/" + std::to_string(uavs) +
-           "uav/" + std::to_string(size) + "px";
+           "/" + camera + "/" + SceneName() + (obstacles() ? "4" : "") + "/" + std::to_string(uavs) + "uav/" +
+           std::to_string(size) + "px";
   }
 };
 
@@ -58,7 +61,7 @@ config::Config ConfigFor(const Case& c) {
   }
   cfg.mutable_camera()->set_width(c.size);
   cfg.mutable_camera()->set_height(c.size);
-  cfg.mutable_camera()->set_backend(c.egl ? config::CameraConfig::EGL : config::CameraConfig::RAYCAST);
+  cfg.mutable_camera()->set_backend(c.backend);
   cfg.mutable_camera()->set_samples_per_pixel(c.samples);
   return cfg;
 }
@@ -105,22 +108,22 @@ void BM_Render(benchmark::State& state, Case c) {
     state.SkipWithError("set-up failed");
     return;
   }
-  std::unique_ptr<actor::env::DepthCameras> egl;
+  std::unique_ptr<actor::env::DepthCameras> cameras;
   std::unique_ptr<actor::env::BulletWorld> world;
   actor::env::Geometry statics = (*env)->spec().background;
   statics.insert(statics.end(), (*env)->obstacles().begin(), (*env)->obstacles().end());
-  if (c.egl) {
+  if (c.backend != config::CameraConfig::RAYCAST) {
     auto made = actor::env::render::CamerasForConfig(cfg)((*env)->spec().camera);
     if (!made.ok()) {
       state.SkipWithError(made.status().message().c_str());
       return;
     }
-    egl = std::move(*made);
-    (void)egl->SetStatics(statics);
+    cameras = std::move(*made);
+    (void)cameras->SetStatics(statics);
   } else {
     world = std::make_unique<actor::env::BulletWorld>(statics, c.uavs, cfg.uav().collision_radius());
     for (int i = 0; i < c.uavs; ++i) world->SetUavPose(i, (*env)->uavs()[i].position, (*env)->uavs()[i].yaw);
-    egl = std::make_unique<actor::env::RayCastCameras>(world.get(), (*env)->spec().camera);
+    cameras = std::make_unique<actor::env::RayCastCameras>(world.get(), (*env)->spec().camera);
   }
   std::vector<actor::env::CameraPose> poses;
   std::vector<Eigen::Vector3d> positions;
@@ -131,7 +134,7 @@ void BM_Render(benchmark::State& state, Case c) {
   const std::vector<char> visible(c.uavs, 1);
   std::vector<float> out(static_cast<std::size_t>(c.uavs) * c.size * c.size);
   for (auto _ : state) {
-    if (!egl->Render({poses, positions, visible, cfg.uav().collision_radius()}, out).ok()) {
+    if (!cameras->Render({poses, positions, visible, cfg.uav().collision_radius()}, out).ok()) {
       state.SkipWithError("render failed");
       return;
     }
@@ -145,7 +148,7 @@ void BM_Render(benchmark::State& state, Case c) {
 
 int main(int argc, char** argv) {
   KeepFreedMemory();
-  FlagParser flags("cfsnav-bench-env", "Simulator UAV-steps/s and camera frames/s, EGL vs Bullet ray casting.");
+  FlagParser flags("cfsnav-bench-env", "Simulator UAV-steps/s and camera frames/s: EGL, Embree, Bullet ray casts.");
   bool smoke = false;
   flags.AddBool("smoke", &smoke, "one small case, briefly, to check that it runs");
   bench::SplitArgs args = bench::SplitBenchmarkFlags(argc, argv);
@@ -159,7 +162,10 @@ int main(int argc, char** argv) {
     for (const int uavs : {8, 14}) {
       for (const int size : {64, 84}) {
         if (smoke && (uavs != 8 || size != 64 || scene != config::EnvConfig::FOREST)) continue;
-        for (const bool egl : {true, false}) cases.push_back({egl, scene, uavs, size});
+        for (const auto backend :
+             {config::CameraConfig::EGL, config::CameraConfig::EMBREE, config::CameraConfig::RAYCAST}) {
+          cases.push_back({backend, scene, uavs, size});
+        }
       }
     }
   }
@@ -167,7 +173,7 @@ int main(int argc, char** argv) {
   std::vector<Case> lockstep, variants;
   for (const int size : {48, 84}) {
     if (smoke && size != 48) continue;
-    const Case base{true, config::EnvConfig::FOREST, 8, size};
+    const Case base{config::CameraConfig::EGL, config::EnvConfig::FOREST, 8, size};
     Case profile = base, area = base;
     profile.profile = true;
     area.samples = 4;
@@ -203,22 +209,25 @@ int main(int argc, char** argv) {
   bench::CapturingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
 
-  std::printf("\n== summary (one thread; LP_NUM_THREADS=0)\n");
+  std::printf("\n== summary (one thread; LP_NUM_THREADS=0): UAV-steps/s, and camera frames/s alone\n");
   std::printf(
-      "| scene | UAVs | px | UAV-steps/s EGL | ray cast | ratio | camera frames/s EGL | ray cast | ratio "
-      "|\n|---|---|---|---|---|---|---|---|---|\n");
+      "| scene | UAVs | px | steps EGL | Embree | ray cast | Embree / EGL | target | frames EGL | Embree | ray cast "
+      "| Embree / EGL |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Case& c : cases) {
-    if (!c.egl) continue;
-    Case rc = c;
-    rc.egl = false;
-    const double se = reporter.Counter(c.Name("step") + "/", "UAV-steps/s"),
-                 sr = reporter.Counter(rc.Name("step") + "/", "UAV-steps/s");
-    const double fe = reporter.Counter(c.Name("render") + "/", "frames/s"),
-                 fr = reporter.Counter(rc.Name("render") + "/", "frames/s");
+    if (c.backend != config::CameraConfig::EGL) continue;
+    Case embree = c, rc = c;
+    embree.backend = config::CameraConfig::EMBREE;
+    rc.backend = config::CameraConfig::RAYCAST;
+    const auto step = [&](const Case& k) { return reporter.Counter(k.Name("step") + "/", "UAV-steps/s"); };
+    const auto frames = [&](const Case& k) { return reporter.Counter(k.Name("render") + "/", "frames/s"); };
+    const double se = step(c), sm = step(embree), sr = step(rc), fe = frames(c), fm = frames(embree), fr = frames(rc);
     if (se == 0 && fe == 0) continue;  // filtered out
-    std::printf("| %s%s | %d | %d | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", c.SceneName().c_str(),
-                c.obstacles() ? ", 4 obstacles" : "", c.uavs, c.size, se, sr, sr > 0 ? se / sr : 0.0, fe, fr,
-                fr > 0 ? fe / fr : 0.0);
+    // Issue 33: at least 3x in the test scenes, no slower in the playground.
+    const double target = c.obstacles() ? 3.0 : 1.0;
+    const double ratio = se > 0 ? sm / se : 0.0;
+    std::printf("| %s%s | %d | %d | %.0f | %.0f | %.0f | %.2fx | >= %.0fx%s | %.0f | %.0f | %.0f | %.2fx |\n",
+                c.SceneName().c_str(), c.obstacles() ? ", 4 obstacles" : "", c.uavs, c.size, se, sm, sr, ratio, target,
+                ratio >= target ? " met" : " NOT met", fe, fm, fr, fe > 0 ? fm / fe : 0.0);
   }
   std::printf(
       "\n== the world beyond lockstep: forest, 8 UAVs, EGL; time per step against lockstep (the profile's "

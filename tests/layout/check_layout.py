@@ -6,7 +6,7 @@ CMake targets' link dependencies.
 
 Every `#include "..."` of a C++ source under a room must name a file of a room that room may
 include (the file is looked up in the tree, then among the generated headers of idl/); every
-`#include <...>` of Cyclone, EGL/GL, Bullet, OpenCV or cpp-httplib must be in the one room that
+`#include <...>` of Cyclone, EGL/GL, Embree, Bullet, OpenCV or cpp-httplib must be in the one room that
 owns that library. targets.tsv (written by the top-level CMakeLists.txt at configure time: one
 line per target: its CMake folder, its sources and its direct link dependencies; a target's room
 is that of its sources) must keep the same rules between the targets of rooms. Prints one line per violation, naming the file and line (or the
@@ -42,6 +42,7 @@ ALLOWED = {
 LIBRARY_OWNERS = [
     (re.compile(r'^dds/'), 'Cyclone DDS', {'common/dds'}),
     (re.compile(r'^(EGL|GL|GLES\d*)/'), 'EGL/OpenGL', {'actor/env/render'}),
+    (re.compile(r'^embree\d*/'), 'Embree', {'actor/env/render'}),
     (re.compile(r'^(btBullet|Bullet|LinearMath/|BulletCollision/|BulletDynamics/)'), 'Bullet', {'actor/env'}),
     (re.compile(r'^opencv2/'), 'OpenCV', {'actor/env'}),
     (re.compile(r'^httplib\.h$'), 'cpp-httplib', {'learner'}),
@@ -51,6 +52,7 @@ LIBRARY_OWNERS = [
 LINK_OWNERS = [
     (re.compile(r'CycloneDDS::'), 'Cyclone DDS', {'cfsnav_dds'}),
     (re.compile(r'OpenGL::'), 'EGL/OpenGL', {'cfsnav_env_render'}),
+    (re.compile(r'(^|/)(lib)?embree\d*($|\.so)'), 'Embree', {'cfsnav_env_render'}),
     (re.compile(r'(^|/)lib(Bullet|LinearMath)'), 'Bullet', {'cfsnav_env'}),
     (re.compile(r'opencv_'), 'OpenCV', {'cfsnav_env_view'}),
     (re.compile(r'HTTPLIB'), 'cpp-httplib', {'cfsnav_dashboard'}),

@@ -1,14 +1,27 @@
 #include "actor/env/render/cameras_for_config.h"
 
+#include <spdlog/spdlog.h>
+
 #include "actor/env/render/depth_renderer.h"
+#include "actor/env/render/embree_depth_cameras.h"
 
 namespace cfsnav::actor::env::render {
 
 env::CameraFactory CamerasForConfig(const config::Config& config) {
-  if (config.camera().backend() == config::CameraConfig::RAYCAST) return nullptr;
+  const config::CameraConfig::Backend backend = config.camera().backend();
+  if (backend == config::CameraConfig::RAYCAST) return nullptr;
   const int cameras = config.env().num_uavs();
-  return [cameras](const env::CameraModel& model) -> Expected<std::unique_ptr<env::DepthCameras>> {
+  return [backend, cameras](const env::CameraModel& model) -> Expected<std::unique_ptr<env::DepthCameras>> {
+    if (backend == config::CameraConfig::EMBREE) {
+      CFSNAV_ASSIGN_OR_RETURN(auto embree, EmbreeDepthCameras::Create(model));
+      return std::unique_ptr<env::DepthCameras>(std::move(embree));
+    }
     CFSNAV_ASSIGN_OR_RETURN(auto egl, EglDepthCameras::Create(model, cameras));
+    if (backend == config::CameraConfig::AUTO && egl->software()) {
+      CFSNAV_ASSIGN_OR_RETURN(auto embree, EmbreeDepthCameras::Create(model));
+      spdlog::debug("camera.backend AUTO: {} (EGL is {}, a CPU rasteriser)", embree->description(), egl->description());
+      return std::unique_ptr<env::DepthCameras>(std::move(embree));
+    }
     return std::unique_ptr<env::DepthCameras>(std::move(egl));
   };
 }

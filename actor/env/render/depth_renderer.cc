@@ -59,16 +59,6 @@ int MeshIndex(const env::Primitive& p, int kinds) {
   return static_cast<int>(p.kind) + kinds * static_cast<int>(DetailFor(p));
 }
 
-Eigen::Matrix4f ModelMatrix(const env::Primitive& p) {
-  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-  const float c = static_cast<float>(std::cos(p.yaw)), s = static_cast<float>(std::sin(p.yaw));
-  Eigen::Matrix3f r;
-  r << c, -s, 0, s, c, 0, 0, 0, 1;
-  m.topLeftCorner<3, 3>() = r * p.size.cast<float>().asDiagonal();
-  m.topRightCorner<3, 1>() = p.center.cast<float>();
-  return m;
-}
-
 // World -> OpenGL eye coordinates of a camera at `pos` with heading `yaw` (camera frame: x
 // forward, y left, z up; eye frame: -z forward, x right, y up).
 Eigen::Matrix4f ViewMatrix(const Eigen::Vector3d& pos, double yaw) {

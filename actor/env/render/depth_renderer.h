@@ -29,6 +29,7 @@ class EglDepthCameras : public env::DepthCameras {
   Status Render(const env::SwarmView& view, std::span<float> out) override;
 
   const std::string& description() const { return context_->description(); }
+  bool software() const { return context_->software(); }
   // Triangles drawn by the latest Render(), over all cameras (after culling).
   long triangles_drawn() const { return triangles_drawn_; }
 

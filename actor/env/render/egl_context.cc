@@ -99,8 +99,9 @@ Expected<std::unique_ptr<EglContext>> EglContext::Create() {
   if (context == EGL_NO_CONTEXT) return Internal(EglErrorText("eglCreateContext(OpenGL 3.3 core)"));
   ctx->context_ = context;
   CFSNAV_RETURN_IF_ERROR(ctx->MakeCurrent());
-  ctx->description_ = platform + ": " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)) + " (" +
-                      reinterpret_cast<const char*>(glGetString(GL_VERSION)) + ")";
+  const std::string renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  ctx->description_ = platform + ": " + renderer + " (" + reinterpret_cast<const char*>(glGetString(GL_VERSION)) + ")";
+  for (const char* cpu : {"llvmpipe", "softpipe", "swrast"}) ctx->software_ |= renderer.find(cpu) != std::string::npos;
   return ctx;
 }
 

@@ -23,12 +23,15 @@ class EglContext {
   Status MakeCurrent();
   // "platform: GL_RENDERER (GL_VERSION)", for the logs.
   const std::string& description() const { return description_; }
+  // Whether GL_RENDERER is one of Mesa's CPU rasterisers (llvmpipe, softpipe, swrast): no GPU.
+  bool software() const { return software_; }
 
  private:
   EglContext() = default;
   void* display_ = nullptr;  // EGLDisplay
   void* context_ = nullptr;  // EGLContext
   std::string description_;
+  bool software_ = false;
 };
 
 // "eglCreateContext failed: EGL error 0x3003 (EGL_BAD_ALLOC)" for the current EGL error.

@@ -11,6 +11,14 @@ namespace {
 int Segments(Detail d) { return d == Detail::kFine ? 24 : 12; }  // around curved shapes
 int Rings(Detail d) { return d == Detail::kFine ? 12 : 8; }      // sphere latitude bands
 
+// An inscribed polygon's chords sag inside the true surface by up to 1 - c of its radius (c:
+// the cosine of half a step, times the other direction's for a sphere's faces). Vertices
+// pushed out by 2 / (1 + c) split that error evenly, +-(1 - c) / (1 + c): half the worst gap
+// (cylinders of 12 sides: 1.7 % of the radius instead of 3.4 %). The depth sweep
+// (depth_sweep.h) found the inscribed meshes' gap the most common disagreement with Bullet.
+double Balanced(double c) { return 2.0 / (1.0 + c); }
+double HalfStepCosine(int steps_per_turn) { return std::cos(std::numbers::pi / steps_per_turn); }
+
 void Triangle(std::vector<float>* v, const float* a, const float* b, const float* c) {
   v->insert(v->end(), a, a + 3);
   v->insert(v->end(), b, b + 3);
@@ -42,11 +50,12 @@ std::vector<float> Extrusion(int sides, double r, double a0, bool apex) {
 std::vector<float> Sphere(Detail detail) {
   std::vector<float> v;
   const int rings = Rings(detail), segments = Segments(detail);
+  const double r = 0.5 * Balanced(HalfStepCosine(segments) * HalfStepCosine(2 * rings));
   const auto point = [&](int ring, int seg, float* out) {
     const double theta = std::numbers::pi * ring / rings, phi = 2 * std::numbers::pi * seg / segments;
-    out[0] = static_cast<float>(0.5 * std::sin(theta) * std::cos(phi));
-    out[1] = static_cast<float>(0.5 * std::sin(theta) * std::sin(phi));
-    out[2] = static_cast<float>(0.5 * std::cos(theta));
+    out[0] = static_cast<float>(r * std::sin(theta) * std::cos(phi));
+    out[1] = static_cast<float>(r * std::sin(theta) * std::sin(phi));
+    out[2] = static_cast<float>(r * std::cos(theta));
   };
   for (int r = 0; r < rings; ++r) {
     for (int s = 0; s < segments; ++s) {
@@ -103,7 +112,22 @@ std::vector<float> Quadrotor(Detail detail) {
 
 }  // namespace
 
+Eigen::Matrix4f ModelMatrix(const env::Primitive& p) {
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  const float c = static_cast<float>(std::cos(p.yaw)), s = static_cast<float>(std::sin(p.yaw));
+  Eigen::Matrix3f r;
+  r << c, -s, 0, s, c, 0, 0, 0, 1;
+  m.topLeftCorner<3, 3>() = r * p.size.cast<float>().asDiagonal();
+  m.topRightCorner<3, 1>() = p.center.cast<float>();
+  return m;
+}
+
 Detail DetailFor(const env::Primitive& p) {
+  // A cone seen from below meets the rays at a slant that stretches its mesh's radial error
+  // along them, and a coarse sphere's faces sag 2.7 % of its radius: at the coarse level the
+  // forest's crowns (99.6 % of pixels) and the grassland's bushes (99.88 %) failed the depth
+  // sweep.
+  if (p.kind == env::PrimitiveKind::kCone || p.kind == env::PrimitiveKind::kSphere) return Detail::kFine;
   return p.FootprintRadius() <= kCoarseMaxRadius ? Detail::kCoarse : Detail::kFine;
 }
 
@@ -114,9 +138,9 @@ std::vector<float> UnitMesh(env::PrimitiveKind kind, Detail detail) {
     case env::PrimitiveKind::kSphere:
       return Sphere(detail);
     case env::PrimitiveKind::kCylinder:
-      return Extrusion(Segments(detail), 0.5, 0, false);
+      return Extrusion(Segments(detail), 0.5 * Balanced(HalfStepCosine(Segments(detail))), 0, false);
     case env::PrimitiveKind::kCone:
-      return Extrusion(Segments(detail), 0.5, 0, true);
+      return Extrusion(Segments(detail), 0.5 * Balanced(HalfStepCosine(Segments(detail))), 0, true);
     case env::PrimitiveKind::kTriangularPrism:
       return Extrusion(3, 1.0 / std::sqrt(3.0), std::numbers::pi / 2, false);
     case env::PrimitiveKind::kQuadrotor:

@@ -147,7 +147,8 @@ TEST(MeshesTest, UnitMeshesAreTrianglesOfTheUnitShape) {
     ASSERT_FALSE(mesh.empty());
     ASSERT_EQ(mesh.size() % 9, 0u);
     // The prism's cross-section is centred on its centroid: its corners lie at 1 / sqrt(3).
-    const float bound = kind == env::PrimitiveKind::kTriangularPrism ? 0.5774f : 0.5f + 1e-6f;
+    // Curved shapes' vertices lie up to 2.7 % outside their radius (meshes.h).
+    const float bound = kind == env::PrimitiveKind::kTriangularPrism ? 0.5774f : 0.5f * 1.028f;
     for (float x : mesh) EXPECT_LE(std::abs(x), bound);
   }
 }
