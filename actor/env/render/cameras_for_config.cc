@@ -11,13 +11,16 @@ env::CameraFactory CamerasForConfig(const config::Config& config) {
   const config::CameraConfig::Backend backend = config.camera().backend();
   if (backend == config::CameraConfig::RAYCAST) return nullptr;
   const int cameras = config.env().num_uavs();
-  return [backend, cameras](const env::CameraModel& model) -> Expected<std::unique_ptr<env::DepthCameras>> {
+  // On a CPU, llvmpipe draws the open playground faster than Embree traces it (0.8x,
+  // docs/results.md); every scene with scenery is faster traced.
+  const bool scenery = config.env().scene() != config::EnvConfig::PLAYGROUND;
+  return [backend, cameras, scenery](const env::CameraModel& model) -> Expected<std::unique_ptr<env::DepthCameras>> {
     if (backend == config::CameraConfig::EMBREE) {
       CFSNAV_ASSIGN_OR_RETURN(auto embree, EmbreeDepthCameras::Create(model));
       return std::unique_ptr<env::DepthCameras>(std::move(embree));
     }
     CFSNAV_ASSIGN_OR_RETURN(auto egl, EglDepthCameras::Create(model, cameras));
-    if (backend == config::CameraConfig::AUTO && egl->software()) {
+    if (backend == config::CameraConfig::AUTO && egl->software() && scenery) {
       CFSNAV_ASSIGN_OR_RETURN(auto embree, EmbreeDepthCameras::Create(model));
       spdlog::debug("camera.backend AUTO: {} (EGL is {}, a CPU rasteriser)", embree->description(), egl->description());
       return std::unique_ptr<env::DepthCameras>(std::move(embree));

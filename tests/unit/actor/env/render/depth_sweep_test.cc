@@ -81,17 +81,22 @@ TEST(EmbreeDepthCamerasTest, SkipsItsOwnBodyAndSeesAnotherUav) {
   EXPECT_EQ((*cameras)->Render({poses, positions, visible, radius}, wrong).code(), StatusCode::kInvalidArgument);
 }
 
-TEST(CamerasForConfigTest, AutoPicksEmbreeOverACpuRasteriserAndEglOverAGpu) {
+// AUTO: Embree over a CPU rasteriser where there is scenery, EGL in the playground and on a GPU.
+TEST(CamerasForConfigTest, AutoPicksEmbreeOverACpuRasteriserInScenesWithScenery) {
   config::Config c;
   c.mutable_env()->set_num_uavs(2);
   ASSERT_EQ(c.camera().backend(), config::CameraConfig::AUTO);  // the default
   const env::CameraModel model = env::CameraModel::FromConfig(c.camera());
   auto egl = EglDepthCameras::Create(model, 2);
   ASSERT_TRUE(egl.ok()) << egl.status().message();
-  auto cameras = CamerasForConfig(c)(model);
-  ASSERT_TRUE(cameras.ok()) << cameras.status().message();
-  const bool embree = dynamic_cast<EmbreeDepthCameras*>(cameras->get()) != nullptr;
-  EXPECT_EQ(embree, (*egl)->software()) << (*egl)->description();
+  for (const auto scene : {config::EnvConfig::PLAYGROUND, config::EnvConfig::FOREST}) {
+    c.mutable_env()->set_scene(scene);
+    auto cameras = CamerasForConfig(c)(model);
+    ASSERT_TRUE(cameras.ok()) << cameras.status().message();
+    const bool embree = dynamic_cast<EmbreeDepthCameras*>(cameras->get()) != nullptr;
+    EXPECT_EQ(embree, (*egl)->software() && scene != config::EnvConfig::PLAYGROUND)
+        << config::EnvConfig::Scene_Name(scene) << ", " << (*egl)->description();
+  }
 }
 
 }  // namespace
