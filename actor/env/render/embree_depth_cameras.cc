@@ -14,9 +14,10 @@ namespace {
 constexpr int kTile = 4;  // 4 x 4 pixels: one 16-ray packet
 
 // Instance masks: UAV u < 31 has bit u, later UAVs share bit 31, the statics have every bit. A
-// camera's rays leave out its own UAV's bit, so that Embree does not even enter that instance
-// (a ray starting inside its own body, filtered hit by hit, cost 10x the ray: 55 ns against
-// 5 ns); the filter below still skips the own body of a UAV sharing bit 31.
+// camera's rays leave out its own UAV's bit, so that Embree does not even enter that instance:
+// a ray starting inside its own body and filtered hit by hit cost 55 ns, against 14 ns masked
+// (8 UAVs in view; 5 ns with none). The filter below still skips the own body of a UAV sharing
+// bit 31.
 constexpr int kMaskedUavs = 31;
 unsigned UavMask(int uav) { return 1u << std::min(uav, kMaskedUavs); }
 
