@@ -60,7 +60,7 @@ OwnedShape TerrainShape(const Terrain& terrain) {
   OwnedShape owned;
   auto& mesh = owned.mesh;
   mesh = std::make_unique<btTriangleMesh>(/*use32bitIndices=*/true, /*use4componentVertices=*/false);
-  for (const Terrain::Tile& tile : terrain.Tiles(8)) {
+  for (const Terrain::Tile& tile : terrain.Tiles()) {
     const std::vector<float>& v = tile.triangles;
     for (std::size_t k = 0; k + 8 < v.size(); k += 9) {
       mesh->addTriangle(btVector3(v[k], v[k + 1], v[k + 2]), btVector3(v[k + 3], v[k + 4], v[k + 5]),

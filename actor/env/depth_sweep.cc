@@ -178,9 +178,8 @@ class PoseDrawer {
       case PoseKind::kTileEdge: {
         const Terrain& terrain = *spec_.terrain;
         if (terrain.flat()) return {VolumePoint(0.3, 1.0), Yaw(), -1};
-        // Terrain::Tiles(8) of 2 m cells: an edge every 16 m from the grid's corner. Low over
-        // the ground, where the tiles' seams fill the lower rows.
-        const double tile = 16.0;
+        // Near a tile's edge, low over the ground, where the tiles' seams fill the lower rows.
+        const double tile = terrain.TileSide();
         const bool along_x = Uniform(0, 1) < 0.5;
         const double lo = along_x ? terrain.XMin() : terrain.YMin(), hi = along_x ? terrain.XMax() : terrain.YMax();
         const int edges = std::max(1, static_cast<int>(std::floor((hi - lo) / tile)) - 1);

@@ -36,13 +36,17 @@ class Terrain {
   double YMax() const { return y0_ + ny_ * cell_; }
 
   // Triangles (x, y, z per vertex, three vertices per triangle) of square tiles of
-  // `cells_per_tile` cells, with the centre and radius of each tile's bounding sphere.
+  // `cells_per_tile` cells, with the centre and radius of each tile's bounding sphere. Bullet
+  // and every camera take the same tiles, of kTileCells.
   struct Tile {
     std::vector<float> triangles;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     double radius = 0;
   };
-  std::vector<Tile> Tiles(int cells_per_tile) const;
+  static constexpr int kTileCells = 8;
+  std::vector<Tile> Tiles(int cells_per_tile = kTileCells) const;
+  // A tile's side (kTileCells cells), metres: its edges lie on XMin() + k x TileSide() (and Y).
+  double TileSide() const { return kTileCells * cell_; }
 
  private:
   double Vertex(int i, int j) const { return heights_[static_cast<std::size_t>(j) * (nx_ + 1) + i]; }

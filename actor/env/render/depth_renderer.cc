@@ -195,7 +195,7 @@ void EglDepthCameras::UploadTerrain(const std::shared_ptr<const env::Terrain>& t
   terrain_tiles_.clear();
   if (terrain == nullptr) return;
   std::vector<float> vertices;
-  for (const env::Terrain::Tile& tile : terrain->Tiles(8)) {
+  for (const env::Terrain::Tile& tile : terrain->Tiles()) {
     terrain_tiles_.push_back({static_cast<int>(vertices.size() / 3), static_cast<int>(tile.triangles.size() / 3),
                               tile.centre.cast<float>(), static_cast<float>(tile.radius)});
     vertices.insert(vertices.end(), tile.triangles.begin(), tile.triangles.end());

@@ -170,7 +170,7 @@ Status EmbreeDepthCameras::SetStatics(const env::Geometry& statics) {
   std::vector<float> triangles;
   for (const env::Primitive& p : statics) {
     if (p.kind == env::PrimitiveKind::kTerrain) {
-      for (const env::Terrain::Tile& tile : p.terrain->Tiles(8)) {
+      for (const env::Terrain::Tile& tile : p.terrain->Tiles()) {
         triangles.insert(triangles.end(), tile.triangles.begin(), tile.triangles.end());
       }
       continue;

@@ -55,7 +55,7 @@ TEST(TerrainTest, FlatOutsideItsGridAndWhenEmpty) {
   const Terrain flat;
   EXPECT_TRUE(flat.flat());
   EXPECT_EQ(flat.HeightAt(3, 4), 0.0);
-  EXPECT_TRUE(flat.Tiles(8).empty());
+  EXPECT_TRUE(flat.Tiles().empty());
   EXPECT_LE(t.LowestUnder(0.0, 1.0, 0.7), t.HeightAt(0.0, 1.0));
 }
 
