@@ -3,7 +3,7 @@
 cfsnav_add_test(NAME util_test LABEL unit
   SOURCES unit/common/util/status_test.cc unit/common/util/crc32_test.cc
           unit/common/util/flags_test.cc unit/common/util/logging_test.cc unit/common/util/run_dir_lock_test.cc
-          unit/common/util/json_test.cc
+          unit/common/util/json_test.cc unit/common/util/time_profile_test.cc
   LIBS cfsnav_util)
 
 cfsnav_add_test(NAME subprocess_test LABEL unit
