@@ -60,6 +60,10 @@ struct ActorStatusMsg {
   double uav_collision_rate = 0, obstacle_collision_rate = 0, scenery_collision_rate = 0, ground_contact_rate = 0,
          left_volume_rate = 0, timeout_rate = 0;
   uint64_t policy_incarnation = 0;
+  // The actor loop's time profile, wall seconds since it started (actor_status.idl).
+  struct Seconds {
+    double policy = 0, physics = 0, camera = 0, reward = 0, transport = 0, held_back = 0, other = 0;
+  } seconds;
 };
 
 }  // namespace cfsnav::dds

@@ -161,6 +161,13 @@ struct StatusTopic {
     w->left_volume_rate = m.left_volume_rate;
     w->timeout_rate = m.timeout_rate;
     w->policy_incarnation = m.policy_incarnation;
+    w->seconds_policy = m.seconds.policy;
+    w->seconds_physics = m.seconds.physics;
+    w->seconds_camera = m.seconds.camera;
+    w->seconds_reward = m.seconds.reward;
+    w->seconds_transport = m.seconds.transport;
+    w->seconds_held_back = m.seconds.held_back;
+    w->seconds_other = m.seconds.other;
   }
   Msg FromWire(const Wire& w) {
     Msg m;
@@ -184,6 +191,13 @@ struct StatusTopic {
     m.left_volume_rate = w.left_volume_rate;
     m.timeout_rate = w.timeout_rate;
     m.policy_incarnation = w.policy_incarnation;
+    m.seconds.policy = w.seconds_policy;
+    m.seconds.physics = w.seconds_physics;
+    m.seconds.camera = w.seconds_camera;
+    m.seconds.reward = w.seconds_reward;
+    m.seconds.transport = w.seconds_transport;
+    m.seconds.held_back = w.seconds_held_back;
+    m.seconds.other = w.seconds_other;
     return m;
   }
 };

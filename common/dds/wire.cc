@@ -152,6 +152,13 @@ Status CheckActorStatus(const ActorStatusMsg& s) {
       {"ground_contact_rate", s.ground_contact_rate, 0, 1},
       {"left_volume_rate", s.left_volume_rate, 0, 1},
       {"timeout_rate", s.timeout_rate, 0, 1},
+      {"seconds_policy", s.seconds.policy, 0, kAny},
+      {"seconds_physics", s.seconds.physics, 0, kAny},
+      {"seconds_camera", s.seconds.camera, 0, kAny},
+      {"seconds_reward", s.seconds.reward, 0, kAny},
+      {"seconds_transport", s.seconds.transport, 0, kAny},
+      {"seconds_held_back", s.seconds.held_back, 0, kAny},
+      {"seconds_other", s.seconds.other, 0, kAny},
   };
   for (const Bound& b : bounds) {
     if (!(b.value >= b.low && b.value <= b.high)) {  // NaN fails both

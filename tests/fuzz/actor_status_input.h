@@ -72,6 +72,13 @@ inline std::vector<dds::ActorStatusMsg> ActorStatusesFromBytes(const uint8_t* da
     w.left_volume_rate = in.Take<double>();
     w.timeout_rate = in.Take<double>();
     w.policy_incarnation = in.Take<uint64_t>();
+    w.seconds_policy = in.Take<double>();
+    w.seconds_physics = in.Take<double>();
+    w.seconds_camera = in.Take<double>();
+    w.seconds_reward = in.Take<double>();
+    w.seconds_transport = in.Take<double>();
+    w.seconds_held_back = in.Take<double>();
+    w.seconds_other = in.Take<double>();
     out.push_back(codec.FromWire(w));
   }
   return out;

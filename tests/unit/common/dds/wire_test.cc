@@ -131,6 +131,8 @@ TEST(ActorStatusWireTest, EachFieldOutOfItsRangeIsRefusedByName) {
   refused([](ActorStatusMsg* s) { s->timeout_rate = 1.5; }, "timeout_rate = 1.5 is not in [0, 1]");
   refused([](ActorStatusMsg* s) { s->steps_per_second = -1; }, "steps_per_second = -1");
   refused([](ActorStatusMsg* s) { s->episode_return = INFINITY; }, "episode_return = inf");
+  refused([](ActorStatusMsg* s) { s->seconds.camera = -0.5; }, "seconds_camera = -0.5 is not in [0, 1e+12]");
+  refused([](ActorStatusMsg* s) { s->seconds.held_back = std::nan(""); }, "seconds_held_back = nan");
   refused([](ActorStatusMsg* s) { s->host = std::string(254, 'a'); }, "host is 254 characters (at most 253)");
   refused([](ActorStatusMsg* s) { s->host = "bad\nhost"; }, "not printable ASCII");
   refused([](ActorStatusMsg* s) { s->schema_version = 7; }, "schema version 7");
