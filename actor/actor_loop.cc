@@ -151,11 +151,17 @@ Status ActorLoop::Flush(const std::atomic<bool>& stop) {
       CFSNAV_RETURN_IF_ERROR(PublishStatusWhenDue());
       CFSNAV_RETURN_IF_ERROR(PollPolicy());
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      profile_.Lap(Part::kHeldBack);
       continue;
     }
     if (waiting_for_learner_) spdlog::info("a learner reads transitions again: sending batch {}", batch.seq);
     waiting_for_learner_ = false;
+    profile_.Lap(Part::kTransport);
+    // A full learner blocks a reliable write up to transport.max_blocking_time_ms: the write's
+    // CPU time is transport, the rest of it was held back.
+    const double cpu_before = ThreadCpuSeconds();
     const Status s = transitions_->Write(batch);
+    profile_.Lap(Part::kTransport, ThreadCpuSeconds() - cpu_before, Part::kHeldBack);
     if (s.ok()) break;
     if (s.code() != StatusCode::kDeadlineExceeded) return s;
     if (stop) {
@@ -165,6 +171,7 @@ Status ActorLoop::Flush(const std::atomic<bool>& stop) {
     spdlog::debug("transitions write timed out; retrying");
     // Held back by the learner is not lost: keep reporting while waiting.
     CFSNAV_RETURN_IF_ERROR(PublishStatusWhenDue());
+    profile_.Lap(Part::kHeldBack);
   }
   pending_.clear();
   return Status::Ok();
@@ -203,6 +210,19 @@ Status ActorLoop::PublishStatus() {
   double total = 0;
   for (double r : recent_returns_) total += r;
   s.episode_return = recent_returns_.empty() ? 0.0 : total / static_cast<double>(recent_returns_.size());
+  const env::SwarmEnv::Profile& e = env_->profile();
+  using EnvPart = env::SwarmEnv::Part;
+  s.seconds.policy = profile_.seconds(Part::kPolicy);
+  s.seconds.physics = e.seconds(EnvPart::kPhysics);
+  s.seconds.camera = e.seconds(EnvPart::kCamera);
+  s.seconds.reward = e.seconds(EnvPart::kReward);
+  s.seconds.transport = profile_.seconds(Part::kTransport);
+  s.seconds.held_back = profile_.seconds(Part::kHeldBack);
+  // Every SwarmEnv call lies inside a kEnvironment lap, so its parts fit in it; the rest of it
+  // (episode draws, the calls' own overhead) counts as other.
+  s.seconds.other =
+      profile_.seconds(Part::kOther) +
+      std::max(0.0, profile_.seconds(Part::kEnvironment) - s.seconds.physics - s.seconds.camera - s.seconds.reward);
   last_status_ = now;
   uav_steps_at_status_ = uav_steps_;
   return status_->Write(s);
@@ -220,14 +240,19 @@ Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
     returns_.assign(n, 0.0);
     return Status::Ok();
   };
+  profile_ = {};
   CFSNAV_RETURN_IF_ERROR(start_episode());
+  profile_.Lap(Part::kEnvironment);
   last_status_ = std::chrono::steady_clock::now();
   std::vector<float> actions;
   while (!stop && (max_swarm_steps <= 0 || swarm_steps_ < max_swarm_steps)) {
     CFSNAV_RETURN_IF_ERROR(PollPolicy());
     ChooseActions(&actions);
+    profile_.Lap(Part::kPolicy);
     CFSNAV_ASSIGN_OR_RETURN(const env::StepOutcome out, env_->Step(actions));
+    profile_.Lap(Part::kEnvironment);
     Record(out, actions);
+    profile_.Lap(Part::kTransport);
     ++swarm_steps_;
     if (++steps_in_batch_ >= config_.actor().steps_per_batch()) CFSNAV_RETURN_IF_ERROR(Flush(stop));
     if (out.episode_over) {
@@ -240,9 +265,12 @@ Status ActorLoop::Run(const std::atomic<bool>& stop, int64_t max_swarm_steps) {
         recent_.erase(recent_.begin());
         recent_returns_.erase(recent_returns_.begin());
       }
+      profile_.Lap(Part::kOther);
       CFSNAV_RETURN_IF_ERROR(start_episode());
+      profile_.Lap(Part::kEnvironment);
     }
     CFSNAV_RETURN_IF_ERROR(PublishStatusWhenDue());
+    profile_.Lap(Part::kOther);
   }
   CFSNAV_RETURN_IF_ERROR(Flush(stop));
   return PublishStatus();

@@ -9,7 +9,8 @@
 //        --every actor.steps_per_batch swarm steps--> transitions topic (a full learner blocks
 //        the write: retried, never dropped; with no learner reading, the batch and the
 //        simulation wait until one does)
-//   every actor.status_period_s --> actor_status topic
+//   every actor.status_period_s --> actor_status topic, with the loop's time profile (policy,
+//   physics, camera, reward, transport, held back by the learner, other)
 //
 // Actor K seeds everything with seed + K. Not thread-safe: one loop per process; Run() returns
 // when `stop` is set (SIGTERM) after flushing the pending batch.
@@ -27,6 +28,7 @@
 #include "common/dds/wire.h"
 #include "common/policy/policy.h"
 #include "common/util/logging.h"
+#include "common/util/time_profile.h"
 #include "config.pb.h"
 
 namespace cfsnav::actor {
@@ -86,6 +88,11 @@ class ActorLoop {
   std::vector<double> returns_;  // per UAV, this episode
   std::chrono::steady_clock::time_point last_status_;
   uint64_t uav_steps_at_status_ = 0;
+  // Where Run() spends its wall time (the status's seconds_*): kEnvironment is split further
+  // by SwarmEnv's own profile; kHeldBack is time a write or the simulation waited on the learner
+  // (a write's time beyond its thread's CPU time).
+  enum class Part { kPolicy, kEnvironment, kTransport, kHeldBack, kOther };
+  TimeProfile<Part, 5> profile_;
 };
 
 }  // namespace cfsnav::actor

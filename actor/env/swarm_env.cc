@@ -115,6 +115,7 @@ bool SwarmEnv::OutsideVolume(const Eigen::Vector3d& p) const {
 }
 
 Status SwarmEnv::Reset(uint64_t episode_seed) {
+  profile_.Skip();
   std::mt19937_64 rng(episode_seed);
   Status drawn = Status::Ok();
   for (int draw = 0; draw < kResetDraws; ++draw) {
@@ -150,7 +151,10 @@ Status SwarmEnv::Reset(uint64_t episode_seed) {
   noise_rng_.seed(episode_seed ^ 0x9e3779b97f4a7c15ull);
   realism_rng_.seed(episode_seed ^ 0x5851f42d4c957f2dull);
   schedule_->Reset(n, &realism_rng_);
-  return RenderAndObserve(true);
+  profile_.Lap(Part::kReset);
+  const Status observed = RenderAndObserve(true);
+  profile_.Lap(Part::kCamera);
+  return observed;
 }
 
 Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
@@ -201,6 +205,7 @@ Status SwarmEnv::RenderAndObserve(bool reset_stacks) {
 }
 
 Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
+  profile_.Skip();
   const int n = num_uavs();
   if (actions.size() != static_cast<std::size_t>(n) * obs::kActionDim) {
     return InvalidArgument("SwarmEnv::Step: " + std::to_string(actions.size()) + " action values for " +
@@ -251,8 +256,10 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
     }
   }
   ++steps_;
+  profile_.Lap(Part::kPhysics);
   const std::size_t pixels = spec_.observation.Pixels();
   CFSNAV_RETURN_IF_ERROR(RenderAndObserve(false));
+  profile_.Lap(Part::kCamera);
   for (int i = 0; i < n; ++i) {
     if (!active_[i]) continue;
     const double distance = (uavs_[i].position - goals_[i]).norm();
@@ -281,6 +288,7 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
     }
   }
   out.episode_over = std::none_of(active_.begin(), active_.end(), [](char a) { return a != 0; });
+  profile_.Lap(Part::kReward);
   return out;
 }
 

@@ -42,6 +42,7 @@
 #include "actor/env/uav_dynamics.h"
 #include "common/obs/observation_spec.h"
 #include "common/util/status.h"
+#include "common/util/time_profile.h"
 #include "config.pb.h"
 
 namespace cfsnav::actor::env {
@@ -114,6 +115,13 @@ class SwarmEnv {
   const std::vector<char>& active() const { return active_; }
   int steps() const { return steps_; }
 
+  // Where Reset() and Step() spent their wall time since Create: the dynamics and Bullet's
+  // contacts; the cameras, the sensor model and the frame stacks; hazard depth and rewards;
+  // the draws of a reset.
+  enum class Part { kPhysics, kCamera, kReward, kReset };
+  using Profile = TimeProfile<Part, 4>;
+  const Profile& profile() const { return profile_; }
+
  private:
   explicit SwarmEnv(SwarmSpec spec);
   Status RenderAndObserve(bool reset_stacks);
@@ -141,6 +149,7 @@ class SwarmEnv {
   std::vector<char> active_, visible_;
   std::vector<UavEpisode> metrics_;
   int steps_ = 0;
+  Profile profile_;
   // Observation buffers, re-used across steps.
   std::vector<float> depth_, reported_, frames_, vector_obs_;
   std::vector<CameraPose> poses_;
