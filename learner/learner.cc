@@ -359,7 +359,21 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
     record.SetActor(id, "policy_version", static_cast<double>(s.policy_version));
     record.SetActor(id, "policy_latency_ms", s.policy_latency_ms);
     record.SetActor(id, "steps_per_second", s.steps_per_second);
+    const std::pair<const char*, double> seconds[] = {
+        {"seconds_policy", s.seconds.policy},       {"seconds_physics", s.seconds.physics},
+        {"seconds_camera", s.seconds.camera},       {"seconds_reward", s.seconds.reward},
+        {"seconds_transport", s.seconds.transport}, {"seconds_held_back", s.seconds.held_back},
+        {"seconds_other", s.seconds.other}};
+    for (const auto& [name, value] : seconds) record.SetActor(id, name, value);
   }
+  // The trainer thread's time profile since this start (Part).
+  const std::pair<const char*, Part> parts[] = {{"learner_seconds_wait", Part::kWait},
+                                                {"learner_seconds_sample", Part::kSample},
+                                                {"learner_seconds_update", Part::kUpdate},
+                                                {"learner_seconds_broadcast", Part::kBroadcast},
+                                                {"learner_seconds_checkpoint", Part::kCheckpoint},
+                                                {"learner_seconds_report", Part::kReport}};
+  for (const auto& [name, part] : parts) record.Set(name, profile_.seconds(part));
   // Each CFS mask's learning dynamics (issue 18): the zero fraction (the paper's figure), the
   // gate values' quantiles, the share of channels with a gradient, channels opened and closed
   // since the start.
@@ -446,17 +460,22 @@ Status Learner::Run(const std::atomic<bool>& stop) {
   const int batch = config_.sac().batch_size();
   const int64_t max_updates = config_.learner().max_updates();
   sac::UpdateMetrics last;
+  profile_ = {};
   while (!stop && (max_updates == 0 || agent_->updates() < max_updates)) {
     PollStatuses();
     if (std::chrono::steady_clock::now() - last_persist_request_ > persist_period) RequestPersist();
+    profile_.Lap(Part::kReport);
     const Status admitted = limiter_->AwaitAndSample(batch, 200ms);
+    profile_.Lap(Part::kWait);
     if (!admitted.ok()) {
       if (admitted.code() != StatusCode::kDeadlineExceeded) break;
       if (Seconds(std::chrono::steady_clock::now() - last_progress_) > 5.0) Report(last, true);
+      profile_.Lap(Part::kReport);
       continue;
     }
     int restored = 0;
     auto sampled = replay_->Sample(batch, &rng, &restored);
+    profile_.Lap(Part::kSample);
     if (!sampled.ok()) {
       spdlog::warn("replay: {}", sampled.status().message());
       continue;
@@ -466,6 +485,7 @@ Status Learner::Run(const std::atomic<bool>& stop) {
     const auto update_started = std::chrono::steady_clock::now();
     const sac::UpdateMetrics m = agent_->Update(*sampled);
     telemetry_->OnUpdate(Seconds(std::chrono::steady_clock::now() - update_started));
+    profile_.Lap(Part::kUpdate);
     // Actor and temperature figures come from the latest update that had an actor step.
     const sac::UpdateMetrics previous = last;
     last = m;
@@ -476,10 +496,13 @@ Status Learner::Run(const std::atomic<bool>& stop) {
     }
     const int64_t u = agent_->updates();
     if (u % config_.learner().broadcast_every_updates() == 0) CFSNAV_RETURN_IF_ERROR(Broadcast());
+    profile_.Lap(Part::kBroadcast);
     if (u % config_.checkpoint().every_updates() == 0) CFSNAV_RETURN_IF_ERROR(Checkpoint());
+    profile_.Lap(Part::kCheckpoint);
     const bool progress = Seconds(std::chrono::steady_clock::now() - last_progress_) > 5.0;
     if (u % config_.learner().metrics_every_updates() == 0 || progress) Report(last, progress);
     if (mask_log_ && u % config_.learner().mask_every_updates() == 0) LogMasks(last);
+    profile_.Lap(Part::kReport);
   }
   ingest_stop_ = true;
   limiter_->Close();

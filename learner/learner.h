@@ -8,7 +8,8 @@
 //                      --> with each checkpoint and every replay.persist_period_s: the run
 //                          state handed to the persister thread, which writes what replay
 //                          gained to <run_dir>/replay (ReplayStore; ingest and training go on)
-//                      --> every metrics_every_updates: <run_dir>/metrics.jsonl line
+//                      --> every metrics_every_updates: <run_dir>/metrics.jsonl line (with the
+//                          trainer's time profile, learner_seconds_*, and each actor's, seconds_*)
 //                      --> with CFS, every mask_every_updates: <run_dir>/cfs_masks.jsonl line
 //   DDS actor_status --> Telemetry (latest per actor, last seen), folded into the metrics lines
 //   HTTP (dashboard.*): the dashboard page, /metrics, /api/status, /api/history (telemetry.h)
@@ -33,6 +34,7 @@
 #include "common/metrics/metrics_log.h"
 #include "common/metrics/validation_log.h"
 #include "common/util/logging.h"
+#include "common/util/time_profile.h"
 #include "config.pb.h"
 #include "learner/http/dashboard_server.h"
 #include "learner/ingest/ingest.h"
@@ -116,6 +118,11 @@ class Learner {
   bool metrics_log_ok_ = true;
   std::optional<metrics::MetricsLog> mask_log_;                // <run_dir>/cfs_masks.jsonl, with CFS
   std::optional<metrics::ValidationLogWatch> validation_log_;  // <run_dir>/eval.jsonl
+  // Where the trainer thread's wall time goes since this start (metrics learner_seconds_*):
+  // waiting for the rate limiter to admit a batch, sampling it, the SAC update, broadcasts,
+  // checkpoints, and metrics, statuses and persist requests.
+  enum class Part { kWait, kSample, kUpdate, kBroadcast, kCheckpoint, kReport };
+  TimeProfile<Part, 6> profile_;
   std::chrono::steady_clock::time_point started_, last_progress_;
   int64_t updates_at_progress_ = 0;
   uint64_t steps_at_progress_ = 0;

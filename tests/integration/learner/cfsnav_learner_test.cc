@@ -128,6 +128,35 @@ TEST_F(CfsnavLearnerTest, RefusesEveryRogueBatchByReasonAndTrainsOn) {
   EXPECT_EQ(ActorField(last, 77, "ingested_steps"), -1) << last;  // nothing of the rogue's got in
 }
 
+// Where the time goes (cfsnav-bench-train's profile): the trainer's parts and each actor's,
+// every part measured, and each profile adding up to about the time its process ran.
+TEST_F(CfsnavLearnerTest, TheMetricsLineCarriesTheTrainersAndEachActorsTimeProfile) {
+  TrainTo(200);
+  const std::string last = LastLine(run_ / "metrics.jsonl");
+  const double wall = Field(last, "wall_time");
+  double trainer = 0;
+  for (const char* part : {"wait", "sample", "update", "broadcast", "checkpoint", "report"}) {
+    const double s = Field(last, std::string("learner_seconds_") + part);
+    EXPECT_GE(s, 0) << part << ": " << last;
+    trainer += s;
+  }
+  EXPECT_GT(Field(last, "learner_seconds_update"), 0) << last;
+  EXPECT_LE(trainer, wall + 0.01) << last;
+  EXPECT_GT(trainer, 0.8 * wall) << last;
+  double actor = 0;
+  for (const char* part : {"policy", "physics", "camera", "reward", "transport", "held_back", "other"}) {
+    const double s = ActorField(last, 0, std::string("seconds_") + part);
+    EXPECT_GE(s, 0) << part << ": " << last;
+    actor += s;
+  }
+  for (const char* part : {"policy", "physics", "camera", "transport"}) {
+    EXPECT_GT(ActorField(last, 0, std::string("seconds_") + part), 0) << part << ": " << last;
+  }
+  // The actor started beside the learner and reports every second.
+  EXPECT_GT(actor, 0.5 * wall - 2) << last;
+  EXPECT_LT(actor, wall + 5) << last;
+}
+
 TEST_F(CfsnavLearnerTest, ResumesFromThePreviousCheckpointWhenTheNewestIsCorrupt) {
   ASSERT_NO_FATAL_FAILURE(TrainTo(200));  // checkpoints at 100 and 200
   const fs::path newest = run_ / "checkpoints" / "ckpt-000000000200.pb";
