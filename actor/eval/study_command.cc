@@ -16,6 +16,7 @@
 #include <spdlog/spdlog.h>
 
 #include "actor/eval/eval_command.h"
+#include "actor/eval/run_curves.h"
 #include "actor/eval/study.h"
 #include "actor/eval/study_aggregate.h"
 #include "actor/eval/study_report.h"
@@ -282,64 +283,6 @@ Expected<StudyRunResult> EvaluateRun(const Run& run, const StudyLayout& layout, 
   return out;
 }
 
-// (update, value) per line of a log, later lines replacing earlier ones at the same update (a
-// resumed run goes back to its checkpoint's update).
-template <typename Lines, typename Value>
-std::vector<std::pair<double, double>> Curve(const Lines& lines, const Value& value) {
-  std::map<double, double> points;
-  for (const auto& line : lines) {
-    const auto p = value(line);
-    if (p) points[p->first] = p->second;
-  }
-  return {points.begin(), points.end()};
-}
-
-// A run's curves over updates: its validations (success, %), the actors' training success (%,
-// every 100 updates: the seeds' lines meet there, metrics_every_updates divides it) and its wall
-// time (s).
-struct RunCurves {
-  std::vector<std::pair<double, double>> validation, training, wall_time;
-};
-
-RunCurves ReadRunCurves(const Run& run) {
-  RunCurves c;
-  c.validation = Curve(metrics::ReadValidationLog(run.dir + "/eval.jsonl"), [](const metrics::ValidationResult& r) {
-    return std::optional<std::pair<double, double>>({static_cast<double>(r.update), 100 * r.success_rate});
-  });
-  std::vector<metrics::MetricsRecord> lines;
-  const Expected<std::string> log_text = ReadWholeFile(run.dir + "/metrics.jsonl");
-  std::istringstream text(log_text.ok() ? *log_text : std::string());
-  for (std::string line; std::getline(text, line);) {
-    if (auto r = metrics::MetricsRecord::Parse(line); r.ok()) lines.push_back(*r);
-  }
-  c.training = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
-    const auto update = r.Get("update"), success = r.Get("success_rate");
-    if (!update || !success || static_cast<int64_t>(*update) % 100 != 0) return std::nullopt;
-    return std::pair<double, double>{*update, 100 * *success};
-  });
-  c.wall_time = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
-    const auto update = r.Get("update"), wall = r.Get("wall_time");
-    if (!update || !wall) return std::nullopt;
-    return std::pair<double, double>{*update, *wall};
-  });
-  return c;
-}
-
-// The target: the deterministic (validation) success first at 90 %, and never below
-// 85 % after it up to 3x that update count.
-constexpr double kQualityTarget = 0.9, kStableFloor = 0.85;
-
-RunQuality QualityOf(const RunCurves& c) {
-  std::vector<std::pair<int64_t, double>> validations;
-  for (const auto& [update, success] : c.validation)
-    validations.emplace_back(static_cast<int64_t>(update), success / 100);
-  return Quality(validations, kQualityTarget, [&c](int64_t update) {
-    const auto at = std::lower_bound(c.wall_time.begin(), c.wall_time.end(),
-                                     std::pair<double, double>{static_cast<double>(update), -1e300});
-    return at == c.wall_time.end() ? std::numeric_limits<double>::quiet_NaN() : at->second;
-  });
-}
-
 // Wall time in whole seconds; "-" where no metrics log said (a copy of the results: docs/data).
 std::string Seconds(double seconds) {
   return std::isfinite(seconds) ? std::to_string(std::llround(seconds)) : std::string("-");
@@ -501,7 +444,7 @@ Status RunStudyCommand(const StudyCommand& c) {
   for (const Run& run : runs) {
     if (!fs::exists(run.dir + "/eval.jsonl")) continue;
     logged.push_back(run);
-    curves.push_back(ReadRunCurves(run));
+    curves.push_back(ReadRunCurves(run.dir));
   }
   std::string md = ReportMarkdown(study, suite, aggregate);
   md += logged.empty()

@@ -1,0 +1,65 @@
+#include "actor/eval/run_curves.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "common/metrics/metrics_record.h"
+#include "common/metrics/validation_log.h"
+#include "common/util/atomic_file.h"
+
+namespace cfsnav::actor::eval {
+namespace {
+
+template <typename Lines, typename Value>
+std::vector<std::pair<double, double>> Curve(const Lines& lines, const Value& value) {
+  std::map<double, double> points;
+  for (const auto& line : lines) {
+    const auto p = value(line);
+    if (p) points[p->first] = p->second;
+  }
+  return {points.begin(), points.end()};
+}
+
+}  // namespace
+
+RunCurves ReadRunCurves(const std::string& run_dir) {
+  RunCurves c;
+  c.validation = Curve(metrics::ReadValidationLog(run_dir + "/eval.jsonl"), [](const metrics::ValidationResult& r) {
+    return std::optional<std::pair<double, double>>({static_cast<double>(r.update), 100 * r.success_rate});
+  });
+  std::vector<metrics::MetricsRecord> lines;
+  const Expected<std::string> log_text = ReadWholeFile(run_dir + "/metrics.jsonl");
+  std::istringstream text(log_text.ok() ? *log_text : std::string());
+  for (std::string line; std::getline(text, line);) {
+    if (auto r = metrics::MetricsRecord::Parse(line); r.ok()) lines.push_back(*r);
+  }
+  c.training = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
+    const auto update = r.Get("update"), success = r.Get("success_rate");
+    if (!update || !success || static_cast<int64_t>(*update) % 100 != 0) return std::nullopt;
+    return std::pair<double, double>{*update, 100 * *success};
+  });
+  c.wall_time = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
+    const auto update = r.Get("update"), wall = r.Get("wall_time");
+    if (!update || !wall) return std::nullopt;
+    return std::pair<double, double>{*update, *wall};
+  });
+  return c;
+}
+
+RunQuality QualityOf(const RunCurves& c, double target) {
+  std::vector<std::pair<int64_t, double>> validations;
+  for (const auto& [update, success] : c.validation)
+    validations.emplace_back(static_cast<int64_t>(update), success / 100);
+  return Quality(validations, target, [&c](int64_t update) {
+    const auto at = std::lower_bound(c.wall_time.begin(), c.wall_time.end(),
+                                     std::pair<double, double>{static_cast<double>(update), -1e300});
+    return at == c.wall_time.end() ? std::numeric_limits<double>::quiet_NaN() : at->second;
+  });
+}
+
+}  // namespace cfsnav::actor::eval
