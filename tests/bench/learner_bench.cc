@@ -2,10 +2,11 @@
 // SGEMM measured in the same run and, with --torch-ref, against PyTorch running the same
 // networks and update (../shared/reference/sac_rae_torch.py) in the same invocation.
 //
-//   build/bin/cfsnav-bench-learner [--torch-ref] [--steps N] [--threads T] [--smoke] [--profile]
+//   build/bin/cfsnav-bench-learner [--torch-ref] [--steps N] [--threads T] [--smoke] [--profile [--config C]]
 //
 // --profile prints, instead, where the fused update's and the 8-UAV inference's time goes,
-// layer by layer, forward and backward (nn::LayerProfile), in each precision.
+// layer by layer, forward and backward (nn::LayerProfile), in each precision; with --config,
+// for that config's networks, update options and batch size (the quick start's, say).
 //
 // Each case runs in float32 and, where the CPU has AVX-512 BF16, in bf16 (sac.precision BF16,
 // common/nn/bf16.h), against a bf16 GEMM (oneDNN) measured in the same run. Times are the
@@ -26,9 +27,11 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <string>
 
+#include "common/config/config_loader.h"
 #include "common/nn/bf16.h"
 #include "common/nn/layer_profile.h"
 #include "common/policy/policy.h"
@@ -237,9 +240,10 @@ void PrintCase(const bench::CapturingReporter& reporter, const UpdateCase& c,
   }
 }
 
-// --profile: one case's fused update and 8-UAV inference, layer by layer.
-void PrintProfile(const UpdateCase& c, nn::Precision p, bool smoke, int updates) {
-  const auto spec = PaperSpec(c, smoke);
+// --profile: one network's update (its options; the paper cases' is fused) and 8-UAV
+// inference, layer by layer.
+void PrintProfile(const policy::PolicySpec& spec, const learner::sac::SacOptions& options, int batch_size,
+                  const std::string& tag, bool smoke, int updates) {
   const auto per_update = [&](const std::vector<nn::LayerProfile::Row>& rows, double total_ms, int n) {
     double layers_ms = 0;
     std::printf("| layer | forward, ms | backward, ms | share |\n|---|---|---|---|\n");
@@ -251,8 +255,8 @@ void PrintProfile(const UpdateCase& c, nn::Precision p, bool smoke, int updates)
     }
     std::printf("| outside the layers | | | %.1f %% |\n\n", 100 * (total_ms - layers_ms) / total_ms);
   };
-  learner::sac::SacAgent agent(spec, learner::sac::SacOptions{.fused_encoder_update = true, .precision = p}, 1);
-  const learner::sac::Batch batch = testing::RandomBatch(spec, smoke ? 16 : 128, 1);
+  learner::sac::SacAgent agent(spec, options, 1);
+  const learner::sac::Batch batch = testing::RandomBatch(spec, batch_size, 1);
   for (int i = 0; i < 2; ++i) agent.Update(batch);
   nn::LayerProfile::Take();
   nn::LayerProfile::Enable(true);
@@ -261,13 +265,14 @@ void PrintProfile(const UpdateCase& c, nn::Precision p, bool smoke, int updates)
   double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / updates;
   nn::LayerProfile::Enable(false);
-  std::printf("\n### fused update %s: %.1f ms per update (%d updates, actor and targets every 2nd)\n\n",
-              Tag(c, p).c_str(), total_ms, updates);
+  std::printf("\n### %supdate %s, batch %d: %.1f ms per update (%d updates, actor and targets every %d)\n\n",
+              options.fused_encoder_update ? "fused " : "", tag.c_str(), batch_size, total_ms, updates,
+              options.actor_update_every);
   per_update(nn::LayerProfile::Take(), total_ms, updates);
 
   policy::Policy policy(spec);
   policy.Init(1);
-  policy.SetPrecision(p);
+  policy.SetPrecision(options.precision);
   const learner::sac::Batch swarm = testing::RandomBatch(spec, 8, 1);
   std::mt19937_64 rng(2);
   nn::Mat actions;
@@ -278,7 +283,7 @@ void PrintProfile(const UpdateCase& c, nn::Precision p, bool smoke, int updates)
   for (int i = 0; i < calls; ++i) policy.Act(swarm.frames, swarm.vec, false, &rng, &actions);
   total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / calls;
   nn::LayerProfile::Enable(false);
-  std::printf("### inference %s, 8 UAVs: %.2f ms per call\n\n", Tag(c, p).c_str(), total_ms);
+  std::printf("### inference %s, 8 UAVs: %.2f ms per call\n\n", tag.c_str(), total_ms);
   per_update(nn::LayerProfile::Take(), total_ms, calls);
 }
 
@@ -297,6 +302,9 @@ int main(int argc, char** argv) {
   flags.AddBool("smoke", &smoke, "tiny networks, for a quick check that the benchmark runs");
   bool profile = false;
   flags.AddBool("profile", &profile, "print each layer's time instead of benchmarking");
+  std::string config_path;
+  flags.AddString("config", &config_path,
+                  "with --profile: that config's networks, update options and batch size instead of the paper cases");
   bench::SplitArgs args = bench::SplitBenchmarkFlags(argc, argv);
   if (Status s = flags.Parse(args.ours); !s.ok() || flags.help_requested()) {
     std::cerr << (s.ok() ? flags.Usage() : s.message() + "\n");
@@ -306,11 +314,34 @@ int main(int argc, char** argv) {
     std::cerr << "--reference = \"" << script << "\": no such file\n";
     return 2;
   }
+  std::optional<config::Config> config;
+  if (!config_path.empty()) {
+    if (!profile) {
+      std::cerr << "--config: only with --profile\n";
+      return 2;
+    }
+    auto loaded = LoadConfigFile(config_path);
+    if (!loaded.ok()) {
+      std::cerr << loaded.status().message() << "\n";
+      return 2;
+    }
+    config = *loaded;
+  }
   nn::SetThreads(static_cast<int>(threads));
   const std::vector<UpdateCase> cases = {{64, 3}, {84, 4}};
   if (profile) {
-    for (const auto& c : cases) {
-      for (const nn::Precision p : Precisions()) PrintProfile(c, p, smoke, static_cast<int>(steps));
+    for (const nn::Precision p : Precisions()) {
+      if (!config_path.empty()) {
+        learner::sac::SacOptions options = learner::sac::SacOptionsFromConfig(*config);
+        options.precision = p;
+        PrintProfile(policy::PolicySpecFromConfig(*config), options, config->sac().batch_size(),
+                     config_path + (p == nn::Precision::kBf16 ? " bf16" : " fp32"), smoke, static_cast<int>(steps));
+        continue;
+      }
+      for (const auto& c : cases) {
+        PrintProfile(PaperSpec(c, smoke), learner::sac::SacOptions{.fused_encoder_update = true, .precision = p},
+                     smoke ? 16 : 128, Tag(c, p), smoke, static_cast<int>(steps));
+      }
     }
     return 0;
   }
