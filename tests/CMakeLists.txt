@@ -68,7 +68,7 @@ cfsnav_add_test(NAME sac_bf16_fallback_test LABEL unit
   TEST_PREFIX "CappedIsa.")
 
 cfsnav_add_bench(NAME cfsnav-bench-learner SOURCES bench/learner_bench.cc
-  LIBS cfsnav_sac benchmark::benchmark ARGS --smoke --steps 2)
+  LIBS cfsnav_sac cfsnav_config benchmark::benchmark ARGS --smoke --steps 2)
 
 cfsnav_add_bench(NAME cfsnav-causal-check SOURCES bench/causal_check.cc
   LIBS cfsnav_sac cfsnav_plot ARGS --seeds 1 --updates 50)
@@ -137,7 +137,7 @@ cfsnav_add_test(NAME numeric_flags_integration_test LABEL integration
   SOURCES integration/numeric_flags_test.cc
   LIBS cfsnav_metrics)
 add_dependencies(numeric_flags_integration_test cfsnav-launch cfsnav-actor cfsnav-eval cfsnav-scene cfsnav-perception
-                 cfsnav-bench-learner cfsnav-causal-check cfsnav-bench-transport)
+                 cfsnav-bench-learner cfsnav-causal-check cfsnav-bench-transport cfsnav-bench-train)
 
 cfsnav_add_test(NAME supervisor_test LABEL unit
   SOURCES unit/deploy/supervisor_test.cc
@@ -160,6 +160,11 @@ add_dependencies(cfsnav-bench-transport cfsnav-actor)
 cfsnav_add_bench(NAME cfsnav-bench-load SOURCES bench/load_bench.cc
   LIBS cfsnav_config cfsnav_metrics cfsnav_obs PkgConfig::HTTPLIB ARGS --publishers 2 --minutes 0.5 --replay-capacity 2000 --out runs/load-smoke)
 add_dependencies(cfsnav-bench-load cfsnav-learner cfsnav-bench-transport)
+
+cfsnav_add_bench(NAME cfsnav-bench-train SOURCES bench/train_bench.cc
+  LIBS cfsnav_study cfsnav_config cfsnav_metrics
+  ARGS --precisions fp32 --actors 1 --seeds 7 --target 0.05 --max-seconds 240 --out runs/bench-train-smoke)
+add_dependencies(cfsnav-bench-train cfsnav-launch cfsnav-learner cfsnav-actor cfsnav-eval)
 
 cfsnav_add_bench(NAME cfsnav-stats-check SOURCES bench/stats_check.cc
   LIBS cfsnav_stats cfsnav_util ARGS --studies 20)

@@ -49,6 +49,9 @@ std::vector<BadFlag> BadFlags() {
        {"--publishers", "1,17"},
        "--publishers = \"1,17\": item 2 (\"17\") must be in [1, 16]"},
       {"cfsnav-bench-transport", {"--domain", "231"}, "--domain = \"231\": must be in [0, 230]"},
+      {"cfsnav-bench-train", {"--actors", "1,0"}, "--actors = \"1,0\": item 2 (\"0\") must be in [1, 64]"},
+      {"cfsnav-bench-train", {"--target", "1.5"}, "--target = \"1.5\": must be in [0.01, 1]"},
+      {"cfsnav-bench-train", {"--precisions", "fp16"}, "--precisions: 'fp16' is neither bf16 nor fp32"},
   };
 }
 
