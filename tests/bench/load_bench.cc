@@ -46,8 +46,6 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 double RssMb(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
   for (std::string line; std::getline(in, line);) {
@@ -69,7 +67,7 @@ double TimedGet(int port, const std::string& path) {
   client.set_read_timeout(10);
   const auto t = Clock::now();
   auto res = client.Get(path);
-  return res && res->status == 200 ? Since(t) * 1000 : -1;
+  return res && res->status == 200 ? testing::SecondsSince(t) * 1000 : -1;
 }
 
 struct Point {
@@ -125,9 +123,9 @@ Point Measure(const fs::path& config, const config::Config& c, int publishers, d
   const auto started = Clock::now();
   double steps_a = -1, t_a = 0, steps_b = 0, t_b = 0;
   const double warm = std::min(60.0, seconds / 5);
-  while (Since(started) < seconds + 2) {
+  while (testing::SecondsSince(started) < seconds + 2) {
     std::this_thread::sleep_for(5s);
-    const double t = Since(started), mb = RssMb(learner);
+    const double t = testing::SecondsSince(started), mb = RssMb(learner);
     const double m = TimedGet(port, "/metrics"), s = TimedGet(port, "/api/status");
     (m < 0 ? p.failed_gets++ : (metrics_ms.push_back(m), 0));
     (s < 0 ? p.failed_gets++ : (status_ms.push_back(s), 0));

@@ -48,8 +48,6 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 // The CPU seconds of the processes below one launcher, by role, each process's largest reading
 // kept (a validation ends between two samples: up to one sampling period of its CPU is missed).
 class CpuSampler {
@@ -161,24 +159,24 @@ RunResult RunOnce(const fs::path& config, const std::string& precision, int acto
     }
     if (std::any_of(v.begin(), v.end(), [&](const auto& x) { return x.success_rate >= target; })) {
       r.reached = true;
-      r.launch_seconds_to_target = Since(launched);
+      r.launch_seconds_to_target = testing::SecondsSince(launched);
       break;
     }
     if (TryReap(launcher)) {
       r.ended_early = true;
       break;
     }
-    if (Since(launched) > max_seconds) break;
-    if (Since(last_progress) >= 15) {
+    if (testing::SecondsSince(launched) > max_seconds) break;
+    if (testing::SecondsSince(last_progress) >= 15) {
       const std::string line = testing::LastLine(run / "metrics.jsonl");
-      std::printf("  %s %4.0f s: update %.0f, env steps %.0f, validation %s\n", name.c_str(), Since(launched),
-                  testing::Field(line, "update"), testing::Field(line, "env_steps"),
+      std::printf("  %s %4.0f s: update %.0f, env steps %.0f, validation %s\n", name.c_str(),
+                  testing::SecondsSince(launched), testing::Field(line, "update"), testing::Field(line, "env_steps"),
                   r.last_validation.empty() ? "none yet" : r.last_validation.c_str());
       std::fflush(stdout);
       last_progress = Clock::now();
     }
   }
-  const double seconds = Since(launched);
+  const double seconds = testing::SecondsSince(launched);
   const int cores = static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
   r.cpu_learner = cpu.Seconds("cfsnav-learner") / (cores * seconds);
   r.cpu_actors = cpu.Seconds("cfsnav-actor") / (cores * seconds);

@@ -64,8 +64,6 @@ constexpr double kPersistPeriodS = 5;  // replay.persist_period_s of the soak's 
 const std::vector<std::string> kKinds = {"actor_kill",    "actor_stop", "learner_kill",
                                          "launcher_kill", "disk_full",  "rogue"};
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 struct FaultStats {
   int injected = 0, recovered = 0;
   double longest_recovery_s = 0;
@@ -188,7 +186,7 @@ class Soak {
     FaultStats& f = stats_[kind];
     if (recovered) {
       f.recovered++;
-      f.longest_recovery_s = std::max(f.longest_recovery_s, Since(ended));
+      f.longest_recovery_s = std::max(f.longest_recovery_s, SecondsSince(ended));
     } else {
       Violation(kind + " at " + std::to_string(static_cast<int>(Elapsed())) + " s: no progress within 180 s");
     }
@@ -251,7 +249,7 @@ class Soak {
   }
 
   void Begin() { started_ = Clock::now(); }
-  double Elapsed() const { return Since(started_); }
+  double Elapsed() const { return SecondsSince(started_); }
 
   std::string Report(int minutes, uint64_t seed) const {
     std::ostringstream r;
@@ -373,7 +371,7 @@ class Soak {
       learner_seen_at_.reset();
     } else if (!learner_seen_at_) {
       learner_seen_at_ = Clock::now();
-    } else if (Since(*learner_seen_at_) > 15) {
+    } else if (SecondsSince(*learner_seen_at_) > 15) {
       httplib::Client client("127.0.0.1", port_);
       client.set_connection_timeout(5);
       client.set_read_timeout(5);
@@ -382,7 +380,7 @@ class Soak {
       if (!res || res->status != 200) {
         Violation("the dashboard did not answer at " + std::to_string(static_cast<int>(Elapsed())) + " s");
       } else {
-        longest_dashboard_s_ = std::max(longest_dashboard_s_, Since(t));
+        longest_dashboard_s_ = std::max(longest_dashboard_s_, SecondsSince(t));
       }
     }
   }

@@ -39,6 +39,11 @@ inline std::string ReadFile(const std::filesystem::path& p) {
 // of this process's environment; it gets SIGTERM if this test process dies. The child only
 // execs, so this is safe in a process that has started DDS. Returns the pid (reaped by
 // WaitExit), -1 on failure.
+// Seconds of the steady clock since `t`.
+inline double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 inline pid_t SpawnCommand(const std::vector<std::string>& argv, const std::filesystem::path& log,
                           const std::map<std::string, std::string>& env = {}) {
   auto child = Subprocess::Exec(argv, {.output_file = log.string(), .environment = env, .stop_with_parent = true});
