@@ -1,7 +1,7 @@
 // Where a loop's wall time goes: seconds summed per part since the profile was made. Laps are
 // taken on one steady clock, each one ending where the previous one did, so the parts add up to
 // the time since the first lap began: nothing is counted twice or left between two parts. The
-// profiles processes report (actor_status.idl's seconds_*, the learner's time_*_s metrics) are
+// profiles processes report (actor_status.idl's seconds_*, the learner's learner_seconds_* metrics) are
 // made of these. A value type; not thread-safe: one per thread (a reader of another thread's
 // profile takes a copy under that thread's lock).
 #pragma once

@@ -331,7 +331,7 @@ int main(int argc, char** argv) {
   const std::vector<UpdateCase> cases = {{64, 3}, {84, 4}};
   if (profile) {
     for (const nn::Precision p : Precisions()) {
-      if (!config_path.empty()) {
+      if (config) {
         learner::sac::SacOptions options = learner::sac::SacOptionsFromConfig(*config);
         options.precision = p;
         PrintProfile(policy::PolicySpecFromConfig(*config), options, config->sac().batch_size(),
