@@ -63,6 +63,7 @@ add_subdirectory(common)
 add_subdirectory(learner)
 add_subdirectory(actor)
 add_subdirectory(deploy)
+add_subdirectory(flight)
 
 if(CFSNAV_BUILD_TESTS)
   enable_testing()

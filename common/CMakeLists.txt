@@ -47,8 +47,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 # The shapes of what a UAV observes and does, and the depth frames' encoding.
-add_library(cfsnav_obs STATIC obs/observation_spec.cc obs/transition_bounds.cc)
-target_link_libraries(cfsnav_obs PUBLIC cfsnav_util cfsnav_proto)
+add_library(cfsnav_obs STATIC obs/observation_spec.cc obs/transition_bounds.cc obs/camera_model.cc obs/action_command.cc
+  obs/observation_record.cc)
+target_link_libraries(cfsnav_obs PUBLIC cfsnav_util cfsnav_proto cfsnav_eigen)
 
 cfsnav_add_scalar_library(NAME cfsnav_nn
   SOURCES
@@ -97,8 +98,8 @@ target_compile_definitions(cfsnav_dds PRIVATE CFSNAV_DDS_SECURITY_PLUGIN_DIR="${
 target_link_libraries(cfsnav_dds PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_idl CycloneDDS::ddsc)
 
 # Checkpoint files: the store of a run directory, reading and verifying one file.
-add_library(cfsnav_checkpoint STATIC checkpoint/checkpoint_store.cc)
-target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto)
+add_library(cfsnav_checkpoint STATIC checkpoint/checkpoint_store.cc checkpoint/checkpoint_policy.cc)
+target_link_libraries(cfsnav_checkpoint PUBLIC cfsnav_util cfsnav_proto PRIVATE cfsnav_config)
 
 # The statistics of studies: distributions, moments, intervals over seeds, permutation tests, adjusted
 # p-values, seeds needed (pure arithmetic, no dependencies).

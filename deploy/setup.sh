@@ -37,13 +37,15 @@ packages=(
   libprotobuf-dev protobuf-compiler                      # configs, checkpoints
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
   libdnnl-dev                                            # oneDNN: the bf16 precision mode (sac.precision)
+  libonnx-dev libopencv-dnn-dev                          # cfsnav-export's ONNX schema; OpenCV DNN checks the export
+  nlohmann-json3-dev                                     # JSON documents (the raw policy file's header)
   libgtest-dev libgmock-dev libbenchmark-dev             # tests and benchmarks
   libcpp-httplib-dev libjs-chart.js                      # the learner's dashboard and /metrics
   gnuplot-nox                                            # charts (common/plot: cfsnav-plot, eval)
   openssl                                                # deploy/make-certs.sh (DDS Security)
 )
 if [ "$test_tools" -eq 1 ]; then
-  packages+=(prometheus chromium curl python3)           # tests: promtool, headless page, HTTP, layout check
+  packages+=(prometheus chromium curl python3 python3-onnx)  # tests: promtool, headless page, HTTP, layout check, ONNX checker
   packages+=(clang-format)                               # .ci/run: the formatting check
   packages+=(clang libclang-rt-14-dev libomp-14-dev)     # sanitized and libFuzzer trees (.ci/run)
 fi

@@ -29,7 +29,8 @@ cfsnav_add_test(NAME config_test LABEL unit
 add_dependencies(config_test cfsnav-config)
 
 cfsnav_add_test(NAME obs_test LABEL unit
-  SOURCES unit/common/obs/observation_spec_test.cc
+  SOURCES unit/common/obs/observation_spec_test.cc unit/common/obs/camera_model_test.cc unit/common/obs/action_command_test.cc
+          unit/common/obs/observation_record_test.cc
   LIBS cfsnav_obs)
 
 cfsnav_add_test(NAME nn_test LABEL unit
@@ -79,7 +80,7 @@ cfsnav_add_test(NAME env_test LABEL unit
           unit/actor/env/init/initialisation_test.cc unit/actor/env/obstacles/obstacles_test.cc
           unit/actor/env/scenes/scene_test.cc unit/actor/env/ray_cast_cameras_test.cc
           unit/actor/env/swarm_env_test.cc unit/actor/env/scenario_test.cc
-          unit/actor/env/camera_model_test.cc unit/actor/env/terrain_test.cc
+          unit/actor/env/terrain_test.cc
           unit/actor/env/hazard_depth_test.cc unit/actor/env/reachability_test.cc
           unit/actor/env/quadrotor_test.cc unit/actor/env/realism_test.cc
           unit/actor/env/transition_bounds_test.cc
@@ -137,7 +138,8 @@ cfsnav_add_test(NAME numeric_flags_integration_test LABEL integration
   SOURCES integration/numeric_flags_test.cc
   LIBS cfsnav_metrics)
 add_dependencies(numeric_flags_integration_test cfsnav-launch cfsnav-actor cfsnav-eval cfsnav-scene cfsnav-perception
-                 cfsnav-bench-learner cfsnav-causal-check cfsnav-bench-transport cfsnav-bench-train)
+                 cfsnav-bench-learner cfsnav-causal-check cfsnav-bench-transport cfsnav-bench-train cfsnav-export
+                 cfsnav-bench-policy)
 
 cfsnav_add_test(NAME supervisor_test LABEL unit
   SOURCES unit/deploy/supervisor_test.cc
@@ -180,6 +182,35 @@ cfsnav_add_test(NAME plot_test LABEL unit
           unit/common/plot/study_plots_test.cc unit/common/plot/mask_image_test.cc
   LIBS cfsnav_plot ${OPENCV_LIBRARIES})
 target_include_directories(plot_test SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+
+# The policy outside the simulator (flight/): the exported ONNX model read by OpenCV's DNN module
+# and python3-onnx (Debian's /usr/bin/python3, where python3-onnx installs), the raw file, the
+# runtime and the PX4 frames.
+find_library(OPENCV_dnn_LIBRARY opencv_dnn REQUIRED)
+find_program(CFSNAV_ONNX_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+set(cfsnav_flight_test_definitions CFSNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CFSNAV_ONNX_PYTHON="${CFSNAV_ONNX_PYTHON}"
+    CFSNAV_BUILD_DIR="${CMAKE_BINARY_DIR}")
+cfsnav_add_test(NAME flight_test LABEL unit
+  SOURCES unit/flight/onnx_export_test.cc unit/flight/policy_runtime_test.cc unit/flight/raw_policy_file_test.cc
+          unit/flight/px4_frames_test.cc
+  LIBS cfsnav_onnx_export cfsnav_onnx_proto cfsnav_config ${OPENCV_dnn_LIBRARY} ${OPENCV_LIBRARIES})
+target_include_directories(flight_test SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+target_compile_definitions(flight_test PRIVATE ${cfsnav_flight_test_definitions})
+
+# The export and the library as a user runs them: a short quick-start training, cfsnav-export as
+# README says, an evaluation's recorded observations through OpenCV's DNN, python3-onnx and the
+# library; the library installed by `cmake --install` and its example built against the prefix.
+cfsnav_add_test(NAME flight_integration_test LABEL integration
+  SOURCES integration/flight/export_and_fly_test.cc
+  LIBS cfsnav_flight cfsnav_config ${OPENCV_dnn_LIBRARY} ${OPENCV_LIBRARIES})
+target_include_directories(flight_integration_test SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+target_compile_definitions(flight_integration_test PRIVATE ${cfsnav_flight_test_definitions})
+add_dependencies(flight_integration_test cfsnav-launch cfsnav-learner cfsnav-actor cfsnav-eval cfsnav-export
+                 cfsnav_policy_library)
+
+cfsnav_add_bench(NAME cfsnav-bench-policy SOURCES bench/policy_latency_bench.cc
+  LIBS cfsnav_flight cfsnav_config ARGS --iterations 20 --uavs 1,8 --out runs/bench-policy-smoke)
+target_compile_definitions(cfsnav-bench-policy PRIVATE ${cfsnav_flight_test_definitions})
 
 cfsnav_add_test(NAME scene_view_test LABEL unit
   SOURCES unit/actor/env/scene_view_test.cc
@@ -252,6 +283,7 @@ if(CFSNAV_FUZZ)
   cfsnav_add_fuzzer(NAME actor_status_fuzz SOURCES fuzz/actor_status_fuzz.cc LIBS cfsnav_telemetry protobuf::libprotobuf)
   cfsnav_add_fuzzer(NAME replay_fuzz SOURCES fuzz/replay_fuzz.cc LIBS cfsnav_replay)
   cfsnav_add_fuzzer(NAME study_fuzz SOURCES fuzz/study_fuzz.cc LIBS cfsnav_study cfsnav_metrics)
+  cfsnav_add_fuzzer(NAME flight_files_fuzz SOURCES fuzz/flight_files_fuzz.cc LIBS cfsnav_flight cfsnav_config)
   add_custom_target(fuzzers DEPENDS config_fuzz checkpoint_fuzz transitions_fuzz policy_fuzz actor_status_fuzz replay_fuzz
-                                    study_fuzz)
+                                    study_fuzz flight_files_fuzz)
 endif()

@@ -23,7 +23,6 @@ add_library(cfsnav_env STATIC
   init/circle_initialisation.cc
   init/disc_initialisation.cc
   uav_dynamics.cc
-  camera_model.cc
   bullet_world.cc
   ray_cast_cameras.cc
   area_sampled_cameras.cc

@@ -4,7 +4,7 @@
 
 namespace cfsnav::actor::env {
 
-AreaSampledCameras::AreaSampledCameras(std::unique_ptr<DepthCameras> rays, const CameraModel& model)
+AreaSampledCameras::AreaSampledCameras(std::unique_ptr<DepthCameras> rays, const obs::CameraModel& model)
     : rays_(std::move(rays)), model_(model) {}
 
 Status AreaSampledCameras::Render(const SwarmView& view, std::span<float> out) {

@@ -1,6 +1,6 @@
 // Where depth images come from: an interface with two implementations, the EGL renderer
 // (actor/env/render, the fast one) and RayCastCameras (here: Bullet rays per pixel, the
-// renderer's reference and baseline). Both follow CameraModel exactly. AreaSampledCameras
+// renderer's reference and baseline). Both follow obs::CameraModel exactly. AreaSampledCameras
 // wraps either one rendering a finer image and keeps each pixel's nearest sample.
 // Implementations are not thread-safe; one per swarm.
 #pragma once
@@ -12,8 +12,8 @@
 #include <Eigen/Core>
 
 #include "actor/env/bullet_world.h"
-#include "actor/env/camera_model.h"
 #include "actor/env/geometry.h"
+#include "common/obs/camera_model.h"
 #include "common/util/status.h"
 
 namespace cfsnav::actor::env {
@@ -47,7 +47,7 @@ class DepthCameras {
 // the UAV positions; SetStatics has nothing to do).
 class RayCastCameras : public DepthCameras {
  public:
-  RayCastCameras(const BulletWorld* world, CameraModel model);
+  RayCastCameras(const BulletWorld* world, obs::CameraModel model);
   Status SetStatics(const Geometry&) override { return Status::Ok(); }
   Status Render(const SwarmView& view, std::span<float> out) override { return Render(view, out, {}); }
   // Also what each pixel's ray hit, in the same layout as out (hits: empty, or out's size).
@@ -55,7 +55,7 @@ class RayCastCameras : public DepthCameras {
 
  private:
   const BulletWorld* world_;
-  CameraModel model_;
+  obs::CameraModel model_;
   std::vector<Eigen::Vector3d> directions_;  // per pixel, camera frame, forward component 1
 };
 
@@ -64,13 +64,13 @@ class RayCastCameras : public DepthCameras {
 // samples_per_pixel^2 samples, the nearest surface within it.
 class AreaSampledCameras : public DepthCameras {
  public:
-  AreaSampledCameras(std::unique_ptr<DepthCameras> rays, const CameraModel& model);
+  AreaSampledCameras(std::unique_ptr<DepthCameras> rays, const obs::CameraModel& model);
   Status SetStatics(const Geometry& statics) override { return rays_->SetStatics(statics); }
   Status Render(const SwarmView& view, std::span<float> out) override;
 
  private:
   std::unique_ptr<DepthCameras> rays_;
-  CameraModel model_;
+  obs::CameraModel model_;
   std::vector<float> samples_;
 };
 

@@ -244,13 +244,13 @@ Expected<SweepReport> SweepDepthCameras(const config::Config& config, const Came
   if (options.poses < 1) return InvalidArgument("SweepDepthCameras: poses " + std::to_string(options.poses) + " < 1");
   CFSNAV_ASSIGN_OR_RETURN(auto env, SwarmEnv::Create(config, options.seed));
   const SwarmSpec& spec = env->spec();
-  const CameraModel model = spec.camera.RayModel();
+  const obs::CameraModel model = spec.camera.RayModel();
   CFSNAV_ASSIGN_OR_RETURN(std::unique_ptr<DepthCameras> cameras, factory(model));
   const int n = env->num_uavs();
   BulletWorld world(spec.background, n, spec.uav_radius);
   // The reference casts a ring of one pixel beyond the image too (the same focal length and
   // pixel centres), so that a silhouette just outside the image excludes its border pixels.
-  CameraModel ringed = model;
+  obs::CameraModel ringed = model;
   ringed.width = model.width + 2;
   ringed.height = model.height + 2;
   ringed.horizontal_fov = 2.0 * std::atan(0.5 * ringed.width / model.focal_px());

@@ -5,7 +5,7 @@
 
 namespace cfsnav::actor::env {
 
-HazardDepth::HazardDepth(const CameraModel& camera, config::RewardConfig::SafetyDepth mode)
+HazardDepth::HazardDepth(const obs::CameraModel& camera, config::RewardConfig::SafetyDepth mode)
     : camera_(camera), mode_(mode) {
   for (int v = 0; v < camera.height; ++v) {
     for (int u = 0; u < camera.width; ++u) directions_.push_back(camera.PixelDirection(u, v));

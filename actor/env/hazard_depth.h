@@ -9,7 +9,7 @@
 // the UAV's level, obstacles, scenery and other UAVs all count. WHOLE_IMAGE keeps the literal
 // minimum, for runs made before the change.
 //
-// Each pixel's world point is rebuilt from its depth (CameraModel: z-depth along a level
+// Each pixel's world point is rebuilt from its depth (obs::CameraModel: z-depth along a level
 // optical axis), so no extra render pass is needed. Immutable after construction (per-pixel
 // directions precomputed); thread-safe.
 #pragma once
@@ -19,15 +19,15 @@
 
 #include <Eigen/Core>
 
-#include "actor/env/camera_model.h"
 #include "actor/env/terrain.h"
+#include "common/obs/camera_model.h"
 #include "config.pb.h"
 
 namespace cfsnav::actor::env {
 
 class HazardDepth {
  public:
-  HazardDepth(const CameraModel& camera, config::RewardConfig::SafetyDepth mode);
+  HazardDepth(const obs::CameraModel& camera, config::RewardConfig::SafetyDepth mode);
 
   // d_min of one image (metric z-depth, H x W) taken at `position` with heading `yaw`:
   // max_range when nothing that counts is in view.
@@ -35,7 +35,7 @@ class HazardDepth {
                  double uav_radius) const;
 
  private:
-  CameraModel camera_;
+  obs::CameraModel camera_;
   config::RewardConfig::SafetyDepth mode_;
   std::vector<Eigen::Vector3d> directions_;  // per pixel, camera frame, forward component 1
 };

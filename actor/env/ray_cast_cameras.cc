@@ -6,7 +6,7 @@
 
 namespace cfsnav::actor::env {
 
-RayCastCameras::RayCastCameras(const BulletWorld* world, CameraModel model) : world_(world), model_(model) {
+RayCastCameras::RayCastCameras(const BulletWorld* world, obs::CameraModel model) : world_(world), model_(model) {
   directions_.reserve(static_cast<std::size_t>(model.width) * model.height);
   for (int v = 0; v < model.height; ++v) {
     for (int u = 0; u < model.width; ++u) directions_.push_back(model.PixelDirection(u, v));

@@ -44,7 +44,7 @@ const Eigen::Vector3d& CommandSchedule::At(int uav, double t) {
   return current_[uav];
 }
 
-DepthSensor::DepthSensor(const CameraModel& camera, const config::RealismConfig& realism)
+DepthSensor::DepthSensor(const obs::CameraModel& camera, const config::RealismConfig& realism)
     : min_range_(camera.min_range),
       max_range_(camera.max_range),
       constant_(camera.noise_stddev),

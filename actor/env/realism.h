@@ -26,7 +26,7 @@
 
 #include <Eigen/Core>
 
-#include "actor/env/camera_model.h"
+#include "common/obs/camera_model.h"
 #include "config.pb.h"
 
 namespace cfsnav::actor::env {
@@ -61,7 +61,7 @@ class CommandSchedule {
 
 class DepthSensor {
  public:
-  DepthSensor(const CameraModel& camera, const config::RealismConfig& realism);
+  DepthSensor(const obs::CameraModel& camera, const config::RealismConfig& realism);
   // Whether it reports the true image unchanged (no noise, no invalid pixels): then Report
   // copies and draws nothing.
   bool ideal() const { return ideal_; }

@@ -39,7 +39,7 @@ Expected<SceneStats> MeasureScene(const config::Config& config, int poses, const
   one.mutable_env()->clear_obstacles();
   CFSNAV_ASSIGN_OR_RETURN(auto env, SwarmEnv::Create(one, one.seed(), cameras));
   const SwarmSpec& spec = env->spec();
-  const CameraModel& camera = spec.camera;
+  const obs::CameraModel& camera = spec.camera;
   const HazardDepth hazards(camera, config::RewardConfig::HAZARDS);
   SceneStats s;
   s.safe_distance = one.reward().safe_distance();

@@ -305,8 +305,8 @@ Status WriteSceneView(const SceneDrawing& s, View view, const std::string& path)
   return Status::Ok();
 }
 
-Status WriteDepthGrid(const std::vector<float>& depth, int images, const CameraModel& camera, const std::string& path,
-                      const std::vector<std::string>& labels) {
+Status WriteDepthGrid(const std::vector<float>& depth, int images, const obs::CameraModel& camera,
+                      const std::string& path, const std::vector<std::string>& labels) {
   if (!labels.empty() && static_cast<int>(labels.size()) != images) {
     return InvalidArgument(path + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(images) +
                            " depth images");

@@ -12,9 +12,9 @@
 
 #include <Eigen/Core>
 
-#include "actor/env/camera_model.h"
 #include "actor/env/geometry.h"
 #include "actor/env/scenes/scene.h"
+#include "common/obs/camera_model.h"
 #include "common/util/status.h"
 
 namespace cfsnav::actor::env {
@@ -37,7 +37,7 @@ Status WriteSceneView(const SceneDrawing& scene, View view, const std::string& p
 
 // depth: normalised [0, 1], image after image, each H x W (near is bright). Each image is
 // labelled with labels[i], or with its index where labels is empty.
-Status WriteDepthGrid(const std::vector<float>& depth, int images, const CameraModel& camera, const std::string& path,
-                      const std::vector<std::string>& labels = {});
+Status WriteDepthGrid(const std::vector<float>& depth, int images, const obs::CameraModel& camera,
+                      const std::string& path, const std::vector<std::string>& labels = {});
 
 }  // namespace cfsnav::actor::env

@@ -34,9 +34,9 @@ SwarmSpec SwarmSpec::FromConfig(const config::Config& c, uint64_t world_seed) {
   s.reward = c.reward();
   s.realism = c.realism();
   s.arena = {c.env().arena_x(), c.env().arena_y(), c.env().arena_z()};
-  s.limits = UavLimits::FromConfig(c.uav());
+  s.limits = obs::UavLimits::FromConfig(c.uav());
   s.uav_radius = c.uav().collision_radius();
-  s.camera = CameraModel::FromConfig(c.camera());
+  s.camera = obs::CameraModel::FromConfig(c.camera());
   s.observation = obs::ObservationSpec::FromConfig(c.camera());
   s.substeps = static_cast<int>(std::lround(c.env().action_period_s() * c.env().physics_rate_hz()));
   s.dt = 1.0 / c.env().physics_rate_hz();
@@ -48,9 +48,9 @@ SwarmSpec SwarmSpec::FromConfig(const config::Config& c, uint64_t world_seed) {
   return s;
 }
 
-Expected<std::unique_ptr<DepthCameras>> MakeCameras(const CameraModel& camera, const CameraFactory& factory,
+Expected<std::unique_ptr<DepthCameras>> MakeCameras(const obs::CameraModel& camera, const CameraFactory& factory,
                                                     const BulletWorld* world) {
-  const CameraModel rays = camera.RayModel();
+  const obs::CameraModel rays = camera.RayModel();
   std::unique_ptr<DepthCameras> out;
   if (factory) {
     CFSNAV_ASSIGN_OR_RETURN(out, factory(rays));
@@ -232,7 +232,7 @@ Expected<StepOutcome> SwarmEnv::Step(std::span<const float> actions) {
     if (spec_.realism.command_noise() > 0) {
       for (int d = 0; d < 3; ++d) a[d] += spec_.realism.command_noise() * standard_normal(realism_rng_);
     }
-    schedule_->Issue(i, now, CommandFromAction(spec_.limits, a), &realism_rng_);
+    schedule_->Issue(i, now, obs::CommandFromAction(spec_.limits, a), &realism_rng_);
     previous_distance[i] = (uavs_[i].position - goals_[i]).norm();
   }
   const auto fail = [&](int i, Outcome how) {

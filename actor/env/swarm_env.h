@@ -31,7 +31,6 @@
 #include <vector>
 
 #include "actor/env/bullet_world.h"
-#include "actor/env/camera_model.h"
 #include "actor/env/depth_cameras.h"
 #include "actor/env/episode_metrics.h"
 #include "actor/env/geometry.h"
@@ -40,6 +39,7 @@
 #include "actor/env/realism.h"
 #include "actor/env/scenes/scene.h"
 #include "actor/env/uav_dynamics.h"
+#include "common/obs/camera_model.h"
 #include "common/obs/observation_spec.h"
 #include "common/util/status.h"
 #include "common/util/time_profile.h"
@@ -53,9 +53,9 @@ struct SwarmSpec {
   config::RewardConfig reward;
   config::RealismConfig realism;
   ArenaSize arena;
-  UavLimits limits;
+  obs::UavLimits limits;
   double uav_radius = 0.25;
-  CameraModel camera;
+  obs::CameraModel camera;
   obs::ObservationSpec observation;        // the frames stacked into each UAV's observation
   int substeps = 20;                       // physics steps per action
   double dt = 0.01;                        // seconds per physics step
@@ -76,12 +76,12 @@ struct StepOutcome {
 };
 
 // Makes the swarm's depth cameras; null means Bullet ray casting (the reference).
-using CameraFactory = std::function<Expected<std::unique_ptr<DepthCameras>>(const CameraModel&)>;
+using CameraFactory = std::function<Expected<std::unique_ptr<DepthCameras>>(const obs::CameraModel&)>;
 
 // The cameras a swarm renders `camera` with: the factory's (Bullet ray casts of `world` when
 // null) at camera.RayModel(), area-sampled down to `camera` when it has several samples per
 // pixel (AreaSampledCameras).
-Expected<std::unique_ptr<DepthCameras>> MakeCameras(const CameraModel& camera, const CameraFactory& factory,
+Expected<std::unique_ptr<DepthCameras>> MakeCameras(const obs::CameraModel& camera, const CameraFactory& factory,
                                                     const BulletWorld* world);
 
 class SwarmEnv {

@@ -13,7 +13,7 @@ Expected<std::vector<UavCoverage>> MeasureUavCoverage(const config::Config& conf
                                                       int placements, const CameraFactory& cameras) {
   if (placements < 1) return InvalidArgument("placements = " + std::to_string(placements) + ": must be at least 1");
   const SwarmSpec spec = SwarmSpec::FromConfig(config, config.seed());
-  const CameraModel& camera = spec.camera;
+  const obs::CameraModel& camera = spec.camera;
   const double span = 2.0 * spec.uav_radius, height = kQuadrotorHeightPerSpan * span;
   const Geometry ground = {{PrimitiveKind::kBox, PrimitiveRole::kGround, {0, 0, -0.5}, {400, 400, 1}, 0}};
   BulletWorld world(ground, 2, spec.uav_radius);

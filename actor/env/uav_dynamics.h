@@ -5,22 +5,15 @@
 //   LATERAL   [forward speed, climb speed, lateral speed] in the body frame, the heading
 //             following the horizontal velocity's direction (AirSim's ForwardOnly drivetrain):
 //             it turns toward it at up to max_yaw_rate, with the velocity's time constant.
+// The limits and the action's map to a command are the action's meaning (common/obs/action_command.h).
 // Pure functions; thread-safe.
 #pragma once
 
 #include <Eigen/Core>
 
-#include "config.pb.h"
+#include "common/obs/action_command.h"
 
 namespace cfsnav::actor::env {
-
-struct UavLimits {
-  double min_forward = 0, max_forward = 1.5, max_climb = 0.5, max_yaw_rate = 0.5;  // m/s, rad/s
-  double time_constant = 0.1;                                                      // s
-  bool lateral = false;      // action_mode LATERAL: the third command is a lateral speed
-  double max_lateral = 0.5;  // m/s
-  static UavLimits FromConfig(const config::UavConfig& uav);
-};
 
 struct UavState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
@@ -30,13 +23,10 @@ struct UavState {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
 };
 
-// An action in [-1, 1]^3 (clamped) to the command it stands for.
-Eigen::Vector3d CommandFromAction(const UavLimits& limits, const Eigen::Vector3d& action);
-
 // v += (command - v) (1 - exp(-dt / tau)), then position and yaw advance with the new v.
 // LATERAL: the yaw rate is min(max_yaw_rate, |e| / tau) toward the horizontal velocity's
 // bearing e in the body frame.
-void StepUav(const UavLimits& limits, const Eigen::Vector3d& command, double dt, UavState* state);
+void StepUav(const obs::UavLimits& limits, const Eigen::Vector3d& command, double dt, UavState* state);
 
 // goal - position, rotated into the body frame (x forward, y left, z up).
 Eigen::Vector3d GoalInBodyFrame(const UavState& state, const Eigen::Vector3d& goal);

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   flags.AddDoubleList("distances", &distances, {0.01, 1000}, "comma-separated distances to the other UAV, metres");
   flags.AddInt("placements", &placements, {1, 1024}, "heights of the other UAV per distance, across one pixel");
   flags.AddString("out", &out_dir, "with --checkpoint: write approach.png here (created)");
-  std::optional<actor::eval::CheckpointPolicy> checkpoint;
+  std::optional<checkpoint::CheckpointPolicy> checkpoint;
   MainSpec spec{
       "perception", &flags, &common, nullptr, [&](const config::Config& cfg) -> Status {
         const auto cameras = actor::env::render::CamerasForConfig(cfg);
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
         std::error_code ec;
         std::filesystem::create_directories(out_dir, ec);
         if (ec) return InvalidArgument("--out = \"" + out_dir + "\": " + ec.message());
-        const auto model = actor::env::CameraModel::FromConfig(cfg.camera());
+        const auto model = obs::CameraModel::FromConfig(cfg.camera());
         std::vector<std::string> labels;
         for (const double d : distances) {
           char label[32];
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
       return InvalidArgument("give --config or --checkpoint (a checkpoint brings its config), one of them");
     }
     if (checkpoint_path.empty()) return LoadConfigFile(common.config_path);
-    CFSNAV_ASSIGN_OR_RETURN(checkpoint, actor::eval::LoadCheckpointPolicy(checkpoint_path));
+    CFSNAV_ASSIGN_OR_RETURN(checkpoint, checkpoint::LoadCheckpointPolicy(checkpoint_path));
     return checkpoint->config;
   };
   return RunMain(spec, argc, argv);

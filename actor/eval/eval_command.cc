@@ -9,9 +9,9 @@
 #include <spdlog/spdlog.h>
 
 #include "actor/env/scene_view.h"
-#include "actor/eval/checkpoint_policy.h"
 #include "actor/eval/evaluate.h"
 #include "actor/eval/report.h"
+#include "common/checkpoint/checkpoint_policy.h"
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_loader.h"
 #include "common/metrics/validation_log.h"
@@ -94,10 +94,11 @@ struct EvalSettings {
   int jobs = 1, trajectories = 0;
   bool stochastic = false;
   fs::path out_dir;
+  int record_observations = 0;
 };
 
-Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const CheckpointPolicy& p, const config::Config& cfg,
-                                           const std::string& label) {
+Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const checkpoint::CheckpointPolicy& p,
+                                           const config::Config& cfg, const std::string& label) {
   PolicyResults r;
   r.checkpoint = p.source;
   r.updates = p.updates;
@@ -113,14 +114,21 @@ Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const Checkpoi
         r.by_scenario[column.scenario()] = r.by_scenario[same->second];
         continue;
       }
-      const EvalRequest request{
-          cfg,    column.scenario(), p.policy,     p.fingerprint, s.suite->episodes(), s.suite->seed(),
-          s.jobs, s.trajectories,    s.stochastic, p.updates};
+      const fs::path scenario_dir = s.out_dir / FileSafe(r.label) / FileSafe(column.scenario());
+      const EvalRequest request{cfg,           column.scenario(),     p.policy,
+                                p.fingerprint, s.suite->episodes(),   s.suite->seed(),
+                                s.jobs,        s.trajectories,        s.stochastic,
+                                p.updates,     s.record_observations, (scenario_dir / "observations").string()};
+      if (s.record_observations > 0) {
+        std::error_code ec;
+        fs::create_directories(request.observations_dir, ec);
+        if (ec) return InvalidArgument("--out: cannot create " + request.observations_dir + ": " + ec.message());
+      }
       CFSNAV_ASSIGN_OR_RETURN(ScenarioResult result, EvaluateScenario(request, [&](int done, int total) {
                                 DrawProgress(r.label + " " + column.scenario(), done, total);
                               }));
       if (s.trajectories > 0) {
-        CFSNAV_RETURN_IF_ERROR(WriteTrajectories(result, s.out_dir / FileSafe(r.label) / FileSafe(column.scenario())));
+        CFSNAV_RETURN_IF_ERROR(WriteTrajectories(result, scenario_dir));
       }
       std::printf("%-10s %8lld updates  %-28s %s  (%d UAV-episodes, %.0f s)\n", r.label.c_str(),
                   static_cast<long long>(r.updates), column.scenario().c_str(), PaperCells(result.summary).c_str(),
@@ -214,14 +222,14 @@ Status WriteTableBars(const EvalSuite& suite, const std::vector<PolicyResults>& 
 }
 
 // The config a checkpoint is evaluated with: --config's, else the one it was trained with.
-Expected<config::Config> ConfigOf(const CommonFlags& common, const CheckpointPolicy& p) {
+Expected<config::Config> ConfigOf(const CommonFlags& common, const checkpoint::CheckpointPolicy& p) {
   if (!common.config_path.empty()) return LoadConfigFile(common.config_path);
   return p.config;
 }
 
 }  // namespace
 
-Expected<PolicyResults> EvaluateOnSuite(const EvalSuite& suite, const CheckpointPolicy& policy,
+Expected<PolicyResults> EvaluateOnSuite(const EvalSuite& suite, const checkpoint::CheckpointPolicy& policy,
                                         const config::Config& config, const std::string& label, int jobs) {
   const EvalSettings settings{&suite, jobs, 0, false, {}};
   return EvaluateCheckpoint(settings, policy, config, label);
@@ -238,6 +246,9 @@ void AddEvalFlags(FlagParser* flags, EvalCommand* c) {
   flags->AddInt("seed", &c->seed, {}, "evaluation seed (default: the suite's, else 1)");
   flags->AddInt("jobs", &c->jobs, {1, 1024}, "worker processes (default: one per core)");
   flags->AddInt("trajectories", &c->trajectories, {0, 1000000}, "episodes per scenario drawn as PNG (default 1)");
+  flags->AddInt("record-observations", &c->record_observations, {0, 1000000},
+                "episodes per scenario whose observations (depth in m, goal, velocity, command; per step and UAV) go "
+                "to OUT/LABEL/SCENARIO/observations/episode-K.obs (default 0)");
   flags->AddString("out", &c->out_dir, "output directory (default runs/eval)");
   flags->AddBool("stochastic", &c->stochastic, "sample actions as in training instead of taking the mean action");
   flags->AddBool("every-checkpoint", &c->every_checkpoint,
@@ -255,8 +266,8 @@ Expected<config::Config> EvalCommandConfig(const EvalCommand& c, const CommonFla
     return LoadConfigFile(common.config_path);
   }
   if (c.checkpoint.empty() && c.validate.empty()) return InvalidArgument("--checkpoint is required (see --help)");
-  CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p,
-                          LoadCheckpointPolicy(c.checkpoint.empty() ? c.validate : c.checkpoint));
+  CFSNAV_ASSIGN_OR_RETURN(const checkpoint::CheckpointPolicy p,
+                          checkpoint::LoadCheckpointPolicy(c.checkpoint.empty() ? c.validate : c.checkpoint));
   return ConfigOf(common, p);
 }
 
@@ -319,8 +330,8 @@ Status RunValidation(const EvalCommand& c, const CommonFlags& common) {
                 suite.episodes(), static_cast<unsigned long long>(suite.seed()));
     return Status::Ok();
   }
-  CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p,
-                          LoadCheckpointPolicy(c.checkpoint.empty() ? c.validate : c.checkpoint));
+  CFSNAV_ASSIGN_OR_RETURN(const checkpoint::CheckpointPolicy p,
+                          checkpoint::LoadCheckpointPolicy(c.checkpoint.empty() ? c.validate : c.checkpoint));
   const std::string log_path = (fs::path(c.validate) / "eval.jsonl").string();
   const std::vector<metrics::ValidationResult> log = metrics::ReadValidationLog(log_path);
   const metrics::ValidationResult* best = nullptr;
@@ -392,8 +403,12 @@ Status RunEvalCommand(const EvalCommand& c, const CommonFlags& common) {
   std::error_code ec;
   fs::create_directories(c.out_dir, ec);
   if (ec) return InvalidArgument("--out = " + c.out_dir + ": " + ec.message());
-  const EvalSettings settings{&suite, static_cast<int>(c.jobs),
-                              c.every_checkpoint ? 0 : static_cast<int>(c.trajectories), c.stochastic, c.out_dir};
+  const EvalSettings settings{&suite,
+                              static_cast<int>(c.jobs),
+                              c.every_checkpoint ? 0 : static_cast<int>(c.trajectories),
+                              c.stochastic,
+                              c.out_dir,
+                              c.every_checkpoint ? 0 : static_cast<int>(c.record_observations)};
   std::vector<PolicyResults> results;
   for (std::size_t k = 0; k < paths.size(); ++k) {
     std::string label = c.labels.empty() ? fs::path(paths[k]).filename().string() : c.labels[k];
@@ -404,13 +419,13 @@ Status RunEvalCommand(const EvalCommand& c, const CommonFlags& common) {
       if (files.empty()) return NotFound("run directory " + paths[k] + ": holds no checkpoint");
     }
     for (const std::string& file : files) {
-      Expected<CheckpointPolicy> loaded = LoadCheckpointPolicy(file);
+      Expected<checkpoint::CheckpointPolicy> loaded = checkpoint::LoadCheckpointPolicy(file);
       if (!loaded.ok() && c.every_checkpoint) {  // as a run directory's newest: corrupt ones are skipped
         spdlog::warn("skipped: {}", loaded.status().message());
         continue;
       }
       if (!loaded.ok()) return loaded.status();
-      const CheckpointPolicy& p = *loaded;
+      const checkpoint::CheckpointPolicy& p = *loaded;
       CFSNAV_ASSIGN_OR_RETURN(const config::Config cfg, ResolveConfig(common, [&] { return ConfigOf(common, p); }));
       spdlog::info("{}: {} ({} updates)", label, p.source, p.updates);
       CFSNAV_ASSIGN_OR_RETURN(PolicyResults r, EvaluateCheckpoint(settings, p, cfg, label));

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "actor/eval/checkpoint_policy.h"
 #include "actor/eval/report.h"
+#include "common/checkpoint/checkpoint_policy.h"
 #include "common/config/config_cli.h"
 #include "common/util/flags.h"
 #include "common/util/status.h"
@@ -32,7 +32,7 @@ struct EvalCommand {
   std::vector<std::string> labels;
   bool stochastic = false, every_checkpoint = false;
   std::optional<int64_t> episodes, seed;  // default: the suite's, else 20 and 1
-  int64_t jobs = 1, trajectories = 1;
+  int64_t jobs = 1, trajectories = 1, record_observations = 0;
 };
 
 // Registers cfsnav-eval's own flags (the common ones are AddCommonFlags').
@@ -45,7 +45,7 @@ Status RunEvalCommand(const EvalCommand& command, const CommonFlags& common);
 // file; checked), and one checkpoint evaluated on every scenario of a suite as the command
 // does (its rows printed, no trajectories).
 Expected<EvalSuite> LoadSuite(const std::string& name);
-Expected<PolicyResults> EvaluateOnSuite(const EvalSuite& suite, const CheckpointPolicy& policy,
+Expected<PolicyResults> EvaluateOnSuite(const EvalSuite& suite, const checkpoint::CheckpointPolicy& policy,
                                         const config::Config& config, const std::string& label, int jobs);
 
 }  // namespace cfsnav::actor::eval

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <random>
@@ -13,8 +14,13 @@
 #include "actor/env/scenario.h"
 #include "actor/env/swarm_env.h"
 #include "common/nn/tensor.h"
+#include "common/obs/action_command.h"
+#include "common/obs/camera_model.h"
+#include "common/obs/observation_record.h"
+#include "common/obs/observation_spec.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
+#include "common/util/atomic_file.h"
 #include "common/util/subprocess.h"
 
 namespace cfsnav::actor::eval {
@@ -44,6 +50,31 @@ class Pipe {
   std::FILE* out_;
 };
 
+// Appends the observation every active UAV acted on at `step`, in metres, and its command.
+void Record(const env::SwarmEnv& env, const obs::CameraModel& camera, const std::vector<float>& actions, int step,
+            obs::Recording* recording) {
+  const int n = env.num_uavs();
+  const std::size_t depth = env.frames().size() / static_cast<std::size_t>(n);
+  for (int i = 0; i < n; ++i) {
+    if (!env.active()[i]) continue;
+    obs::RecordedStep s;
+    s.step = step;
+    s.uav = i;
+    s.depth_m.resize(depth);
+    for (std::size_t k = 0; k < depth; ++k)
+      s.depth_m[k] = static_cast<float>(camera.Metric(env.frames()[i * depth + k]));
+    for (int k = 0; k < 3; ++k) {
+      s.goal[k] = env.vector_obs()[i * obs::kVectorObsDim + k];
+      s.velocity[k] = env.vector_obs()[i * obs::kVectorObsDim + 3 + k];
+    }
+    const Eigen::Vector3d command = obs::CommandFromAction(
+        env.spec().limits,
+        {actions[i * obs::kActionDim], actions[i * obs::kActionDim + 1], actions[i * obs::kActionDim + 2]});
+    for (int k = 0; k < 3; ++k) s.command[k] = static_cast<float>(command[k]);
+    recording->steps.push_back(std::move(s));
+  }
+}
+
 Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pipe* pipe) {
   // As an actor's inference: the workers are the parallelism. Eigen's default (OpenMP on every
   // core) in each of `jobs` workers oversubscribes the cores, and beside a training its
@@ -56,8 +87,20 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
   const int n = env->num_uavs();
   std::mt19937_64 action_rng;  // drawn from only by a stochastic evaluation
   std::vector<float> actions;
+  const obs::CameraModel camera = obs::CameraModel::FromConfig(cfg.camera());
   for (int e = worker; e < r.episodes; e += r.jobs) {
     CFSNAV_RETURN_IF_ERROR(env->Reset(EpisodeSeed(r.seed, e)));
+    const bool recorded = e < r.record_observations;
+    obs::Recording recording;
+    recording.header = {.frames = obs::ObservationSpec::FromConfig(cfg.camera()).frames,
+                        .height = camera.height,
+                        .width = camera.width,
+                        .episode = e,
+                        .episode_seed = EpisodeSeed(r.seed, e),
+                        .horizontal_fov_deg = cfg.camera().horizontal_fov_deg(),
+                        .min_range = camera.min_range,
+                        .max_range = camera.max_range};
+    int step = 0;
     action_rng.seed(EpisodeSeed(r.seed, e) ^ 0xac7105eedULL);  // per episode: the same whatever `jobs`
     const auto position = [&](int i) {
       const Eigen::Vector3d& p = env->uavs()[i].position;
@@ -67,6 +110,8 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
     bool over = false;
     while (!over) {
       policy.ActOnSwarm(env->frames(), env->vector_obs(), n, !r.stochastic, &action_rng, &actions);
+      if (recorded) Record(*env, camera, actions, step, &recording);
+      ++step;
       CFSNAV_ASSIGN_OR_RETURN(const env::StepOutcome out, env->Step(actions));
       for (int i = 0; i < n; ++i) {
         if (out.was_active[i]) position(i);
@@ -79,6 +124,11 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
       pipe->Line("E %d %d %s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", e, i,
                  env::OutcomeName(m.outcome), m.path_length, m.straight_line, m.flight_time, s.x(), s.y(), s.z(), g.x(),
                  g.y(), g.z());
+    }
+    if (recorded) {
+      const std::string file =
+          (std::filesystem::path(r.observations_dir) / ("episode-" + std::to_string(e) + ".obs")).string();
+      CFSNAV_RETURN_IF_ERROR(WriteFileAtomically(file, obs::RecordingBytes(recording)));
     }
     pipe->Line("D %d\n", e);
     pipe->Flush();

@@ -9,6 +9,7 @@
 //     --> per episode, over a pipe: every UAV's episode metrics, start, goal and positions
 //     --> the summary of the paper's metrics over all UAVs of all episodes, and for the first
 //         `record_episodes` the scene (obstacles, background) to draw the flights in
+//     (each worker writes the first `record_observations` episodes' observations itself)
 //
 // Workers are processes, not threads: each holds an EGL context and a Bullet world of its own,
 // and the caller's process touches neither. Same request, same numbers, whatever `jobs`.
@@ -40,6 +41,10 @@ struct EvalRequest {
   int record_episodes = 0;   // episodes whose trajectories are kept (the first ones)
   bool stochastic = false;   // sample actions (seeded per episode) instead of the mean action
   int64_t learner_step = 0;  // the updates behind `policy` (a CFS eps schedule follows them)
+  // The first `record_observations` episodes' observations, per step and active UAV, go to
+  // <observations_dir>/episode-<e>.obs (common/obs/observation_record.h).
+  int record_observations = 0;
+  std::string observations_dir;
 };
 
 // One UAV's flight in one episode: where it started, where its goal was, and where it was

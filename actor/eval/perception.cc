@@ -14,7 +14,8 @@ float Reaction::change() const {
   return largest;
 }
 
-Expected<std::vector<Reaction>> MeasureReaction(const config::Config& config, const CheckpointPolicy& checkpoint,
+Expected<std::vector<Reaction>> MeasureReaction(const config::Config& config,
+                                                const checkpoint::CheckpointPolicy& checkpoint,
                                                 std::span<const double> distances, const env::CameraFactory& cameras,
                                                 std::vector<float>* approach) {
   policy::Policy policy(policy::PolicySpecFromConfig(config));

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "actor/env/swarm_env.h"
-#include "actor/eval/checkpoint_policy.h"
+#include "common/checkpoint/checkpoint_policy.h"
 #include "common/util/status.h"
 
 namespace cfsnav::actor::eval {
@@ -24,7 +24,8 @@ struct Reaction {
 
 // `config`: the checkpoint's network (its config, with any overrides); `approach` (may be null)
 // receives UAV 0's normalised depth image with UAV 1 ahead, one per distance.
-Expected<std::vector<Reaction>> MeasureReaction(const config::Config& config, const CheckpointPolicy& policy,
+Expected<std::vector<Reaction>> MeasureReaction(const config::Config& config,
+                                                const checkpoint::CheckpointPolicy& policy,
                                                 std::span<const double> distances, const env::CameraFactory& cameras,
                                                 std::vector<float>* approach);
 

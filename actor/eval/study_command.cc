@@ -245,7 +245,7 @@ Expected<StudyRunResult> EvaluateRun(const Run& run, const StudyLayout& layout, 
   }
   const checkpoint::CheckpointStore store(run.dir, 1);
   const std::string chosen = fs::exists(store.BestPath()) ? store.BestPath() : run.dir;
-  CFSNAV_ASSIGN_OR_RETURN(const CheckpointPolicy p, LoadCheckpointPolicy(chosen));
+  CFSNAV_ASSIGN_OR_RETURN(const checkpoint::CheckpointPolicy p, checkpoint::LoadCheckpointPolicy(chosen));
   const std::string fingerprint = SuiteFingerprint(suite);
   const std::string file = layout.ResultFile(run.method->label(), run.seed);
   if (const auto kept = fs::exists(file) ? LoadRunResult(file, run.method->label(), run.seed)

@@ -134,7 +134,7 @@ std::optional<int64_t> CheckpointStore::UpdatesOfName(const std::string& path) {
   return updates;
 }
 
-Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& name) {
+Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& name, uint32_t* crc32) {
   Checkpoint file;
   if (!file.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) || !file.has_payload() || !file.has_crc32()) {
     return DataLoss(name + ": not a checkpoint (truncated or corrupt)");
@@ -144,20 +144,21 @@ Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& nam
   Payload payload;
   if (!payload.ParseFromString(file.payload())) return DataLoss(name + ": payload does not parse");
   CFSNAV_RETURN_IF_ERROR(CheckFinite(payload, name));
+  if (crc32 != nullptr) *crc32 = crc;
   return payload;
 }
 
-Expected<Payload> ReadCheckpoint(const std::string& path) {
+Expected<Payload> ReadCheckpoint(const std::string& path, uint32_t* crc32) {
   CFSNAV_ASSIGN_OR_RETURN(const std::string bytes, ReadWholeFile(path));
-  return ParseCheckpoint(bytes, path);
+  return ParseCheckpoint(bytes, path, crc32);
 }
 
-Expected<Payload> CheckpointStore::LoadNewestValid(std::string* loaded_path) const {
+Expected<Payload> CheckpointStore::LoadNewestValid(std::string* loaded_path, uint32_t* crc32) const {
   const auto files = List();
   if (files.empty()) return NotFound("no checkpoint in " + dir_);
   std::string why;
   for (auto it = files.rbegin(); it != files.rend(); ++it) {
-    auto payload = ReadCheckpoint(*it);
+    auto payload = ReadCheckpoint(*it, crc32);
     if (payload.ok()) {
       if (loaded_path != nullptr) *loaded_path = *it;
       return payload;

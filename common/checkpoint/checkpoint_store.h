@@ -29,9 +29,9 @@ class CheckpointStore {
 
   Status Write(const Payload& payload);
   // The newest checkpoint that reads and verifies (corrupt ones are skipped with a warning);
-  // `loaded_path`, when given, receives its file name. kNotFound: no checkpoint file; kDataLoss:
-  // every one is corrupt (the message names each and why).
-  Expected<Payload> LoadNewestValid(std::string* loaded_path = nullptr) const;
+  // `loaded_path` and `crc32`, when given, receive its file name and CRC. kNotFound: no
+  // checkpoint file; kDataLoss: every one is corrupt (the message names each and why).
+  Expected<Payload> LoadNewestValid(std::string* loaded_path = nullptr, uint32_t* crc32 = nullptr) const;
   // Renames every checkpoint that does not read and verify to <name>.corrupt; the new names.
   Expected<std::vector<std::string>> SetAsideCorrupt() const;
   static constexpr std::string_view kCorruptSuffix = ".corrupt";
@@ -60,10 +60,11 @@ class CheckpointStore {
   int keep_last_;
 };
 
-// Reads and verifies one checkpoint file (CRC, parse); the error names the file.
-Expected<Payload> ReadCheckpoint(const std::string& path);
+// Reads and verifies one checkpoint file (CRC, parse); the error names the file. `crc32`, when
+// given, receives the file's CRC of its payload.
+Expected<Payload> ReadCheckpoint(const std::string& path, uint32_t* crc32 = nullptr);
 // The same on a file's bytes (what ReadCheckpoint does after reading; the fuzzer's entry):
 // `name` names them in the error.
-Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& name);
+Expected<Payload> ParseCheckpoint(std::string_view bytes, const std::string& name, uint32_t* crc32 = nullptr);
 
 }  // namespace cfsnav::checkpoint

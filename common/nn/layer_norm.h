@@ -16,7 +16,8 @@ struct LayerNormCache {
 
 class LayerNorm {
  public:
-  LayerNorm(std::string name, int features, Scalar eps = Scalar(1e-5));
+  static constexpr Scalar kDefaultEps = Scalar(1e-5);
+  LayerNorm(std::string name, int features, Scalar eps = kDefaultEps);
 
   void Forward(const Mat& x, Mat* y, LayerNormCache* cache) const;
   void Backward(const LayerNormCache& cache, const Mat& dy, Mat* dx);

@@ -141,6 +141,18 @@ std::vector<CfsMaskStats> GaussianActor::MaskStats(const GaussianActorActivation
   return out;
 }
 
+CfsMasks GaussianActor::DeterministicMasks() const {
+  const auto mask_of = [](const std::optional<CfsMask>& m) {
+    std::vector<float> out;
+    if (!m) return out;
+    CfsMaskCache cache;
+    m->ComputeMask(&cache, nullptr);
+    for (Eigen::Index i = 0; i < cache.mask.size(); ++i) out.push_back(static_cast<float>(cache.mask.data()[i]));
+    return out;
+  };
+  return {mask_of(latent_mask_), mask_of(input_mask_), mask_of(hidden1_mask_), mask_of(hidden2_mask_)};
+}
+
 void GaussianActor::Init(std::mt19937_64* rng) {
   head_.Init(rng);
   for (auto* m : {&latent_mask_, &input_mask_, &hidden1_mask_, &hidden2_mask_}) {

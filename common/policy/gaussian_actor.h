@@ -17,6 +17,12 @@
 
 namespace cfsnav::policy {
 
+// The deterministic mask of each CFS module at SetUpdate's update (the eps schedule's value), m
+// per channel; empty where the spec puts no module. What an exported policy folds in.
+struct CfsMasks {
+  std::vector<float> latent, input, hidden1, hidden2;
+};
+
 struct GaussianActorActivations {
   EncoderHeadActivations head;
   CfsMaskCache latent_mask, input_mask, hidden1_mask, hidden2_mask;
@@ -54,6 +60,7 @@ class GaussianActor {
   // Per CFS module, in the order latent, input, hidden1, hidden2 (absent ones omitted): its
   // statistics from this forward and the latest Backward.
   std::vector<CfsMaskStats> MaskStats(const GaussianActorActivations& acts) const;
+  CfsMasks DeterministicMasks() const;
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
   // The precision of the head and the MLP (nn/bf16.h); the CFS masks stay float32.

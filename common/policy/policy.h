@@ -39,6 +39,10 @@ class Policy {
   nn::ParameterList Parameters() { return PolicyParameters(&trunk_, &actor_); }
   uint64_t fingerprint() { return nn::Fingerprint(Parameters()); }
   const PolicySpec& spec() const { return spec_; }
+  // The actor's CFS masks as the deterministic policy applies them (an export folds them in).
+  CfsMasks DeterministicMasks() const { return actor_.DeterministicMasks(); }
+  // The conv trunk's output (the encoder head's input), NHWC: an export reorders for NCHW.
+  nn::ImageShape feature_shape() const { return trunk_.output_shape(); }
   // Inference in `asked` (actor.precision) where the CPU can; the choice, with any fallback.
   nn::PrecisionChoice SetPrecision(nn::Precision asked);
 

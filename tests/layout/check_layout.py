@@ -6,8 +6,8 @@ CMake targets' link dependencies.
 
 Every `#include "..."` of a C++ source under a room must name a file of a room that room may
 include (the file is looked up in the tree, then among the generated headers of idl/); every
-`#include <...>` of Cyclone, EGL/GL, Embree, Bullet, OpenCV or cpp-httplib must be in the one room that
-owns that library. targets.tsv (written by the top-level CMakeLists.txt at configure time: one
+`#include <...>` of Cyclone, EGL/GL, Embree, Bullet, OpenCV, cpp-httplib or the ONNX schema must be in the
+one room that owns that library. targets.tsv (written by the top-level CMakeLists.txt at configure time: one
 line per target: its CMake folder, its sources and its direct link dependencies; a target's room
 is that of its sources) must keep the same rules between the targets of rooms. Prints one line per violation, naming the file and line (or the
 target) and the rule; exit 1 when there is one, 0 otherwise, 2 for bad arguments.
@@ -27,7 +27,7 @@ ALLOWED = {
     'common/policy': {'common/nn', 'common/obs', 'common/util', 'idl'},
     'common/dds': {'common/obs', 'common/util', 'idl'},
     'common/metrics': {'common/util'},
-    'common/checkpoint': {'common/util', 'idl'},
+    'common/checkpoint': {'common/util', 'common/config', 'idl'},
     'common/stats': set(),
     'common/plot': {'common/metrics', 'common/stats', 'common/util'},
     'actor/env': {'common/util', 'common/config', 'common/obs', 'common/nn', 'common/metrics', 'common/checkpoint',
@@ -36,6 +36,7 @@ ALLOWED = {
     'actor': {'actor/env', 'common/*', 'idl'},
     'learner': {'common/*', 'idl'},
     'deploy': {'common/*', 'idl'},
+    'flight': {'common/*', 'idl'},
     'tests': {'*'},
 }
 # Outside libraries and the folders whose sources may include them (tests may include all).
@@ -46,6 +47,7 @@ LIBRARY_OWNERS = [
     (re.compile(r'^(btBullet|Bullet|LinearMath/|BulletCollision/|BulletDynamics/)'), 'Bullet', {'actor/env'}),
     (re.compile(r'^opencv2/'), 'OpenCV', {'actor/env'}),
     (re.compile(r'^httplib\.h$'), 'cpp-httplib', {'learner'}),
+    (re.compile(r'^onnx/'), 'the ONNX schema', {'flight'}),
 ]
 # Link dependencies on outside libraries (CMake names or paths) and the targets that may link
 # them directly (tests' targets may link all).

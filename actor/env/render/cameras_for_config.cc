@@ -14,7 +14,7 @@ env::CameraFactory CamerasForConfig(const config::Config& config) {
   // On a CPU, llvmpipe draws the open playground faster than Embree traces it (0.8x,
   // docs/results.md); every scene with scenery is faster traced.
   const bool scenery = config.env().scene() != config::EnvConfig::PLAYGROUND;
-  return [backend, cameras, scenery](const env::CameraModel& model) -> Expected<std::unique_ptr<env::DepthCameras>> {
+  return [backend, cameras, scenery](const obs::CameraModel& model) -> Expected<std::unique_ptr<env::DepthCameras>> {
     if (backend == config::CameraConfig::EMBREE) {
       CFSNAV_ASSIGN_OR_RETURN(auto embree, EmbreeDepthCameras::Create(model));
       return std::unique_ptr<env::DepthCameras>(std::move(embree));

@@ -76,7 +76,7 @@ Eigen::Matrix4f ViewMatrix(const Eigen::Vector3d& pos, double yaw) {
 
 // A pinhole projection with the model's focal length (pixels) and principal point at the
 // image centre; near and far planes well outside [min_range, max_range].
-Eigen::Matrix4f ProjectionMatrix(const env::CameraModel& m) {
+Eigen::Matrix4f ProjectionMatrix(const obs::CameraModel& m) {
   const float f = static_cast<float>(m.focal_px());
   const float n = static_cast<float>(0.5 * m.min_range), far = static_cast<float>(2.0 * m.max_range);
   Eigen::Matrix4f p = Eigen::Matrix4f::Zero();
@@ -90,10 +90,10 @@ Eigen::Matrix4f ProjectionMatrix(const env::CameraModel& m) {
 
 }  // namespace
 
-EglDepthCameras::EglDepthCameras(const env::CameraModel& model, int max_cameras, std::unique_ptr<EglContext> context)
+EglDepthCameras::EglDepthCameras(const obs::CameraModel& model, int max_cameras, std::unique_ptr<EglContext> context)
     : model_(model), max_cameras_(max_cameras), context_(std::move(context)) {}
 
-Expected<std::unique_ptr<EglDepthCameras>> EglDepthCameras::Create(const env::CameraModel& model, int max_cameras) {
+Expected<std::unique_ptr<EglDepthCameras>> EglDepthCameras::Create(const obs::CameraModel& model, int max_cameras) {
   CFSNAV_ASSIGN_OR_RETURN(auto context, EglContext::Create());
   std::unique_ptr<EglDepthCameras> r(new EglDepthCameras(model, max_cameras, std::move(context)));
   CFSNAV_RETURN_IF_ERROR(r->Init());

@@ -3,7 +3,7 @@
 // to the camera's frustum (cost follows triangles drawn, not pixels), and one draw per terrain
 // tile in view (the terrain's triangles are uploaded once per terrain, not per episode); all cameras are viewports
 // of one float framebuffer read back with a single glReadPixels into a re-used buffer. The
-// fragment shader writes linear z-depth, the same quantity as env::CameraModel and the Bullet
+// fragment shader writes linear z-depth, the same quantity as obs::CameraModel and the Bullet
 // ray-cast camera. Every GL call that can fail is checked; failures are Status values.
 // Owns its GL objects and context. Not thread-safe: use it on the thread that created it.
 #pragma once
@@ -22,7 +22,7 @@ namespace cfsnav::actor::env::render {
 class EglDepthCameras : public env::DepthCameras {
  public:
   // max_cameras: the most cameras one Render() call may have (the swarm size).
-  static Expected<std::unique_ptr<EglDepthCameras>> Create(const env::CameraModel& model, int max_cameras);
+  static Expected<std::unique_ptr<EglDepthCameras>> Create(const obs::CameraModel& model, int max_cameras);
   ~EglDepthCameras() override;
 
   Status SetStatics(const env::Geometry& statics) override;
@@ -47,12 +47,12 @@ class EglDepthCameras : public env::DepthCameras {
     Eigen::Vector3f centre;
     float radius = 0;
   };
-  EglDepthCameras(const env::CameraModel& model, int max_cameras, std::unique_ptr<EglContext> context);
+  EglDepthCameras(const obs::CameraModel& model, int max_cameras, std::unique_ptr<EglContext> context);
   Status Init();
   void UploadTerrain(const std::shared_ptr<const env::Terrain>& terrain);
   bool InFrustum(const Eigen::Vector3f& centre, float radius, const Eigen::Matrix4f& view) const;
 
-  env::CameraModel model_;
+  obs::CameraModel model_;
   int max_cameras_;
   std::unique_ptr<EglContext> context_;
   unsigned program_ = 0, fbo_ = 0, color_ = 0, depth_rb_ = 0;

@@ -108,7 +108,7 @@ void SetTransform(RTCGeometry instance, const Eigen::Matrix4f& model) {
 
 }  // namespace
 
-EmbreeDepthCameras::EmbreeDepthCameras(const env::CameraModel& model)
+EmbreeDepthCameras::EmbreeDepthCameras(const obs::CameraModel& model)
     : model_(model), rtc_(std::make_unique<Handles>()) {
   directions_.reserve(static_cast<std::size_t>(model.width) * model.height);
   for (int v = 0; v < model.height; ++v) {
@@ -118,7 +118,7 @@ EmbreeDepthCameras::EmbreeDepthCameras(const env::CameraModel& model)
 
 EmbreeDepthCameras::~EmbreeDepthCameras() = default;
 
-Expected<std::unique_ptr<EmbreeDepthCameras>> EmbreeDepthCameras::Create(const env::CameraModel& model) {
+Expected<std::unique_ptr<EmbreeDepthCameras>> EmbreeDepthCameras::Create(const obs::CameraModel& model) {
   std::unique_ptr<EmbreeDepthCameras> r(new EmbreeDepthCameras(model));
   CFSNAV_RETURN_IF_ERROR(r->Init());
   return r;

@@ -11,7 +11,7 @@
 // meshes.h's fine level (24 segments around curved shapes, within 0.43 % of their radius of
 // Bullet's exact shapes) and the terrain's own triangles (Terrain::Tiles), the same surfaces
 // the EGL renderer draws and Bullet collides with. Depth is the ray parameter along a
-// direction of forward component 1: z-depth, as env::CameraModel defines it.
+// direction of forward component 1: z-depth, as obs::CameraModel defines it.
 // Owns its Embree device and scenes. Not thread-safe: one per swarm, used from one thread.
 #pragma once
 
@@ -26,7 +26,7 @@ namespace cfsnav::actor::env::render {
 
 class EmbreeDepthCameras : public env::DepthCameras {
  public:
-  static Expected<std::unique_ptr<EmbreeDepthCameras>> Create(const env::CameraModel& model);
+  static Expected<std::unique_ptr<EmbreeDepthCameras>> Create(const obs::CameraModel& model);
   ~EmbreeDepthCameras() override;
   EmbreeDepthCameras(const EmbreeDepthCameras&) = delete;
   EmbreeDepthCameras& operator=(const EmbreeDepthCameras&) = delete;
@@ -40,12 +40,12 @@ class EmbreeDepthCameras : public env::DepthCameras {
   struct Handles;  // the Embree objects (rtcore.h stays out of this header)
 
  private:
-  explicit EmbreeDepthCameras(const env::CameraModel& model);
+  explicit EmbreeDepthCameras(const obs::CameraModel& model);
   Status Init();
   // The instance of UAV `uav` in the top-level scene, made on first use.
   unsigned UavInstance(int uav);
 
-  env::CameraModel model_;
+  obs::CameraModel model_;
   std::unique_ptr<Handles> rtc_;
   std::vector<Eigen::Vector3f> directions_;  // per pixel, camera frame, forward component 1
   std::string description_;

@@ -16,7 +16,7 @@ struct DMin {
 };
 
 DMin Measure(const Geometry& statics, const Terrain& terrain, const Eigen::Vector3d& position) {
-  CameraModel m = CameraModel::FromConfig(config::CameraConfig());
+  obs::CameraModel m = obs::CameraModel::FromConfig(config::CameraConfig());
   m.width = m.height = 32;
   BulletWorld world(statics, 1, 0.25);
   world.SetUavPose(0, position, 0.0);

@@ -9,8 +9,8 @@
 namespace cfsnav::actor::env {
 namespace {
 
-CameraModel SmallCamera() {
-  CameraModel m = CameraModel::FromConfig(config::CameraConfig());  // the config's defaults
+obs::CameraModel SmallCamera() {
+  obs::CameraModel m = obs::CameraModel::FromConfig(config::CameraConfig());  // the config's defaults
   m.width = 32;
   m.height = 24;
   return m;
@@ -37,7 +37,7 @@ TEST(RayCastCamerasTest, HeadingAndImageAxesFollowTheCameraModel) {
   const Primitive post{PrimitiveKind::kCylinder, PrimitiveRole::kObstacle, {0, 5, 2}, {0.6, 0.6, 1.0}, 0};
   const Primitive ground{PrimitiveKind::kBox, PrimitiveRole::kGround, {0, 0, -0.5}, {200, 200, 1}, 0};
   BulletWorld world({post, ground}, 1, 0.25);
-  const CameraModel m = SmallCamera();
+  const obs::CameraModel m = SmallCamera();
   RayCastCameras cams(&world, m);
   const std::vector<CameraPose> poses = {{{0, 0, 2}, M_PI / 2, 0}};
   const std::vector<Eigen::Vector3d> positions = {{0, 0, 2}};

@@ -8,8 +8,8 @@
 namespace cfsnav::actor::env {
 namespace {
 
-CameraModel Camera(double noise_stddev = 0) {
-  CameraModel m;
+obs::CameraModel Camera(double noise_stddev = 0) {
+  obs::CameraModel m;
   m.width = m.height = 16;
   m.horizontal_fov = M_PI / 2;
   m.min_range = 0.2;

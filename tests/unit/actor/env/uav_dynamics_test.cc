@@ -7,16 +7,8 @@
 namespace cfsnav::actor::env {
 namespace {
 
-TEST(UavDynamicsTest, ActionsMapOntoTheConfiguredRanges) {
-  const UavLimits l{0.0, 1.5, 0.5, 0.5, 0.1};
-  EXPECT_TRUE(CommandFromAction(l, {-1, -1, -1}).isApprox(Eigen::Vector3d(0, -0.5, -0.5)));
-  EXPECT_TRUE(CommandFromAction(l, {1, 1, 1}).isApprox(Eigen::Vector3d(1.5, 0.5, 0.5)));
-  EXPECT_TRUE(CommandFromAction(l, {0, 0, 0}).isApprox(Eigen::Vector3d(0.75, 0, 0)));
-  EXPECT_TRUE(CommandFromAction(l, {5, -7, 2}).isApprox(Eigen::Vector3d(1.5, -0.5, 0.5)));  // clamped
-}
-
 TEST(UavDynamicsTest, VelocityFollowsTheCommandWithTheTimeConstant) {
-  const UavLimits l{0.0, 1.5, 0.5, 0.5, 0.1};
+  const obs::UavLimits l{0.0, 1.5, 0.5, 0.5, 0.1};
   UavState s;
   const Eigen::Vector3d cmd(1.0, 0.0, 0.0);
   for (int i = 0; i < 10; ++i) StepUav(l, cmd, 0.01, &s);  // one time constant
@@ -26,7 +18,7 @@ TEST(UavDynamicsTest, VelocityFollowsTheCommandWithTheTimeConstant) {
 }
 
 TEST(UavDynamicsTest, FliesAlongItsHeadingAndClimbs) {
-  const UavLimits l{0.0, 1.5, 0.5, 0.5, 1e-6};  // instant response
+  const obs::UavLimits l{0.0, 1.5, 0.5, 0.5, 1e-6};  // instant response
   UavState s;
   s.yaw = M_PI / 2;  // facing +y
   for (int i = 0; i < 100; ++i) StepUav(l, {1.0, 0.2, 0.0}, 0.01, &s);
@@ -38,10 +30,9 @@ TEST(UavDynamicsTest, FliesAlongItsHeadingAndClimbs) {
 // LATERAL: the third command is a sideways speed, and the heading turns toward the velocity
 // (AirSim's ForwardOnly drivetrain) at up to max_yaw_rate.
 TEST(UavDynamicsTest, LateralModeMovesSidewaysAndTurnsTowardTheVelocity) {
-  UavLimits l{0.0, 1.5, 0.5, 0.5, 1e-6};
+  obs::UavLimits l{0.0, 1.5, 0.5, 0.5, 1e-6};
   l.lateral = true;
   l.max_lateral = 0.8;
-  EXPECT_TRUE(CommandFromAction(l, {1, 0, -1}).isApprox(Eigen::Vector3d(1.5, 0, -0.8)));
   // Pure sideways flight from yaw 0: moves toward +y (left) at once, and turns left, at the
   // rate limit, because the velocity's bearing is 90 degrees off the heading.
   UavState s;

@@ -7,9 +7,9 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
-#include "actor/eval/checkpoint_policy.h"
 #include "actor/eval/evaluate.h"
 #include "actor/eval/report.h"
+#include "common/checkpoint/checkpoint_policy.h"
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_text.h"
 #include "common/policy/policy.h"
@@ -238,7 +238,7 @@ TEST_F(CheckpointPolicyTest, ARunDirectoryGivesItsNewestValidCheckpointsPolicyAn
   p.set_architecture_fingerprint(r.fingerprint);
   p.mutable_policy()->Assign(r.policy.begin(), r.policy.end());
   ASSERT_TRUE(store.Write(p).ok());
-  auto loaded = LoadCheckpointPolicy(dir_.string());
+  auto loaded = checkpoint::LoadCheckpointPolicy(dir_.string());
   ASSERT_TRUE(loaded.ok()) << loaded.status().message();
   EXPECT_EQ(loaded->updates, 40);
   EXPECT_EQ(loaded->fingerprint, r.fingerprint);
@@ -246,22 +246,23 @@ TEST_F(CheckpointPolicyTest, ARunDirectoryGivesItsNewestValidCheckpointsPolicyAn
   EXPECT_EQ(loaded->config.env().num_uavs(), 3);
   EXPECT_NE(loaded->source.find("ckpt-000000000040.pb"), std::string::npos);
   // The file itself, then the same file corrupt.
-  auto file = LoadCheckpointPolicy(loaded->source);
+  auto file = checkpoint::LoadCheckpointPolicy(loaded->source);
   ASSERT_TRUE(file.ok()) << file.status().message();
   std::ofstream(loaded->source, std::ios::binary | std::ios::trunc) << "garbage";
-  auto corrupt = LoadCheckpointPolicy(loaded->source);
+  auto corrupt = checkpoint::LoadCheckpointPolicy(loaded->source);
   EXPECT_EQ(corrupt.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(corrupt.status().message().find(loaded->source), std::string::npos) << corrupt.status().message();
-  EXPECT_EQ(LoadCheckpointPolicy(dir_.string()).status().code(), StatusCode::kNotFound);  // nothing valid left
+  EXPECT_EQ(checkpoint::LoadCheckpointPolicy(dir_.string()).status().code(),
+            StatusCode::kNotFound);  // nothing valid left
 }
 
 TEST_F(CheckpointPolicyTest, MissingPathsAndCheckpointsWithoutAPolicyAreRefused) {
-  EXPECT_EQ(LoadCheckpointPolicy((dir_ / "nothing").string()).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(checkpoint::LoadCheckpointPolicy((dir_ / "nothing").string()).status().code(), StatusCode::kNotFound);
   checkpoint::CheckpointStore store(dir_.string(), 3);
   checkpoint::Payload p;
   p.set_updates(1);
   ASSERT_TRUE(store.Write(p).ok());
-  auto loaded = LoadCheckpointPolicy(dir_.string());
+  auto loaded = checkpoint::LoadCheckpointPolicy(dir_.string());
   EXPECT_EQ(loaded.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(loaded.status().message().find("holds no policy"), std::string::npos);
 }

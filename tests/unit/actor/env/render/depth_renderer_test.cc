@@ -40,7 +40,7 @@ TEST_P(DepthRendererTest, AgreesWithBulletRayCastsAwayFromSilhouettes) {
   auto env = env::SwarmEnv::Create(c, 3);
   ASSERT_TRUE(env.ok()) << env.status().message();
   ASSERT_TRUE((*env)->Reset(4).ok());
-  const env::CameraModel model = (*env)->spec().camera;
+  const obs::CameraModel model = (*env)->spec().camera;
   auto egl = EglDepthCameras::Create(model, 8);
   ASSERT_TRUE(egl.ok()) << egl.status().message();
   env::Geometry statics = (*env)->spec().background;
@@ -115,7 +115,7 @@ TEST(DepthRendererTest, SameSeedSameImagesBitForBit) {
   for (int run = 0; run < 2; ++run) {
     const config::Config cfg = c;
     auto env =
-        env::SwarmEnv::Create(cfg, 3, [](const env::CameraModel& m) -> Expected<std::unique_ptr<env::DepthCameras>> {
+        env::SwarmEnv::Create(cfg, 3, [](const obs::CameraModel& m) -> Expected<std::unique_ptr<env::DepthCameras>> {
           CFSNAV_ASSIGN_OR_RETURN(auto egl, EglDepthCameras::Create(m, 8));
           return std::unique_ptr<env::DepthCameras>(std::move(egl));
         });
@@ -129,7 +129,7 @@ TEST(DepthRendererTest, SameSeedSameImagesBitForBit) {
 }
 
 TEST(DepthRendererTest, RefusesMoreCamerasThanItWasBuiltFor) {
-  env::CameraModel model = env::CameraModel::FromConfig(config::CameraConfig());
+  obs::CameraModel model = obs::CameraModel::FromConfig(config::CameraConfig());
   model.width = model.height = 16;
   auto egl = EglDepthCameras::Create(model, 2);
   ASSERT_TRUE(egl.ok()) << egl.status().message();

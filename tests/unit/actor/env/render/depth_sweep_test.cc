@@ -59,7 +59,7 @@ TEST(DepthSweepTest, RefusesTheReferenceAsTheCameraUnderTest) {
 }
 
 TEST(EmbreeDepthCamerasTest, SkipsItsOwnBodyAndSeesAnotherUav) {
-  env::CameraModel model = env::CameraModel::FromConfig(config::CameraConfig());
+  obs::CameraModel model = obs::CameraModel::FromConfig(config::CameraConfig());
   model.width = model.height = 16;
   auto cameras = EmbreeDepthCameras::Create(model);
   ASSERT_TRUE(cameras.ok()) << cameras.status().message();
@@ -86,7 +86,7 @@ TEST(CamerasForConfigTest, AutoPicksEmbreeOverACpuRasteriserInScenesWithScenery)
   config::Config c;
   c.mutable_env()->set_num_uavs(2);
   ASSERT_EQ(c.camera().backend(), config::CameraConfig::AUTO);  // the default
-  const env::CameraModel model = env::CameraModel::FromConfig(c.camera());
+  const obs::CameraModel model = obs::CameraModel::FromConfig(c.camera());
   auto egl = EglDepthCameras::Create(model, 2);
   ASSERT_TRUE(egl.ok()) << egl.status().message();
   for (const auto scene : {config::EnvConfig::PLAYGROUND, config::EnvConfig::FOREST}) {

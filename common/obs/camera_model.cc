@@ -1,4 +1,4 @@
-#include "actor/env/camera_model.h"
+#include "common/obs/camera_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "common/obs/observation_spec.h"
 
-namespace cfsnav::actor::env {
+namespace cfsnav::obs {
 
 CameraModel CameraModel::FromConfig(const config::CameraConfig& c) {
   const obs::ObservationSpec frame = obs::ObservationSpec::FromConfig(c);
@@ -44,4 +44,4 @@ CameraModel CameraModel::RayModel() const {
   return m;
 }
 
-}  // namespace cfsnav::actor::env
+}  // namespace cfsnav::obs

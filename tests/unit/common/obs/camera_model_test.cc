@@ -1,17 +1,17 @@
-#include "actor/env/camera_model.h"
+#include "common/obs/camera_model.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-namespace cfsnav::actor::env {
+namespace cfsnav::obs {
 namespace {
 
 // The config's defaults: 84 x 84, 90 degrees, 0.2-20 m.
-CameraModel Default() { return CameraModel::FromConfig(config::CameraConfig()); }
+obs::CameraModel Default() { return obs::CameraModel::FromConfig(config::CameraConfig()); }
 
 TEST(CameraModelTest, PinholeGeometryFollowsTheFieldOfView) {
-  const CameraModel m = Default();
+  const obs::CameraModel m = Default();
   EXPECT_NEAR(m.focal_px(), 42.0, 1e-9);
   EXPECT_NEAR(m.vertical_fov(), M_PI / 2, 1e-9);
   // The left edge of the image looks 45 degrees to the left (+y), through pixel centres.
@@ -22,7 +22,7 @@ TEST(CameraModelTest, PinholeGeometryFollowsTheFieldOfView) {
 }
 
 TEST(CameraModelTest, NormalisationClipsToTheRange) {
-  const CameraModel m = Default();
+  const obs::CameraModel m = Default();
   EXPECT_FLOAT_EQ(m.Normalise(0.0), 0.0f);
   EXPECT_FLOAT_EQ(m.Normalise(0.2), 0.0f);
   EXPECT_FLOAT_EQ(m.Normalise(10.1), 0.5f);
@@ -31,4 +31,4 @@ TEST(CameraModelTest, NormalisationClipsToTheRange) {
 }
 
 }  // namespace
-}  // namespace cfsnav::actor::env
+}  // namespace cfsnav::obs

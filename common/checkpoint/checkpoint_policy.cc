@@ -1,24 +1,24 @@
-#include "actor/eval/checkpoint_policy.h"
+#include "common/checkpoint/checkpoint_policy.h"
 
 #include <filesystem>
 
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_loader.h"
 
-namespace cfsnav::actor::eval {
+namespace cfsnav::checkpoint {
 
 Expected<CheckpointPolicy> LoadCheckpointPolicy(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) return NotFound("checkpoint " + path + ": no such file or run directory");
   CheckpointPolicy out;
-  Expected<checkpoint::Payload> payload = NotFound("");
+  Expected<Payload> payload = NotFound("");
   if (fs::is_directory(path, ec)) {
-    payload = checkpoint::CheckpointStore(path, 1).LoadNewestValid(&out.source);
+    payload = CheckpointStore(path, 1).LoadNewestValid(&out.source, &out.crc32);
     if (!payload.ok()) return NotFound("checkpoint " + path + ": " + payload.status().message());
   } else {
     out.source = path;
-    payload = checkpoint::ReadCheckpoint(path);
+    payload = ReadCheckpoint(path, &out.crc32);
     // A corrupt file the user named is bad input, not an internal failure.
     if (!payload.ok()) return InvalidArgument("checkpoint " + payload.status().message());
   }
@@ -32,4 +32,4 @@ Expected<CheckpointPolicy> LoadCheckpointPolicy(const std::string& path) {
   return out;
 }
 
-}  // namespace cfsnav::actor::eval
+}  // namespace cfsnav::checkpoint

@@ -2,8 +2,10 @@
 // y left, z up; no pitch), square pixels, horizontal field of view from the config. Depth is
 // z-depth (distance along the optical axis), what depth cameras report, clipped to
 // [min_range, max_range]. Shared by the ray-cast camera (actor/env) and the EGL renderer
-// (actor/env/render), so that both produce the same image. Its resolution is the observation's
-// frame (common/obs); how frames are encoded is the observation's too. A value type.
+// (actor/env/render), so that both produce the same image, and by the exported policy and the
+// standalone policy library (flight/), which take depth in metres as this camera gives it. Its
+// resolution is the observation's frame (observation_spec.h); how frames are encoded is the
+// observation's too. A value type.
 #pragma once
 
 #include <cstdint>
@@ -14,7 +16,7 @@
 
 #include "config.pb.h"
 
-namespace cfsnav::actor::env {
+namespace cfsnav::obs {
 
 struct CameraModel {
   // Zero until FromConfig (or a test) sets them: the config's camera section is the one source.
@@ -39,4 +41,4 @@ struct CameraModel {
   CameraModel RayModel() const;
 };
 
-}  // namespace cfsnav::actor::env
+}  // namespace cfsnav::obs
