@@ -17,13 +17,14 @@ COPY common/ /src/common/
 COPY learner/ /src/learner/
 COPY actor/ /src/actor/
 COPY deploy/ /src/deploy/
+COPY flight/ /src/flight/
 # Build; then list the Debian packages of the shared libraries the binaries link (the runtime
 # stage installs those). ldd names /lib/... where dpkg may know /usr/lib/... (merged /usr):
 # both are asked.
 RUN BUILD_DIR=/build CMAKE_ARGS=-DCFSNAV_BUILD_TESTS=OFF /src/deploy/setup.sh --no-test-tools \
  && mkdir -p /out/bin \
  && cp /build/bin/cfsnav-learner /build/bin/cfsnav-actor /build/bin/cfsnav-launch /build/bin/cfsnav-eval \
-       /build/bin/cfsnav-plot /build/bin/cfsnav-config /build/bin/cfsnav-scene /out/bin/ \
+       /build/bin/cfsnav-plot /build/bin/cfsnav-config /build/bin/cfsnav-scene /build/bin/cfsnav-export /out/bin/ \
  && for lib in $(ldd /out/bin/* | awk '/=> \// {print $3}' | sort -u); do \
       dpkg -S "$lib" 2>/dev/null || dpkg -S "$(readlink -f "$lib")" 2>/dev/null || echo "unowned: $lib" >&2; \
     done | cut -d: -f1 | sort -u > /out/runtime-packages.txt \
