@@ -5,7 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # The policy as a flight computer runs it, its metadata, the raw file and the PX4 frames.
 add_library(cfsnav_flight STATIC policy_runtime.cc policy_metadata.cc raw_policy_file.cc px4_frames.cc)
-target_link_libraries(cfsnav_flight PUBLIC cfsnav_policy cfsnav_checkpoint cfsnav_obs PRIVATE cfsnav_config
+target_link_libraries(cfsnav_flight PUBLIC cfsnav_policy cfsnav_checkpoint cfsnav_obs cfsnav_config PRIVATE
                       nlohmann_json::nlohmann_json)
 
 add_library(cfsnav_onnx_export STATIC onnx_export.cc)

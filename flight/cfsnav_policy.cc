@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <span>
 
@@ -30,6 +31,19 @@ int Fail(const cfsnav::Status& status, char* error, size_t error_size) {
   return -1;
 }
 
+// Runs `body` (returning 0 or Fail's -1); an exception (out of memory, say) becomes an error:
+// none may cross into C.
+template <typename Body>
+int Guarded(char* error, size_t error_size, Body&& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    return Fail(cfsnav::Internal(std::string("internal error: ") + e.what()), error, error_size);
+  } catch (...) {
+    return Fail(cfsnav::Internal("internal error"), error, error_size);
+  }
+}
+
 cfsnav_camera CameraOf(const ObservationShape& s) {
   return {s.frames, s.height, s.width, s.horizontal_fov_deg, s.min_range, s.max_range};
 }
@@ -47,17 +61,19 @@ int cfsnav_policy_open(const char* path, const cfsnav_camera* expected, cfsnav_p
   if (path == nullptr || policy == nullptr) {
     return Fail(cfsnav::InvalidArgument("cfsnav_policy_open: path and policy must not be NULL"), error, error_size);
   }
-  auto runtime = cfsnav::flight::PolicyRuntime::Open(path);
-  if (!runtime.ok()) return Fail(runtime.status(), error, error_size);
-  if (expected != nullptr) {
-    const ObservationShape want{expected->frames,      expected->height,
-                                expected->width,       expected->horizontal_fov_deg,
-                                expected->min_range_m, expected->max_range_m};
-    const cfsnav::Status fits = (*runtime)->CheckShape(want);
-    if (!fits.ok()) return Fail(fits, error, error_size);
-  }
-  *policy = new cfsnav_policy{std::move(*runtime)};
-  return 0;
+  return Guarded(error, error_size, [&] {
+    auto runtime = cfsnav::flight::PolicyRuntime::Open(path);
+    if (!runtime.ok()) return Fail(runtime.status(), error, error_size);
+    if (expected != nullptr) {
+      const ObservationShape want{expected->frames,      expected->height,
+                                  expected->width,       expected->horizontal_fov_deg,
+                                  expected->min_range_m, expected->max_range_m};
+      const cfsnav::Status fits = (*runtime)->CheckShape(want);
+      if (!fits.ok()) return Fail(fits, error, error_size);
+    }
+    *policy = new cfsnav_policy{std::move(*runtime)};
+    return 0;
+  });
 }
 
 void cfsnav_policy_close(cfsnav_policy* policy) { delete policy; }
@@ -83,11 +99,13 @@ int cfsnav_policy_act(const cfsnav_policy* policy, int uavs, const float* depth_
   }
   if (uavs < 1)
     return Fail(cfsnav::InvalidArgument("uavs is " + std::to_string(uavs) + ": at least 1"), error, error_size);
-  const std::size_t n = static_cast<std::size_t>(uavs);
-  const std::size_t depth = n * static_cast<std::size_t>(policy->runtime->depth_size());
-  const cfsnav::Status acted = policy->runtime->Act(uavs, std::span(depth_m, depth), std::span(goal_body, 3 * n),
-                                                    std::span(velocity, 3 * n), std::span(command, 3 * n));
-  return acted.ok() ? 0 : Fail(acted, error, error_size);
+  return Guarded(error, error_size, [&] {
+    const std::size_t n = static_cast<std::size_t>(uavs);
+    const std::size_t depth = n * static_cast<std::size_t>(policy->runtime->depth_size());
+    const cfsnav::Status acted = policy->runtime->Act(uavs, std::span(depth_m, depth), std::span(goal_body, 3 * n),
+                                                      std::span(velocity, 3 * n), std::span(command, 3 * n));
+    return acted.ok() ? 0 : Fail(acted, error, error_size);
+  });
 }
 
 void cfsnav_px4_body_frd(const float command[3], int lateral, cfsnav_velocity_setpoint* setpoint) {
@@ -105,14 +123,16 @@ int cfsnav_recording_open(const char* path, cfsnav_recording** recording, cfsnav
   if (path == nullptr || recording == nullptr || camera == nullptr) {
     return Fail(cfsnav::InvalidArgument("cfsnav_recording_open: no argument may be NULL"), error, error_size);
   }
-  auto bytes = cfsnav::ReadWholeFile(path);
-  if (!bytes.ok()) return Fail(bytes.status(), error, error_size);
-  auto parsed = cfsnav::obs::ParseRecording(*bytes, path);
-  if (!parsed.ok()) return Fail(parsed.status(), error, error_size);
-  const cfsnav::obs::RecordingHeader& h = parsed->header;
-  *camera = {h.frames, h.height, h.width, h.horizontal_fov_deg, h.min_range, h.max_range};
-  *recording = new cfsnav_recording{std::move(*parsed), 0};
-  return 0;
+  return Guarded(error, error_size, [&] {
+    auto bytes = cfsnav::ReadWholeFile(path);
+    if (!bytes.ok()) return Fail(bytes.status(), error, error_size);
+    auto parsed = cfsnav::obs::ParseRecording(*bytes, path);
+    if (!parsed.ok()) return Fail(parsed.status(), error, error_size);
+    const cfsnav::obs::RecordingHeader& h = parsed->header;
+    *camera = {h.frames, h.height, h.width, h.horizontal_fov_deg, h.min_range, h.max_range};
+    *recording = new cfsnav_recording{std::move(*parsed), 0};
+    return 0;
+  });
 }
 
 int cfsnav_recording_next(cfsnav_recording* recording, int* step, int* uav, float* depth_m, float goal[3],

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "common/config/config_validate.h"
 #include "common/obs/observation_spec.h"
 #include "common/policy/policy.h"
 #include "common/policy/policy_spec.h"
@@ -30,6 +31,9 @@ bool Near(double a, double b) { return std::abs(a - b) <= 1e-4 * std::max(1.0, s
 PolicyRuntime::~PolicyRuntime() = default;
 
 Expected<std::unique_ptr<PolicyRuntime>> PolicyRuntime::Create(checkpoint::CheckpointPolicy checkpoint) {
+  // A file's config sizes the networks: out of range, it would allocate without bound.
+  const Status valid = Validate(checkpoint.config);
+  if (!valid.ok()) return InvalidArgument(checkpoint.source + ": its config is out of range: " + valid.message());
   std::unique_ptr<PolicyRuntime> r(new PolicyRuntime());
   r->policy_ = std::make_unique<policy::Policy>(policy::PolicySpecFromConfig(checkpoint.config));
   const Status loaded = r->policy_->LoadFlat(checkpoint.policy, checkpoint.fingerprint, checkpoint.updates);

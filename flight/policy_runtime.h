@@ -34,8 +34,8 @@ struct ObservationShape {
 
 class PolicyRuntime {
  public:
-  // kInvalidArgument (naming the field and its value) for a checkpoint whose policy does not fit
-  // its own config (fingerprint or size).
+  // kInvalidArgument (naming the field and its value) for a checkpoint whose config is out of
+  // range (config_validate.h) or whose policy does not fit its config (fingerprint or size).
   static Expected<std::unique_ptr<PolicyRuntime>> Create(checkpoint::CheckpointPolicy checkpoint);
   // A checkpoint file, a run directory (its newest valid checkpoint) or a raw policy file
   // (raw_policy_file.h: told apart by its magic).

@@ -111,6 +111,15 @@ TEST(PolicyRuntimeTest, APolicyThatDoesNotFitItsConfigIsRefused) {
   EXPECT_NE(r.status().message().find("does not fit its config"), std::string::npos) << r.status().message();
 }
 
+TEST(PolicyRuntimeTest, AConfigOutOfRangeIsRefusedBeforeANetworkIsBuilt) {
+  checkpoint::CheckpointPolicy p = InitialisedPolicy(RepoConfig("quickstart.pbtxt"), 3);
+  p.config.mutable_network()->set_hidden_dim(1 << 30);
+  const auto r = PolicyRuntime::Create(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("hidden_dim"), std::string::npos) << r.status().message();
+}
+
 TEST(PolicyRuntimeTest, Bf16InferenceStaysNearFloat32WhereTheCpuHasIt) {
   auto runtime = QuickStart();
   const testing::Observations o = RandomObservations(RepoConfig("quickstart.pbtxt"), 8, 2);
