@@ -37,7 +37,7 @@ packages=(
   libprotobuf-dev protobuf-compiler                      # configs, checkpoints
   libspdlog-dev libeigen3-dev zlib1g-dev                 # logging, NN math, CRC32
   libdnnl-dev                                            # oneDNN: the bf16 precision mode (sac.precision)
-  libonnx-dev libopencv-dnn-dev                          # cfsnav-export's ONNX schema; OpenCV DNN checks the export
+  libonnx-dev                                            # the ONNX schema cfsnav-export writes (onnx.proto)
   nlohmann-json3-dev                                     # JSON documents (the raw policy file's header)
   libgtest-dev libgmock-dev libbenchmark-dev             # tests and benchmarks
   libcpp-httplib-dev libjs-chart.js                      # the learner's dashboard and /metrics
@@ -45,7 +45,8 @@ packages=(
   openssl                                                # deploy/make-certs.sh (DDS Security)
 )
 if [ "$test_tools" -eq 1 ]; then
-  packages+=(prometheus chromium curl python3 python3-onnx)  # tests: promtool, headless page, HTTP, layout check, ONNX checker
+  packages+=(prometheus chromium curl python3)           # tests: promtool, headless page, HTTP, layout check
+  packages+=(libopencv-dnn-dev python3-onnx)             # tests: runtimes cfsnav did not write read its ONNX export
   packages+=(clang-format)                               # .ci/run: the formatting check
   packages+=(clang libclang-rt-14-dev libomp-14-dev)     # sanitized and libFuzzer trees (.ci/run)
 fi

@@ -98,10 +98,14 @@ class ExportAndFlyTest : public ::testing::Test {
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
+  void OpenCvTheLibraryAndTheEvaluationAgreeOnAThousandRecordedObservations();
+  void TheInstalledLibrarysExampleReplaysARecordedEpisode();
+  void ACorruptCheckpointOrABadFlagIsOneLineAndExitTwo();
+
   static inline fs::path dir_, run_, sac_rae_bf16_run_;
 };
 
-TEST_F(ExportAndFlyTest, OpenCvTheLibraryAndTheEvaluationAgreeOnAThousandRecordedObservations) {
+void ExportAndFlyTest::OpenCvTheLibraryAndTheEvaluationAgreeOnAThousandRecordedObservations() {
   const std::string exported = ReadFile(dir_ / "export.log");
   EXPECT_NE(exported.find("wrote " + (dir_ / "policy.onnx").string() + " (onnx"), std::string::npos) << exported;
   EXPECT_NE(ReadFile(dir_ / "export_sac_rae.log").find("SAC+RAE (no CFS)"), std::string::npos);
@@ -159,7 +163,7 @@ TEST_F(ExportAndFlyTest, OpenCvTheLibraryAndTheEvaluationAgreeOnAThousandRecorde
       << checked;
 }
 
-TEST_F(ExportAndFlyTest, TheInstalledLibrarysExampleReplaysARecordedEpisode) {
+void ExportAndFlyTest::TheInstalledLibrarysExampleReplaysARecordedEpisode() {
   const fs::path prefix = dir_ / "prefix", example = dir_ / "example";
   ASSERT_EQ(Shell("cmake --install '" + std::string(CFSNAV_BUILD_DIR) + "' --prefix '" + prefix.string() + "'",
                   dir_ / "install.log"),
@@ -225,7 +229,7 @@ TEST_F(ExportAndFlyTest, TheInstalledLibrarysExampleReplaysARecordedEpisode) {
   refused(dir_ / "policy.raw", dir_ / "nan_depth.obs", "depth of UAV 0, element 3");
 }
 
-TEST_F(ExportAndFlyTest, ACorruptCheckpointOrABadFlagIsOneLineAndExitTwo) {
+void ExportAndFlyTest::ACorruptCheckpointOrABadFlagIsOneLineAndExitTwo() {
   fs::path newest;
   for (const auto& e : fs::directory_iterator(run_ / "checkpoints")) {
     if (e.path().filename().string().starts_with("ckpt-") && e.path() > newest) newest = e.path();
@@ -247,6 +251,14 @@ TEST_F(ExportAndFlyTest, ACorruptCheckpointOrABadFlagIsOneLineAndExitTwo) {
   refused({"--checkpoint", run_.string(), "--batch", "-1"}, "--batch");
   refused({"--checkpoint", (dir_ / "nothing").string()}, "no such file or run directory");
   EXPECT_FALSE(fs::exists(dir_ / "x.onnx"));
+}
+
+// One case runs the checks in order: ctest runs each case in a process of its own, where each
+// would train both runs again.
+TEST_F(ExportAndFlyTest, TheQuickStartsPolicyIsExportedCheckedInstalledAndFlown) {
+  ASSERT_NO_FATAL_FAILURE(OpenCvTheLibraryAndTheEvaluationAgreeOnAThousandRecordedObservations());
+  ASSERT_NO_FATAL_FAILURE(TheInstalledLibrarysExampleReplaysARecordedEpisode());
+  ASSERT_NO_FATAL_FAILURE(ACorruptCheckpointOrABadFlagIsOneLineAndExitTwo());
 }
 
 }  // namespace
