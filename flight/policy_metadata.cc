@@ -40,9 +40,9 @@ Metadata ExportMetadata(const PolicyRuntime& r) {
   Metadata m = {
       {"cfsnav.export_version", "1"},
       {"cfsnav.source_checkpoint", s.source},
-      {"cfsnav.source_crc32", Hex(s.crc32, 8)},
-      {"cfsnav.updates", std::to_string(s.updates)},
-      {"cfsnav.fingerprint", Hex(s.fingerprint, 16)},
+      {kSourceCrcKey, Hex(s.crc32, 8)},
+      {kUpdatesKey, std::to_string(s.updates)},
+      {kFingerprintKey, Hex(s.fingerprint, 16)},
       {"cfsnav.trained_precision", config::Precision_Name(s.config.sac().precision())},
       {"cfsnav.camera.frames", std::to_string(shape.frames)},
       {"cfsnav.camera.height", std::to_string(shape.height)},
@@ -63,7 +63,7 @@ Metadata ExportMetadata(const PolicyRuntime& r) {
   const std::optional<double> open = MaskOpenFraction(r.policy().DeterministicMasks());
   m.emplace_back("cfsnav.cfs", open ? "on" : "off (SAC+RAE)");
   if (open) m.emplace_back("cfsnav.cfs.open_fraction", Number(*open));
-  m.emplace_back("cfsnav.config", EffectiveConfigText(WithSecretsRedacted(s.config)));
+  m.emplace_back(kConfigKey, EffectiveConfigText(WithSecretsRedacted(s.config)));
   return m;
 }
 

@@ -17,6 +17,12 @@ namespace cfsnav::flight {
 
 using Metadata = std::vector<std::pair<std::string, std::string>>;
 
+// The keys a loader reads back (raw_policy_file.h): the rest is for people and other tools.
+inline constexpr const char* kConfigKey = "cfsnav.config";            // text format
+inline constexpr const char* kUpdatesKey = "cfsnav.updates";          // decimal
+inline constexpr const char* kFingerprintKey = "cfsnav.fingerprint";  // 16 hex digits
+inline constexpr const char* kSourceCrcKey = "cfsnav.source_crc32";   // 8 hex digits
+
 Metadata ExportMetadata(const PolicyRuntime& runtime);
 // The fraction of the CFS modules' channels whose deterministic mask is above zero, over every
 // module together; nullopt for SAC+RAE (no module).

@@ -1,7 +1,7 @@
 #include "flight/policy_runtime.h"
 
 #include <cmath>
-#include <filesystem>
+#include <fstream>
 
 #include "common/config/config_validate.h"
 #include "common/obs/observation_spec.h"
@@ -47,13 +47,14 @@ Expected<std::unique_ptr<PolicyRuntime>> PolicyRuntime::Create(checkpoint::Check
 }
 
 Expected<std::unique_ptr<PolicyRuntime>> PolicyRuntime::Open(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(path, ec) && std::filesystem::exists(path, ec)) {
+  // The magic alone tells a raw file: a checkpoint (tens of MB with the learner's state) is read
+  // once, by the checkpoint's loader.
+  char magic[16] = {};
+  std::ifstream(path, std::ios::binary).read(magic, sizeof(magic));
+  if (IsRawPolicyFile(std::string_view(magic, sizeof(magic)))) {
     CFSNAV_ASSIGN_OR_RETURN(const std::string bytes, ReadWholeFile(path));
-    if (IsRawPolicyFile(bytes)) {
-      CFSNAV_ASSIGN_OR_RETURN(checkpoint::CheckpointPolicy raw, ParseRawPolicy(bytes, path));
-      return Create(std::move(raw));
-    }
+    CFSNAV_ASSIGN_OR_RETURN(checkpoint::CheckpointPolicy raw, ParseRawPolicy(bytes, path));
+    return Create(std::move(raw));
   }
   CFSNAV_ASSIGN_OR_RETURN(checkpoint::CheckpointPolicy loaded, checkpoint::LoadCheckpointPolicy(path));
   return Create(std::move(loaded));

@@ -1,5 +1,6 @@
 #include "flight/raw_policy_file.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstring>
 
@@ -30,21 +31,12 @@ uint32_t GetU32(std::string_view bytes, std::size_t at) {
   return v;
 }
 
-std::string Hex(uint64_t v, int digits) {
-  std::string s(static_cast<std::size_t>(digits), '0');
-  for (int i = digits - 1; i >= 0; --i, v >>= 4) s[static_cast<std::size_t>(i)] = "0123456789abcdef"[v & 0xf];
-  return s;
-}
-
-// A hex string of at most `digits` digits, or nullopt.
-std::optional<uint64_t> ParseHex(const std::string& s, int digits) {
+// A number of at most `digits` digits in `base` (16 or 10), the whole string; nullopt otherwise.
+std::optional<uint64_t> ParseDigits(const std::string& s, int digits, int base) {
   if (s.empty() || s.size() > static_cast<std::size_t>(digits)) return std::nullopt;
   uint64_t v = 0;
-  for (char c : s) {
-    const char* at = std::strchr("0123456789abcdef", c);
-    if (c == '\0' || at == nullptr) return std::nullopt;
-    v = (v << 4) | static_cast<uint64_t>(at - "0123456789abcdef");
-  }
+  const auto [end, error] = std::from_chars(s.data(), s.data() + s.size(), v, base);
+  if (error != std::errc() || end != s.data() + s.size()) return std::nullopt;
   return v;
 }
 
@@ -60,11 +52,6 @@ std::string RawPolicyBytes(PolicyRuntime& runtime) {
   Json metadata = Json::object();
   for (const auto& [key, value] : ExportMetadata(runtime)) metadata[key] = value;
   header["metadata"] = metadata;
-  header["config"] = metadata["cfsnav.config"];
-  header["updates"] = s.updates;
-  header["fingerprint"] = Hex(s.fingerprint, 16);
-  header["source"] = s.source;
-  header["source_crc32"] = Hex(s.crc32, 8);
   header["values"] = s.policy.size();
   Json tensors = Json::array();
   int64_t offset = 0;
@@ -117,30 +104,46 @@ Expected<checkpoint::CheckpointPolicy> ParseRawPolicy(std::string_view bytes, co
     if (header.value("version", 0) != kVersion) {
       return bad("header field \"version\" is " + header["version"].dump() + "; this reader knows 1");
     }
-    const std::optional<uint64_t> fingerprint = ParseHex(header.value("fingerprint", ""), 16);
-    if (!fingerprint) return bad("header field \"fingerprint\" is " + header["fingerprint"].dump() + ": 16 hex digits");
-    const std::optional<uint64_t> source_crc = ParseHex(header.value("source_crc32", ""), 8);
-    if (!source_crc) return bad("header field \"source_crc32\" is " + header["source_crc32"].dump() + ": 8 hex digits");
-    out.fingerprint = *fingerprint;
-    out.crc32 = static_cast<uint32_t>(*source_crc);
-    out.updates = header.at("updates").get<int64_t>();
-    if (out.updates < 0) return bad("header field \"updates\" is " + std::to_string(out.updates));
+    const Json& metadata = header.at("metadata");
+    // A metadata value (ExportMetadata's) as a number of at most `digits` digits in `base`.
+    const auto number = [&](const char* key, int digits, int base) -> Expected<uint64_t> {
+      const std::string text = metadata.value(key, "");
+      const std::optional<uint64_t> v = ParseDigits(text, digits, base);
+      if (!v) {
+        return bad("metadata \"" + std::string(key) + "\" is \"" + text + "\": " + std::to_string(digits) +
+                   (base == 16 ? " hex digits" : " decimal digits") + " at most");
+      }
+      return *v;
+    };
+    CFSNAV_ASSIGN_OR_RETURN(out.fingerprint, number(kFingerprintKey, 16, 16));
+    CFSNAV_ASSIGN_OR_RETURN(const uint64_t source_crc, number(kSourceCrcKey, 8, 16));
+    CFSNAV_ASSIGN_OR_RETURN(const uint64_t updates, number(kUpdatesKey, 18, 10));
+    out.crc32 = static_cast<uint32_t>(source_crc);
+    out.updates = static_cast<int64_t>(updates);
     values = header.at("values").get<std::size_t>();
+    if (values > bytes.size() / 4) {
+      return bad("header field \"values\" is " + std::to_string(values) + ", more than the file's " +
+                 std::to_string(bytes.size()) + " bytes hold");
+    }
     std::size_t tiled = 0;
     for (const Json& t : header.at("tensors")) {
       const int64_t rows = t.at("rows").get<int64_t>(), cols = t.at("cols").get<int64_t>();
       const std::size_t offset = t.at("offset").get<std::size_t>();
-      if (rows < 1 || cols < 1 || offset != tiled) {
+      // rows and cols at most `values` (below 2^62 / 4 bytes): their product cannot overflow.
+      const bool fits = rows >= 1 && cols >= 1 && static_cast<std::size_t>(rows) <= values &&
+                        static_cast<std::size_t>(cols) <= values &&
+                        static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols) <= values - tiled;
+      if (!fits || offset != tiled) {
         return bad("tensor \"" + t.value("name", "") + "\" has rows " + std::to_string(rows) + ", cols " +
                    std::to_string(cols) + ", offset " + std::to_string(offset) + ": the tensors must tile the data");
       }
-      tiled += static_cast<std::size_t>(rows * cols);
+      tiled += static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
     }
     if (tiled != values) {
       return bad("the tensors hold " + std::to_string(tiled) + " values and header field \"values\" says " +
                  std::to_string(values));
     }
-    CFSNAV_ASSIGN_OR_RETURN(out.config, ParseConfigText(header.at("config").get<std::string>(), name + " (config)"));
+    CFSNAV_ASSIGN_OR_RETURN(out.config, ParseConfigText(metadata.value(kConfigKey, ""), name + " (config)"));
   } catch (const Json::exception& e) {
     return bad(std::string("header: ") + e.what());
   }

@@ -6,9 +6,9 @@
 //   H bytes       the JSON header (UTF-8), then zeros up to a multiple of 4 bytes
 //   4 V bytes     V float32 values: the policy's parameters in broadcast order (policy.h)
 //   4 bytes       uint32 CRC-32 (IEEE) of every byte before it
-// The header: {"format": "cfsnav-policy-raw", "version": 1, "metadata": {ExportMetadata()},
-// "config": the training config's text, "updates", "fingerprint" (16 hex digits), "source",
-// "source_crc32" (8 hex digits), "values": V, "tensors": [{"name", "rows", "cols", "offset"}]}.
+// The header: {"format": "cfsnav-policy-raw", "version": 1, "metadata": {ExportMetadata(), whose
+// config, update count, fingerprint and source CRC a loader reads back (policy_metadata.h's
+// keys)}, "values": V, "tensors": [{"name", "rows", "cols", "offset"}]}.
 // Each tensor is row-major at `offset` values into the data; their layouts are the layers' own
 // (README, "Flying a trained policy"). Pure functions; thread-safe.
 #pragma once
@@ -25,7 +25,8 @@ namespace cfsnav::flight {
 std::string RawPolicyBytes(PolicyRuntime& runtime);
 bool IsRawPolicyFile(std::string_view bytes);
 // kInvalidArgument naming `name` and the first thing wrong: the magic, a length, the header's
-// JSON or one of its fields (named), the CRC, a non-finite value, tensors that do not tile the data.
+// JSON or one of its fields or metadata keys (named), the CRC, a non-finite value, tensors that do
+// not tile the data.
 Expected<checkpoint::CheckpointPolicy> ParseRawPolicy(std::string_view bytes, const std::string& name);
 
 }  // namespace cfsnav::flight

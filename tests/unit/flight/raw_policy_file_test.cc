@@ -74,10 +74,12 @@ TEST(RawPolicyFileTest, DamageIsRefusedWithWhatIsWrong) {
   refused(RawWithHeader(bytes, "{not json"), "header is not JSON");
   refused(replaced("\"version\":1", "\"version\":2"), "\"version\" is 2");
   refused(replaced("\"format\":\"cfsnav-policy-raw\"", "\"format\":\"x\""), "\"format\"");
-  refused(replaced("\"fingerprint\":\"", "\"fingerprint\":\"zz"), "\"fingerprint\"");
-  refused(replaced("\"updates\":1234", "\"updates\":-5"), "\"updates\" is -5");
+  refused(replaced("\"cfsnav.fingerprint\":\"", "\"cfsnav.fingerprint\":\"zz"), "metadata \"cfsnav.fingerprint\"");
+  refused(replaced("\"cfsnav.updates\":\"1234\"", "\"cfsnav.updates\":\"-5\""),
+          "metadata \"cfsnav.updates\" is \"-5\"");
   refused(replaced("\"offset\":0", "\"offset\":3"), "must tile the data");
-  refused(replaced("\"updates\":1234", "\"updates\":\"many\""), "header: ");
+  refused(replaced("\"cols\":", "\"cols\":4611686018427387904,\"x\":"), "must tile the data");
+  refused(replaced("\"version\":1", "\"version\":\"1\""), "header: ");
 }
 
 TEST(RawPolicyFileTest, ANonFiniteValueIsRefused) {
