@@ -284,6 +284,7 @@ if(CFSNAV_FUZZ)
   cfsnav_add_fuzzer(NAME replay_fuzz SOURCES fuzz/replay_fuzz.cc LIBS cfsnav_replay)
   cfsnav_add_fuzzer(NAME study_fuzz SOURCES fuzz/study_fuzz.cc LIBS cfsnav_study cfsnav_metrics)
   cfsnav_add_fuzzer(NAME flight_files_fuzz SOURCES fuzz/flight_files_fuzz.cc LIBS cfsnav_flight cfsnav_config)
+  target_compile_definitions(flight_files_fuzz PRIVATE ${cfsnav_flight_test_definitions})
   add_custom_target(fuzzers DEPENDS config_fuzz checkpoint_fuzz transitions_fuzz policy_fuzz actor_status_fuzz replay_fuzz
                                     study_fuzz flight_files_fuzz)
 endif()

@@ -12,12 +12,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "common/nn/parameter.h"
 #include "common/obs/observation_record.h"
-#include "common/policy/policy.h"
 #include "flight/policy_runtime.h"
 #include "flight/raw_policy_file.h"
 #include "tests/fuzz/small_config.h"
+#include "tests/support/initialised_policy.h"
 #include "tests/support/raw_policy_edit.h"
 
 namespace {
@@ -27,14 +26,7 @@ using namespace cfsnav;
 // The raw file of the small config's initialised policy.
 const std::string& SmallRawFile() {
   static const std::string bytes = [] {
-    checkpoint::CheckpointPolicy c;
-    c.config = fuzz::SmallConfig();
-    policy::Policy p(policy::PolicySpecFromConfig(c.config));
-    p.Init(1);
-    nn::FlattenValues(p.Parameters(), &c.policy);
-    c.fingerprint = p.fingerprint();
-    c.source = "fuzz";
-    auto runtime = flight::PolicyRuntime::Create(c);
+    auto runtime = flight::PolicyRuntime::Create(testing::InitialisedPolicy(fuzz::SmallConfig(), 1));
     if (!runtime.ok()) std::abort();
     return flight::RawPolicyBytes(**runtime);
   }();
