@@ -96,13 +96,35 @@ Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::mill
 
 namespace {
 
+// The first partition of the matched writer `publication` of `reader` ("" for the default
+// one, or when the writer is no longer matched).
+std::string MatchedWriterPartition(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* writer = dds_get_matched_publication_data(reader, publication);
+  if (writer == nullptr) return "";
+  std::string first;
+  uint32_t n = 0;
+  char** names = nullptr;
+  if (writer->qos != nullptr && dds_qget_partition(writer->qos, &n, &names)) {
+    if (n > 0 && names[0] != nullptr) first = names[0];
+    for (uint32_t i = 0; i < n; ++i) dds_free(names[i]);
+    dds_free(names);
+  }
+  dds_builtintopic_free_endpoint(writer);
+  return first;
+}
+
+// A writer when `partitions` is null, else a reader whose listener records into it.
 Expected<Entity> MakeEndpoint(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic_name,
                               Profile profile, int queue_depth, std::chrono::milliseconds max_blocking,
-                              const std::string& partition, bool writer) {
+                              const std::string& partition, WriterPartitions* partitions) {
+  const bool writer = partitions == nullptr;
   CFSNAV_ASSIGN_OR_RETURN(const dds_entity_t topic, domain->Topic(desc, topic_name));
   CFSNAV_ASSIGN_OR_RETURN(dds_qos_t * qos, MakeQos(profile, queue_depth, max_blocking, partition));
+  // The listener is given at creation: a writer may match before any later call could set it.
+  dds_listener_t* listener = writer ? nullptr : partitions->NewListener();
   const dds_entity_t e = writer ? dds_create_writer(domain->participant(), topic, qos, nullptr)
-                                : dds_create_reader(domain->participant(), topic, qos, nullptr);
+                                : dds_create_reader(domain->participant(), topic, qos, listener);
+  if (listener != nullptr) dds_delete_listener(listener);
   dds_delete_qos(qos);
   if (e < 0) {
     return FromRetcode(e, std::string(writer ? "dds_create_writer(" : "dds_create_reader(") + topic_name +
@@ -116,27 +138,53 @@ Expected<Entity> MakeEndpoint(Domain* domain, const dds_topic_descriptor_t* desc
 Expected<Entity> EndpointBase::MakeWriter(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
                                           Profile profile, int queue_depth, std::chrono::milliseconds max_blocking,
                                           const std::string& partition) {
-  return MakeEndpoint(domain, desc, topic, profile, queue_depth, max_blocking, partition, true);
+  return MakeEndpoint(domain, desc, topic, profile, queue_depth, max_blocking, partition, nullptr);
 }
 
 Expected<Entity> EndpointBase::MakeReader(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
-                                          Profile profile, int queue_depth, const std::string& partition) {
-  return MakeEndpoint(domain, desc, topic, profile, queue_depth, std::chrono::milliseconds(0), partition, false);
+                                          Profile profile, int queue_depth, const std::string& partition,
+                                          WriterPartitions* partitions) {
+  return MakeEndpoint(domain, desc, topic, profile, queue_depth, std::chrono::milliseconds(0), partition, partitions);
 }
 
-std::string EndpointBase::WriterPartition(dds_entity_t reader, dds_instance_handle_t publication) {
-  dds_builtintopic_endpoint_t* writer = dds_get_matched_publication_data(reader, publication);
-  if (writer == nullptr) return "";
-  std::string first;
-  uint32_t n = 0;
-  char** names = nullptr;
-  if (writer->qos != nullptr && dds_qget_partition(writer->qos, &n, &names)) {
-    if (n > 0 && names[0] != nullptr) first = names[0];
-    for (uint32_t i = 0; i < n; ++i) dds_free(names[i]);
-    dds_free(names);
+dds_listener_t* WriterPartitions::NewListener() {
+  dds_listener_t* listener = dds_create_listener(this);
+  dds_lset_subscription_matched(listener, &WriterPartitions::OnSubscriptionMatched);
+  return listener;
+}
+
+void WriterPartitions::OnSubscriptionMatched(dds_entity_t reader, const dds_subscription_matched_status_t status,
+                                             void* self) {
+  // Every writer matched now: a status may stand for several matches since the last call.
+  if (status.current_count_change <= 0 && status.total_count_change <= 0) return;
+  dds_instance_handle_t handles[64];
+  const dds_return_t n = dds_get_matched_publications(reader, handles, 64);
+  auto* partitions = static_cast<WriterPartitions*>(self);
+  for (dds_return_t i = 0; i < n && i < 64; ++i) partitions->Record(reader, handles[i]);
+  // More than 64 matched writers: the newest, and the rest when their samples are taken.
+  if (n > 64) partitions->Record(reader, status.last_publication_handle);
+}
+
+void WriterPartitions::Record(dds_entity_t reader, dds_instance_handle_t publication) {
+  {
+    MutexLock lock(&mu_);
+    if (partitions_.contains(publication)) return;
   }
-  dds_builtintopic_free_endpoint(writer);
-  return first;
+  std::string partition = MatchedWriterPartition(reader, publication);
+  MutexLock lock(&mu_);
+  if (partitions_.size() >= kMaxWriters) partitions_.clear();
+  partitions_.emplace(publication, std::move(partition));
+}
+
+std::string WriterPartitions::Of(dds_entity_t reader, dds_instance_handle_t publication) {
+  {
+    MutexLock lock(&mu_);
+    if (const auto it = partitions_.find(publication); it != partitions_.end()) return it->second;
+  }
+  Record(reader, publication);
+  MutexLock lock(&mu_);
+  const auto it = partitions_.find(publication);
+  return it == partitions_.end() ? std::string() : it->second;
 }
 
 Status EndpointBase::WaitForData(dds_entity_t reader, Entity* waitset, std::chrono::milliseconds timeout) {

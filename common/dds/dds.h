@@ -4,7 +4,9 @@
 // participant; Writer<T> and Reader<T> own typed endpoints whose QoS comes from one of the
 // profiles below, defined in one place (dds.cc). Every return code is checked and turned into
 // a Status with dds_strretcode's text.
-// Entities are thread-safe per Cyclone; a Reader's Take() is called by one thread.
+// Entities are thread-safe per Cyclone; a Reader's Take() is called by one thread, while
+// Cyclone's listener thread records the partitions of the writers it matches (WriterPartitions:
+// thread-safe).
 #pragma once
 
 #include <dds/dds.h>
@@ -17,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/util/mutex.h"
 #include "common/util/status.h"
 #include "config.pb.h"
 
@@ -73,16 +76,37 @@ class Domain {
 Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::milliseconds max_blocking_time,
                              const std::string& partition = "");
 
+// The first partition of each writer a reader matched ("" for the default one), recorded when
+// the writer matches, from Cyclone's listener thread: a writer that leaves (an actor stopped,
+// its last batches still queued at the reader) is no longer known to Cyclone when its samples
+// are taken, and its partition would read as "". Bounded: past kMaxWriters it starts again
+// (each writer is then read again at its next sample, while it is still matched).
+// Thread-safe; its address is given to Cyclone, so it lives on the heap and outlives the reader.
+class WriterPartitions {
+ public:
+  static constexpr std::size_t kMaxWriters = 4096;
+  // The partition of `publication`, a writer matched by `reader` now or before.
+  std::string Of(dds_entity_t reader, dds_instance_handle_t publication) CFSNAV_EXCLUDES(mu_);
+  // A listener that records every matched writer of the reader it is given to.
+  dds_listener_t* NewListener();
+
+ private:
+  static void OnSubscriptionMatched(dds_entity_t reader, dds_subscription_matched_status_t status, void* self);
+  void Record(dds_entity_t reader, dds_instance_handle_t publication) CFSNAV_EXCLUDES(mu_);
+  Mutex mu_;
+  std::unordered_map<dds_instance_handle_t, std::string> partitions_ CFSNAV_GUARDED_BY(mu_);
+};
+
 class EndpointBase {
  protected:
   static Expected<Entity> MakeWriter(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
                                      Profile profile, int queue_depth, std::chrono::milliseconds max_blocking,
                                      const std::string& partition);
+  // `partitions` (kept alive by the caller until the reader is deleted) records the partition
+  // of each writer it matches.
   static Expected<Entity> MakeReader(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
-                                     Profile profile, int queue_depth, const std::string& partition);
-  // The first partition of the matched writer `publication` of `reader` ("" for the default
-  // one, or when the writer is no longer matched).
-  static std::string WriterPartition(dds_entity_t reader, dds_instance_handle_t publication);
+                                     Profile profile, int queue_depth, const std::string& partition,
+                                     WriterPartitions* partitions);
   // Blocks until `reader` has data or timeout passes (kDeadlineExceeded); *waitset is created on
   // first use.
   static Status WaitForData(dds_entity_t reader, Entity* waitset, std::chrono::milliseconds timeout);
@@ -121,9 +145,14 @@ class Reader : EndpointBase {
  public:
   static Expected<Reader> Create(Domain* domain, const dds_topic_descriptor_t* desc, const std::string& topic,
                                  Profile profile, int queue_depth, const std::string& partition = "") {
-    CFSNAV_ASSIGN_OR_RETURN(Entity r, MakeReader(domain, desc, topic, profile, queue_depth, partition));
-    return Reader(std::move(r));
+    auto partitions = std::make_unique<WriterPartitions>();
+    CFSNAV_ASSIGN_OR_RETURN(Entity r,
+                            MakeReader(domain, desc, topic, profile, queue_depth, partition, partitions.get()));
+    return Reader(std::move(partitions), std::move(r));
   }
+  Reader(Reader&&) noexcept = default;
+  // None: it would free the old reader's partitions before deleting the old reader.
+  Reader& operator=(Reader&&) = delete;
   // Waits up to `timeout` for data, then hands every valid sample taken (up to max) to
   // `visit` with the partition of the writer that sent it (borrowed memory: copy what you
   // keep). Returns how many were visited.
@@ -140,7 +169,7 @@ class Reader : EndpointBase {
       if (n == 0) break;
       for (int i = 0; i < n; ++i) {
         if (infos[i].valid_data) {
-          visit(*static_cast<const T*>(samples[i]), PartitionOf(infos[i].publication_handle));
+          visit(*static_cast<const T*>(samples[i]), partitions_->Of(reader_.get(), infos[i].publication_handle));
           ++visited;
         }
       }
@@ -151,20 +180,13 @@ class Reader : EndpointBase {
   }
 
  private:
-  explicit Reader(Entity r) : reader_(std::move(r)) {}
+  Reader(std::unique_ptr<WriterPartitions> partitions, Entity r)
+      : partitions_(std::move(partitions)), reader_(std::move(r)) {}
   Status Wait(std::chrono::milliseconds timeout) { return WaitForData(reader_.get(), &waitset_, timeout); }
-  // Looked up once per writer (an allocation in Cyclone; instance handles are never reused); the
-  // cache holds at most kMaxWritersCached writers, then starts again, so that writers may come
-  // and go without bound.
-  const std::string& PartitionOf(dds_instance_handle_t publication) {
-    constexpr std::size_t kMaxWritersCached = 4096;
-    if (const auto it = partitions_.find(publication); it != partitions_.end()) return it->second;
-    if (partitions_.size() >= kMaxWritersCached) partitions_.clear();
-    return partitions_.emplace(publication, WriterPartition(reader_.get(), publication)).first->second;
-  }
+  // Declared before reader_: deleted after it, so no listener call outlives it.
+  std::unique_ptr<WriterPartitions> partitions_;
   Entity reader_;
   Entity waitset_;
-  std::unordered_map<dds_instance_handle_t, std::string> partitions_;
 };
 
 }  // namespace cfsnav::dds

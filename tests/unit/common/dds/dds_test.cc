@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "common/dds/topics.h"
@@ -98,6 +100,37 @@ TEST(DdsTest, AReaderOfAPartitionPatternLearnsEachSamplesWriterPartition) {
   EXPECT_EQ(version, 9u);
   EXPECT_EQ(partition, "actor-3");
   EXPECT_EQ(plain->Take(200ms, 1, [](const auto&, const auto&) {}).status().code(), StatusCode::kDeadlineExceeded);
+}
+
+// A writer that leaves (an actor stopped with its batches still in the learner's queue) leaves
+// its samples' partition known: it was read when the writer matched, not when the samples are
+// taken, by which time Cyclone no longer knows the writer.
+TEST(DdsTest, SamplesOfAWriterThatLeftKeepTheirWritersPartition) {
+  auto domain = Domain::Create(TestDomain(5), LoopbackXml());
+  ASSERT_TRUE(domain.ok());
+  const auto* desc = &cfsnav_msg_PolicyParameters_desc;
+  auto reader = Reader<cfsnav_msg_PolicyParameters>::Create(domain->get(), desc, "test/left", Profile::kTransitions, 16,
+                                                            kAnyActorPartition);
+  ASSERT_TRUE(reader.ok());
+  {
+    auto writer = Writer<cfsnav_msg_PolicyParameters>::Create(domain->get(), desc, "test/left", Profile::kTransitions,
+                                                              16, std::chrono::milliseconds(100), ActorPartition(5));
+    ASSERT_TRUE(writer.ok());
+    for (int tries = 0; tries < 100 && !(writer->Matched().ok() && *writer->Matched() > 0); ++tries)
+      std::this_thread::sleep_for(10ms);
+    for (uint64_t v = 1; v <= 5; ++v) {
+      cfsnav_msg_PolicyParameters p{};
+      p.version = v;
+      ASSERT_TRUE(writer->Write(p).ok());
+    }
+  }  // the writer is deleted with its 5 samples untaken
+  std::this_thread::sleep_for(100ms);
+  std::vector<std::string> partitions;
+  for (int tries = 0; tries < 50 && partitions.size() < 5; ++tries) {
+    (void)reader->Take(
+        100ms, 16, [&](const cfsnav_msg_PolicyParameters&, const std::string& from) { partitions.push_back(from); });
+  }
+  EXPECT_EQ(partitions, std::vector<std::string>(5, "actor-5"));
 }
 
 }  // namespace
