@@ -16,7 +16,9 @@ COPY idl/ /src/idl/
 COPY common/ /src/common/
 COPY learner/ /src/learner/
 COPY actor/ /src/actor/
-COPY deploy/ /src/deploy/
+# deploy/'s sources and the compiled-in DDS profile only: its stack, compose and Kubernetes files
+# change no binary.
+COPY deploy/CMakeLists.txt deploy/*.cc deploy/*.h deploy/cyclonedds.xml /src/deploy/
 COPY flight/ /src/flight/
 # Build; then list the Debian packages of the shared libraries the binaries link (the runtime
 # stage installs those). ldd names /lib/... where dpkg may know /usr/lib/... (merged /usr):
@@ -40,8 +42,10 @@ RUN apt-get update -q \
       $(cat /opt/cfsnav/runtime-packages.txt) libegl-mesa0 libgl1-mesa-dri libjs-chart.js gnuplot-nox \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /out/bin/ /opt/cfsnav/bin/
+# The Docker Swarm stack's task entry (deploy/stack.yml).
+COPY deploy/entry.sh /opt/cfsnav/bin/cfsnav-entry
 COPY configs/ /opt/cfsnav/configs/
-COPY deploy/cyclonedds.xml deploy/cyclonedds-compose.xml /opt/cfsnav/deploy/
+COPY deploy/cyclonedds.xml deploy/cyclonedds-containers.xml /opt/cfsnav/deploy/
 ENV PATH=/opt/cfsnav/bin:$PATH
 # An unprivileged user of its own, owning only the run directory's mount point (a new named
 # volume there takes this owner). HOME on /tmp: Mesa and Cyclone write nothing else, and

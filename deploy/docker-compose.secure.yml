@@ -26,7 +26,7 @@ x-actor: &actor
       exec cfsnav-actor --config "$${CFSNAV_CONFIG}" --actor-id "$${CFSNAV_ACTOR_ID}"
       --set transport.security.enabled=true --set transport.security.certs_dir=/run/secrets
   volumes:
-    - ./cyclonedds-compose.xml:/etc/cfsnav/cyclonedds.xml:ro
+    - ./cyclonedds-containers.xml:/etc/cfsnav/cyclonedds.xml:ro
   restart: unless-stopped
   read_only: true
   tmpfs:

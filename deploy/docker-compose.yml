@@ -16,7 +16,7 @@
 # file itself 644.
 # Every container runs as that unprivileged user, with no capabilities, a read-only root file
 # system (/tmp a tmpfs) and no-new-privileges.
-# DDS discovery: deploy/cyclonedds-compose.xml (mounted, chosen by CYCLONEDDS_URI): eth0 of the
+# DDS discovery: deploy/cyclonedds-containers.xml (mounted, chosen by CYCLONEDDS_URI): eth0 of the
 # compose network, the learner's service name as the peer. CFSNAV_CONFIG picks the training
 # config inside the image (default configs/quickstart.pbtxt).
 version: "3.8"
@@ -26,7 +26,7 @@ x-cfsnav: &cfsnav
   environment:
     CYCLONEDDS_URI: file:///etc/cfsnav/cyclonedds.xml
   volumes:
-    - ./cyclonedds-compose.xml:/etc/cfsnav/cyclonedds.xml:ro
+    - ./cyclonedds-containers.xml:/etc/cfsnav/cyclonedds.xml:ro
   restart: unless-stopped
   read_only: true
   tmpfs:
@@ -59,7 +59,7 @@ services:
     ports:
       - "127.0.0.1:${CFSNAV_DASHBOARD_PORT:-8080}:8080"
     volumes:
-      - ./cyclonedds-compose.xml:/etc/cfsnav/cyclonedds.xml:ro
+      - ./cyclonedds-containers.xml:/etc/cfsnav/cyclonedds.xml:ro
       - runs:/runs
     stop_grace_period: 60s  # a final checkpoint before the container goes
 
@@ -88,7 +88,7 @@ services:
       CYCLONEDDS_URI: file:///etc/cfsnav/cyclonedds.xml
       CFSNAV_CONFIG: ${CFSNAV_CONFIG:-configs/quickstart.pbtxt}
     volumes:
-      - ./cyclonedds-compose.xml:/etc/cfsnav/cyclonedds.xml:ro
+      - ./cyclonedds-containers.xml:/etc/cfsnav/cyclonedds.xml:ro
       - runs:/runs
     depends_on:
       - learner
