@@ -249,6 +249,13 @@ add_test(NAME DockerComposeTest COMMAND ${PROJECT_SOURCE_DIR}/tests/docker/compo
 # COST: started first, so that its image build (about 9 of CI's minutes) overlaps the other tests
 # instead of running alone after them.
 set_tests_properties(DockerComposeTest PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77 COST 10000)
+# The Docker Swarm stack on a swarm this engine makes and leaves (skipped where it is in one
+# already, or has no swarm support). After the compose test, whose image it reuses: two image
+# builds, or two trainings, at once would share this machine's two cores.
+add_test(NAME DockerSwarmTest COMMAND ${PROJECT_SOURCE_DIR}/tests/docker/swarm_test.sh)
+set_tests_properties(DockerSwarmTest PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77 COST 9000
+                     DEPENDS DockerComposeTest RESOURCE_LOCK docker_engine)
+set_tests_properties(DockerComposeTest PROPERTIES RESOURCE_LOCK docker_engine)
 
 # The rooms' dependency rules (docs/architecture.md): every include and every target's links,
 # and the checker's own test on small trees with each kind of violation.
