@@ -47,6 +47,7 @@ packages=(
 if [ "$test_tools" -eq 1 ]; then
   packages+=(prometheus chromium curl python3)           # tests: promtool, headless page, HTTP, layout check
   packages+=(libopencv-dnn-dev python3-onnx)             # tests: runtimes cfsnav did not write read its ONNX export
+  packages+=(python3-kubernetes python3-yaml)           # tests: deploy/k8s checked against the API's types
   packages+=(clang-format)                               # .ci/run: the formatting check
   packages+=(clang libclang-rt-14-dev libomp-14-dev)     # sanitized and libFuzzer trees (.ci/run)
 fi

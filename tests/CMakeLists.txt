@@ -257,6 +257,13 @@ set_tests_properties(DockerSwarmTest PROPERTIES LABELS docker TIMEOUT 1800 SKIP_
                      DEPENDS DockerComposeTest RESOURCE_LOCK docker_engine)
 set_tests_properties(DockerComposeTest PROPERTIES RESOURCE_LOCK docker_engine)
 
+# The Kubernetes manifests (deploy/k8s) rendered by kubectl kustomize and read strictly against
+# the API's types (python3-kubernetes), with cfsnav's rules; and the checker on faulty copies.
+# Skipped (77) without kubectl or python3-kubernetes. Both are Debian python3 scripts.
+add_test(NAME K8sManifestsCheck COMMAND ${PROJECT_SOURCE_DIR}/tests/k8s/check_manifests.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME K8sManifestsCheckSelfTest COMMAND ${PROJECT_SOURCE_DIR}/tests/k8s/check_manifests_test.py)
+set_tests_properties(K8sManifestsCheck K8sManifestsCheckSelfTest PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 # The rooms' dependency rules (docs/architecture.md): every include and every target's links,
 # and the checker's own test on small trees with each kind of violation.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
