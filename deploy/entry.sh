@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# cfsnav-entry learner|actor|probe [ARG...]: a process of an orchestrated deployment
+# cfsnav-entry learner|actor|validator|probe [ARG...]: a process of an orchestrated deployment
 # (deploy/stack.yml on Docker Swarm, deploy/k8s/ on Kubernetes), in the image as
-# /opt/cfsnav/bin/cfsnav-entry. ARGs go to the process. CFSNAV_CONFIG is the training config.
+# /opt/cfsnav/bin/cfsnav-entry. ARGs go to the process. CFSNAV_CONFIG is the training config,
+# and CFSNAV_SET config overrides for every process alike (FIELD=VALUE ..., split at white
+# space, each given as --set FIELD=VALUE: e.g. learner.max_updates=0; no secrets, they would
+# be on a command line).
 #   learner: run directory /runs/learner (the volume), the dashboard on every address of the
 #     task with the token of /run/secrets/dashboard_token (listening beyond loopback needs one).
 #   actor: its actor id is CFSNAV_ACTOR_ID, else its task slot minus one (CFSNAV_TASK_SLOT, the
@@ -9,6 +12,8 @@
 #     keeps its slot, so its id and seed), else a hash of its host name (a Kubernetes
 #     Deployment's pod: cfsnav-actor --actor-id-from-host). It starts once the DDS peer's name
 #     (CFSNAV_DDS_PEER, default learner: deploy/cyclonedds-containers.xml) resolves.
+#   validator: cfsnav-launch --validate-only on /runs/learner (deploy/validation_runner.h); a
+#     config without validation ends it cleanly.
 #   probe: exit 0 when the learner's /api/status answers 200 on this task's loopback with the
 #     token (bash's /dev/tcp: the image has no HTTP client; the token is never on an argv).
 #     The stack's health check and the Kubernetes probes.
@@ -56,6 +61,9 @@ watch_peer() {
 }
 [ "$role" = probe ] || [ -n "${CFSNAV_CONFIG:-}" ] || fail "CFSNAV_CONFIG is not set (the training config)"
 dds=${CFSNAV_DDS_CERTS:-}
+overrides=()
+for field in ${CFSNAV_SET:-}; do overrides+=(--set "$field"); done
+set -- "${overrides[@]}" "$@"
 case "$role" in
   learner)
     if [ -n "$dds" ]; then
@@ -104,10 +112,12 @@ case "$role" in
     fi
     actor=(cfsnav-actor --config "$CFSNAV_CONFIG" --actor-id "$id" "$@")
     watch_peer ;;
+  validator)
+    exec cfsnav-launch --validate-only --config "$CFSNAV_CONFIG" --run-dir /runs/learner "$@" ;;
   probe)
     exec 3<>/dev/tcp/127.0.0.1/8080 || exit 1  # dashboard.port's default, which both deployments keep
     printf 'GET /api/status HTTP/1.0\r\nAuthorization: Bearer %s\r\n\r\n' "$(<"$token_file")" >&3
     read -r -t 5 _ code _ <&3 || exit 1
     [ "$code" = 200 ] ;;
-  *) fail "the role \"$role\": must be learner, actor or probe" ;;
+  *) fail "the role \"$role\": must be learner, actor, validator or probe" ;;
 esac

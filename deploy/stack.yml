@@ -26,6 +26,8 @@ x-cfsnav: &cfsnav
     # deploy/cyclonedds-containers.xml: the overlay's eth0, the learner's name as the peer.
     CYCLONEDDS_URI: file:///opt/cfsnav/deploy/cyclonedds-containers.xml
     CFSNAV_CONFIG: ${CFSNAV_CONFIG:-configs/quickstart.pbtxt}
+    # Config overrides for every process (deploy/swarm.sh deploy --set FIELD=VALUE).
+    CFSNAV_SET: ${CFSNAV_SET:-}
   networks: [cfsnav]
   read_only: true
   cap_drop: [ALL]
@@ -114,10 +116,7 @@ services:
     <<: *cfsnav
     # cfsnav-launch --validate-only on the learner's volume (deploy/validation_runner.h); a
     # config without validation (eval.every_updates 0) ends it cleanly.
-    command:
-      - sh
-      - -c
-      - exec cfsnav-launch --validate-only --config "$${CFSNAV_CONFIG}" --run-dir /runs/learner
+    command: ["cfsnav-entry", "validator"]
     volumes:
       - runs:/runs
       - *tmp

@@ -8,7 +8,8 @@
 #       directory) the CA, the governance, the learner's identity and one tar of the actors'
 #       (cfsnav_dds_*, the tar labelled with how many identities it holds)
 #   deploy/swarm.sh deploy [--name cfsnav] [--actors N] [--secure] [--prometheus]
-#       [--config configs/quickstart.pbtxt] [--image cfsnav:latest] [--dashboard-port 8080]
+#       [--config configs/quickstart.pbtxt] [--set FIELD=VALUE ...] [--image cfsnav:latest]
+#       [--dashboard-port 8080]
 #       docker stack deploy -c deploy/stack.yml [-c deploy/stack.secure.yml] NAME
 #   deploy/swarm.sh scale [--name cfsnav] N
 #       docker service scale NAME_actor=N (detached), within the identities under --secure
@@ -24,9 +25,10 @@ usage() { sed -n '2,19p' "${BASH_SOURCE[0]}"; }
 
 command=${1:-}
 [ $# -gt 0 ] && shift
+case "$command" in -h | --help) usage; exit 0 ;; esac
 name=cfsnav actors=2 secure=0 prometheus=0 token= certs=
 export CFSNAV_CONFIG=${CFSNAV_CONFIG:-configs/quickstart.pbtxt} CFSNAV_IMAGE=${CFSNAV_IMAGE:-cfsnav:latest}
-export CFSNAV_DASHBOARD_PORT=${CFSNAV_DASHBOARD_PORT:-8080}
+export CFSNAV_DASHBOARD_PORT=${CFSNAV_DASHBOARD_PORT:-8080} CFSNAV_SET=${CFSNAV_SET:-}
 positive() { [[ "$2" =~ ^[1-9][0-9]*$ ]] || fail "$1 \"$2\": must be a whole number, 1 or more"; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -35,6 +37,9 @@ while [ $# -gt 0 ]; do
     --secure) secure=1; shift ;;
     --prometheus) prometheus=1; shift ;;
     --config) CFSNAV_CONFIG=${2:-}; shift 2 ;;
+    --set)
+      [[ "${2:-}" =~ ^[a-z_.]+=[^[:space:]]+$ ]] || fail "--set \"${2:-}\": must be FIELD=VALUE, no white space"
+      CFSNAV_SET="${CFSNAV_SET:+$CFSNAV_SET }$2"; shift 2 ;;
     --image) CFSNAV_IMAGE=${2:-}; shift 2 ;;
     --dashboard-port) CFSNAV_DASHBOARD_PORT=${2:-}; positive --dashboard-port "$CFSNAV_DASHBOARD_PORT"; shift 2 ;;
     --token) token=${2:-}; shift 2 ;;

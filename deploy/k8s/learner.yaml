@@ -69,7 +69,7 @@ spec:
           # config without validation (eval.every_updates 0) ends it, and then it idles.
           image: cfsnav
           imagePullPolicy: IfNotPresent
-          command: ["sh", "-c", "cfsnav-launch --validate-only --config \"$CFSNAV_CONFIG\" --run-dir /runs/learner && exec sleep infinity"]
+          command: ["sh", "-c", "cfsnav-entry validator && exec sleep infinity"]
           env: *environment
           resources:
             requests: {cpu: "1", memory: 1Gi}

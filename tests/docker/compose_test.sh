@@ -53,17 +53,9 @@ status() {
 }
 updates() { status | grep -o '"update":[0-9]*' | sed -n 1p | cut -d: -f2; }
 live_actors() { status | grep -o '"state":"live"' | wc -l; }
-# until_true SECONDS DESCRIPTION COMMAND...: polls COMMAND once a second.
-until_true() {
-  local limit=$1 what=$2
-  shift 2
-  for _ in $(seq "$limit"); do
-    if "$@"; then return 0; fi
-    sleep 1
-  done
-  log "timed out after ${limit}s waiting for: $what ($(status))"
-  return 1
-}
+# What until_true (tests/docker/until_true.sh) says when it times out.
+progress() { status; }
+source "$repo/tests/docker/until_true.sh"
 three_live() { [ "$(live_actors)" -eq 3 ] && [ -n "$(updates)" ]; }
 updates_past() { local u; u=$(updates); [ -n "$u" ] && [ "$u" -gt "$1" ]; }
 restarted() { [ "$(docker inspect -f '{{.RestartCount}}' "$1")" -gt "$2" ] && [ "$(docker inspect -f '{{.State.Running}}' "$1")" = true ]; }

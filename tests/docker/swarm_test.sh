@@ -73,17 +73,11 @@ updates() { field 'int(s["status"]["update"])'; }
 refused() { field 'int(s["status"]["refused"])'; }
 live_actors() { field 'sum(a["state"] == "live" for a in s["actors"])'; }
 live_hosts() { field '" ".join(sorted(a["host"] for a in s["actors"] if a["state"] == "live"))'; }
-# until_true SECONDS DESCRIPTION COMMAND...: polls COMMAND once a second.
-until_true() {
-  local limit=$1 what=$2
-  shift 2
-  for _ in $(seq "$limit"); do
-    if "$@"; then return 0; fi
-    sleep 1
-  done
-  log "timed out after ${limit}s waiting for: $what (live: $(live_hosts); tasks: $(docker stack ps "$stack" --format '{{.Name}} {{.CurrentState}} {{.Error}}' 2>&1 | head -12 | tr '\n' ';'))"
-  return 1
+# What until_true (tests/docker/until_true.sh) says when it times out.
+progress() {
+  echo "live: $(live_hosts); tasks: $(docker stack ps "$stack" --format '{{.Name}} {{.CurrentState}} {{.Error}}' 2>&1 | head -12 | tr '\n' ';')"
 }
+source "$repo/tests/docker/until_true.sh"
 live_is() { [ "$(live_hosts)" = "$1" ]; }
 updates_past() { local u; u=$(updates); [ -n "$u" ] && [ "$u" -gt "$1" ]; }
 nothing_refused() {
@@ -133,7 +127,10 @@ log "training: live $(live_hosts), updates $first -> $(updates)"
 
 # The token: a secret file of the learner's user, on no command line and in no environment.
 learner=$(learner_container)
-if docker inspect -f '{{json .Args}} {{json .Config.Env}}' "$learner" | grep -qF "$token"; then
+# Output captured before grep: grep -q would close the pipe early, and pipefail count the
+# writer's SIGPIPE.
+learner_spec=$(docker inspect -f '{{json .Args}} {{json .Config.Env}}' "$learner")
+if grep -qF "$token" <<<"$learner_spec"; then
   log "the token is on the learner's command line or in its environment"; exit 1
 fi
 [ "$(docker exec "$learner" id -u)" = 10001 ] || { log "the learner does not run as uid 10001"; exit 1; }
@@ -237,12 +234,13 @@ deploy/swarm.sh deploy --name "$stack" --secure --actors 2 >/dev/null
 until_true 300 "actors 1 and 2 live under DDS Security" live_is "$(hosts 2)"
 first=$(updates)
 until_true 180 "updates rising past $first under DDS Security" updates_past $((first + 20))
-docker service logs "${stack}_learner" 2>&1 | grep -q 'DDS Security on' || { log "the learner does not say DDS Security is on"; exit 1; }
+learner_log=$(docker service logs "${stack}_learner" 2>&1)
+grep -q 'DDS Security on' <<<"$learner_log" || { log "the learner does not say DDS Security is on"; exit 1; }
 nothing_refused
 expect_refusal "scaling past the identities" "cfsnav_dds_actors holds 2" deploy/swarm.sh scale --name "$stack" 3
 # Past the check, a third task has no identity: it says so in one line and never joins.
 docker service scale --detach "${stack}_actor=3" >/dev/null
-said() { docker service logs "${stack}_actor" 2>&1 | grep -q 'actor 2 needs the DDS identity actor-2'; }
+said() { local out; out=$(docker service logs "${stack}_actor" 2>&1); grep -q 'actor 2 needs the DDS identity actor-2' <<<"$out"; }
 until_true 120 "the third actor saying it has no identity" said
 [ "$(live_hosts)" = "$(hosts 2)" ] || { log "live actors under DDS Security: $(live_hosts)"; exit 1; }
 nothing_refused
