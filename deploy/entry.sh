@@ -61,8 +61,9 @@ watch_peer() {
 }
 [ "$role" = probe ] || [ -n "${CFSNAV_CONFIG:-}" ] || fail "CFSNAV_CONFIG is not set (the training config)"
 dds=${CFSNAV_DDS_CERTS:-}
+read -r -a fields <<<"${CFSNAV_SET:-}"  # split at white space, never globbed
 overrides=()
-for field in ${CFSNAV_SET:-}; do overrides+=(--set "$field"); done
+for field in "${fields[@]}"; do overrides+=(--set "$field"); done
 set -- "${overrides[@]}" "$@"
 case "$role" in
   learner)

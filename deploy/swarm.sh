@@ -121,10 +121,8 @@ case "$command" in
 
   scale)
     docker service inspect "${name}_actor" >/dev/null 2>&1 || fail "no service ${name}_actor (deploy/swarm.sh deploy first)"
-    if docker service inspect -f '{{range .Spec.TaskTemplate.ContainerSpec.Env}}{{println .}}{{end}}' "${name}_actor" |
-      grep -q '^CFSNAV_DDS_CERTS='; then
-      check_identities
-    fi
+    environment=$(docker service inspect -f '{{range .Spec.TaskTemplate.ContainerSpec.Env}}{{println .}}{{end}}' "${name}_actor")
+    if grep -q '^CFSNAV_DDS_CERTS=' <<<"$environment"; then check_identities; fi
     docker service scale --detach "${name}_actor=$actors" ;;
 
   *) usage >&2; fail "the command \"$command\": must be secrets, deploy or scale" ;;

@@ -60,7 +60,7 @@ three_live() { [ "$(live_actors)" -eq 3 ] && [ -n "$(updates)" ]; }
 updates_past() { local u; u=$(updates); [ -n "$u" ] && [ "$u" -gt "$1" ]; }
 restarted() { [ "$(docker inspect -f '{{.RestartCount}}' "$1")" -gt "$2" ] && [ "$(docker inspect -f '{{.State.Running}}' "$1")" = true ]; }
 resumed() { "${compose[@]}" logs learner 2>&1 | grep -c 'resumed from checkpoint at update' >/dev/null; }
-validated() { status | grep -q '"validation_update":'; }
+validated() { local s; s=$(status); grep -q '"validation_update":' <<<"$s"; }
 
 log "without a token file, compose refuses to start"
 if out=$(env -u CFSNAV_DASHBOARD_TOKEN_FILE "${compose[@]}" config 2>&1); then
@@ -91,7 +91,8 @@ for service in learner actor validator; do
   [ "$caps" = 0000000000000000 ] || { log "$service has capabilities $caps"; exit 1; }
 done
 learner_id=$("${compose[@]}" ps -q learner)
-if docker inspect -f '{{json .Args}} {{json .Config.Env}}' "$learner_id" | grep -q "$token"; then
+learner_spec=$(docker inspect -f '{{json .Args}} {{json .Config.Env}}' "$learner_id")
+if grep -qF "$token" <<<"$learner_spec"; then
   log "the token is on the learner's command line or in its environment"; exit 1
 fi
 if "${compose[@]}" exec -T learner grep -rlF "$token" /runs/learner; then
