@@ -54,6 +54,7 @@ cleanup() {
     sleep 1
   done
   docker volume rm "${stack}_runs" >/dev/null 2>&1 || true
+  docker image rm cfsnav:rolled >/dev/null 2>&1 || true  # the rolling update's image, made here
   rm -rf "$work"
   exit $rc
 }
