@@ -3,6 +3,7 @@
 #include "common/dds/loopback_xml.h"
 #include "common/dds/topics.h"
 
+#include <atomic>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -147,7 +148,21 @@ Expected<Entity> EndpointBase::MakeReader(Domain* domain, const dds_topic_descri
   return MakeEndpoint(domain, desc, topic, profile, queue_depth, std::chrono::milliseconds(0), partition, partitions);
 }
 
+// `this` reaches Cyclone's listener thread through libddsc, which TSan does not see (it is not
+// instrumented), so it would take the listener's first touch of the object for a race with its
+// construction, and the destruction for one with the last call. This counter makes the edges
+// of the hand-off visible: released before a reader exists, acquired at each call's start and
+// released at its end, acquired again at destruction (after dds_delete, which waits for the
+// reader's listener calls). It lives outside the objects, whose memory it orders. The memory
+// model gives the same order without it.
+namespace {
+std::atomic<uint64_t> listener_handoffs{0};
+}  // namespace
+
+WriterPartitions::~WriterPartitions() { (void)listener_handoffs.load(std::memory_order_acquire); }
+
 dds_listener_t* WriterPartitions::NewListener() {
+  listener_handoffs.fetch_add(1, std::memory_order_release);
   dds_listener_t* listener = dds_create_listener(this);
   dds_lset_subscription_matched(listener, &WriterPartitions::OnSubscriptionMatched);
   return listener;
@@ -160,9 +175,11 @@ void WriterPartitions::OnSubscriptionMatched(dds_entity_t reader, const dds_subs
   dds_instance_handle_t handles[64];
   const dds_return_t n = dds_get_matched_publications(reader, handles, 64);
   auto* partitions = static_cast<WriterPartitions*>(self);
+  (void)listener_handoffs.load(std::memory_order_acquire);
   for (dds_return_t i = 0; i < n && i < 64; ++i) partitions->Record(reader, handles[i]);
   // More than 64 matched writers: the newest, and the rest when their samples are taken.
   if (n > 64) partitions->Record(reader, status.last_publication_handle);
+  listener_handoffs.fetch_add(1, std::memory_order_release);
 }
 
 void WriterPartitions::Record(dds_entity_t reader, dds_instance_handle_t publication) {

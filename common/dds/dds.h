@@ -85,6 +85,8 @@ Expected<dds_qos_t*> MakeQos(Profile profile, int queue_depth, std::chrono::mill
 class WriterPartitions {
  public:
   static constexpr std::size_t kMaxWriters = 4096;
+  WriterPartitions() = default;
+  ~WriterPartitions();
   // The partition of `publication`, a writer matched by `reader` now or before.
   std::string Of(dds_entity_t reader, dds_instance_handle_t publication) CFSNAV_EXCLUDES(mu_);
   // A listener that records every matched writer of the reader it is given to.
