@@ -1,10 +1,13 @@
 #include "common/config/config_loader.h"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
@@ -108,6 +111,20 @@ class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
   std::string message_;
 };
 
+// Clears in `*base` every repeated field that `over` sets, in every message `over` sets.
+void ClearListsSetIn(const google::protobuf::Message& over, google::protobuf::Message* base) {
+  const google::protobuf::Reflection* r = over.GetReflection();
+  std::vector<const google::protobuf::FieldDescriptor*> fields;
+  r->ListFields(over, &fields);
+  for (const google::protobuf::FieldDescriptor* f : fields) {
+    if (f->is_repeated()) {
+      base->GetReflection()->ClearField(base, f);
+    } else if (f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
+      ClearListsSetIn(r->GetMessage(over, f), base->GetReflection()->MutableMessage(base, f));
+    }
+  }
+}
+
 }  // namespace
 
 Status ParseTextProto(std::string_view text, std::string_view source, google::protobuf::Message* out) {
@@ -148,10 +165,43 @@ Expected<config::Config> ParseConfigText(std::string_view text, std::string_view
   return cfg;
 }
 
+void OverlayConfig(const config::Config& over, config::Config* base) {
+  ClearListsSetIn(over, base);
+  base->MergeFrom(over);  // now a set list is appended to an empty one: it replaces the base's
+}
+
 Expected<config::Config> LoadConfigFile(const std::string& path) {
-  config::Config cfg;
-  CFSNAV_RETURN_IF_ERROR(LoadTextProtoFile(path, "config file", &cfg));
-  return cfg;
+  // The chain from `path` down to the file that names no base, each with its text's source.
+  std::vector<std::pair<std::string, config::Config>> chain;
+  std::vector<std::string> seen;  // the files' canonical paths, to tell a cycle
+  std::string file = path;
+  while (true) {
+    config::Config cfg;
+    CFSNAV_RETURN_IF_ERROR(LoadTextProtoFile(file, "config file", &cfg));
+    std::error_code ec;
+    const std::string canonical = std::filesystem::weakly_canonical(file, ec).string();
+    if (std::find(seen.begin(), seen.end(), canonical) != seen.end()) {
+      std::string names;
+      for (const auto& [name, ignored] : chain) names += name + " -> ";
+      return InvalidArgument(path + ": base: the bases form a cycle: " + names + file);
+    }
+    seen.push_back(canonical);
+    const std::string base = cfg.base();
+    chain.emplace_back(file, std::move(cfg));
+    if (base.empty()) break;
+    if (static_cast<int>(chain.size()) > kMaxConfigBases) {
+      return InvalidArgument(path + ": base: more than " + std::to_string(kMaxConfigBases) + " bases deep");
+    }
+    const std::filesystem::path next = std::filesystem::path(file).parent_path() / base;
+    if (!std::filesystem::exists(next, ec)) {
+      return NotFound(file + ": base = \"" + base + "\": no such file (" + next.lexically_normal().string() + ")");
+    }
+    file = next.lexically_normal().string();
+  }
+  config::Config resolved = std::move(chain.back().second);
+  for (auto it = chain.rbegin() + 1; it != chain.rend(); ++it) OverlayConfig(it->second, &resolved);
+  resolved.clear_base();
+  return resolved;
 }
 
 }  // namespace cfsnav

@@ -60,6 +60,7 @@ void FillDefaults(pb::Message* msg) {
 config::Config WithExplicitDefaults(const config::Config& config) {
   config::Config out = config;
   FillDefaults(&out);
+  out.clear_base();  // a resolved config names no base (config_loader.h): the text stays as before bases existed
   return out;
 }
 

@@ -274,6 +274,11 @@ int EncoderOutputSize(int size, int num_conv_layers) {
 }
 
 Status Validate(const config::Config& config) {
+  // LoadConfigFile resolves a file's base; one left here came from a text (--set base=...).
+  if (config.has_base()) {
+    return InvalidArgument("base = \"" + config.base() +
+                           "\": only a config file names a base, resolved when it is read");
+  }
   CFSNAV_RETURN_IF_ERROR(CheckRanges(config, ""));
   CFSNAV_RETURN_IF_ERROR(CheckEnv(config));
   CFSNAV_RETURN_IF_ERROR(CheckNetwork(config));

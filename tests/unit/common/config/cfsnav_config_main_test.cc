@@ -43,6 +43,11 @@ TEST(CfsnavConfigBinaryTest, EachKindOfErrorIsOneLineAndExit2) {
   const std::string unknown = WriteTemp("unknown.pbtxt", "env {\n  num_uav: 3\n}\n");
   const std::string type = WriteTemp("type.pbtxt", "env {\n  num_uavs: 2.5\n}\n");
   const std::string range = WriteTemp("range.pbtxt", "env {\n  num_uavs: 0\n}\n");
+  const std::string missing_base = WriteTemp("missing_base.pbtxt", "base: \"no_such.pbtxt\"\n");
+  const std::string cycle_a =
+      WriteTemp("cycle_a.pbtxt", "base: \"cfsnav_cfgtest_" + std::to_string(::getpid()) + "_cycle_b.pbtxt\"\n");
+  const std::string cycle_b =
+      WriteTemp("cycle_b.pbtxt", "base: \"cfsnav_cfgtest_" + std::to_string(::getpid()) + "_cycle_a.pbtxt\"\n");
   const std::pair<std::string, std::string> cases[] = {
       {"check " + unknown, unknown + ":2:3: unknown field \"num_uav\" in EnvConfig\n"},
       {"check " + type, type + ":2:13: num_uavs: expected integer, got: 2.5\n"},
@@ -52,6 +57,13 @@ TEST(CfsnavConfigBinaryTest, EachKindOfErrorIsOneLineAndExit2) {
        "--set env.numuavs=1: unknown field \"numuavs\" in EnvConfig\n"},
       {"check /nonexistent.pbtxt", "/nonexistent.pbtxt: cannot open config file\n"},
       {"check configs/quickstart.pbtxt --bogus", "unknown flag --bogus (see --help)\n"},
+      {"print " + missing_base, missing_base + ": base = \"no_such.pbtxt\": no such file (" +
+                                    (std::filesystem::path(missing_base).parent_path() / "no_such.pbtxt").string() +
+                                    ")\n"},
+      {"print " + cycle_a,
+       cycle_a + ": base: the bases form a cycle: " + cycle_a + " -> " + cycle_b + " -> " + cycle_a + "\n"},
+      {"check configs/quickstart.pbtxt --set base=x.pbtxt",
+       "base = \"x.pbtxt\": only a config file names a base, resolved when it is read\n"},
   };
   for (const auto& [args, line] : cases) {
     const Result r = RunConfigTool(args);

@@ -1,6 +1,13 @@
 #include "common/config/config_loader.h"
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
+
+#include "common/config/config_validate.h"
 
 namespace cfsnav {
 namespace {
@@ -66,6 +73,76 @@ TEST(ConfigLoaderTest, ShippedConfigsLoad) {
     const auto cfg = LoadConfigFile(path);
     EXPECT_TRUE(cfg.ok()) << path << ": " << cfg.status().message();
   }
+}
+
+// A folder of config files for the base tests, removed after.
+class ConfigBaseTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("cfsnav_config_base_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_ / "sub");
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(ConfigBaseTest, AnOverlayReplacesWhatItSetsAndKeepsTheRest) {
+  Write("base.pbtxt",
+        "seed: 7 env { num_uavs: 4 obstacles { count: 3 } obstacles { count: 5 } } "
+        "learner { run_dir: \"runs/a\" max_updates: 100 }");
+  // Relative to the overlay's own folder; a list it sets replaces the base's whole.
+  const std::string over = Write("sub/over.pbtxt",
+                                 "base: \"../base.pbtxt\" env { obstacles { count: 9 } } "
+                                 "learner { run_dir: \"runs/b\" }");
+  const auto cfg = LoadConfigFile(over);
+  ASSERT_TRUE(cfg.ok()) << cfg.status().message();
+  EXPECT_FALSE(cfg->has_base());
+  EXPECT_EQ(cfg->seed(), 7u);
+  EXPECT_EQ(cfg->env().num_uavs(), 4);
+  ASSERT_EQ(cfg->env().obstacles_size(), 1);
+  EXPECT_EQ(cfg->env().obstacles(0).count(), 9);
+  EXPECT_EQ(cfg->learner().run_dir(), "runs/b");
+  EXPECT_EQ(cfg->learner().max_updates(), 100);
+}
+
+TEST_F(ConfigBaseTest, AChainOfBasesAppliesFromTheBottomUp) {
+  Write("a.pbtxt", "seed: 1 env { num_uavs: 2 }");
+  Write("b.pbtxt", "base: \"a.pbtxt\" seed: 2");
+  const auto cfg = LoadConfigFile(Write("c.pbtxt", "base: \"b.pbtxt\" env { num_uavs: 3 }"));
+  ASSERT_TRUE(cfg.ok()) << cfg.status().message();
+  EXPECT_EQ(cfg->seed(), 2u);
+  EXPECT_EQ(cfg->env().num_uavs(), 3);
+}
+
+TEST_F(ConfigBaseTest, AMissingBaseACycleAndAnErrorInABaseAreOneLineNamingTheFiles) {
+  const auto missing = LoadConfigFile(Write("m.pbtxt", "base: \"nowhere.pbtxt\""));
+  ASSERT_EQ(missing.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(missing.status().message().find("m.pbtxt: base = \"nowhere.pbtxt\": no such file"), std::string::npos)
+      << missing.status().message();
+  Write("x.pbtxt", "base: \"y.pbtxt\"");
+  Write("y.pbtxt", "base: \"x.pbtxt\"");
+  const auto cycle = LoadConfigFile((dir_ / "x.pbtxt").string());
+  ASSERT_EQ(cycle.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(cycle.status().message().find("the bases form a cycle"), std::string::npos) << cycle.status().message();
+  EXPECT_EQ(cycle.status().message().find('\n'), std::string::npos);
+  Write("bad.pbtxt", "env { num_uav: 3 }");
+  const auto bad = LoadConfigFile(Write("on_bad.pbtxt", "base: \"bad.pbtxt\""));
+  ASSERT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("bad.pbtxt:1:7: unknown field \"num_uav\""), std::string::npos)
+      << bad.status().message();
+}
+
+TEST(ConfigLoaderTest, ABaseLeftInAConfigTextIsRefusedByValidate) {
+  auto cfg = ParseConfigText("base: \"configs/quickstart.pbtxt\"", "<--set>");
+  ASSERT_TRUE(cfg.ok());
+  const Status s = Validate(*cfg);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("base = \"configs/quickstart.pbtxt\": only a config file names a base"), std::string::npos)
+      << s.message();
 }
 
 }  // namespace
