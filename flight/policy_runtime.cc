@@ -122,6 +122,17 @@ Status PolicyRuntime::Act(int uavs, std::span<const float> depth_m, std::span<co
   return Status::Ok();
 }
 
-nn::PrecisionChoice PolicyRuntime::SetPrecision(nn::Precision asked) { return policy_->SetPrecision(asked); }
+nn::PrecisionChoice PolicyRuntime::SetPrecision(nn::Precision asked) {
+  // A network's precision is set when it is built: the policy is built again, with the same
+  // parameters (Create checked them against this config).
+  nn::PrecisionChoice choice = nn::ChoosePrecision(asked);
+  policy::PolicySpec spec = policy_->spec();
+  spec.precision = choice.precision;
+  auto rebuilt = std::make_unique<policy::Policy>(spec);
+  const Status loaded = rebuilt->LoadFlat(source_.policy, source_.fingerprint, source_.updates);
+  if (!loaded.ok()) return {policy_->spec().precision, "rebuilding the policy failed: " + loaded.message()};
+  policy_ = std::move(rebuilt);
+  return choice;
+}
 
 }  // namespace cfsnav::flight

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <mutex>
 #include <random>
 #include <sstream>
 
@@ -81,8 +80,7 @@ Status RunWorker(const EvalRequest& r, const config::Config& cfg, int worker, Pi
   // threads spin at each product's barrier: a validation took minutes instead of seconds.
   nn::SetThreads(cfg.actor().num_threads());
   CFSNAV_ASSIGN_OR_RETURN(auto env, env::SwarmEnv::Create(cfg, r.seed, env::render::CamerasForConfig(cfg)));
-  policy::Policy policy(policy::PolicySpecFromConfig(cfg));
-  policy.SetPrecision(policy::PrecisionFromConfig(cfg.actor().precision()));  // EvaluateScenario says any fallback
+  policy::Policy policy(policy::ActorPolicySpec(cfg));  // EvaluateScenario said any fallback before the fork
   CFSNAV_RETURN_IF_ERROR(policy.LoadFlat(r.policy, r.fingerprint, r.learner_step));
   const int n = env->num_uavs();
   std::mt19937_64 action_rng;  // drawn from only by a stochastic evaluation
@@ -208,12 +206,7 @@ Expected<ScenarioResult> EvaluateScenario(const EvalRequest& r, const std::funct
                              "): evaluate with the config it was trained with");
     }
   }
-  static std::once_flag said_fallback;
-  if (const nn::PrecisionChoice p = nn::ChoosePrecision(policy::PrecisionFromConfig(cfg.actor().precision()));
-      !p.fallback.empty()) {
-    std::call_once(said_fallback,
-                   [&] { std::fprintf(stderr, "cfsnav-eval: actor.precision: %s\n", p.fallback.c_str()); });
-  }
+  policy::ResolvePrecision(cfg.actor().precision(), "actor.precision");  // said here once, not by each worker
   const auto started = std::chrono::steady_clock::now();
   const int jobs = std::min(r.jobs, r.episodes);
   std::vector<Subprocess> workers;

@@ -7,7 +7,8 @@
 
 namespace cfsnav::policy {
 
-ConvTrunk::ConvTrunk(std::string name, int frames, int height, int width, int num_layers, int num_filters) {
+ConvTrunk::ConvTrunk(std::string name, int frames, int height, int width, int num_layers, int num_filters,
+                     nn::Precision precision) {
   // The observation stack is NCHW; the first conv's im2col reads it as such and every later
   // layer works channels-last.
   shapes_.push_back({height, width, frames});
@@ -15,6 +16,7 @@ ConvTrunk::ConvTrunk(std::string name, int frames, int height, int width, int nu
     const bool first = i == 0;
     convs_.emplace_back(name + ".conv" + std::to_string(i), first ? frames : num_filters, num_filters, first ? 2 : 1,
                         first ? nn::Layout::kNCHW : nn::Layout::kNHWC);
+    convs_.back().set_precision(precision);
     shapes_.push_back(convs_.back().OutputShape(shapes_.back()));
     assert(shapes_.back().h >= 1 && shapes_.back().w >= 1);
   }
@@ -45,10 +47,6 @@ void ConvTrunk::Init(std::mt19937_64* rng) {
   for (std::size_t i = 0; i < convs_.size(); ++i) {
     nn::InitDeltaOrthogonal(&convs_[i].weight(), &convs_[i].bias(), shapes_[i].c, rng);
   }
-}
-
-void ConvTrunk::SetPrecision(nn::Precision p) {
-  for (auto& conv : convs_) conv.set_precision(p);
 }
 
 nn::ParameterList ConvTrunk::Parameters() {

@@ -20,7 +20,9 @@ struct ConvTrunkActivations {
 
 class ConvTrunk {
  public:
-  ConvTrunk(std::string name, int frames, int height, int width, int num_layers, int num_filters);
+  // `precision`: the layers' (nn/bf16.h), resolved by ChoosePrecision; set here once.
+  ConvTrunk(std::string name, int frames, int height, int width, int num_layers, int num_filters,
+            nn::Precision precision = nn::Precision::kFp32);
 
   // frames: [N, k*H*W] NCHW in [0, 1].
   void Forward(const nn::Mat& frames, ConvTrunkActivations* acts) const;
@@ -29,8 +31,6 @@ class ConvTrunk {
 
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
-  // The layers' precision (nn/bf16.h); ChoosePrecision has resolved it.
-  void SetPrecision(nn::Precision p);
   nn::ImageShape input_shape() const { return shapes_.front(); }
   nn::ImageShape output_shape() const { return shapes_.back(); }
   int feature_size() const { return shapes_.back().size(); }

@@ -5,8 +5,10 @@
 
 namespace cfsnav::policy {
 
-EncoderHead::EncoderHead(std::string name, int feature_size, int latent_dim)
-    : fc_(name + ".fc", feature_size, latent_dim), ln_(name + ".ln", latent_dim) {}
+EncoderHead::EncoderHead(std::string name, int feature_size, int latent_dim, nn::Precision precision)
+    : fc_(name + ".fc", feature_size, latent_dim), ln_(name + ".ln", latent_dim) {
+  fc_.set_precision(precision);
+}
 
 void EncoderHead::Forward(const nn::Mat& features, EncoderHeadActivations* acts) const {
   fc_.Forward(features, &acts->fc);
@@ -24,8 +26,6 @@ void EncoderHead::Backward(const nn::Mat& features, const EncoderHeadActivations
 }
 
 void EncoderHead::Init(std::mt19937_64* rng) { nn::InitOrthogonal(&fc_.weight(), &fc_.bias(), rng); }
-
-void EncoderHead::SetPrecision(nn::Precision p) { fc_.set_precision(p); }
 
 nn::ParameterList EncoderHead::Parameters() {
   nn::ParameterList out = fc_.Parameters();

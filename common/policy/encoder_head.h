@@ -19,7 +19,8 @@ struct EncoderHeadActivations {
 
 class EncoderHead {
  public:
-  EncoderHead(std::string name, int feature_size, int latent_dim);
+  // `precision`: the linear layer's (nn/bf16.h), resolved by ChoosePrecision.
+  EncoderHead(std::string name, int feature_size, int latent_dim, nn::Precision precision = nn::Precision::kFp32);
 
   void Forward(const nn::Mat& features, EncoderHeadActivations* acts) const;
   // Writes dL/d(features) when d_features is not null.
@@ -28,8 +29,6 @@ class EncoderHead {
 
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
-  // The layers' precision (nn/bf16.h); ChoosePrecision has resolved it.
-  void SetPrecision(nn::Precision p);
 
  private:
   nn::Linear fc_;

@@ -37,14 +37,17 @@ nn::Mat BackwardMask(std::optional<CfsMask>& mask, const CfsMaskCache& cache, co
 
 GaussianActor::GaussianActor(const PolicySpec& spec, int feature_size)
     : spec_(spec),
-      head_("actor.head", feature_size, spec.latent_dim),
+      head_("actor.head", feature_size, spec.latent_dim, spec.precision),
       latent_mask_(MaybeMask(spec, spec.cfs.on_visual_latent, "actor.cfs_latent", spec.latent_dim)),
       input_mask_(MaybeMask(spec, spec.cfs.on_actor_input, "actor.cfs_input", spec.latent_dim + kVectorObsDim)),
       hidden1_mask_(MaybeMask(spec, spec.cfs.on_hidden1, "actor.cfs_hidden1", spec.hidden_dim)),
       hidden2_mask_(MaybeMask(spec, spec.cfs.on_hidden2, "actor.cfs_hidden2", spec.hidden_dim)),
       fc1_("actor.fc1", spec.latent_dim + kVectorObsDim, spec.hidden_dim),
       fc2_("actor.fc2", spec.hidden_dim, spec.hidden_dim),
-      fc3_("actor.fc3", spec.hidden_dim, 2 * kActionDim) {}
+      fc3_("actor.fc3", spec.hidden_dim, 2 * kActionDim) {
+  // The head and the MLP compute in spec.precision; the CFS masks stay float32.
+  for (nn::Linear* fc : {&fc1_, &fc2_, &fc3_}) fc->set_precision(spec.precision);
+}
 
 void GaussianActor::Forward(const nn::Mat& features, const nn::Mat& vec, const nn::Mat* noise,
                             GaussianActorActivations* a, std::mt19937_64* gate_rng) const {
@@ -159,11 +162,6 @@ void GaussianActor::Init(std::mt19937_64* rng) {
     if (*m) (*m)->Init(rng);
   }
   for (auto* fc : {&fc1_, &fc2_, &fc3_}) nn::InitOrthogonal(&fc->weight(), &fc->bias(), rng);
-}
-
-void GaussianActor::SetPrecision(nn::Precision p) {
-  head_.SetPrecision(p);
-  for (nn::Linear* fc : {&fc1_, &fc2_, &fc3_}) fc->set_precision(p);
 }
 
 nn::ParameterList GaussianActor::Parameters() {

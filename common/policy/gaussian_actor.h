@@ -63,8 +63,6 @@ class GaussianActor {
   CfsMasks DeterministicMasks() const;
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
-  // The precision of the head and the MLP (nn/bf16.h); the CFS masks stay float32.
-  void SetPrecision(nn::Precision p);
 
  private:
   PolicySpec spec_;

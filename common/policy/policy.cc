@@ -11,15 +11,8 @@ nn::ParameterList PolicyParameters(ConvTrunk* trunk, GaussianActor* actor) {
 Policy::Policy(const PolicySpec& spec)
     : spec_(spec),
       trunk_("encoder", spec.observation.frames, spec.observation.height, spec.observation.width, spec.num_conv_layers,
-             spec.num_filters),
+             spec.num_filters, spec.precision),
       actor_(spec, trunk_.feature_size()) {}
-
-nn::PrecisionChoice Policy::SetPrecision(nn::Precision asked) {
-  nn::PrecisionChoice choice = nn::ChoosePrecision(asked);
-  trunk_.SetPrecision(choice.precision);
-  actor_.SetPrecision(choice.precision);
-  return choice;
-}
 
 void Policy::Init(uint64_t seed) {
   std::mt19937_64 rng(seed);

@@ -43,8 +43,6 @@ class Policy {
   CfsMasks DeterministicMasks() const { return actor_.DeterministicMasks(); }
   // The conv trunk's output (the encoder head's input), NHWC: an export reorders for NCHW.
   nn::ImageShape feature_shape() const { return trunk_.output_shape(); }
-  // Inference in `asked` (actor.precision) where the CPU can; the choice, with any fallback.
-  nn::PrecisionChoice SetPrecision(nn::Precision asked);
 
  private:
   PolicySpec spec_;

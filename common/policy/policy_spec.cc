@@ -1,9 +1,38 @@
 #include "common/policy/policy_spec.h"
 
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+#include "common/util/mutex.h"
+
 namespace cfsnav::policy {
+namespace {
+
+// The fields whose fallback this process said (ResolvePrecision): an evaluation resolves
+// actor.precision per scenario, and its forked workers inherit what was said before them.
+Mutex fallback_mu;
+std::set<std::string> fallback_said CFSNAV_GUARDED_BY(fallback_mu);
+
+}  // namespace
 
 nn::Precision PrecisionFromConfig(config::Precision precision) {
   return precision == config::BF16 ? nn::Precision::kBf16 : nn::Precision::kFp32;
+}
+
+nn::Precision ResolvePrecision(config::Precision asked, const std::string& field) {
+  const nn::PrecisionChoice choice = nn::ChoosePrecision(PrecisionFromConfig(asked));
+  if (!choice.fallback.empty()) {
+    MutexLock lock(&fallback_mu);
+    if (fallback_said.insert(field).second) spdlog::warn("{}: {}", field, choice.fallback);
+  }
+  return choice.precision;
+}
+
+PolicySpec ActorPolicySpec(const config::Config& config) {
+  PolicySpec s = PolicySpecFromConfig(config);
+  s.precision = ResolvePrecision(config.actor().precision(), "actor.precision");
+  return s;
 }
 
 PolicySpec PolicySpecFromConfig(const config::Config& c) {

@@ -1,7 +1,9 @@
 // The shapes and constants of the networks, derived once from the config; everything that
 // builds a network (actor processes, the learner, tests, benchmarks) starts from a PolicySpec.
-// A value type.
+// A value type; the functions are thread-safe.
 #pragma once
+
+#include <string>
 
 #include "common/nn/bf16.h"
 #include "common/obs/observation_spec.h"
@@ -41,10 +43,19 @@ struct PolicySpec {
   float log_std_min = -10.0f;
   float log_std_max = 2.0f;
   CfsSpec cfs;
+  // What the layers compute in (nn/bf16.h), already what the CPU can: ResolvePrecision, or
+  // ChoosePrecision's choice. Set once here; the networks take it when they are built.
+  nn::Precision precision = nn::Precision::kFp32;
 };
 
+// The config's networks, in float32.
 PolicySpec PolicySpecFromConfig(const config::Config& config);
+// The same computing in actor.precision where the CPU can (an actor's and an evaluation's policy).
+PolicySpec ActorPolicySpec(const config::Config& config);
 // sac.precision's and actor.precision's value as the layers' enum.
 nn::Precision PrecisionFromConfig(config::Precision precision);
+// `asked` (the value of the config field named `field`) as this CPU can compute it: the one
+// place a fallback is said, once per process and field ("sac.precision: <why>" on the log).
+nn::Precision ResolvePrecision(config::Precision asked, const std::string& field);
 
 }  // namespace cfsnav::policy

@@ -4,9 +4,10 @@ namespace cfsnav::learner::sac {
 
 Critic::Critic(std::string name, const policy::PolicySpec& spec, int feature_size)
     : latent_dim_(spec.latent_dim),
-      head_(name + ".head", feature_size, spec.latent_dim),
-      q1_(name + ".q1", spec.latent_dim + policy::kVectorObsDim + policy::kActionDim, spec.hidden_dim),
-      q2_(name + ".q2", spec.latent_dim + policy::kVectorObsDim + policy::kActionDim, spec.hidden_dim) {}
+      head_(name + ".head", feature_size, spec.latent_dim, spec.precision),
+      q1_(name + ".q1", spec.latent_dim + policy::kVectorObsDim + policy::kActionDim, spec.hidden_dim, spec.precision),
+      q2_(name + ".q2", spec.latent_dim + policy::kVectorObsDim + policy::kActionDim, spec.hidden_dim, spec.precision) {
+}
 
 void Critic::ForwardQ(const nn::Mat& latent, const nn::Mat& vec, const nn::Mat& action, CriticActivations* a) const {
   a->input.resize(latent.rows(), latent.cols() + vec.cols() + action.cols());
@@ -29,12 +30,6 @@ void Critic::Init(std::mt19937_64* rng) {
   head_.Init(rng);
   q1_.Init(rng);
   q2_.Init(rng);
-}
-
-void Critic::SetPrecision(nn::Precision p) {
-  head_.SetPrecision(p);
-  q1_.SetPrecision(p);
-  q2_.SetPrecision(p);
 }
 
 nn::ParameterList Critic::Parameters() {

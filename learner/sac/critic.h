@@ -34,8 +34,6 @@ class Critic {
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();   // head, Q1, Q2
   nn::ParameterList QParameters();  // Q1, Q2
-  // The layers' precision (nn/bf16.h); ChoosePrecision has resolved it.
-  void SetPrecision(nn::Precision p);
 
  private:
   int latent_dim_;

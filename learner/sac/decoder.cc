@@ -22,6 +22,8 @@ Decoder::Decoder(const policy::PolicySpec& spec, nn::ImageShape feature_shape)
                         2, output_padding);
   shapes_.push_back(deconvs_.back().OutputShape(shapes_.back()));
   assert(shapes_.back().h == spec.observation.height && shapes_.back().w == spec.observation.width);
+  fc_.set_precision(spec.precision);
+  for (auto& deconv : deconvs_) deconv.set_precision(spec.precision);
 }
 
 void Decoder::Forward(const nn::Mat& latent, DecoderActivations* a) const {
@@ -54,11 +56,6 @@ void Decoder::Init(std::mt19937_64* rng) {
   for (std::size_t i = 0; i < deconvs_.size(); ++i) {
     nn::InitDeltaOrthogonal(&deconvs_[i].weight(), &deconvs_[i].bias(), shapes_[i].c, rng);
   }
-}
-
-void Decoder::SetPrecision(nn::Precision p) {
-  fc_.set_precision(p);
-  for (auto& deconv : deconvs_) deconv.set_precision(p);
 }
 
 nn::ParameterList Decoder::Parameters() {

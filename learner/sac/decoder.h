@@ -30,8 +30,6 @@ class Decoder {
 
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
-  // The layers' precision (nn/bf16.h); ChoosePrecision has resolved it.
-  void SetPrecision(nn::Precision p);
   nn::ImageShape output_shape() const { return shapes_.back(); }
 
  private:

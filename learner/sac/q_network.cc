@@ -5,10 +5,12 @@
 
 namespace cfsnav::learner::sac {
 
-QNetwork::QNetwork(std::string name, int input_dim, int hidden_dim)
+QNetwork::QNetwork(std::string name, int input_dim, int hidden_dim, nn::Precision precision)
     : fc1_(name + ".fc1", input_dim, hidden_dim),
       fc2_(name + ".fc2", hidden_dim, hidden_dim),
-      fc3_(name + ".fc3", hidden_dim, 1) {}
+      fc3_(name + ".fc3", hidden_dim, 1) {
+  for (nn::Linear* fc : {&fc1_, &fc2_, &fc3_}) fc->set_precision(precision);
+}
 
 void QNetwork::Forward(const nn::Mat& input, QActivations* a) const {
   fc1_.Forward(input, &a->hidden1);
@@ -29,10 +31,6 @@ void QNetwork::Backward(const nn::Mat& input, const QActivations& a, const nn::M
 
 void QNetwork::Init(std::mt19937_64* rng) {
   for (auto* fc : {&fc1_, &fc2_, &fc3_}) nn::InitOrthogonal(&fc->weight(), &fc->bias(), rng);
-}
-
-void QNetwork::SetPrecision(nn::Precision p) {
-  for (nn::Linear* fc : {&fc1_, &fc2_, &fc3_}) fc->set_precision(p);
 }
 
 nn::ParameterList QNetwork::Parameters() {

@@ -16,7 +16,8 @@ struct QActivations {
 
 class QNetwork {
  public:
-  QNetwork(std::string name, int input_dim, int hidden_dim);
+  // `precision`: the layers' (nn/bf16.h), resolved by ChoosePrecision.
+  QNetwork(std::string name, int input_dim, int hidden_dim, nn::Precision precision = nn::Precision::kFp32);
 
   void Forward(const nn::Mat& input, QActivations* acts) const;
   // dq: [N, 1]. Writes dL/d(input) when d_input is not null.
@@ -24,8 +25,6 @@ class QNetwork {
 
   void Init(std::mt19937_64* rng);
   nn::ParameterList Parameters();
-  // The layers' precision (nn/bf16.h); ChoosePrecision has resolved it.
-  void SetPrecision(nn::Precision p);
 
  private:
   nn::Linear fc1_, fc2_, fc3_;

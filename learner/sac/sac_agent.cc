@@ -37,10 +37,19 @@ SacOptions SacOptionsFromConfig(const config::Config& c) {
   o.huber_critic_loss = s.critic_loss() == config::SacConfig::HUBER;
   o.huber_delta = s.huber_delta();
   o.critic_grad_clip_norm = s.critic_grad_clip_norm();
-  o.precision = policy::PrecisionFromConfig(s.precision());
+  o.precision = policy::ResolvePrecision(s.precision(), "sac.precision");
   o.policy_average_tau = s.policy_average_tau();
   return o;
 }
+
+namespace {
+
+policy::PolicySpec ComputingIn(policy::PolicySpec spec, nn::Precision precision) {
+  spec.precision = precision;
+  return spec;
+}
+
+}  // namespace
 
 double LearningRateScale(const SacOptions& o, int64_t update) {
   if (o.lr_decay_updates <= 0) return 1.0;
@@ -49,18 +58,18 @@ double LearningRateScale(const SacOptions& o, int64_t update) {
 }
 
 SacAgent::SacAgent(const policy::PolicySpec& spec, const SacOptions& o, uint64_t seed)
-    : spec_(spec),
+    : precision_(nn::ChoosePrecision(o.precision)),
+      spec_(ComputingIn(spec, precision_.precision)),
       options_(o),
-      precision_(nn::ChoosePrecision(o.precision)),
       rng_(seed),
-      trunk_("encoder", spec.observation.frames, spec.observation.height, spec.observation.width, spec.num_conv_layers,
-             spec.num_filters),
-      target_trunk_("target_encoder", spec.observation.frames, spec.observation.height, spec.observation.width,
-                    spec.num_conv_layers, spec.num_filters),
-      critic_("critic", spec, trunk_.feature_size()),
-      target_critic_("target_critic", spec, trunk_.feature_size()),
-      actor_(spec, trunk_.feature_size()),
-      decoder_(spec, trunk_.output_shape()),
+      trunk_("encoder", spec_.observation.frames, spec_.observation.height, spec_.observation.width,
+             spec_.num_conv_layers, spec_.num_filters, spec_.precision),
+      target_trunk_("target_encoder", spec_.observation.frames, spec_.observation.height, spec_.observation.width,
+                    spec_.num_conv_layers, spec_.num_filters, spec_.precision),
+      critic_("critic", spec_, trunk_.feature_size()),
+      target_critic_("target_critic", spec_, trunk_.feature_size()),
+      actor_(spec_, trunk_.feature_size()),
+      decoder_(spec_, trunk_.output_shape()),
       critic_adam_(Concat(trunk_.Parameters(), critic_.Parameters()), {.lr = o.critic_lr, .beta1 = o.critic_beta1}),
       actor_adam_(actor_.Parameters(), {.lr = o.actor_lr, .beta1 = o.actor_beta1}),
       alpha_adam_({&log_alpha_}, {.lr = o.temperature_lr, .beta1 = o.temperature_beta1}),
@@ -73,10 +82,6 @@ SacAgent::SacAgent(const policy::PolicySpec& spec, const SacOptions& o, uint64_t
   nn::CopyValues(trunk_.Parameters(), target_trunk_.Parameters());
   nn::CopyValues(critic_.Parameters(), target_critic_.Parameters());
   log_alpha_.value(0, 0) = std::log(o.init_temperature);
-  for (policy::ConvTrunk* trunk : {&trunk_, &target_trunk_}) trunk->SetPrecision(precision_.precision);
-  for (Critic* critic : {&critic_, &target_critic_}) critic->SetPrecision(precision_.precision);
-  actor_.SetPrecision(precision_.precision);
-  decoder_.SetPrecision(precision_.precision);
   if (o.policy_average_tau > 0) nn::FlattenValues(PolicyParameters(), &averaged_policy_);
 }
 

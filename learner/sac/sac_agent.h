@@ -169,9 +169,9 @@ class SacAgent {
   void ActorAndTemperatureStep(const SharedEncoding& enc, const Batch& batch, UpdateMetrics* m);
   void TargetStep();
 
+  nn::PrecisionChoice precision_;  // before spec_, which computes in it
   policy::PolicySpec spec_;
   SacOptions options_;
-  nn::PrecisionChoice precision_;
   std::mt19937_64 rng_;
   policy::ConvTrunk trunk_, target_trunk_;
   Critic critic_, target_critic_;

@@ -105,10 +105,10 @@ void BM_Update(benchmark::State& state, UpdateCase c, bool smoke, bool fused, nn
 }
 
 void BM_Inference(benchmark::State& state, UpdateCase c, bool smoke, nn::Precision precision) {
-  const auto spec = PaperSpec(c, smoke);
+  auto spec = PaperSpec(c, smoke);
+  spec.precision = nn::ChoosePrecision(precision).precision;
   policy::Policy policy(spec);
   policy.Init(1);
-  policy.SetPrecision(precision);
   const int uavs = static_cast<int>(state.range(0));
   const learner::sac::Batch batch = testing::RandomBatch(spec, uavs, 1);
   std::mt19937_64 rng(2);
@@ -270,9 +270,10 @@ void PrintProfile(const policy::PolicySpec& spec, const learner::sac::SacOptions
               options.actor_update_every);
   per_update(nn::LayerProfile::Take(), total_ms, updates);
 
-  policy::Policy policy(spec);
+  policy::PolicySpec inference = spec;
+  inference.precision = nn::ChoosePrecision(options.precision).precision;
+  policy::Policy policy(inference);
   policy.Init(1);
-  policy.SetPrecision(options.precision);
   const learner::sac::Batch swarm = testing::RandomBatch(spec, 8, 1);
   std::mt19937_64 rng(2);
   nn::Mat actions;
