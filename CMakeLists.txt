@@ -55,6 +55,7 @@ endif()
 find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # every JSON document the processes write
 
 include(cmake/CfsnavTargets.cmake)
 

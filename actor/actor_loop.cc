@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "actor/env/render/cameras_for_config.h"
+#include "common/metrics/episode_outcome.h"
 
 namespace cfsnav::actor {
 namespace {
@@ -25,11 +26,8 @@ ActorLoop::ActorLoop(const config::Config& config, int actor_id)
 Expected<std::unique_ptr<ActorLoop>> ActorLoop::Create(const config::Config& config, int actor_id) {
   std::unique_ptr<ActorLoop> a(new ActorLoop(config, actor_id));
   CFSNAV_ASSIGN_OR_RETURN(a->env_, env::SwarmEnv::Create(config, config.seed(), env::render::CamerasForConfig(config)));
-  a->policy_ = std::make_unique<policy::Policy>(policy::PolicySpecFromConfig(config));
+  a->policy_ = std::make_unique<policy::Policy>(policy::ActorPolicySpec(config));
   a->policy_->Init(config.seed() + static_cast<uint64_t>(actor_id));
-  const nn::PrecisionChoice precision =
-      a->policy_->SetPrecision(policy::PrecisionFromConfig(config.actor().precision()));
-  if (!precision.fallback.empty()) spdlog::warn("actor.precision: {}", precision.fallback);
   a->fingerprint_ = a->policy_->fingerprint();
   a->policy_size_ = static_cast<std::size_t>(nn::ParameterCount(a->policy_->Parameters()));
   CFSNAV_ASSIGN_OR_RETURN(a->connection_, dds::Connection::Open(config.transport(), dds::ActorPartition(actor_id)));
@@ -201,12 +199,7 @@ Status ActorLoop::PublishStatus() {
   s.spl = m.spl;
   s.extra_distance = m.extra_distance_mean;
   s.average_speed = m.speed_mean;
-  s.uav_collision_rate = m.rate(env::Outcome::kUavCollision);
-  s.obstacle_collision_rate = m.rate(env::Outcome::kObstacleCollision);
-  s.scenery_collision_rate = m.rate(env::Outcome::kSceneryCollision);
-  s.ground_contact_rate = m.rate(env::Outcome::kGroundContact);
-  s.left_volume_rate = m.rate(env::Outcome::kLeftVolume);
-  s.timeout_rate = m.rate(env::Outcome::kTimeout);
+  for (int k = 0; k < metrics::kEndingCount; ++k) s.ending_rate[k] = m.rate(metrics::kEndings[k]);
   double total = 0;
   for (double r : recent_returns_) total += r;
   s.episode_return = recent_returns_.empty() ? 0.0 : total / static_cast<double>(recent_returns_.size());

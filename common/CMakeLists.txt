@@ -7,15 +7,16 @@ add_library(cfsnav_util STATIC
   util/memory.cc
   util/stop_signal.cc
   util/run_dir_lock.cc
-  util/json.cc
+  util/decimal.cc
   util/subprocess.cc
   util/atomic_file.cc)
 target_include_directories(cfsnav_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cfsnav_util PUBLIC spdlog::spdlog PRIVATE ZLIB::ZLIB)
 
 add_library(cfsnav_metrics STATIC metrics/registry.cc metrics/metrics_record.cc metrics/metrics_log.cc
-  metrics/validation_log.cc metrics/mask_log.cc)
-target_link_libraries(cfsnav_metrics PUBLIC cfsnav_util)
+  metrics/validation_log.cc metrics/mask_log.cc metrics/run_layout.cc
+  metrics/episode_outcome.cc metrics/training_keys.cc)
+target_link_libraries(cfsnav_metrics PUBLIC cfsnav_util PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(cfsnav_config STATIC
   config/config_loader.cc
@@ -95,7 +96,7 @@ endif()
 add_library(cfsnav_dds STATIC dds/dds.cc dds/security.cc dds/topics.cc dds/wire.cc)
 target_include_directories(cfsnav_dds PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(cfsnav_dds PRIVATE CFSNAV_DDS_SECURITY_PLUGIN_DIR="${CFSNAV_DDS_SECURITY_PLUGIN_DIR}")
-target_link_libraries(cfsnav_dds PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_idl CycloneDDS::ddsc)
+target_link_libraries(cfsnav_dds PUBLIC cfsnav_obs cfsnav_metrics cfsnav_util cfsnav_proto cfsnav_idl CycloneDDS::ddsc)
 
 # Checkpoint files: the store of a run directory, reading and verifying one file.
 add_library(cfsnav_checkpoint STATIC checkpoint/checkpoint_store.cc checkpoint/checkpoint_policy.cc)

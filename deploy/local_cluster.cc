@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/metrics/metrics_record.h"
+#include "common/metrics/run_layout.h"
 #include "common/util/subprocess.h"
 
 namespace cfsnav::deploy {
@@ -86,7 +87,7 @@ void Perform(const SupervisorAction& a, std::vector<Child>* children, Supervisor
 }
 
 void PrintProgress(const ClusterOptions& o, double seconds, const Supervisor& supervisor, int processes) {
-  const auto m = metrics::ReadLastMetricsRecord(o.run_dir + "/metrics.jsonl");
+  const auto m = metrics::ReadLastMetricsRecord(metrics::MetricsLogPath(o.run_dir));
   if (!m.ok()) return;
   const auto field = [&m](const char* name) { return m->Get(name).value_or(0.0); };
   std::printf(

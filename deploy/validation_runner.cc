@@ -7,17 +7,14 @@
 #include <iostream>
 
 #include "common/checkpoint/checkpoint_store.h"
+#include "common/metrics/run_layout.h"
 #include "common/metrics/validation_log.h"
 
 namespace cfsnav::deploy {
-namespace {
-
-std::string EvalLog(const std::string& run_dir) { return run_dir + "/eval.jsonl"; }
-
-}  // namespace
+namespace {}  // namespace
 
 ValidationRunner::ValidationRunner(ValidationOptions options) : options_(std::move(options)) {
-  for (const metrics::ValidationResult& v : metrics::ReadValidationLog(EvalLog(options_.run_dir))) {
+  for (const metrics::ValidationResult& v : metrics::ReadValidationLog(metrics::ValidationLogPath(options_.run_dir))) {
     last_validated_ = std::max(last_validated_, v.update);
   }
   if (!enabled()) return;

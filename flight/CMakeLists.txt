@@ -1,7 +1,6 @@
 # flight/: a trained policy outside the simulator. cfsnav-export writes it as ONNX or as a raw
 # float32 file; libcfsnav_policy (a shared library with a C API, installed with its header and a
 # CMake package config by `cmake --install`) flies it: no DDS, Bullet or EGL. Depends on common/ only.
-find_package(nlohmann_json 3 REQUIRED)
 
 # The policy as a flight computer runs it, its metadata, the raw file and the PX4 frames.
 add_library(cfsnav_flight STATIC policy_runtime.cc policy_metadata.cc raw_policy_file.cc px4_frames.cc)

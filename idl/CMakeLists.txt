@@ -10,7 +10,7 @@ target_compile_options(cfsnav_proto PRIVATE -w)
 
 # DDS topic types, one .idl per message family, compiled by idlc.
 find_package(CycloneDDS REQUIRED)
-idlc_generate(TARGET cfsnav_idl FILES transitions.idl policy.idl actor_status.idl)
+idlc_generate(TARGET cfsnav_idl FILES transitions.idl policy_broadcast.idl actor_status.idl)
 
 # The ONNX schema as Debian ships it (libonnx-dev's onnx.proto), compiled here with the project's
 # protobuf: cfsnav-export writes ModelProto with it (flight/onnx_export.h). Its generated header

@@ -25,10 +25,12 @@ configure_file(http/dashboard_page.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/le
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/http/dashboard.html)
 add_library(cfsnav_dashboard STATIC http/dashboard_server.cc http/access_token.cc)
 target_include_directories(cfsnav_dashboard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(cfsnav_dashboard PUBLIC cfsnav_metrics cfsnav_config cfsnav_proto PRIVATE PkgConfig::HTTPLIB)
+target_link_libraries(cfsnav_dashboard PUBLIC cfsnav_metrics cfsnav_config cfsnav_proto PRIVATE PkgConfig::HTTPLIB
+                      nlohmann_json::nlohmann_json)
 
-add_library(cfsnav_telemetry STATIC telemetry.cc)
-target_link_libraries(cfsnav_telemetry PUBLIC cfsnav_ingest cfsnav_metrics)
+add_library(cfsnav_telemetry STATIC telemetry.cc metrics_line.cc)
+target_link_libraries(cfsnav_telemetry PUBLIC cfsnav_ingest cfsnav_replay cfsnav_sac cfsnav_metrics PRIVATE
+                      nlohmann_json::nlohmann_json)
 
 add_library(cfsnav_learner STATIC learner.cc)
 target_link_libraries(cfsnav_learner PUBLIC cfsnav_telemetry cfsnav_ingest cfsnav_checkpoint cfsnav_sac cfsnav_dashboard)

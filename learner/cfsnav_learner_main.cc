@@ -11,6 +11,7 @@
 
 #include "common/config/config_cli.h"
 #include "common/config/config_text.h"
+#include "common/metrics/run_layout.h"
 #include "common/nn/tensor.h"
 #include "common/util/atomic_file.h"
 #include "common/util/run_dir_lock.h"
@@ -42,8 +43,7 @@ int main(int argc, char** argv) {
                   // A file-size limit (RLIMIT_FSIZE) makes writes fail with EFBIG, handled as a
                   // full disk is, instead of killing the learner.
                   std::signal(SIGXFSZ, SIG_IGN);
-                  if (const Status s = WriteFileAtomically(
-                          (std::filesystem::path(cfg.learner().run_dir()) / "config.pbtxt").string(), text);
+                  if (const Status s = WriteFileAtomically(metrics::RunConfigPath(cfg.learner().run_dir()), text);
                       !s.ok()) {
                     spdlog::warn("{} (the run goes on; its config is in every checkpoint)", s.message());
                   }

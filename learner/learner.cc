@@ -8,6 +8,8 @@
 
 #include "common/dds/wire.h"
 #include "common/metrics/metrics_record.h"
+#include "common/metrics/run_layout.h"
+#include "common/metrics/training_keys.h"
 #include "common/policy/policy_spec.h"
 #include "common/util/atomic_file.h"
 #include "common/util/memory.h"
@@ -77,7 +79,6 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
     }
   }
   l->agent_ = std::make_unique<sac::SacAgent>(policy::PolicySpecFromConfig(c), sac::SacOptionsFromConfig(c), c.seed());
-  if (const auto& p = l->agent_->precision(); !p.fallback.empty()) spdlog::warn("sac.precision: {}", p.fallback);
   l->replay_ = std::make_unique<replay::ReplayBuffer>(replay_options);
   l->limiter_ = std::make_unique<replay::RateLimiter>(replay::RateLimiterOptions{
       c.replay().samples_per_insert(), c.replay().min_size_to_sample(), c.replay().error_buffer()});
@@ -111,9 +112,9 @@ Expected<std::unique_ptr<Learner>> Learner::Create(const config::Config& c, cons
     spdlog::info("dashboard at http://{}:{}/ (metrics at /metrics)", c.dashboard().bind_address(),
                  l->dashboard_->port());
   }
-  const std::string metrics = (fs::path(c.learner().run_dir()) / "metrics.jsonl").string();
+  const std::string metrics = metrics::MetricsLogPath(c.learner().run_dir());
   CFSNAV_ASSIGN_OR_RETURN(l->metrics_log_, metrics::MetricsLog::Open(metrics));
-  l->validation_log_.emplace((fs::path(c.learner().run_dir()) / "eval.jsonl").string());
+  l->validation_log_.emplace(metrics::ValidationLogPath(c.learner().run_dir()));
   if (c.network().cfs().enabled() && c.learner().mask_every_updates() > 0) {
     CFSNAV_ASSIGN_OR_RETURN(l->mask_log_, metrics::MetricsLog::Open(metrics::MaskLogPath(c.learner().run_dir())));
   }
@@ -161,16 +162,16 @@ Status Learner::Resume(const StartOptions& start) {
   }
   CFSNAV_RETURN_IF_ERROR(ResumeReplay(payload.ok() ? payload->updates() : 0));
   // The metrics log may have gone further than either before the crash: the totals never go back.
-  const auto last = metrics::ReadLastMetricsRecord((fs::path(config_.learner().run_dir()) / "metrics.jsonl").string());
+  const auto last = metrics::ReadLastMetricsRecord(metrics::MetricsLogPath(config_.learner().run_dir()));
   if (last.ok()) {
-    const auto at_least = [&](const char* name, auto* total) {
+    const auto at_least = [&](std::string_view name, auto* total) {
       const auto v = last->Get(name);
       if (v && std::isfinite(*v)) *total = std::max(*total, static_cast<std::decay_t<decltype(*total)>>(*v));
     };
-    at_least("env_steps", &env_steps_before_resume_);
-    at_least("wall_time", &wall_time_before_resume_);
+    at_least(metrics::training::kEnvSteps, &env_steps_before_resume_);
+    at_least(metrics::training::kWallTime, &wall_time_before_resume_);
     episodes_before_resume_ = std::max<int64_t>(episodes_before_resume_, 0);
-    at_least("episodes", &episodes_before_resume_);
+    at_least(metrics::training::kEpisodes, &episodes_before_resume_);
   }
   if (episodes_before_resume_ >= 0) {
     spdlog::info("run totals go on from env steps {}, episodes {}, wall time {:.1f} s", env_steps_before_resume_,
@@ -287,124 +288,32 @@ void Learner::PollStatuses() {
 void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
   const auto now = std::chrono::steady_clock::now();
   const ingest::IngestCounters in = ingest_->counters();
-  const std::map<uint32_t, dds::ActorStatusMsg> actors = telemetry_->Actors();
-  double success = 0, episode_return = 0, spl = 0;
-  // How the actors' recent episodes ended, mean over actors.
-  std::vector<std::pair<const char*, double>> endings = {{"uav_collision_rate", 0},     {"obstacle_collision_rate", 0},
-                                                         {"scenery_collision_rate", 0}, {"ground_contact_rate", 0},
-                                                         {"left_volume_rate", 0},       {"timeout_rate", 0}};
-  const int64_t episodes = telemetry_->EpisodesTotal();
-  for (const auto& [id, s] : actors) {
-    const double share = 1.0 / static_cast<double>(actors.size());
-    const double rates[] = {s.uav_collision_rate,  s.obstacle_collision_rate, s.scenery_collision_rate,
-                            s.ground_contact_rate, s.left_volume_rate,        s.timeout_rate};
-    for (std::size_t k = 0; k < endings.size(); ++k) endings[k].second += share * rates[k];
-    success += s.success_rate / static_cast<double>(actors.size());
-    spl += s.spl / static_cast<double>(actors.size());
-    episode_return += s.episode_return / static_cast<double>(actors.size());
-  }
-  uint64_t refused = 0;
-  for (uint64_t r : in.refused) refused += r;
-  metrics::MetricsRecord record;
-  record.Set("update", static_cast<double>(m.update + 1));
-  record.Set("wall_time", wall_time_before_resume_ + Seconds(now - started_));
-  record.Set("env_steps", static_cast<double>(env_steps_before_resume_ + in.steps));
-  record.Set("critic_loss", m.critic_loss);
-  record.Set("actor_loss", m.actor_loss);
-  record.Set("alpha", m.alpha);
-  record.Set("entropy", m.entropy);
-  record.Set("reconstruction_loss", m.reconstruction_loss);
-  record.Set("q_mean", m.q_mean);
-  record.Set("target_q_mean", m.target_q_mean);
-  record.Set("critic_grad_norm", m.critic_grad_norm);
-  record.Set("lr_scale", m.lr_scale);
-  record.Set("policy_version", static_cast<double>(policy_version_));
-  record.Set("replay_size", static_cast<double>(replay_->size()));
-  record.Set("replay_capacity", static_cast<double>(config_.replay().capacity()));
-  record.Set("replay_restored", static_cast<double>(restored_transitions_));
-  // The run's env_steps when the restored replay was written: what came after it was lost.
-  if (restored_transitions_ > 0)
-    record.Set("replay_restored_at_env_steps", static_cast<double>(restored_at_env_steps_));
-  // Of the transitions sampled since the last line, the share restored from before a restart.
-  record.Set("sampled_restored_fraction",
-             sampled_ > 0 ? static_cast<double>(sampled_restored_) / static_cast<double>(sampled_) : 0.0);
+  TrainerTotals totals;
+  totals.updates = m.update + 1;
+  totals.wall_time = wall_time_before_resume_ + Seconds(now - started_);
+  totals.env_steps = env_steps_before_resume_ + in.steps;
+  totals.policy_version = policy_version_;
+  totals.replay_size = replay_->size();
+  totals.replay_capacity = config_.replay().capacity();
+  totals.replay_restored = restored_transitions_;
+  totals.replay_restored_at_env_steps = restored_at_env_steps_;
+  totals.sampled_restored_fraction =
+      sampled_ > 0 ? static_cast<double>(sampled_restored_) / static_cast<double>(sampled_) : 0.0;
   sampled_ = sampled_restored_ = 0;
   if (replay_store_ != nullptr) {
     MutexLock lock(&persist_mu_);
-    if (persisted_) {
-      record.Set("replay_persisted", static_cast<double>(persisted_->transitions_on_disk));
-      record.Set("replay_disk_mb", static_cast<double>(persisted_->disk_bytes) / 1e6);
-      record.Set("replay_persist_seconds", persisted_->seconds);
-      record.Set("replay_persist_lock_ms", persisted_->longest_lock_ms);
-    }
+    totals.persisted = persisted_;
   }
-  record.Set("refused", static_cast<double>(refused));
-  record.Set("orphan_steps", static_cast<double>(in.orphan_steps));
-  record.Set("seq_gaps", static_cast<double>(in.seq_gaps));
-  record.Set("actors", static_cast<double>(telemetry_->LiveActors()));
-  record.Set("episodes", static_cast<double>(episodes));
-  record.Set("success_rate", success);
-  record.Set("spl", spl);
-  record.Set("episode_return", episode_return);
-  for (const auto& [name, rate] : endings) record.Set(name, rate);
-  // Refusals per reason; per actor what it sent and what it reports.
-  for (int r = 1; r < dds::kRejectionKinds; ++r) {
-    record.Set(std::string("refused_") + dds::RejectionName(static_cast<dds::Rejection>(r)),
-               static_cast<double>(in.refused[r]));
-  }
-  for (const auto& [id, steps] : in.steps_by_actor) record.SetActor(id, "ingested_steps", static_cast<double>(steps));
-  for (const auto& [id, s] : actors) {
-    if (!in.steps_by_actor.contains(id)) record.SetActor(id, "ingested_steps", 0);
-    record.SetActor(id, "env_steps", static_cast<double>(s.env_steps));
-    record.SetActor(id, "policy_version", static_cast<double>(s.policy_version));
-    record.SetActor(id, "policy_latency_ms", s.policy_latency_ms);
-    record.SetActor(id, "steps_per_second", s.steps_per_second);
-    const std::pair<const char*, double> seconds[] = {
-        {"seconds_policy", s.seconds.policy},       {"seconds_physics", s.seconds.physics},
-        {"seconds_camera", s.seconds.camera},       {"seconds_reward", s.seconds.reward},
-        {"seconds_transport", s.seconds.transport}, {"seconds_held_back", s.seconds.held_back},
-        {"seconds_other", s.seconds.other}};
-    for (const auto& [name, value] : seconds) record.SetActor(id, name, value);
-  }
-  // The trainer thread's time profile since this start (Part).
-  const std::pair<const char*, Part> parts[] = {{"learner_seconds_wait", Part::kWait},
-                                                {"learner_seconds_sample", Part::kSample},
-                                                {"learner_seconds_update", Part::kUpdate},
-                                                {"learner_seconds_broadcast", Part::kBroadcast},
-                                                {"learner_seconds_checkpoint", Part::kCheckpoint},
-                                                {"learner_seconds_report", Part::kReport}};
-  for (const auto& [name, part] : parts) record.Set(name, profile_.seconds(part));
-  // Each CFS mask's learning dynamics (issue 18): the zero fraction (the paper's figure), the
-  // gate values' quantiles, the share of channels with a gradient, channels opened and closed
-  // since the start.
-  for (const policy::CfsMaskStats& s : m.cfs_masks) {
-    const std::string name = s.name;
-    record.Set("cfs_zero_fraction_" + name, s.zero_fraction);
-    record.Set("cfs_gate_p10_" + name, s.gate_p10);
-    record.Set("cfs_gate_p50_" + name, s.gate_p50);
-    record.Set("cfs_gate_p90_" + name, s.gate_p90);
-    record.Set("cfs_grad_fraction_" + name, s.grad_fraction);
-    record.Set("cfs_opened_" + name, s.opened);
-    record.Set("cfs_closed_" + name, s.closed);
-  }
-  if (!m.cfs_masks.empty()) record.Set("cfs_eps", m.cfs_eps);
-  // The actor's Gaussian (its latest update): log-std, tanh saturation and the mean action.
-  if (!m.actor.mean_action.empty()) {
-    record.Set("actor_log_std", m.actor.log_std_mean);
-    record.Set("actor_saturated", m.actor.saturated_fraction);
-    const char* names[] = {"actor_mean_forward", "actor_mean_climb", "actor_mean_yaw"};
-    for (std::size_t a = 0; a < m.actor.mean_action.size() && a < 3; ++a) record.Set(names[a], m.actor.mean_action[a]);
-  }
-  // The launcher's newest validation of a checkpoint (eval.jsonl), on every line once there is one.
-  if (const auto v = validation_log_->Latest()) {
-    record.Set("validation_update", static_cast<double>(v->update));
-    record.Set("validation_success_rate", v->success_rate);
-    record.Set("validation_spl", v->spl);
-    record.Set("best_update", static_cast<double>(v->best_update));
-    record.Set("best_success_rate", v->best_success_rate);
-  }
+  totals.live_actors = telemetry_->LiveActors();
+  totals.episodes = telemetry_->EpisodesTotal();
+  const std::pair<const char*, Part> parts[] = {
+      {"wait", Part::kWait},           {"sample", Part::kSample},         {"update", Part::kUpdate},
+      {"broadcast", Part::kBroadcast}, {"checkpoint", Part::kCheckpoint}, {"report", Part::kReport}};
+  for (const auto& [name, part] : parts) totals.trainer_seconds.emplace_back(name, profile_.seconds(part));
+  totals.validation = validation_log_->Latest();
+  const MetricsLine line = MakeMetricsLine(m, in, telemetry_->Actors(), totals);
   // A full disk: the line is lost, the file stays whole, training goes on (said once).
-  const Status appended = metrics_log_->Append(record);
+  const Status appended = metrics_log_->Append(line.record);
   if (appended.ok() != metrics_log_ok_) {
     if (appended.ok()) {
       spdlog::info("metrics.jsonl: appending again");
@@ -413,31 +322,16 @@ void Learner::Report(const sac::UpdateMetrics& m, bool progress_line) {
     }
     metrics_log_ok_ = appended.ok();
   }
-  ReportValues values{m.update + 1,
-                      env_steps_before_resume_ + in.steps,
-                      policy_version_,
-                      replay_->size(),
-                      m.critic_loss,
-                      m.actor_loss,
-                      m.reconstruction_loss,
-                      m.alpha,
-                      m.entropy,
-                      m.q_mean,
-                      success,
-                      spl,
-                      episode_return,
-                      {},
-                      in};
-  for (const policy::CfsMaskStats& s : m.cfs_masks) values.cfs_zero_fraction.emplace_back(s.name, s.zero_fraction);
-  telemetry_->OnReport(record, values);
+  telemetry_->OnReport(line.record, line.values);
   if (!progress_line) return;
   const double dt = Seconds(now - last_progress_);
   spdlog::info(
       "update {} ({:.1f}/s) | env steps {} ({:.0f}/s) | replay {} | policy v{} | actors {} | episodes {} | "
       "success {:.2f} | refused {}",
-      m.update + 1, (agent_->updates() - updates_at_progress_) / dt, env_steps_before_resume_ + in.steps,
-      static_cast<double>(in.steps - steps_at_progress_) / dt, replay_->size(), policy_version_,
-      telemetry_->LiveActors(), episodes, success, refused);
+      totals.updates, (agent_->updates() - updates_at_progress_) / dt, totals.env_steps,
+      static_cast<double>(in.steps - steps_at_progress_) / dt, totals.replay_size, totals.policy_version,
+      totals.live_actors, totals.episodes, line.values.success_rate,
+      line.record.Get(metrics::training::kRefused).value_or(0));
   last_progress_ = now;
   updates_at_progress_ = agent_->updates();
   steps_at_progress_ = in.steps;

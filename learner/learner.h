@@ -38,6 +38,7 @@
 #include "config.pb.h"
 #include "learner/http/dashboard_server.h"
 #include "learner/ingest/ingest.h"
+#include "learner/metrics_line.h"
 #include "learner/replay/rate_limiter.h"
 #include "learner/replay/replay_buffer.h"
 #include "learner/replay/replay_store.h"

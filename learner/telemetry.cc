@@ -2,14 +2,16 @@
 
 #include <algorithm>
 #include <limits>
-#include <sstream>
 #include <tuple>
 
+#include <nlohmann/json.hpp>
+
 #include "common/dds/wire.h"
-#include "common/util/json.h"
 
 namespace cfsnav::learner {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -196,31 +198,36 @@ void Telemetry::RefreshActorGauges() {
 std::string Telemetry::StatusJson() const {
   const auto now = std::chrono::steady_clock::now();
   MutexLock lock(&mu_);
-  std::ostringstream out;
-  out << "{\"status\":" << (history_.empty() ? std::string("null") : history_.back().second);
+  Json out = Json::object();
+  // The newest metrics line as the record wrote it (valid JSON: non-finite values are null).
+  out["status"] = history_.empty() ? Json(nullptr) : Json::parse(history_.back().second);
   const double dt = latest_.seconds - previous_.seconds;
-  // JsonNumber: a non-finite rate (or anything a status held) is null, never "nan".
-  out << ",\"updates_per_s\":" << JsonNumber(dt > 0 ? (latest_.update - previous_.update) / dt : 0)
-      << ",\"env_steps_per_s\":" << JsonNumber(dt > 0 ? (latest_.env_steps - previous_.env_steps) / dt : 0)
-      << ",\"actor_timeout_s\":" << JsonNumber(static_cast<double>(options_.actor_timeout.count()) / 1000)
-      << ",\"learner_incarnation\":\"" << dds::IncarnationName(options_.learner_incarnation) << "\",\"actors\":[";
-  bool first = true;
+  // nlohmann writes a non-finite number (a rate, anything a status held) as null, never "nan".
+  out["updates_per_s"] = dt > 0 ? (latest_.update - previous_.update) / dt : 0.0;
+  out["env_steps_per_s"] = dt > 0 ? (latest_.env_steps - previous_.env_steps) / dt : 0.0;
+  out["actor_timeout_s"] = static_cast<double>(options_.actor_timeout.count()) / 1000;
+  out["learner_incarnation"] = dds::IncarnationName(options_.learner_incarnation);
+  Json actors = Json::array();
   for (const auto& [id, seen] : actors_) {
     const dds::ActorStatusMsg& s = seen.status;
-    out << (first ? "" : ",") << "{\"id\":" << id << ",\"host\":" << JsonQuote(s.host) << ",\"state\":\""
-        << (Live(seen, now) ? "live" : "lost") << "\",\"last_seen_s\":" << JsonNumber(Seconds(now - seen.at))
-        << ",\"env_steps\":" << s.env_steps << ",\"episodes\":" << s.episodes
-        << ",\"steps_per_second\":" << JsonNumber(s.steps_per_second) << ",\"policy_version\":" << s.policy_version
-        << ",\"policy_latency_ms\":" << JsonNumber(s.policy_latency_ms)
-        << ",\"success_rate\":" << JsonNumber(s.success_rate) << ",\"spl\":" << JsonNumber(s.spl)
-        << ",\"episode_return\":" << JsonNumber(s.episode_return) << ",\"policy_incarnation\":\""
-        << dds::IncarnationName(s.policy_incarnation)
-        << "\",\"policy_of_this_learner\":" << (s.policy_incarnation == options_.learner_incarnation ? "true" : "false")
-        << "}";
-    first = false;
+    actors.push_back({{"id", id},
+                      {"host", s.host},
+                      {"state", Live(seen, now) ? "live" : "lost"},
+                      {"last_seen_s", Seconds(now - seen.at)},
+                      {"env_steps", s.env_steps},
+                      {"episodes", s.episodes},
+                      {"steps_per_second", s.steps_per_second},
+                      {"policy_version", s.policy_version},
+                      {"policy_latency_ms", s.policy_latency_ms},
+                      {"success_rate", s.success_rate},
+                      {"spl", s.spl},
+                      {"episode_return", s.episode_return},
+                      {"policy_incarnation", dds::IncarnationName(s.policy_incarnation)},
+                      {"policy_of_this_learner", s.policy_incarnation == options_.learner_incarnation}});
   }
-  out << "]}";
-  return out.str();
+  out["actors"] = std::move(actors);
+  // A host name is printable ASCII (CheckActorStatus): dump cannot meet invalid UTF-8.
+  return out.dump();
 }
 
 void Telemetry::Keep(Lines* lines, std::size_t most, int64_t update, std::string line) {

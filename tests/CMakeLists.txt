@@ -3,7 +3,7 @@
 cfsnav_add_test(NAME util_test LABEL unit
   SOURCES unit/common/util/status_test.cc unit/common/util/crc32_test.cc
           unit/common/util/flags_test.cc unit/common/util/logging_test.cc unit/common/util/run_dir_lock_test.cc
-          unit/common/util/json_test.cc unit/common/util/time_profile_test.cc
+          unit/common/util/decimal_test.cc unit/common/util/time_profile_test.cc
   LIBS cfsnav_util)
 
 cfsnav_add_test(NAME subprocess_test LABEL unit
@@ -231,17 +231,18 @@ target_compile_definitions(dashboard_integration_test PRIVATE CFSNAV_TEST_OUTPUT
 add_dependencies(dashboard_integration_test cfsnav-launch cfsnav-learner cfsnav-actor)
 
 cfsnav_add_test(NAME access_token_test LABEL unit
-  SOURCES unit/learner/http/access_token_test.cc
+  SOURCES unit/learner/http/access_token_test.cc unit/learner/http/dashboard_page_test.cc
   LIBS cfsnav_dashboard)
 
 cfsnav_add_test(NAME telemetry_test LABEL unit CONCURRENCY
-  SOURCES unit/learner/telemetry_test.cc
+  SOURCES unit/learner/telemetry_test.cc unit/learner/metrics_line_test.cc
   LIBS cfsnav_telemetry protobuf::libprotobuf)
 
 cfsnav_add_test(NAME metrics_test LABEL unit CONCURRENCY
   SOURCES unit/common/metrics/registry_test.cc unit/common/metrics/metrics_record_test.cc
           unit/common/metrics/metrics_log_test.cc unit/common/metrics/validation_log_test.cc
-          unit/common/metrics/mask_log_test.cc
+          unit/common/metrics/mask_log_test.cc unit/common/metrics/episode_outcome_test.cc
+          unit/common/metrics/training_keys_test.cc unit/common/metrics/run_layout_test.cc
   LIBS cfsnav_metrics protobuf::libprotobuf)
 
 # The docker-compose deployment (a Docker engine needed: .ci/run adds -L docker when one answers).
@@ -271,6 +272,13 @@ add_test(NAME LayoutCheck COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tes
          --root ${PROJECT_SOURCE_DIR} --targets ${CMAKE_BINARY_DIR}/layout/targets.tsv)
 add_test(NAME LayoutCheckSelfTest COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/layout/check_layout_test.py)
 set_tests_properties(LayoutCheck LayoutCheckSelfTest PROPERTIES LABELS unit)
+
+# The docs' generated blocks (tables cfsnav-study wrote, copied in): each is its file's text.
+add_test(NAME DocsGeneratedBlocks COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/docs/check_generated_blocks.py
+         --root ${PROJECT_SOURCE_DIR} docs/results.md README.md)
+add_test(NAME DocsGeneratedBlocksSelfTest COMMAND Python3::Interpreter
+         ${PROJECT_SOURCE_DIR}/tests/docs/check_generated_blocks_test.py)
+set_tests_properties(DocsGeneratedBlocks DocsGeneratedBlocksSelfTest PROPERTIES LABELS unit)
 
 cfsnav_add_test_groups()
 

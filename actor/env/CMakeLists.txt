@@ -37,7 +37,7 @@ add_library(cfsnav_env STATIC
   uav_coverage.cc
   scenario.cc)
 target_include_directories(cfsnav_env SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
-target_link_libraries(cfsnav_env PUBLIC cfsnav_obs cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE cfsnav_config ${BULLET_LIBRARIES})
+target_link_libraries(cfsnav_env PUBLIC cfsnav_obs cfsnav_metrics cfsnav_util cfsnav_proto cfsnav_eigen PRIVATE cfsnav_config ${BULLET_LIBRARIES})
 
 # The only target that includes EGL/GL or Embree: the depth cameras (camera.backend).
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)

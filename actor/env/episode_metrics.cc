@@ -17,24 +17,7 @@ void MeanStd(const std::vector<double>& v, double* mean, double* stddev) {
   *stddev = std::sqrt(*stddev / static_cast<double>(v.size()));
 }
 
-constexpr const char* kNames[kOutcomes] = {"running",           "arrived",        "uav_collision", "obstacle_collision",
-                                           "scenery_collision", "ground_contact", "left_volume",   "timeout"};
-
 }  // namespace
-
-const char* OutcomeName(Outcome outcome) { return kNames[static_cast<int>(outcome)]; }
-
-Expected<Outcome> ParseOutcome(const std::string& name) {
-  for (int k = 0; k < kOutcomes; ++k) {
-    if (name == kNames[k]) return static_cast<Outcome>(k);
-  }
-  return InvalidArgument("outcome \"" + name + "\": not one of running, arrived, uav_collision, obstacle_collision, " +
-                         "scenery_collision, ground_contact, left_volume, timeout");
-}
-
-bool IsCollision(Outcome o) {
-  return o == Outcome::kUavCollision || o == Outcome::kObstacleCollision || o == Outcome::kSceneryCollision;
-}
 
 double UavEpisode::Spl() const {
   if (!success()) return 0.0;

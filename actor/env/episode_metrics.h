@@ -1,6 +1,7 @@
-// Episode outcomes and the paper's metrics (Performance Metrics), per UAV and aggregated.
+// The paper's metrics (Performance Metrics) over episode outcomes, per UAV and aggregated.
 //
-// Outcome: how a UAV's episode ended. Success is kArrived: within goal_radius of the goal
+// Outcome (common/metrics/episode_outcome.h owns the list and its names): how a UAV's episode
+// ended. Success is kArrived: within goal_radius of the goal
 // without a collision within the step limit. The failures are told apart: a collision with a
 // UAV, an obstacle or scenery (the three the paper counts as collisions), ground contact,
 // leaving the flight volume (through a wall or the ceiling, which follows the ground), or the
@@ -22,27 +23,15 @@
 #include <string>
 #include <vector>
 
-#include "common/util/status.h"
+#include "common/metrics/episode_outcome.h"
 
 namespace cfsnav::actor::env {
 
-enum class Outcome {
-  kRunning,  // not ended yet
-  kArrived,
-  kUavCollision,
-  kObstacleCollision,
-  kSceneryCollision,
-  kGroundContact,
-  kLeftVolume,
-  kTimeout,
-};
-inline constexpr int kOutcomes = 8;
-// "running", "arrived", "uav_collision", "obstacle_collision", "scenery_collision",
-// "ground_contact", "left_volume", "timeout".
-const char* OutcomeName(Outcome outcome);
-Expected<Outcome> ParseOutcome(const std::string& name);
-// A UAV, obstacle or scenery collision.
-bool IsCollision(Outcome outcome);
+using metrics::IsCollision;
+using metrics::kOutcomes;
+using metrics::Outcome;
+using metrics::OutcomeName;
+using metrics::ParseOutcome;
 
 struct UavEpisode {
   int episode = 0;  // which episode of the scenario (groups the average speed)

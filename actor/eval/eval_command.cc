@@ -14,6 +14,7 @@
 #include "common/checkpoint/checkpoint_policy.h"
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_loader.h"
+#include "common/metrics/run_layout.h"
 #include "common/metrics/validation_log.h"
 #include "common/plot/chart.h"
 #include "common/stats/distributions.h"
@@ -332,7 +333,7 @@ Status RunValidation(const EvalCommand& c, const CommonFlags& common) {
   }
   CFSNAV_ASSIGN_OR_RETURN(const checkpoint::CheckpointPolicy p,
                           checkpoint::LoadCheckpointPolicy(c.checkpoint.empty() ? c.validate : c.checkpoint));
-  const std::string log_path = (fs::path(c.validate) / "eval.jsonl").string();
+  const std::string log_path = metrics::ValidationLogPath(c.validate);
   const std::vector<metrics::ValidationResult> log = metrics::ReadValidationLog(log_path);
   const metrics::ValidationResult* best = nullptr;
   for (const metrics::ValidationResult& v : log) {
@@ -433,18 +434,20 @@ Status RunEvalCommand(const EvalCommand& c, const CommonFlags& common) {
     }
   }
   if (results.empty()) return NotFound("--checkpoint = " + c.checkpoint + ": no valid checkpoint to evaluate");
+  const EvalOutputLayout out{c.out_dir};
   if (c.every_checkpoint) {
     const std::string& name = suite.table(0).column(0).scenario();
-    CFSNAV_RETURN_IF_ERROR(WriteCheckpointCurves(results, name, c.stochastic, fs::path(c.out_dir) / "checkpoints.png"));
+    CFSNAV_RETURN_IF_ERROR(WriteCheckpointCurves(results, name, c.stochastic, out.CheckpointsPlot()));
   } else {
     std::printf("\n%s", MarkdownTables(suite, results).c_str());
-    CFSNAV_RETURN_IF_ERROR(WriteTableBars(suite, results, fs::path(c.out_dir) / "tables.png"));
-    CFSNAV_RETURN_IF_ERROR(WriteEpisodesJsonl((fs::path(c.out_dir) / "episodes.jsonl").string(), results));
+    CFSNAV_RETURN_IF_ERROR(WriteTableBars(suite, results, out.TablesPlot()));
+    CFSNAV_RETURN_IF_ERROR(WriteEpisodesJsonl(out.Episodes(), results));
   }
-  CFSNAV_RETURN_IF_ERROR(WriteResultsJson((fs::path(c.out_dir) / "results.json").string(), results));
-  CFSNAV_RETURN_IF_ERROR(WriteResultsCsv((fs::path(c.out_dir) / "results.csv").string(), results));
-  spdlog::info("wrote {}/results.json, results.csv and {}", c.out_dir,
-               c.every_checkpoint ? "checkpoints.png" : "episodes.jsonl, tables.png and trajectory PNGs");
+  CFSNAV_RETURN_IF_ERROR(WriteResultsJson(out.ResultsJson(), results));
+  CFSNAV_RETURN_IF_ERROR(WriteResultsCsv(out.ResultsCsv(), results));
+  spdlog::info(
+      "wrote {}, {} and {}", out.ResultsJson(), out.ResultsCsv(),
+      c.every_checkpoint ? out.CheckpointsPlot() : out.Episodes() + ", " + out.TablesPlot() + " and trajectory PNGs");
   return Status::Ok();
 }
 

@@ -1,10 +1,14 @@
 #include "actor/eval/report.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "common/util/json.h"
+#include <nlohmann/json.hpp>
+
+#include "common/metrics/episode_outcome.h"
+#include "common/util/decimal.h"
 
 namespace cfsnav::actor::eval {
 namespace {
@@ -18,13 +22,19 @@ std::string Format(const char* format, double a, double b = 0) {
 // Mean ± std, or "-" when there is nothing to average (extra distance: no successful UAV).
 std::string MeanStd(bool any, double mean, double std) { return any ? Format("%.2f ± %.2f", mean, std) : "-"; }
 
-// The failure classes the tables and files report, in their order.
-constexpr env::Outcome kFailures[] = {env::Outcome::kUavCollision,     env::Outcome::kObstacleCollision,
-                                      env::Outcome::kSceneryCollision, env::Outcome::kGroundContact,
-                                      env::Outcome::kLeftVolume,       env::Outcome::kTimeout};
+using Json = nlohmann::ordered_json;
 
-std::string Vector(const Eigen::Vector3d& v) {
-  return "[" + JsonNumber(v.x()) + "," + JsonNumber(v.y()) + "," + JsonNumber(v.z()) + "]";
+Json Vector(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+// Labels, paths and scenario names are the user's text: a byte that is not UTF-8 is replaced.
+std::string Dump(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::replace); }
+
+// The document written whole; the error names `path`.
+Status WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) return InvalidArgument(path + ": cannot write");
+  out << text;
+  return out ? Status::Ok() : InvalidArgument(path + ": write failed");
 }
 
 }  // namespace
@@ -37,7 +47,7 @@ std::string PaperCells(const env::MetricsSummary& m) {
 
 std::string FailureCells(const env::MetricsSummary& m) {
   std::string cells = "|";
-  for (const env::Outcome o : kFailures) cells += " " + Format("%.1f", 100 * m.rate(o)) + " |";
+  for (const metrics::Outcome o : metrics::kEndings) cells += " " + Format("%.1f", 100 * m.rate(o)) + " |";
   return cells;
 }
 
@@ -79,9 +89,11 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
     }
     out << "\n"
         << "How the other UAV-episodes ended (% of all):\n\n"
-        << "| scenario | policy | UAV collision | obstacle collision | scenery collision | ground contact | "
-           "left the volume | time-out |\n"
-        << "|---|---|---|---|---|---|---|---|\n";
+        << "| scenario | policy |";
+    for (const metrics::Outcome o : metrics::kEndings) out << " " << metrics::OutcomeLabel(o) << " |";
+    out << "\n|---|---|";
+    for (std::size_t k = 0; k < metrics::kEndings.size(); ++k) out << "---|";
+    out << "\n";
     for (const EvalColumn& column : table.column()) PolicyRows(column, policies, FailureCells, &out);
     out << "\n";
   }
@@ -89,75 +101,90 @@ std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResul
 }
 
 Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults>& policies) {
-  std::ofstream out(path);
-  if (!out) return InvalidArgument(path + ": cannot write");
-  out << "{\"policies\":[";
-  for (std::size_t k = 0; k < policies.size(); ++k) {
-    const PolicyResults& p = policies[k];
-    out << (k ? "," : "") << "{\"label\":" << JsonQuote(p.label) << ",\"checkpoint\":" << JsonQuote(p.checkpoint)
-        << ",\"updates\":" << p.updates << ",\"actions\":\"" << (p.stochastic ? "sampled" : "mean")
-        << "\",\"scenarios\":[";
-    bool first = true;
+  Json list = Json::array();
+  for (const PolicyResults& p : policies) {
+    Json scenarios = Json::array();
     for (const auto& [name, r] : p.by_scenario) {
       const env::MetricsSummary& m = r.summary;
-      out << (first ? "" : ",") << "{\"scenario\":" << JsonQuote(name) << ",\"uav_episodes\":" << m.uavs
-          << ",\"episodes\":" << m.episodes << ",\"success_rate\":" << JsonNumber(m.success_rate)
-          << ",\"collision_rate\":" << JsonNumber(m.collision_rate);
-      for (const env::Outcome o : kFailures) out << ",\"" << env::OutcomeName(o) << "_rate\":" << JsonNumber(m.rate(o));
-      out << ",\"spl\":" << JsonNumber(m.spl) << ",\"extra_distance_mean\":" << JsonNumber(m.extra_distance_mean)
-          << ",\"extra_distance_std\":" << JsonNumber(m.extra_distance_std)
-          << ",\"speed_mean\":" << JsonNumber(m.speed_mean) << ",\"speed_std\":" << JsonNumber(m.speed_std)
-          << ",\"seconds\":" << JsonNumber(r.seconds) << "}";
-      first = false;
+      Json scenario = {{"scenario", name},
+                       {"uav_episodes", m.uavs},
+                       {"episodes", m.episodes},
+                       {"success_rate", m.success_rate},
+                       {"collision_rate", m.collision_rate}};
+      for (const metrics::Outcome o : metrics::kEndings) scenario[metrics::EndingRateKey(o)] = m.rate(o);
+      scenario["spl"] = m.spl;
+      scenario["extra_distance_mean"] = m.extra_distance_mean;
+      scenario["extra_distance_std"] = m.extra_distance_std;
+      scenario["speed_mean"] = m.speed_mean;
+      scenario["speed_std"] = m.speed_std;
+      scenario["seconds"] = r.seconds;
+      scenarios.push_back(std::move(scenario));
     }
-    out << "]}";
+    list.push_back({{"label", p.label},
+                    {"checkpoint", p.checkpoint},
+                    {"updates", p.updates},
+                    {"actions", p.stochastic ? "sampled" : "mean"},
+                    {"scenarios", std::move(scenarios)}});
   }
-  out << "]}\n";
-  return out ? Status::Ok() : InvalidArgument(path + ": write failed");
+  return WriteText(path, Dump({{"policies", std::move(list)}}) + "\n");
 }
 
 Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>& policies) {
-  std::ofstream out(path);
-  if (!out) return InvalidArgument(path + ": cannot write");
+  std::ostringstream out;
   out << "policy,checkpoint,updates,actions,scenario,uav_episodes,episodes,success_rate,collision_rate";
-  for (const env::Outcome o : kFailures) out << "," << env::OutcomeName(o) << "_rate";
+  for (const metrics::Outcome o : metrics::kEndings) out << "," << metrics::EndingRateKey(o);
   out << ",spl,extra_distance_mean,extra_distance_std,speed_mean,speed_std,seconds\n";
   for (const PolicyResults& p : policies) {
     for (const auto& [name, r] : p.by_scenario) {
       const env::MetricsSummary& m = r.summary;
       out << p.label << "," << p.checkpoint << "," << p.updates << "," << (p.stochastic ? "sampled" : "mean") << ","
-          << name << "," << m.uavs << "," << m.episodes << "," << JsonNumber(m.success_rate) << ","
-          << JsonNumber(m.collision_rate);
-      for (const env::Outcome o : kFailures) out << "," << JsonNumber(m.rate(o));
-      out << "," << JsonNumber(m.spl) << "," << JsonNumber(m.extra_distance_mean) << ","
-          << JsonNumber(m.extra_distance_std) << "," << JsonNumber(m.speed_mean) << "," << JsonNumber(m.speed_std)
-          << "," << JsonNumber(r.seconds) << "\n";
+          << name << "," << m.uavs << "," << m.episodes << "," << ShortestDecimal(m.success_rate) << ","
+          << ShortestDecimal(m.collision_rate);
+      for (const metrics::Outcome o : metrics::kEndings) out << "," << ShortestDecimal(m.rate(o));
+      out << "," << ShortestDecimal(m.spl) << "," << ShortestDecimal(m.extra_distance_mean) << ","
+          << ShortestDecimal(m.extra_distance_std) << "," << ShortestDecimal(m.speed_mean) << ","
+          << ShortestDecimal(m.speed_std) << "," << ShortestDecimal(r.seconds) << "\n";
     }
   }
-  return out ? Status::Ok() : InvalidArgument(path + ": write failed");
+  return WriteText(path, out.str());
 }
 
 Status WriteEpisodesJsonl(const std::string& path, const std::vector<PolicyResults>& policies) {
-  std::ofstream out(path);
+  std::ofstream out(path);  // line by line: a suite's flights run to tens of MB
   if (!out) return InvalidArgument(path + ": cannot write");
   for (const PolicyResults& p : policies) {
     for (const auto& [name, r] : p.by_scenario) {
       for (std::size_t k = 0; k < r.uavs.size() && k < r.flights.size(); ++k) {
         const env::UavEpisode& m = r.uavs[k];
         const UavFlight& f = r.flights[k];
-        out << "{\"policy\":" << JsonQuote(p.label) << ",\"updates\":" << p.updates
-            << ",\"scenario\":" << JsonQuote(name) << ",\"episode\":" << f.episode
-            << ",\"episode_seed\":" << f.episode_seed << ",\"uav\":" << f.uav << ",\"start\":" << Vector(f.start)
-            << ",\"goal\":" << Vector(f.goal) << ",\"outcome\":\"" << env::OutcomeName(m.outcome)
-            << "\",\"path_length\":" << JsonNumber(m.path_length)
-            << ",\"straight_line\":" << JsonNumber(m.straight_line) << ",\"flight_time\":" << JsonNumber(m.flight_time)
-            << ",\"positions\":[";
-        for (std::size_t s = 0; s < f.positions.size(); ++s) out << (s ? "," : "") << Vector(f.positions[s]);
-        out << "]}\n";
+        Json positions = Json::array();
+        for (const Eigen::Vector3d& position : f.positions) positions.push_back(Vector(position));
+        out << Dump({{"policy", p.label},
+                     {"updates", p.updates},
+                     {"scenario", name},
+                     {"episode", f.episode},
+                     {"episode_seed", f.episode_seed},
+                     {"uav", f.uav},
+                     {"start", Vector(f.start)},
+                     {"goal", Vector(f.goal)},
+                     {"outcome", metrics::OutcomeName(m.outcome)},
+                     {"path_length", m.path_length},
+                     {"straight_line", m.straight_line},
+                     {"flight_time", m.flight_time},
+                     {"positions", std::move(positions)}})
+            << "\n";
       }
     }
   }
   return out ? Status::Ok() : InvalidArgument(path + ": write failed");
+}
+
+std::string EvalOutputLayout::ResultsJson() const { return (std::filesystem::path(out_dir) / "results.json").string(); }
+std::string EvalOutputLayout::ResultsCsv() const { return (std::filesystem::path(out_dir) / "results.csv").string(); }
+std::string EvalOutputLayout::Episodes() const { return (std::filesystem::path(out_dir) / "episodes.jsonl").string(); }
+std::string EvalOutputLayout::TablesPlot() const { return (std::filesystem::path(out_dir) / "tables.png").string(); }
+std::string EvalOutputLayout::CheckpointsPlot() const {
+  return (std::filesystem::path(out_dir) / "checkpoints.png").string();
 }
 
 }  // namespace cfsnav::actor::eval

@@ -37,6 +37,17 @@ std::string FailureCells(const env::MetricsSummary& m);
 // "delta" row (second minus first). One markdown table per suite table.
 std::string MarkdownTables(const EvalSuite& suite, const std::vector<PolicyResults>& policies);
 
+// Where cfsnav-eval --out-dir puts them: results.json, results.csv, episodes.jsonl, and the
+// charts tables.png (a suite) or checkpoints.png (--every-checkpoint).
+struct EvalOutputLayout {
+  std::string out_dir;
+  std::string ResultsJson() const;
+  std::string ResultsCsv() const;
+  std::string Episodes() const;
+  std::string TablesPlot() const;
+  std::string CheckpointsPlot() const;
+};
+
 Status WriteResultsJson(const std::string& path, const std::vector<PolicyResults>& policies);
 Status WriteResultsCsv(const std::string& path, const std::vector<PolicyResults>& policies);
 Status WriteEpisodesJsonl(const std::string& path, const std::vector<PolicyResults>& policies);

@@ -6,11 +6,10 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <sstream>
 
-#include "common/metrics/metrics_record.h"
+#include "common/metrics/metrics_log.h"
+#include "common/metrics/run_layout.h"
 #include "common/metrics/validation_log.h"
-#include "common/util/atomic_file.h"
 
 namespace cfsnav::actor::eval {
 namespace {
@@ -29,15 +28,12 @@ std::vector<std::pair<double, double>> Curve(const Lines& lines, const Value& va
 
 RunCurves ReadRunCurves(const std::string& run_dir) {
   RunCurves c;
-  c.validation = Curve(metrics::ReadValidationLog(run_dir + "/eval.jsonl"), [](const metrics::ValidationResult& r) {
-    return std::optional<std::pair<double, double>>({static_cast<double>(r.update), 100 * r.success_rate});
-  });
-  std::vector<metrics::MetricsRecord> lines;
-  const Expected<std::string> log_text = ReadWholeFile(run_dir + "/metrics.jsonl");
-  std::istringstream text(log_text.ok() ? *log_text : std::string());
-  for (std::string line; std::getline(text, line);) {
-    if (auto r = metrics::MetricsRecord::Parse(line); r.ok()) lines.push_back(*r);
-  }
+  c.validation =
+      Curve(metrics::ReadValidationLog(metrics::ValidationLogPath(run_dir)), [](const metrics::ValidationResult& r) {
+        return std::optional<std::pair<double, double>>({static_cast<double>(r.update), 100 * r.success_rate});
+      });
+  const Expected<std::vector<metrics::MetricsRecord>> log = metrics::ReadMetricsLog(metrics::MetricsLogPath(run_dir));
+  const std::vector<metrics::MetricsRecord> lines = log.ok() ? *log : std::vector<metrics::MetricsRecord>();
   c.training = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
     const auto update = r.Get("update"), success = r.Get("success_rate");
     if (!update || !success || static_cast<int64_t>(*update) % 100 != 0) return std::nullopt;

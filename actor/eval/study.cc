@@ -8,7 +8,7 @@
 
 #include "common/config/config_loader.h"
 #include "common/util/atomic_file.h"
-#include "common/util/json.h"
+#include "common/util/decimal.h"
 
 namespace cfsnav::actor::eval {
 namespace {
@@ -61,11 +61,12 @@ Expected<Study> ParseStudy(std::string_view text, const std::string& path) {
   if (st.min_seeds_for_verdict() < 2)
     return bad("statistics.min_seeds_for_verdict = " + std::to_string(st.min_seeds_for_verdict()) + ": must be >= 2");
   if (!(st.alpha() > 0 && st.alpha() <= 0.5))
-    return bad("statistics.alpha = " + JsonNumber(st.alpha()) + ": must be in (0, 0.5]");
+    return bad("statistics.alpha = " + ShortestDecimal(st.alpha()) + ": must be in (0, 0.5]");
   if (!(st.failure_fraction() > 0 && st.failure_fraction() <= 1))
-    return bad("statistics.failure_fraction = " + JsonNumber(st.failure_fraction()) + ": must be in (0, 1]");
+    return bad("statistics.failure_fraction = " + ShortestDecimal(st.failure_fraction()) + ": must be in (0, 1]");
   if (!(st.power_difference() > 0 && st.power_difference() <= 100))
-    return bad("statistics.power_difference = " + JsonNumber(st.power_difference()) + ": must be in (0, 100] points");
+    return bad("statistics.power_difference = " + ShortestDecimal(st.power_difference()) +
+               ": must be in (0, 100] points");
   const int domains = static_cast<int>(std::max(1, s.parallel_runs()));
   if (s.domain_base() < 0 || s.domain_base() + domains > 230) {
     return bad("domain_base = " + std::to_string(s.domain_base()) + ": domains up to domain_base + parallel_runs " +
@@ -81,6 +82,12 @@ std::string StudyLayout::RunDir(const std::string& label, uint64_t seed) const {
 std::string StudyLayout::ResultFile(const std::string& label, uint64_t seed) const {
   return (fs::path(out_dir) / "eval" / label / ("seed" + std::to_string(seed) + ".pbtxt")).string();
 }
+std::string StudyLayout::JsonReport() const { return (fs::path(out_dir) / "study.json").string(); }
+std::string StudyLayout::CsvReport() const { return (fs::path(out_dir) / "study.csv").string(); }
+std::string StudyLayout::MarkdownReport() const { return (fs::path(out_dir) / "study.md").string(); }
+std::string StudyLayout::AnswerReport() const { return (fs::path(out_dir) / "answers.md").string(); }
+std::string StudyLayout::CurvesPlot() const { return (fs::path(out_dir) / "curves.png").string(); }
+std::string StudyLayout::BarsPlot() const { return (fs::path(out_dir) / "bars.png").string(); }
 
 StudyLayout LayoutOf(const Study& study) {
   return {study.out_dir().empty() ? (fs::path("runs/study") / study.name()).string() : study.out_dir()};
@@ -118,8 +125,9 @@ Expected<StudyRunResult> ParseRunResult(std::string_view text, const std::string
     if (s.uav_episodes() <= 0)
       return bad(field + "uav_episodes = " + std::to_string(s.uav_episodes()) + ": must be > 0");
     if (!(s.success() >= 0 && s.success() <= 1))
-      return bad(field + "success = " + JsonNumber(s.success()) + ": must be in [0, 1]");
-    if (!(s.spl() >= 0 && s.spl() <= 1)) return bad(field + "spl = " + JsonNumber(s.spl()) + ": must be in [0, 1]");
+      return bad(field + "success = " + ShortestDecimal(s.success()) + ": must be in [0, 1]");
+    if (!(s.spl() >= 0 && s.spl() <= 1))
+      return bad(field + "spl = " + ShortestDecimal(s.spl()) + ": must be in [0, 1]");
   }
   return r;
 }

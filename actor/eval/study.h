@@ -4,6 +4,9 @@
 //                   <out_dir>/study.pbtxt                 the study that owns the directory
 //                   <out_dir>/runs/<label>/seed<S>/        a training run (cfsnav-launch's run dir)
 //                   <out_dir>/eval/<label>/seed<S>.pbtxt   its chosen checkpoint on the suite
+//                   <out_dir>/study.{json,csv,md}          the results over seeds (study_report.h)
+//                   <out_dir>/answers.md                   their answer table (study_report.h)
+//                   <out_dir>/{curves,bars}.png            their charts (common/plot/study_plots.h)
 //   Quality       per run, from its validations: when the deterministic validation success
 //                 first reached the target (updates, wall time) and the worst validation after
 //                 it up to 3x that update count (the stability target)
@@ -33,6 +36,12 @@ struct StudyLayout {
   std::string StudyFile() const;
   std::string RunDir(const std::string& label, uint64_t seed) const;
   std::string ResultFile(const std::string& label, uint64_t seed) const;
+  std::string JsonReport() const;
+  std::string CsvReport() const;
+  std::string MarkdownReport() const;
+  std::string AnswerReport() const;
+  std::string CurvesPlot() const;
+  std::string BarsPlot() const;
 };
 StudyLayout LayoutOf(const Study& study);
 

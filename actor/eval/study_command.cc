@@ -24,11 +24,11 @@
 #include "common/config/config_cli.h"
 #include "common/config/config_loader.h"
 #include "common/metrics/metrics_record.h"
+#include "common/metrics/run_layout.h"
 #include "common/metrics/validation_log.h"
 #include "common/plot/study_plots.h"
 #include "common/util/atomic_file.h"
 #include "common/util/crc32.h"
-#include "common/util/json.h"
 #include "common/util/stop_signal.h"
 #include "common/util/subprocess.h"
 
@@ -105,7 +105,7 @@ int64_t NewestUpdates(const std::string& run_dir) {
 }
 
 int64_t LoggedUpdates(const std::string& run_dir) {
-  const auto m = metrics::ReadLastMetricsRecord(run_dir + "/metrics.jsonl");
+  const auto m = metrics::ReadLastMetricsRecord(metrics::MetricsLogPath(run_dir));
   return m.ok() ? static_cast<int64_t>(m->Get("update").value_or(0)) : 0;
 }
 
@@ -357,8 +357,7 @@ Status WritePlots(const Study& study, const EvalSuite& suite, const std::vector<
   curves.panels = {
       plot::MeanOverSeedsPanel("validation success (mean action, validation seeds)", updates, success, validation),
       plot::MeanOverSeedsPanel("training success (the actors' recent episodes)", updates, success, training)};
-  if (!runs.empty())
-    CFSNAV_RETURN_IF_ERROR(plot::WriteFigure(curves, (fs::path(layout.out_dir) / "curves.png").string()));
+  if (!runs.empty()) CFSNAV_RETURN_IF_ERROR(plot::WriteFigure(curves, layout.CurvesPlot()));
 
   std::map<std::string, const ScenarioAggregate*> by_scenario;
   for (const ScenarioAggregate& a : aggregate.scenarios) by_scenario[a.scenario] = &a;
@@ -384,7 +383,7 @@ Status WritePlots(const Study& study, const EvalSuite& suite, const std::vector<
     }
     bars.panels.push_back(plot::GroupedBarsPanel(table.title(), success, labels, methods));
   }
-  return plot::WriteFigure(bars, (fs::path(layout.out_dir) / "bars.png").string());
+  return plot::WriteFigure(bars, layout.BarsPlot());
 }
 
 }  // namespace
@@ -434,15 +433,14 @@ Status RunStudyCommand(const StudyCommand& c) {
     std::printf("%s", SeedsNeededMarkdown(aggregate).c_str());
     return Status::Ok();
   }
-  const fs::path out(layout.out_dir);
-  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.json").string(), ReportJson(study, results, aggregate)));
-  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.csv").string(), ReportCsv(aggregate)));
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically(layout.JsonReport(), ReportJson(study, results, aggregate)));
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically(layout.CsvReport(), ReportCsv(aggregate)));
   // Time to 90 % and the curves come from the runs' logs, which a copy of the results alone
   // (docs/data) does not have.
   std::vector<Run> logged;
   std::vector<RunCurves> curves;
   for (const Run& run : runs) {
-    if (!fs::exists(run.dir + "/eval.jsonl")) continue;
+    if (!fs::exists(metrics::ValidationLogPath(run.dir))) continue;
     logged.push_back(run);
     curves.push_back(ReadRunCurves(run.dir));
   }
@@ -450,10 +448,12 @@ Status RunStudyCommand(const StudyCommand& c) {
   md += logged.empty()
             ? "\n(No run logs under " + layout.out_dir + "/runs: time to 90 % and curves.png are left out.)\n"
             : QualityMarkdown(study, logged, curves);
-  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically((out / "study.md").string(), md));
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically(layout.MarkdownReport(), md));
+  CFSNAV_RETURN_IF_ERROR(WriteFileAtomically(layout.AnswerReport(), AnswerMarkdown(study, suite, aggregate)));
   CFSNAV_RETURN_IF_ERROR(WritePlots(study, suite, logged, curves, aggregate, layout));
-  std::printf("\n%s\ncfsnav-study: wrote %s/study.json, study.csv, study.md, %sbars.png\n", md.c_str(),
-              layout.out_dir.c_str(), logged.empty() ? "" : "curves.png and ");
+  std::printf("\n%s\ncfsnav-study: wrote %s, %s, %s, %s, %s%s\n", md.c_str(), layout.JsonReport().c_str(),
+              layout.CsvReport().c_str(), layout.MarkdownReport().c_str(), layout.AnswerReport().c_str(),
+              logged.empty() ? "" : (layout.CurvesPlot() + " and ").c_str(), layout.BarsPlot().c_str());
   return Status::Ok();
 }
 

@@ -6,11 +6,15 @@
 #include <map>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "actor/eval/study.h"
-#include "common/util/json.h"
+#include "common/util/decimal.h"
 
 namespace cfsnav::actor::eval {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 std::string Format(const char* format, double v) {
   char text[64];
@@ -60,7 +64,7 @@ std::string HowToRead(const Study& study, const StudyAggregate& a) {
         "permutation test over seeds, adjusted ("
      << stats::NameOf(AdjustmentOf(o)) << ") over the suite's " << a.family_size
      << " scenarios, one family per method and measure. A verdict (ahead, behind) where the adjusted p < "
-     << JsonNumber(o.alpha()) << "; none with fewer than " << o.min_seeds_for_verdict()
+     << ShortestDecimal(o.alpha()) << "; none with fewer than " << o.min_seeds_for_verdict()
      << " seeds on a side (too few seeds).\n";
   for (const PairingDecision& d : a.pairing) {
     md << "- Pairing by seed, " << d.method << ": " << (d.paired ? "paired" : "unpaired");
@@ -76,16 +80,16 @@ std::string HowToRead(const Study& study, const StudyAggregate& a) {
     }
     md << (o.pairing() == StudyStatistics::AUTO ? "" : ", as the study asks") << ".\n";
   }
-  md << "- By chance alone: with no adjustment, " << a.family_size << " scenarios at alpha " << JsonNumber(o.alpha())
-     << " give " << Format("%.2f", a.family_size * o.alpha())
+  md << "- By chance alone: with no adjustment, " << a.family_size << " scenarios at alpha "
+     << ShortestDecimal(o.alpha()) << " give " << Format("%.2f", a.family_size * o.alpha())
      << " false verdicts in expectation where nothing differs. ";
   switch (AdjustmentOf(o)) {
     case stats::Adjustment::kBenjaminiHochberg:
       md << "Benjamini-Hochberg keeps the expected share of false verdicts among the verdicts at "
-         << JsonNumber(o.alpha()) << ".\n";
+         << ShortestDecimal(o.alpha()) << ".\n";
       break;
     case stats::Adjustment::kHolm:
-      md << "Holm keeps the chance of any false verdict at " << JsonNumber(o.alpha()) << ".\n";
+      md << "Holm keeps the chance of any false verdict at " << ShortestDecimal(o.alpha()) << ".\n";
       break;
     case stats::Adjustment::kNone:
       md << "No adjustment is made here.\n";
@@ -99,7 +103,7 @@ std::string FailuresMarkdown(const EvalSuite& suite, const StudyAggregate& a) {
   const auto labels = LabelsOf(suite);
   std::ostringstream md;
   md << "\n## Seeds that fail\n\n"
-     << "A seed fails a scenario when its success there is below " << JsonNumber(o.failure_fraction())
+     << "A seed fails a scenario when its success there is below " << ShortestDecimal(o.failure_fraction())
      << " x its own success in the reference scenario (" << labels.at(o.reference_scenario()) << ", `"
      << o.reference_scenario()
      << "`). The fraction of seeds that fail [95 % Clopper-Pearson interval], the median and the worst seed. In "
@@ -123,18 +127,22 @@ std::string FailuresMarkdown(const EvalSuite& suite, const StudyAggregate& a) {
   return md.str();
 }
 
-std::string IntervalJson(const stats::MeanInterval& m) {
-  return "{\"mean\":" + JsonNumber(m.mean) + ",\"low\":" + JsonNumber(m.low) + ",\"high\":" + JsonNumber(m.high) +
-         ",\"n\":" + std::to_string(m.n) + ",\"interval\":" + JsonQuote(stats::NameOf(m.method)) + "}";
+Json IntervalJson(const stats::MeanInterval& m) {
+  return {{"mean", m.mean}, {"low", m.low}, {"high", m.high}, {"n", m.n}, {"interval", stats::NameOf(m.method)}};
 }
 
-std::string ComparisonJson(const Comparison& c, const StudyStatistics& o) {
-  return "{\"paired\":" + std::string(c.paired ? "true" : "false") + ",\"seeds\":" + std::to_string(c.seeds) +
-         ",\"difference\":" + IntervalJson(c.difference) + ",\"test\":" + JsonQuote(TestName(c)) +
-         ",\"exact\":" + (c.test.exact ? "true" : "false") + ",\"relabelings\":" + std::to_string(c.test.relabelings) +
-         ",\"p\":" + JsonNumber(c.test.p) + ",\"p_adjusted\":" + JsonNumber(c.p_adjusted) +
-         ",\"adjustment\":" + JsonQuote(stats::NameOf(AdjustmentOf(o))) +
-         ",\"correlation\":" + JsonNumber(c.correlation) + ",\"verdict\":" + JsonQuote(TextOf(c.verdict)) + "}";
+Json ComparisonJson(const Comparison& c, const StudyStatistics& o) {
+  return {{"paired", c.paired},
+          {"seeds", c.seeds},
+          {"difference", IntervalJson(c.difference)},
+          {"test", TestName(c)},
+          {"exact", c.test.exact},
+          {"relabelings", c.test.relabelings},
+          {"p", c.test.p},
+          {"p_adjusted", c.p_adjusted},
+          {"adjustment", stats::NameOf(AdjustmentOf(o))},
+          {"correlation", c.correlation},
+          {"verdict", TextOf(c.verdict)}};
 }
 
 }  // namespace
@@ -193,13 +201,50 @@ std::string ReportMarkdown(const Study& study, const EvalSuite& suite, const Stu
   return md.str();
 }
 
+std::string AnswerMarkdown(const Study& study, const EvalSuite& suite, const StudyAggregate& a) {
+  std::map<std::string, const ScenarioAggregate*> by_scenario;
+  for (const ScenarioAggregate& s : a.scenarios) by_scenario[s.scenario] = &s;
+  const std::string baseline = BaselineOf(study);
+  std::ostringstream md;
+  md << "| Table | Scenario | Method | Seeds | Success (%) | SPL (%) | Extra distance (m) | Average speed (m/s) | "
+        "Paper success / SPL (%) | "
+     << (study.method_size() > 1 ? "Success against " + baseline + " (points, verdict)" : std::string("-"))
+     << " |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& table : suite.table()) {
+    const std::string name = table.title().substr(0, table.title().find(':'));
+    for (const auto& column : table.column()) {
+      bool in_paper = false;
+      for (int k = 0; k < study.method_size(); ++k) in_paper |= PaperOf(column, study.method(k)) != nullptr;
+      if (!in_paper) continue;
+      const ScenarioAggregate& s = *by_scenario.at(column.scenario());
+      for (std::size_t k = 0; k < s.methods.size(); ++k) {
+        const MethodAggregate& m = s.methods[k];
+        const PaperResult* paper = PaperOf(column, study.method(static_cast<int>(k)));
+        char paper_cell[32] = "-";
+        if (paper != nullptr)
+          std::snprintf(paper_cell, sizeof(paper_cell), "%.1f / %.1f", paper->success(), paper->spl());
+        std::string against = "-";
+        if (m.compared) {
+          const Comparison& c = m.success_difference;
+          const std::string_view verdict = c.verdict == Verdict::kTooFewSeeds ? "too few seeds" : TextOf(c.verdict);
+          against = Cell(c.difference, 1) + ", " + std::string(verdict);
+        }
+        md << "| " << name << " | " << column.label() << " | " << m.method << " | " << m.seeds << " | "
+           << Cell(m.success, 1) << " | " << Cell(m.spl, 1) << " | " << Cell(m.extra_distance, 2) << " | "
+           << Cell(m.speed, 2) << " | " << paper_cell << " | " << against << " |\n";
+      }
+    }
+  }
+  return md.str();
+}
+
 std::string SeedsNeededMarkdown(const StudyAggregate& a) {
   const StudyStatistics& o = a.options;
   const std::vector<SeedsNeeded> needed = SeedsNeededPerScenario(a);
   std::ostringstream md;
   md << "\n## Seeds needed\n\n"
-     << "Seeds per method to detect a difference of " << JsonNumber(o.power_difference())
-     << " points of success at 80 % power: a two-sided two-sample test at alpha " << JsonNumber(o.alpha())
+     << "Seeds per method to detect a difference of " << ShortestDecimal(o.power_difference())
+     << " points of success at 80 % power: a two-sided two-sample test at alpha " << ShortestDecimal(o.alpha())
      << ", and at alpha / " << a.family_size
      << " for the suite as one family (Bonferroni), from the seeds' standard deviation measured here (pooled over the "
         "methods). A scenario whose seeds spread widely (a seed that fails) needs many.\n\n"
@@ -222,63 +267,78 @@ std::string SeedsNeededMarkdown(const StudyAggregate& a) {
 
 std::string ReportJson(const Study& study, const std::vector<StudyRunResult>& results, const StudyAggregate& a) {
   const StudyStatistics& o = a.options;
-  std::ostringstream j;
-  j << "{\"study\":" << JsonQuote(study.name()) << ",\"baseline\":" << JsonQuote(BaselineOf(study))
-    << ",\"max_updates\":" << study.max_updates()
-    << ",\"statistics\":{\"min_seeds_for_verdict\":" << o.min_seeds_for_verdict()
-    << ",\"alpha\":" << JsonNumber(o.alpha()) << ",\"adjustment\":" << JsonQuote(stats::NameOf(AdjustmentOf(o)))
-    << ",\"family_size\":" << a.family_size
-    << ",\"chance_verdicts_unadjusted\":" << JsonNumber(a.family_size * o.alpha())
-    << ",\"reference_scenario\":" << JsonQuote(o.reference_scenario())
-    << ",\"failure_fraction\":" << JsonNumber(o.failure_fraction()) << ",\"pairing\":[";
-  for (std::size_t i = 0; i < a.pairing.size(); ++i) {
-    const PairingDecision& d = a.pairing[i];
-    j << (i ? "," : "") << "{\"method\":" << JsonQuote(d.method) << ",\"paired\":" << (d.paired ? "true" : "false")
-      << ",\"variance_ratio\":" << JsonNumber(d.variance_ratio)
-      << ",\"median_correlation\":" << JsonNumber(d.median_correlation) << "}";
+  Json pairing = Json::array();
+  for (const PairingDecision& d : a.pairing) {
+    pairing.push_back({{"method", d.method},
+                       {"paired", d.paired},
+                       {"variance_ratio", d.variance_ratio},
+                       {"median_correlation", d.median_correlation}});
   }
-  j << "]},\"runs\":[";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const StudyRunResult& r = results[i];
-    j << (i ? "," : "") << "{\"method\":" << JsonQuote(r.method()) << ",\"seed\":" << r.seed()
-      << ",\"checkpoint\":" << JsonQuote(r.checkpoint()) << ",\"updates\":" << r.updates() << ",\"scenarios\":{";
-    for (int k = 0; k < r.scenario_size(); ++k) {
-      const StudyScenarioResult& s = r.scenario(k);
-      j << (k ? "," : "") << JsonQuote(s.scenario()) << ":{\"uav_episodes\":" << s.uav_episodes()
-        << ",\"success\":" << JsonNumber(s.success()) << ",\"spl\":" << JsonNumber(s.spl())
-        << ",\"extra_distance\":" << JsonNumber(s.extra_distance()) << ",\"speed\":" << JsonNumber(s.speed()) << "}";
+  Json runs = Json::array();
+  for (const StudyRunResult& r : results) {
+    Json scenarios = Json::object();
+    for (const StudyScenarioResult& s : r.scenario()) {
+      scenarios[s.scenario()] = {{"uav_episodes", s.uav_episodes()},
+                                 {"success", s.success()},
+                                 {"spl", s.spl()},
+                                 {"extra_distance", s.extra_distance()},
+                                 {"speed", s.speed()}};
     }
-    j << "}}";
+    runs.push_back({{"method", r.method()},
+                    {"seed", r.seed()},
+                    {"checkpoint", r.checkpoint()},
+                    {"updates", r.updates()},
+                    {"scenarios", std::move(scenarios)}});
   }
-  j << "],\"scenarios\":[";
-  for (std::size_t i = 0; i < a.scenarios.size(); ++i) {
-    j << (i ? "," : "") << "{\"scenario\":" << JsonQuote(a.scenarios[i].scenario) << ",\"methods\":[";
-    for (std::size_t k = 0; k < a.scenarios[i].methods.size(); ++k) {
-      const MethodAggregate& m = a.scenarios[i].methods[k];
-      j << (k ? "," : "") << "{\"method\":" << JsonQuote(m.method) << ",\"seeds\":" << m.seeds
-        << ",\"success\":" << IntervalJson(m.success) << ",\"spl\":" << IntervalJson(m.spl)
-        << ",\"extra_distance\":" << IntervalJson(m.extra_distance) << ",\"speed\":" << IntervalJson(m.speed)
-        << ",\"median_success\":" << JsonNumber(m.median_success)
-        << ",\"worst_success\":" << JsonNumber(m.worst_success) << ",\"worst_seed\":" << m.worst_seed
-        << ",\"failing_seeds\":{\"failed\":" << m.failures.failed << ",\"seeds\":" << m.failures.seeds
-        << ",\"low\":" << JsonNumber(m.failures.fraction.low) << ",\"high\":" << JsonNumber(m.failures.fraction.high)
-        << ",\"interval\":\"clopper-pearson\"}";
+  Json scenarios = Json::array();
+  for (const ScenarioAggregate& scenario : a.scenarios) {
+    Json methods = Json::array();
+    for (const MethodAggregate& m : scenario.methods) {
+      Json method = {{"method", m.method},
+                     {"seeds", m.seeds},
+                     {"success", IntervalJson(m.success)},
+                     {"spl", IntervalJson(m.spl)},
+                     {"extra_distance", IntervalJson(m.extra_distance)},
+                     {"speed", IntervalJson(m.speed)},
+                     {"median_success", m.median_success},
+                     {"worst_success", m.worst_success},
+                     {"worst_seed", m.worst_seed},
+                     {"failing_seeds",
+                      {{"failed", m.failures.failed},
+                       {"seeds", m.failures.seeds},
+                       {"low", m.failures.fraction.low},
+                       {"high", m.failures.fraction.high},
+                       {"interval", "clopper-pearson"}}}};
       if (m.compared) {
-        j << ",\"success_difference\":" << ComparisonJson(m.success_difference, o)
-          << ",\"spl_difference\":" << ComparisonJson(m.spl_difference, o);
+        method["success_difference"] = ComparisonJson(m.success_difference, o);
+        method["spl_difference"] = ComparisonJson(m.spl_difference, o);
       }
-      j << "}";
+      methods.push_back(std::move(method));
     }
-    j << "]}";
+    scenarios.push_back({{"scenario", scenario.scenario}, {"methods", std::move(methods)}});
   }
-  j << "],\"seeds_needed\":{\"difference\":" << JsonNumber(o.power_difference()) << ",\"power\":0.8,\"scenarios\":[";
-  const std::vector<SeedsNeeded> needed = SeedsNeededPerScenario(a);
-  for (std::size_t i = 0; i < needed.size(); ++i) {
-    j << (i ? "," : "") << "{\"scenario\":" << JsonQuote(needed[i].scenario) << ",\"sd\":" << JsonNumber(needed[i].sd)
-      << ",\"seeds\":" << needed[i].seeds << ",\"seeds_family_wise\":" << needed[i].seeds_family_wise << "}";
+  Json needed = Json::array();
+  for (const SeedsNeeded& n : SeedsNeededPerScenario(a)) {
+    needed.push_back(
+        {{"scenario", n.scenario}, {"sd", n.sd}, {"seeds", n.seeds}, {"seeds_family_wise", n.seeds_family_wise}});
   }
-  j << "]}}\n";
-  return j.str();
+  const Json report = {{"study", study.name()},
+                       {"baseline", BaselineOf(study)},
+                       {"max_updates", study.max_updates()},
+                       {"statistics",
+                        {{"min_seeds_for_verdict", o.min_seeds_for_verdict()},
+                         {"alpha", o.alpha()},
+                         {"adjustment", stats::NameOf(AdjustmentOf(o))},
+                         {"family_size", a.family_size},
+                         {"chance_verdicts_unadjusted", a.family_size * o.alpha()},
+                         {"reference_scenario", o.reference_scenario()},
+                         {"failure_fraction", o.failure_fraction()},
+                         {"pairing", std::move(pairing)}}},
+                       {"runs", std::move(runs)},
+                       {"scenarios", std::move(scenarios)},
+                       {"seeds_needed", {{"difference", o.power_difference()}, {"power", 0.8}, {"scenarios", needed}}}};
+  // Labels and paths are the study's own text: a byte that is not UTF-8 is replaced, not fatal.
+  return report.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 std::string ReportCsv(const StudyAggregate& a) {
@@ -290,7 +350,7 @@ std::string ReportCsv(const StudyAggregate& a) {
   c << ",success_p,success_p_adjusted,success_verdict,spl_p,spl_p_adjusted,failing_seeds,median_success,"
        "worst_success\n";
   const auto cells = [&c](const stats::MeanInterval& m) {
-    c << "," << JsonNumber(m.mean) << "," << JsonNumber(m.low) << "," << JsonNumber(m.high);
+    c << "," << ShortestDecimal(m.mean) << "," << ShortestDecimal(m.low) << "," << ShortestDecimal(m.high);
   };
   for (const ScenarioAggregate& s : a.scenarios) {
     for (const MethodAggregate& m : s.methods) {
@@ -299,14 +359,14 @@ std::string ReportCsv(const StudyAggregate& a) {
       if (m.compared) {
         cells(m.success_difference.difference);
         cells(m.spl_difference.difference);
-        c << "," << JsonNumber(m.success_difference.test.p) << "," << JsonNumber(m.success_difference.p_adjusted) << ","
-          << TextOf(m.success_difference.verdict) << "," << JsonNumber(m.spl_difference.test.p) << ","
-          << JsonNumber(m.spl_difference.p_adjusted);
+        c << "," << ShortestDecimal(m.success_difference.test.p) << ","
+          << ShortestDecimal(m.success_difference.p_adjusted) << "," << TextOf(m.success_difference.verdict) << ","
+          << ShortestDecimal(m.spl_difference.test.p) << "," << ShortestDecimal(m.spl_difference.p_adjusted);
       } else {
         c << ",,,,,,,,,,,";
       }
-      c << "," << m.failures.failed << "," << JsonNumber(m.median_success) << "," << JsonNumber(m.worst_success)
-        << "\n";
+      c << "," << m.failures.failed << "," << ShortestDecimal(m.median_success) << ","
+        << ShortestDecimal(m.worst_success) << "\n";
     }
   }
   return c.str();

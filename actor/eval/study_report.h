@@ -7,6 +7,9 @@
 //   ReportJson         study.json: the runs' results per scenario (enough to recompute
 //                      everything) and the aggregate, each interval with its method
 //   ReportCsv          study.csv: one row per scenario and method
+//   AnswerMarkdown     answers.md: one table of the scenarios the paper reports, every method
+//                      with its four metrics beside the paper's success and SPL and its
+//                      difference from the baseline (docs/results.md opens with these)
 //   SeedsNeededMarkdown  the seeds per method a difference of statistics.power_difference
 //                      points needs (cfsnav-study --power prints it)
 //   PaperOf            the paper's result for a method in a suite's column (nullptr: none)
@@ -26,6 +29,7 @@ std::string ReportMarkdown(const Study& study, const EvalSuite& suite, const Stu
 std::string SeedsNeededMarkdown(const StudyAggregate& aggregate);
 std::string ReportJson(const Study& study, const std::vector<StudyRunResult>& results, const StudyAggregate& aggregate);
 std::string ReportCsv(const StudyAggregate& aggregate);
+std::string AnswerMarkdown(const Study& study, const EvalSuite& suite, const StudyAggregate& aggregate);
 const PaperResult* PaperOf(const EvalColumn& column, const StudyMethod& method);
 
 }  // namespace cfsnav::actor::eval

@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 
+#include "common/metrics/episode_outcome.h"
 #include "common/obs/observation_spec.h"
 
 namespace cfsnav::dds {
@@ -56,9 +57,8 @@ struct ActorStatusMsg {
   uint64_t env_steps = 0, episodes = 0, policy_version = 0;
   double steps_per_second = 0, success_rate = 0, spl = 0, extra_distance = 0, average_speed = 0, episode_return = 0;
   double policy_latency_ms = 0;
-  // Fractions of the recent UAV-episodes that ended so.
-  double uav_collision_rate = 0, obstacle_collision_rate = 0, scenery_collision_rate = 0, ground_contact_rate = 0,
-         left_volume_rate = 0, timeout_rate = 0;
+  // Fractions of the recent UAV-episodes that ended so: ending_rate[k] is metrics::kEndings[k]'s.
+  std::array<double, metrics::kEndingCount> ending_rate{};
   uint64_t policy_incarnation = 0;
   // The actor loop's time profile, wall seconds since it started (actor_status.idl).
   struct Seconds {

@@ -6,13 +6,14 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <span>
 #include <vector>
 
 #include "actor_status.h"
 #include "common/dds/dds.h"
 #include "common/dds/messages.h"
-#include "policy.h"
+#include "policy_broadcast.h"
 #include "transitions.h"
 
 namespace cfsnav::dds {
@@ -139,6 +140,10 @@ struct StatusTopic {
   static constexpr const char* kName = "/actor_status";
   static constexpr Profile kProfile = Profile::kStatus;
   static const dds_topic_descriptor_t* Desc() { return &cfsnav_msg_ActorStatus_desc; }
+  // The wire's field of each of metrics::kEndings, in that order (the IDL spells them).
+  static constexpr std::array<double Wire::*, metrics::kEndingCount> kEndingFields = {
+      &Wire::uav_collision_rate,  &Wire::obstacle_collision_rate, &Wire::scenery_collision_rate,
+      &Wire::ground_contact_rate, &Wire::left_volume_rate,        &Wire::timeout_rate};
   void ToWire(const Msg& m, Wire* w) {
     *w = Wire{};
     w->schema_version = m.schema_version;
@@ -154,12 +159,7 @@ struct StatusTopic {
     w->average_speed = m.average_speed;
     w->episode_return = m.episode_return;
     w->policy_latency_ms = m.policy_latency_ms;
-    w->uav_collision_rate = m.uav_collision_rate;
-    w->obstacle_collision_rate = m.obstacle_collision_rate;
-    w->scenery_collision_rate = m.scenery_collision_rate;
-    w->ground_contact_rate = m.ground_contact_rate;
-    w->left_volume_rate = m.left_volume_rate;
-    w->timeout_rate = m.timeout_rate;
+    for (int k = 0; k < metrics::kEndingCount; ++k) w->*kEndingFields[k] = m.ending_rate[k];
     w->policy_incarnation = m.policy_incarnation;
     w->seconds_policy = m.seconds.policy;
     w->seconds_physics = m.seconds.physics;
@@ -184,12 +184,7 @@ struct StatusTopic {
     m.average_speed = w.average_speed;
     m.episode_return = w.episode_return;
     m.policy_latency_ms = w.policy_latency_ms;
-    m.uav_collision_rate = w.uav_collision_rate;
-    m.obstacle_collision_rate = w.obstacle_collision_rate;
-    m.scenery_collision_rate = w.scenery_collision_rate;
-    m.ground_contact_rate = w.ground_contact_rate;
-    m.left_volume_rate = w.left_volume_rate;
-    m.timeout_rate = w.timeout_rate;
+    for (int k = 0; k < metrics::kEndingCount; ++k) m.ending_rate[k] = w.*kEndingFields[k];
     m.policy_incarnation = w.policy_incarnation;
     m.seconds.policy = w.seconds_policy;
     m.seconds.physics = w.seconds_physics;

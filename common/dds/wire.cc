@@ -146,12 +146,6 @@ Status CheckActorStatus(const ActorStatusMsg& s) {
       {"average_speed", s.average_speed, 0, kAny},
       {"episode_return", s.episode_return, -kAny, kAny},
       {"policy_latency_ms", s.policy_latency_ms, -kAny, kAny},  // across hosts: their clock offset
-      {"uav_collision_rate", s.uav_collision_rate, 0, 1},
-      {"obstacle_collision_rate", s.obstacle_collision_rate, 0, 1},
-      {"scenery_collision_rate", s.scenery_collision_rate, 0, 1},
-      {"ground_contact_rate", s.ground_contact_rate, 0, 1},
-      {"left_volume_rate", s.left_volume_rate, 0, 1},
-      {"timeout_rate", s.timeout_rate, 0, 1},
       {"seconds_policy", s.seconds.policy, 0, kAny},
       {"seconds_physics", s.seconds.physics, 0, kAny},
       {"seconds_camera", s.seconds.camera, 0, kAny},
@@ -160,12 +154,17 @@ Status CheckActorStatus(const ActorStatusMsg& s) {
       {"seconds_held_back", s.seconds.held_back, 0, kAny},
       {"seconds_other", s.seconds.other, 0, kAny},
   };
+  const auto out_of_bounds = [&who](const std::string& field, double value, double low, double high) {
+    char text[160];
+    std::snprintf(text, sizeof text, " = %g is not in [%g, %g]", value, low, high);
+    return InvalidArgument(who + ": " + field + text);
+  };
   for (const Bound& b : bounds) {
-    if (!(b.value >= b.low && b.value <= b.high)) {  // NaN fails both
-      char text[160];
-      std::snprintf(text, sizeof text, ": %s = %g is not in [%g, %g]", b.field, b.value, b.low, b.high);
-      return InvalidArgument(who + text);
-    }
+    if (!(b.value >= b.low && b.value <= b.high)) return out_of_bounds(b.field, b.value, b.low, b.high);  // NaN fails
+  }
+  for (int k = 0; k < metrics::kEndingCount; ++k) {
+    const double rate = s.ending_rate[k];
+    if (!(rate >= 0 && rate <= 1)) return out_of_bounds(metrics::EndingRateKey(metrics::kEndings[k]), rate, 0, 1);
   }
   return Status::Ok();
 }

@@ -7,10 +7,6 @@
 
 namespace cfsnav::metrics {
 
-std::string MaskLogPath(const std::string& run_dir) {
-  return (std::filesystem::path(run_dir) / "cfs_masks.jsonl").string();
-}
-
 MetricsRecord MaskRecord(const MaskSnapshot& snapshot) {
   MetricsRecord record;
   record.Set("update", static_cast<double>(snapshot.update));

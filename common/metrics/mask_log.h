@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/metrics/metrics_record.h"
+#include "common/metrics/run_layout.h"  // MaskLogPath: where the log lives
 #include "common/util/status.h"
 
 namespace cfsnav::metrics {
@@ -27,9 +28,6 @@ struct MaskSnapshot {
   int64_t update = 0;
   std::vector<MaskColumn> masks;  // in the order the line holds them
 };
-
-// The file's name in a run directory.
-std::string MaskLogPath(const std::string& run_dir);
 
 MetricsRecord MaskRecord(const MaskSnapshot& snapshot);
 // A line read back; InvalidArgument naming the field when it is not a mask line (no update, a

@@ -4,7 +4,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <utility>
 
 #include <spdlog/spdlog.h>
@@ -60,6 +63,27 @@ Status MetricsLog::Append(const MetricsRecord& record) {
     done += static_cast<std::size_t>(n);
   }
   return Status::Ok();
+}
+
+Expected<std::vector<MetricsRecord>> ReadMetricsLog(const std::string& path, int* skipped) {
+  std::ifstream in(path);
+  if (!in) return NotFound(path + ": cannot open metrics log");
+  std::vector<MetricsRecord> records;
+  int bad = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    auto record = MetricsRecord::Parse(line);
+    const std::optional<double> update = record.ok() ? record->Get("update") : std::nullopt;
+    if (!update || !std::isfinite(*update)) {
+      ++bad;
+      continue;
+    }
+    records.push_back(std::move(*record));
+  }
+  if (skipped != nullptr) *skipped = bad;
+  if (records.empty()) return InvalidArgument(path + ": no metrics lines (one JSON object with \"update\" per line)");
+  return records;
 }
 
 }  // namespace cfsnav::metrics

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "common/metrics/metrics_record.h"
 #include "common/util/status.h"
@@ -28,5 +29,10 @@ class MetricsLog {
   int fd_ = -1;
   std::string path_;
 };
+
+// The lines of a metrics log that parse and carry a finite "update"; those that do not (a line
+// cut by a crash) are counted in `*skipped`. NotFound without the file, InvalidArgument without
+// a line with "update".
+Expected<std::vector<MetricsRecord>> ReadMetricsLog(const std::string& path, int* skipped = nullptr);
 
 }  // namespace cfsnav::metrics

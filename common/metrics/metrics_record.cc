@@ -7,10 +7,16 @@
 #include <fstream>
 #include <limits>
 
-#include "common/util/json.h"
+#include <nlohmann/json.hpp>
 
 namespace cfsnav::metrics {
 namespace {
+
+// A JSON string, nlohmann's escaping; bytes that are not UTF-8 (only a bad line's excerpt in an
+// error can hold them) become U+FFFD.
+std::string Quoted(std::string_view s) {
+  return nlohmann::json(std::string(s)).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 constexpr std::string_view kPerActor = "per_actor";
 
@@ -50,7 +56,7 @@ void AppendObject(const MetricsRecord::Values& values, std::string* out) {
   out->push_back('{');
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i > 0) out->push_back(',');
-    out->append(JsonQuote(values[i].first)).push_back(':');
+    out->append(Quoted(values[i].first)).push_back(':');
     AppendNumber(values[i].second, out);
   }
   out->push_back('}');
@@ -185,7 +191,7 @@ class Reader {
   }
 
   Status Error(std::size_t at, const std::string& wanted) const {
-    const std::string found = at < text_.size() ? JsonQuote(text_.substr(at, 12)) : "the end of the line";
+    const std::string found = at < text_.size() ? Quoted(text_.substr(at, 12)) : "the end of the line";
     return InvalidArgument("metrics line, offset " + std::to_string(at) + ": expected " + wanted + ", found " + found);
   }
 
@@ -214,10 +220,10 @@ std::string MetricsRecord::ToJson() const {
   AppendObject(values_, &out);
   if (!per_actor_.empty()) {
     out.pop_back();  // the closing brace: per_actor goes inside
-    out.append(values_.empty() ? "" : ",").append(JsonQuote(kPerActor)).append(":{");
+    out.append(values_.empty() ? "" : ",").append(Quoted(kPerActor)).append(":{");
     bool first = true;
     for (const auto& [id, values] : per_actor_) {
-      out.append(first ? "" : ",").append(JsonQuote(std::to_string(id))).push_back(':');
+      out.append(first ? "" : ",").append(Quoted(std::to_string(id))).push_back(':');
       AppendObject(values, &out);
       first = false;
     }

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "common/metrics/metrics_log.h"
+#include "common/metrics/run_layout.h"
 #include "common/plot/curves_plot.h"
 #include "common/plot/mask_image.h"
 #include "common/util/flags.h"
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const std::string& run = runs[k];
     int skipped = 0;
-    auto records = plot::ReadMetricsLog((fs::path(run) / "metrics.jsonl").string(), &skipped);
+    auto records = metrics::ReadMetricsLog(metrics::MetricsLogPath(run), &skipped);
     if (!records.ok()) return fail(records.status().message());
     if (skipped > 0) std::cerr << run << ": skipped " << skipped << " unreadable line(s)\n";
     logs.push_back({names[k], *std::move(records)});

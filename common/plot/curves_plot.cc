@@ -90,27 +90,6 @@ Panel MakePanel(const std::vector<RunLog>& runs, const PanelSpec& spec, const Cu
 
 }  // namespace
 
-Expected<std::vector<metrics::MetricsRecord>> ReadMetricsLog(const std::string& path, int* skipped) {
-  std::ifstream in(path);
-  if (!in) return NotFound(path + ": cannot open metrics log");
-  std::vector<metrics::MetricsRecord> records;
-  int bad = 0;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    auto record = metrics::MetricsRecord::Parse(line);
-    const std::optional<double> update = record.ok() ? record->Get("update") : std::nullopt;
-    if (!update || !std::isfinite(*update)) {
-      ++bad;
-      continue;
-    }
-    records.push_back(std::move(*record));
-  }
-  if (skipped != nullptr) *skipped = bad;
-  if (records.empty()) return InvalidArgument(path + ": no metrics lines (one JSON object with \"update\" per line)");
-  return records;
-}
-
 std::vector<std::string> RunNames(const std::vector<std::string>& run_dirs) {
   const auto name_of = [](const std::string& run, bool with_parent) {
     std::filesystem::path p = std::filesystem::path(run).lexically_normal();

@@ -16,10 +16,6 @@
 
 namespace cfsnav::plot {
 
-// The lines of a metrics log that parse; those that do not (a line cut by a crash) are counted
-// in `*skipped`. NotFound without the file, InvalidArgument without a line with "update".
-Expected<std::vector<metrics::MetricsRecord>> ReadMetricsLog(const std::string& path, int* skipped = nullptr);
-
 // The legend's name of each run directory: its own name ("seed1"), or, where two of them
 // share one (a study's <method>/seed1 runs), its parent's and its own ("bf16/seed1").
 std::vector<std::string> RunNames(const std::vector<std::string>& run_dirs);

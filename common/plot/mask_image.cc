@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 
+#include "common/metrics/metrics_log.h"
 #include "common/plot/curves_plot.h"
 
 namespace cfsnav::plot {
@@ -48,7 +49,7 @@ Panel MaskPanel(const std::string& title, const Columns& columns) {
 
 Expected<std::vector<metrics::MaskSnapshot>> ReadMaskLog(const std::string& path, int* skipped) {
   int bad = 0;
-  auto records = ReadMetricsLog(path, &bad);
+  auto records = metrics::ReadMetricsLog(path, &bad);
   if (!records.ok()) return records.status();
   std::vector<metrics::MaskSnapshot> snapshots;
   for (const metrics::MetricsRecord& record : *records) {

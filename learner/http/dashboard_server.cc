@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
+#include "common/metrics/episode_outcome.h"
 #include "learner/http/access_token.h"
 #include "learner/http/dashboard_page.h"
 
@@ -22,6 +24,17 @@ bool IsPublic(const httplib::Request& req) {
 }
 
 }  // namespace
+
+std::string DashboardPage() {
+  nlohmann::json endings = nlohmann::json::array();
+  for (const metrics::Outcome o : metrics::kEndings)
+    endings.push_back({metrics::EndingRateKey(o), metrics::OutcomeLabel(o)});
+  std::string page = kDashboardPage;
+  const std::string marker = "/*@CFSNAV_ENDINGS@*/[]";
+  const std::size_t at = page.find(marker);
+  if (at != std::string::npos) page.replace(at, marker.size(), endings.dump());
+  return page;
+}
 
 DashboardServer::DashboardServer(DashboardSources sources) : sources_(std::move(sources)) {}
 
@@ -63,8 +76,8 @@ Status DashboardServer::Start(const config::DashboardConfig& config) {
     res.status = 204;
     res.set_header("Set-Cookie", SignInCookie(token));
   });
-  server_->Get("/", [](const httplib::Request&, httplib::Response& res) {
-    res.set_content(kDashboardPage, "text/html; charset=utf-8");
+  server_->Get("/", [page = DashboardPage()](const httplib::Request&, httplib::Response& res) {
+    res.set_content(page, "text/html; charset=utf-8");
   });
   server_->Get("/chart.js", [this](const httplib::Request&, httplib::Response& res) {
     if (chart_js_.empty()) {

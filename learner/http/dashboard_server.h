@@ -43,6 +43,10 @@ struct DashboardSources {
   std::function<std::string(int64_t)> mask_history_json;  // the /api/masks body for `since`
 };
 
+// The page GET / serves: dashboard.html with the list of the episodes' endings
+// (common/metrics/episode_outcome.h) put in.
+std::string DashboardPage();
+
 class DashboardServer {
  public:
   explicit DashboardServer(DashboardSources sources);

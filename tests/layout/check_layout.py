@@ -11,6 +11,10 @@ one room that owns that library. targets.tsv (written by the top-level CMakeList
 line per target: its CMake folder, its sources and its direct link dependencies; a target's room
 is that of its sources) must keep the same rules between the targets of rooms. Prints one line per violation, naming the file and line (or the
 target) and the rule; exit 1 when there is one, 0 otherwise, 2 for bad arguments.
+
+Shared file names have one owner (OWNED_FILE_NAMES): a C++ source outside tests/ that spells one
+as a path ("metrics.jsonl", or ".../metrics.jsonl", in a string literal) must be its owner;
+everyone else calls the owner's path function.
 """
 import argparse
 import os
@@ -25,7 +29,7 @@ ALLOWED = {
     'common/obs': {'common/util', 'idl'},
     'common/nn': {'common/util'},
     'common/policy': {'common/nn', 'common/obs', 'common/util', 'idl'},
-    'common/dds': {'common/obs', 'common/util', 'idl'},
+    'common/dds': {'common/metrics', 'common/obs', 'common/util', 'idl'},
     'common/metrics': {'common/util'},
     'common/checkpoint': {'common/util', 'common/config', 'idl'},
     'common/stats': set(),
@@ -59,6 +63,23 @@ LINK_OWNERS = [
     (re.compile(r'opencv_'), 'OpenCV', {'cfsnav_env_view'}),
     (re.compile(r'HTTPLIB'), 'cpp-httplib', {'cfsnav_dashboard'}),
 ]
+# A file name that several modules write or read -> the one source that spells it.
+OWNED_FILE_NAMES = {
+    'metrics.jsonl': 'common/metrics/run_layout.cc',
+    'eval.jsonl': 'common/metrics/run_layout.cc',
+    'cfs_masks.jsonl': 'common/metrics/run_layout.cc',
+    'config.pbtxt': 'common/metrics/run_layout.cc',
+    'best.pb': 'common/checkpoint/checkpoint_store.cc',
+    'study.pbtxt': 'actor/eval/study.cc',
+    'study.json': 'actor/eval/study.cc',
+    'study.csv': 'actor/eval/study.cc',
+    'study.md': 'actor/eval/study.cc',
+    'answers.md': 'actor/eval/study.cc',
+    'results.json': 'actor/eval/report.cc',
+    'results.csv': 'actor/eval/report.cc',
+    'episodes.jsonl': 'actor/eval/report.cc',
+}
+STRING_LITERAL = re.compile(r'"((?:[^"\\\n]|\\.)*)"')
 SOURCE_SUFFIXES = ('.h', '.cc', '.in')
 SKIP_DIRS = {'.git', 'build', '__pycache__'}
 
@@ -133,6 +154,28 @@ def check_includes(root):
     return problems
 
 
+def check_owned_names(root):
+    problems = []
+    for folder, dirs, files in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if d not in SKIP_DIRS and not d.startswith('build'))
+        for name in sorted(files):
+            if not name.endswith(SOURCE_SUFFIXES):
+                continue
+            path = os.path.relpath(os.path.join(folder, name), root)
+            if room_of(path) in (None, 'tests'):
+                continue
+            with open(os.path.join(root, path), encoding='utf-8', errors='replace') as f:
+                lines = f.read().splitlines()
+            for number, line in enumerate(lines, 1):
+                code = line.split('//', 1)[0] if line.lstrip().startswith('//') else line
+                for literal in STRING_LITERAL.findall(code):
+                    for owned, owner in OWNED_FILE_NAMES.items():
+                        if (literal == owned or literal.endswith('/' + owned)) and path != owner:
+                            problems.append(f'{path}:{number}: spells "{owned}": only {owner} may; call its path '
+                                            'function')
+    return problems
+
+
 def check_targets(root, targets_file):
     """targets.tsv: target<TAB>CMake folder<TAB>sources<TAB>link dependencies, lists ';'-separated."""
     problems = []
@@ -183,10 +226,10 @@ def main():
     if not os.path.isfile(args.targets):
         print(f'--targets {args.targets}: no such file', file=sys.stderr)
         return 2
-    problems = check_includes(args.root) + check_targets(args.root, args.targets)
+    problems = check_includes(args.root) + check_owned_names(args.root) + check_targets(args.root, args.targets)
     for p in problems:
         print(p)
-    print(f'layout: {len(problems)} violation(s)' if problems else 'layout: every include and link follows the rules')
+    print(f'layout: {len(problems)} violation(s)' if problems else 'layout: every include, link and shared file name follows the rules')
     return 1 if problems else 0
 
 

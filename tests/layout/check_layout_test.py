@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """check_layout.py on small trees of its own: a clean one passes, and each kind of forbidden
 dependency (an include across rooms, an outside library in the wrong room, a link between
-targets of rooms) fails naming the file and line or the target."""
+targets of rooms, a shared file name spelled outside its owner) fails naming the file and line or
+the target."""
 import os
 import subprocess
 import sys
@@ -84,6 +85,20 @@ class CheckLayoutTest(unittest.TestCase):
         self.assertIn('target cfsnav_view (actor/env/) links CycloneDDS::ddsc: only cfsnav_dds may link', result.stdout)
         self.assertIn('target cfsnav_metrics (common/metrics/) links cfsnav_dds (common/dds/)', result.stdout)
         self.assertNotIn('links cfsnav_env ', result.stdout)
+
+    def test_a_shared_file_name_spelled_outside_its_owner_fails(self):
+        self.write('common/metrics/run_layout.cc', 'std::string p = "metrics.jsonl";\n')
+        self.write('deploy/launch.cc', '// reads <run_dir>/metrics.jsonl\nauto help = "tails metrics.jsonl";\n'
+                   'auto p = run_dir + "/metrics.jsonl";\nauto q = fs::path(d) / "study.json";\n')
+        self.write('tests/unit/deploy/launch_test.cc', 'auto p = run / "metrics.jsonl";\n')
+        result = self.run_checker()
+        self.assertEqual(result.returncode, 1)
+        self.assertIn('deploy/launch.cc:3: spells "metrics.jsonl": only common/metrics/run_layout.cc may', result.stdout)
+        self.assertIn('deploy/launch.cc:4: spells "study.json": only actor/eval/study.cc may', result.stdout)
+        self.assertNotIn('launch.cc:1', result.stdout)  # a comment
+        self.assertNotIn('launch.cc:2', result.stdout)  # prose, not a path
+        self.assertNotIn('run_layout.cc', result.stdout.replace('only common/metrics/run_layout.cc', ''))
+        self.assertNotIn('launch_test.cc', result.stdout)
 
     def test_bad_arguments_exit_2(self):
         result = subprocess.run([sys.executable, CHECKER, '--root', self.root, '--targets', '/nonexistent.tsv'],

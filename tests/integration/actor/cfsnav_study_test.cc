@@ -108,8 +108,9 @@ TEST(CfsnavStudyTest, TheSmokeStudyRunsEndToEndAndAResumeRedoesNothing) {
 }
 
 // The studies docs/results.md re-reports are kept in docs/data as their results alone: each,
-// copied elsewhere (the links to the level-pairs results followed), writes again the study.md
-// and study.json that are committed beside it, so the tables in docs are regenerated, not typed.
+// copied elsewhere (the links to the level-pairs results followed), writes again the study.md,
+// study.json and answers.md that are committed beside it, so the tables in docs are regenerated,
+// not typed.
 TEST(CfsnavStudyTest, TheStudiesKeptInDocsRegenerateTheirTables) {
   const fs::path dir = FreshTempDir("cfsnav_study_docs_");
   for (const char* name :
@@ -126,6 +127,7 @@ TEST(CfsnavStudyTest, TheStudiesKeptInDocsRegenerateTheirTables) {
     ASSERT_EQ(WaitExit(pid, 120s), 0) << ReadFile(dir / (std::string(name) + ".log"));
     EXPECT_EQ(ReadFile(copy / "study.md"), ReadFile(kept / "study.md")) << name;
     EXPECT_EQ(ReadFile(copy / "study.json"), ReadFile(kept / "study.json")) << name;
+    EXPECT_EQ(ReadFile(copy / "answers.md"), ReadFile(kept / "answers.md")) << name;
   }
   fs::remove_all(dir);
 }

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "common/dds/topics.h"
-#include "policy.h"
+#include "policy_broadcast.h"
 
 namespace cfsnav::dds {
 namespace {

@@ -128,7 +128,11 @@ TEST(ActorStatusWireTest, EachFieldOutOfItsRangeIsRefusedByName) {
     EXPECT_NE(status.message().find(why), std::string::npos) << status.message();
   };
   refused([](ActorStatusMsg* s) { s->spl = std::nan(""); }, "spl = nan is not in [0, 1]");
-  refused([](ActorStatusMsg* s) { s->timeout_rate = 1.5; }, "timeout_rate = 1.5 is not in [0, 1]");
+  refused(
+      [](ActorStatusMsg* s) {
+        s->ending_rate.back() = 1.5; /* the time-out */
+      },
+      "timeout_rate = 1.5 is not in [0, 1]");
   refused([](ActorStatusMsg* s) { s->steps_per_second = -1; }, "steps_per_second = -1");
   refused([](ActorStatusMsg* s) { s->episode_return = INFINITY; }, "episode_return = inf");
   refused([](ActorStatusMsg* s) { s->seconds.camera = -0.5; }, "seconds_camera = -0.5 is not in [0, 1e+12]");

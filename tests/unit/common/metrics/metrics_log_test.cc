@@ -2,6 +2,7 @@
 
 #include <sys/resource.h>
 
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +69,23 @@ TEST(MetricsLogTest, ALineTheDiskRefusesLeavesNoFragment) {
   ASSERT_TRUE(log->Append(Record(2)).ok());
   EXPECT_EQ(Contents(path), "{\"update\":1}\n{\"update\":2}\n");
   fs::remove(path);
+}
+
+TEST(MetricsLogTest, ReadsEveryLineWithAnUpdateAndSkipsBrokenOnes) {
+  const fs::path log = TempLog("metrics_log_read_back");
+  std::ofstream(log) << "{\"update\":10,\"critic_loss\":1.5,\"per_actor\":{\"0\":{\"env_steps\":7}}}\n"
+                     << "{\"update\":20,\"critic_loss\":null}\n"
+                     << "{\"update\":30,\"critic_lo\n";  // cut by a crash
+  int skipped = 0;
+  const auto records = ReadMetricsLog(log.string(), &skipped);
+  ASSERT_TRUE(records.ok()) << records.status().message();
+  EXPECT_EQ(skipped, 1);
+  ASSERT_EQ(records->size(), 2u);
+  EXPECT_TRUE(std::isnan(*(*records)[1].Get("critic_loss")));
+  EXPECT_EQ(ReadMetricsLog("/nonexistent/metrics.jsonl").status().code(), StatusCode::kNotFound);
+  std::ofstream(log) << "not json\n";
+  EXPECT_EQ(ReadMetricsLog(log.string()).status().code(), StatusCode::kInvalidArgument);
+  fs::remove(log);
 }
 
 }  // namespace

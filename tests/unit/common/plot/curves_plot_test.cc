@@ -49,23 +49,6 @@ TEST(CurvesPlotTest, RunsAreNamedByTheirDirectoryAndItsParentWhereTwoShareAName)
   EXPECT_EQ(RunNames({"seed1", "./seed1"}), (std::vector<std::string>{"seed1", "seed1"}));
 }
 
-TEST(CurvesPlotTest, ReadsEveryLineWithAnUpdateAndSkipsBrokenOnes) {
-  const fs::path log = Temp("metrics.jsonl");
-  std::ofstream(log) << "{\"update\":10,\"critic_loss\":1.5,\"per_actor\":{\"0\":{\"env_steps\":7}}}\n"
-                     << "{\"update\":20,\"critic_loss\":null}\n"
-                     << "{\"update\":30,\"critic_lo\n";  // cut by a crash
-  int skipped = 0;
-  const auto records = ReadMetricsLog(log.string(), &skipped);
-  ASSERT_TRUE(records.ok()) << records.status().message();
-  EXPECT_EQ(skipped, 1);
-  ASSERT_EQ(records->size(), 2u);
-  EXPECT_TRUE(std::isnan(*(*records)[1].Get("critic_loss")));
-  EXPECT_EQ(ReadMetricsLog("/nonexistent/metrics.jsonl").status().code(), StatusCode::kNotFound);
-  std::ofstream(log) << "not json\n";
-  EXPECT_EQ(ReadMetricsLog(log.string()).status().code(), StatusCode::kInvalidArgument);
-  fs::remove(log);
-}
-
 TEST(CurvesPlotTest, RunsAreOverlaidRawUnderSmoothedWithALogAxisForLossesSpanningDecades) {
   const Figure f =
       TrainingFigure({TrainedRun("cfs", 0), TrainedRun("baseline", 100)}, {.smoothing = 0.6, .wall_time = false});
