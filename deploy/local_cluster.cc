@@ -9,6 +9,7 @@
 
 #include "common/metrics/metrics_record.h"
 #include "common/metrics/run_layout.h"
+#include "common/metrics/training_keys.h"
 #include "common/util/subprocess.h"
 
 namespace cfsnav::deploy {
@@ -89,12 +90,13 @@ void Perform(const SupervisorAction& a, std::vector<Child>* children, Supervisor
 void PrintProgress(const ClusterOptions& o, double seconds, const Supervisor& supervisor, int processes) {
   const auto m = metrics::ReadLastMetricsRecord(metrics::MetricsLogPath(o.run_dir));
   if (!m.ok()) return;
-  const auto field = [&m](const char* name) { return m->Get(name).value_or(0.0); };
+  const auto field = [&m](std::string_view name) { return m->Get(name).value_or(0.0); };
+  namespace key = metrics::training;
   std::printf(
       "cfsnav-launch: %.0fs | updates %.0f | env steps %.0f | replay %.0f | policy v%.0f | episodes %.0f | "
       "success %.2f | alive %d/%d\n",
-      seconds, field("update"), field("env_steps"), field("replay_size"), field("policy_version"), field("episodes"),
-      field("success_rate"), supervisor.running(), processes);
+      seconds, field(key::kUpdate), field(key::kEnvSteps), field(key::kReplaySize), field(key::kPolicyVersion),
+      field(key::kEpisodes), field(key::kSuccessRate), supervisor.running(), processes);
   std::fflush(stdout);
 }
 

@@ -122,7 +122,7 @@ cfsnav_add_test(NAME actor_integration_test LABEL integration
 add_dependencies(actor_integration_test cfsnav-actor)
 
 cfsnav_add_test(NAME study_integration_test LABEL integration
-  SOURCES integration/actor/cfsnav_study_test.cc
+  SOURCES integration/deploy/cfsnav_study_test.cc
   LIBS cfsnav_util)
 add_dependencies(study_integration_test cfsnav-study cfsnav-launch cfsnav-eval cfsnav-learner cfsnav-actor)
 

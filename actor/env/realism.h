@@ -1,5 +1,5 @@
 // The world's departures from a lockstep, noise-free simulator (config.realism; issue 31,
-// docs/results.md "Table III as the paper's world makes it"). In AirSim over ROS, where the
+// docs/journal/table3.md "Table III as the paper's world makes it"). In AirSim over ROS, where the
 // paper trained and tested, every UAV's node runs its own loop, commands arrive late, and the
 // sensors are noisy; here each of those is a part of its own:
 //   CommandSchedule  when each UAV's command takes effect: at its own decision phase within the

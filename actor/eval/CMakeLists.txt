@@ -3,8 +3,9 @@
 add_library(cfsnav_eval STATIC evaluate.cc report.cc perception.cc)
 target_link_libraries(cfsnav_eval PUBLIC cfsnav_env_render cfsnav_policy cfsnav_checkpoint cfsnav_config cfsnav_metrics
                       PRIVATE nlohmann_json::nlohmann_json)
-# The command cfsnav-eval runs (flags, suites, reports, trajectory views, checkpoints.png).
-add_library(cfsnav_eval_command STATIC eval_command.cc)
+# The command cfsnav-eval runs (flags, validation), a policy on a suite (shared with cfsnav-study)
+# and the charts (trajectory views, checkpoints.png, tables.png).
+add_library(cfsnav_eval_command STATIC eval_command.cc suite_evaluation.cc eval_charts.cc)
 target_link_libraries(cfsnav_eval_command PUBLIC cfsnav_eval cfsnav_env_view cfsnav_plot cfsnav_metrics)
 add_executable(cfsnav-eval cfsnav_eval_main.cc)
 target_link_libraries(cfsnav-eval PRIVATE cfsnav_eval_command)
@@ -12,10 +13,8 @@ cfsnav_add_sanitizer_runtime(cfsnav-eval)
 # UAVs seen by UAVs: pixel coverage and a policy's reaction (issue 31).
 add_executable(cfsnav-perception cfsnav_perception_main.cc)
 target_link_libraries(cfsnav-perception PRIVATE cfsnav_eval cfsnav_env_view)
-# Studies: methods x seeds trained on the local cluster (cfsnav-launch), evaluated, aggregated.
+# Studies' spec and arithmetic: results aggregated over seeds and reported (cfsnav-study, which
+# orchestrates the trainings and evaluations, is deploy/study/'s).
 add_library(cfsnav_study STATIC study.cc study_aggregate.cc study_report.cc run_curves.cc)
 target_link_libraries(cfsnav_study PUBLIC cfsnav_config cfsnav_metrics cfsnav_plot cfsnav_stats PRIVATE
                       nlohmann_json::nlohmann_json)
-add_executable(cfsnav-study cfsnav_study_main.cc study_command.cc)
-target_link_libraries(cfsnav-study PRIVATE cfsnav_study cfsnav_eval_command cfsnav_checkpoint cfsnav_metrics)
-add_dependencies(cfsnav-study cfsnav-launch cfsnav-eval)

@@ -8,219 +8,21 @@
 
 #include <spdlog/spdlog.h>
 
-#include "actor/env/scene_view.h"
+#include "actor/eval/eval_charts.h"
 #include "actor/eval/evaluate.h"
 #include "actor/eval/report.h"
+#include "actor/eval/suite_evaluation.h"
 #include "common/checkpoint/checkpoint_policy.h"
 #include "common/checkpoint/checkpoint_store.h"
 #include "common/config/config_loader.h"
 #include "common/metrics/run_layout.h"
 #include "common/metrics/validation_log.h"
-#include "common/plot/chart.h"
-#include "common/stats/distributions.h"
 #include "common/util/atomic_file.h"
 
 namespace cfsnav::actor::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-}  // namespace
-
-Expected<EvalSuite> LoadSuite(const std::string& name) {
-  const std::string path = name == "paper" ? "configs/paper/suite.pbtxt" : name;
-  EvalSuite suite;
-  CFSNAV_RETURN_IF_ERROR(LoadTextProtoFile(path, "suite", &suite));
-  if (suite.table_size() == 0) return InvalidArgument(path + ": a suite needs at least one table");
-  for (const auto& t : suite.table()) {
-    for (const auto& c : t.column()) {
-      if (c.scenario().empty())
-        return InvalidArgument(path + ": table \"" + t.title() + "\" has a column without a scenario");
-    }
-  }
-  return suite;
-}
-
-namespace {
-
-void DrawProgress(const std::string& what, int done, int total) {
-  constexpr int kWidth = 30;
-  const int filled = total > 0 ? kWidth * done / total : 0;
-  std::fprintf(stderr, "\r  %-34s [%s%s] %d/%d episodes", what.c_str(), std::string(filled, '#').c_str(),
-               std::string(kWidth - filled, '.').c_str(), done, total);
-  if (done == total) std::fprintf(stderr, "\n");
-}
-
-std::string FileSafe(std::string s) {
-  for (char& c : s) {
-    if (c == '/' || c == ':') c = '_';
-  }
-  return s;
-}
-
-Status WriteTrajectories(const ScenarioResult& r, const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) return InvalidArgument(dir.string() + ": " + ec.message());
-  for (const Trajectory& t : r.trajectories) {
-    env::SceneDrawing d;
-    const auto& env = t.config.env();
-    d.arena = {env.arena_x(), env.arena_y(), env.arena_z()};
-    d.background = t.background;
-    d.obstacles = t.obstacles;
-    d.starts = t.starts;
-    d.goals = t.goals;
-    d.paths = t.paths;
-    int arrived = 0, failed = 0;
-    for (const env::Outcome o : t.outcomes) {
-      d.failed.push_back(o != env::Outcome::kArrived && o != env::Outcome::kTimeout);
-      arrived += o == env::Outcome::kArrived;
-      failed += d.failed.back();
-    }
-    d.title = r.scenario + ", episode " + std::to_string(t.episode) + ": " + std::to_string(arrived) + " of " +
-              std::to_string(t.paths.size()) + " arrived, " + std::to_string(failed) +
-              " collided, touched the ground or left (x)";
-    for (env::View view : env::kAllViews) {
-      const fs::path png = dir / ("episode" + std::to_string(t.episode) + "-" + env::ViewName(view) + ".png");
-      CFSNAV_RETURN_IF_ERROR(env::WriteSceneView(d, view, png.string()));
-    }
-  }
-  return Status::Ok();
-}
-
-// What every evaluation of a policy shares; one checkpoint is evaluated on every scenario of
-// `suite` (scenarios that come to the same environment once).
-struct EvalSettings {
-  const EvalSuite* suite;
-  int jobs = 1, trajectories = 0;
-  bool stochastic = false;
-  fs::path out_dir;
-  int record_observations = 0;
-};
-
-Expected<PolicyResults> EvaluateCheckpoint(const EvalSettings& s, const checkpoint::CheckpointPolicy& p,
-                                           const config::Config& cfg, const std::string& label) {
-  PolicyResults r;
-  r.checkpoint = p.source;
-  r.updates = p.updates;
-  r.stochastic = s.stochastic;
-  r.label = label;
-  std::map<std::string, std::string> evaluated;  // ScenarioWorldKey -> the scenario evaluated in it
-  for (const auto& table : s.suite->table()) {
-    for (const auto& column : table.column()) {
-      if (r.by_scenario.count(column.scenario())) continue;
-      CFSNAV_ASSIGN_OR_RETURN(const config::Config scenario_cfg, ScenarioConfig(cfg, column.scenario()));
-      const std::string key = ScenarioWorldKey(scenario_cfg);
-      if (const auto same = evaluated.find(key); same != evaluated.end()) {
-        r.by_scenario[column.scenario()] = r.by_scenario[same->second];
-        continue;
-      }
-      const fs::path scenario_dir = s.out_dir / FileSafe(r.label) / FileSafe(column.scenario());
-      const EvalRequest request{cfg,           column.scenario(),     p.policy,
-                                p.fingerprint, s.suite->episodes(),   s.suite->seed(),
-                                s.jobs,        s.trajectories,        s.stochastic,
-                                p.updates,     s.record_observations, (scenario_dir / "observations").string()};
-      if (s.record_observations > 0) {
-        std::error_code ec;
-        fs::create_directories(request.observations_dir, ec);
-        if (ec) return InvalidArgument("--out: cannot create " + request.observations_dir + ": " + ec.message());
-      }
-      CFSNAV_ASSIGN_OR_RETURN(ScenarioResult result, EvaluateScenario(request, [&](int done, int total) {
-                                DrawProgress(r.label + " " + column.scenario(), done, total);
-                              }));
-      if (s.trajectories > 0) {
-        CFSNAV_RETURN_IF_ERROR(WriteTrajectories(result, scenario_dir));
-      }
-      std::printf("%-10s %8lld updates  %-28s %s  (%d UAV-episodes, %.0f s)\n", r.label.c_str(),
-                  static_cast<long long>(r.updates), column.scenario().c_str(), PaperCells(result.summary).c_str(),
-                  result.summary.uavs, result.seconds);
-      std::fflush(stdout);
-      evaluated[key] = column.scenario();
-      r.by_scenario[column.scenario()] = std::move(result);
-    }
-  }
-  return r;
-}
-
-// The Wilson 95 % interval of a success rate over its UAV-episodes, in %.
-stats::Interval SuccessInterval(const env::MetricsSummary& m) {
-  const stats::Interval ci = stats::WilsonInterval(m.success_rate * m.uavs, m.uavs);
-  return {100 * ci.low, 100 * ci.high};
-}
-
-// checkpoints.png: success and SPL (%) of each run's checkpoints against their update counts,
-// success with the Wilson 95 % interval of its UAV-episodes as a band.
-Status WriteCheckpointCurves(const std::vector<PolicyResults>& results, const std::string& scenario, bool stochastic,
-                             const fs::path& path) {
-  const std::string policy = stochastic ? "stochastic" : "deterministic";
-  plot::Panel success, spl;
-  success.title = "success, " + policy + " policy (band: 95 % interval)";
-  spl.title = "SPL, " + policy + " policy";
-  success.x.label = spl.x.label = "updates";
-  success.y.label = "success (%)";
-  spl.y.label = "SPL (%)";
-  success.y.fixed = spl.y.fixed = true;
-  success.y.lo = spl.y.lo = 0;
-  success.y.hi = spl.y.hi = 100;
-  std::vector<std::string> labels;
-  for (const PolicyResults& r : results) {
-    auto at = std::find(labels.begin(), labels.end(), r.label);
-    if (at == labels.end()) {
-      const int color = static_cast<int>(labels.size());
-      labels.push_back(r.label);
-      success.bands.push_back({"", {}, {}, {}, color});
-      success.lines.push_back({r.label, {}, {}, false, true, color});
-      spl.lines.push_back({r.label, {}, {}, false, true, color});
-      at = labels.end() - 1;
-    }
-    const std::size_t k = static_cast<std::size_t>(at - labels.begin());
-    const env::MetricsSummary& m = r.by_scenario.at(scenario).summary;
-    const double updates = static_cast<double>(r.updates);
-    const stats::Interval ci = SuccessInterval(m);
-    success.bands[k].x.push_back(updates);
-    success.bands[k].low.push_back(ci.low);
-    success.bands[k].high.push_back(ci.high);
-    success.lines[k].x.push_back(updates);
-    success.lines[k].y.push_back(100 * m.success_rate);
-    spl.lines[k].x.push_back(updates);
-    spl.lines[k].y.push_back(100 * m.spl);
-  }
-  plot::Figure figure;
-  figure.title = "every checkpoint on " + scenario;
-  figure.panels = {std::move(success), std::move(spl)};
-  figure.columns = 2;
-  return plot::WriteFigure(figure, path.string());
-}
-
-// tables.png: a panel per suite table, its scenarios side by side, a bar per policy at its
-// success rate with the Wilson 95 % interval of its UAV-episodes as whiskers.
-Status WriteTableBars(const EvalSuite& suite, const std::vector<PolicyResults>& results, const fs::path& path) {
-  plot::Figure figure;
-  figure.title = "success per scenario (whiskers: 95 % interval over UAV-episodes)";
-  figure.columns = 2;
-  for (const auto& table : suite.table()) {
-    plot::Panel panel;
-    panel.title = table.title();
-    panel.y.label = "success (%)";
-    panel.y.fixed = true;
-    panel.y.lo = 0;
-    panel.y.hi = 100;
-    for (const auto& column : table.column()) panel.categories.push_back(column.label());
-    for (std::size_t k = 0; k < results.size(); ++k) {
-      plot::BarSeries bars{results[k].label, {}, {}, {}, static_cast<int>(k)};
-      for (const auto& column : table.column()) {
-        const env::MetricsSummary& m = results[k].by_scenario.at(column.scenario()).summary;
-        const stats::Interval ci = SuccessInterval(m);
-        bars.value.push_back(100 * m.success_rate);
-        bars.low.push_back(ci.low);
-        bars.high.push_back(ci.high);
-      }
-      panel.bars.push_back(std::move(bars));
-    }
-    figure.panels.push_back(std::move(panel));
-  }
-  return plot::WriteFigure(figure, path.string());
-}
 
 // The config a checkpoint is evaluated with: --config's, else the one it was trained with.
 Expected<config::Config> ConfigOf(const CommonFlags& common, const checkpoint::CheckpointPolicy& p) {
@@ -229,12 +31,6 @@ Expected<config::Config> ConfigOf(const CommonFlags& common, const checkpoint::C
 }
 
 }  // namespace
-
-Expected<PolicyResults> EvaluateOnSuite(const EvalSuite& suite, const checkpoint::CheckpointPolicy& policy,
-                                        const config::Config& config, const std::string& label, int jobs) {
-  const EvalSettings settings{&suite, jobs, 0, false, {}};
-  return EvaluateCheckpoint(settings, policy, config, label);
-}
 
 void AddEvalFlags(FlagParser* flags, EvalCommand* c) {
   c->jobs = std::max(1u, std::thread::hardware_concurrency());

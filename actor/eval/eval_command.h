@@ -1,5 +1,5 @@
 // cfsnav-eval's command: the checkpoints, scenarios and outputs its flags name, evaluated
-// (actor/eval/evaluate.h) and reported (actor/eval/report.h) as the binary's header says.
+// (suite_evaluation.h) and reported (report.h, eval_charts.h) as the binary's header says.
 // Each checkpoint is evaluated with the config it was trained with (or --config's, which must
 // have the same network), --set overrides applied to it.
 // --validate RUN_DIR is the launcher's validation during training: the run's newest checkpoint
@@ -40,12 +40,5 @@ void AddEvalFlags(FlagParser* flags, EvalCommand* command);
 // The config of --checkpoint (MainSpec::source): --config's, else the one it was trained with.
 Expected<config::Config> EvalCommandConfig(const EvalCommand& command, const CommonFlags& common);
 Status RunEvalCommand(const EvalCommand& command, const CommonFlags& common);
-
-// What cfsnav-study shares with the command: a suite ("paper": configs/paper/suite.pbtxt, else a
-// file; checked), and one checkpoint evaluated on every scenario of a suite as the command
-// does (its rows printed, no trajectories).
-Expected<EvalSuite> LoadSuite(const std::string& name);
-Expected<PolicyResults> EvaluateOnSuite(const EvalSuite& suite, const checkpoint::CheckpointPolicy& policy,
-                                        const config::Config& config, const std::string& label, int jobs);
 
 }  // namespace cfsnav::actor::eval

@@ -9,6 +9,7 @@
 
 #include "common/metrics/metrics_log.h"
 #include "common/metrics/run_layout.h"
+#include "common/metrics/training_keys.h"
 #include "common/metrics/validation_log.h"
 
 namespace cfsnav::actor::eval {
@@ -35,12 +36,12 @@ RunCurves ReadRunCurves(const std::string& run_dir) {
   const Expected<std::vector<metrics::MetricsRecord>> log = metrics::ReadMetricsLog(metrics::MetricsLogPath(run_dir));
   const std::vector<metrics::MetricsRecord> lines = log.ok() ? *log : std::vector<metrics::MetricsRecord>();
   c.training = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
-    const auto update = r.Get("update"), success = r.Get("success_rate");
+    const auto update = r.Get(metrics::training::kUpdate), success = r.Get(metrics::training::kSuccessRate);
     if (!update || !success || static_cast<int64_t>(*update) % 100 != 0) return std::nullopt;
     return std::pair<double, double>{*update, 100 * *success};
   });
   c.wall_time = Curve(lines, [](const metrics::MetricsRecord& r) -> std::optional<std::pair<double, double>> {
-    const auto update = r.Get("update"), wall = r.Get("wall_time");
+    const auto update = r.Get(metrics::training::kUpdate), wall = r.Get(metrics::training::kWallTime);
     if (!update || !wall) return std::nullopt;
     return std::pair<double, double>{*update, *wall};
   });

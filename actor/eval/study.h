@@ -1,4 +1,4 @@
-// A study's spec and its arithmetic (idl/study.proto; cfsnav-study runs it: study_command.h).
+// A study's spec and its arithmetic (idl/study.proto; cfsnav-study runs it: deploy/study/study_command.h).
 //   LoadStudy     the file parsed and checked: every error names the field and the value
 //   StudyLayout   where its runs and results live under out_dir:
 //                   <out_dir>/study.pbtxt                 the study that owns the directory

@@ -1,5 +1,5 @@
 // A study's results over seeds, per scenario and method, and each method against the baseline:
-// the statistics that decide a study (docs/results.md, "Statistics of a study", says why each).
+// the statistics that decide a study (docs/journal/statistics.md, "Statistics of a study", says why each).
 //   per method   success and SPL (%) with logit-t intervals (never outside [0, 100]), extra
 //                distance and speed with t intervals; the median and the worst seed's success;
 //                the seeds that fail (success below statistics.failure_fraction x the seed's own

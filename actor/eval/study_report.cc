@@ -33,6 +33,12 @@ std::string Cell(const stats::MeanInterval& m, int digits) {
   return text;
 }
 
+// "90.6 [89.1, 91.7] | 83.8 [82.4, 84.8] | 0.59 [0.56, 0.62] | 0.82 [0.79, 0.84]": success and
+// SPL (%), extra distance and speed, each with its interval.
+std::string MetricCells(const MethodAggregate& m) {
+  return Cell(m.success, 1) + " | " + Cell(m.spl, 1) + " | " + Cell(m.extra_distance, 2) + " | " + Cell(m.speed, 2);
+}
+
 std::string PValue(double p) {
   if (!std::isfinite(p)) return "-";
   return p < 0.001 ? "< 0.001" : Format("%.3f", p);
@@ -175,9 +181,8 @@ std::string ReportMarkdown(const Study& study, const EvalSuite& suite, const Stu
         char paper_cells[64] = "| - | - |";
         if (paper != nullptr)
           std::snprintf(paper_cells, sizeof(paper_cells), "| %.1f | %.1f |", paper->success(), paper->spl());
-        md << "| " << column.label() << " | " << m.method << " | " << m.seeds << " | " << Cell(m.success, 1) << " | "
-           << Cell(m.spl, 1) << " | " << Cell(m.extra_distance, 2) << " | " << Cell(m.speed, 2) << " " << paper_cells
-           << "\n";
+        md << "| " << column.label() << " | " << m.method << " | " << m.seeds << " | " << MetricCells(m) << " "
+           << paper_cells << "\n";
       }
     }
     if (study.method_size() < 2) continue;
@@ -230,8 +235,7 @@ std::string AnswerMarkdown(const Study& study, const EvalSuite& suite, const Stu
           against = Cell(c.difference, 1) + ", " + std::string(verdict);
         }
         md << "| " << name << " | " << column.label() << " | " << m.method << " | " << m.seeds << " | "
-           << Cell(m.success, 1) << " | " << Cell(m.spl, 1) << " | " << Cell(m.extra_distance, 2) << " | "
-           << Cell(m.speed, 2) << " | " << paper_cell << " | " << against << " |\n";
+           << MetricCells(m) << " | " << paper_cell << " | " << against << " |\n";
       }
     }
   }

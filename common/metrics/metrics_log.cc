@@ -12,6 +12,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/metrics/training_keys.h"
+
 namespace cfsnav::metrics {
 
 Expected<MetricsLog> MetricsLog::Open(const std::string& path) {
@@ -74,7 +76,7 @@ Expected<std::vector<MetricsRecord>> ReadMetricsLog(const std::string& path, int
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     auto record = MetricsRecord::Parse(line);
-    const std::optional<double> update = record.ok() ? record->Get("update") : std::nullopt;
+    const std::optional<double> update = record.ok() ? record->Get(training::kUpdate) : std::nullopt;
     if (!update || !std::isfinite(*update)) {
       ++bad;
       continue;

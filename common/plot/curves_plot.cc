@@ -8,31 +8,36 @@
 #include <set>
 #include <string_view>
 
+#include "common/metrics/training_keys.h"
 #include "common/plot/smoothing.h"
 
 namespace cfsnav::plot {
 namespace {
 
+namespace key = metrics::training;
+
 struct PanelSpec {
   const char* title;
   const char* y_label;
-  const char* series;  // a field of the metrics record, or a prefix ending in '*'
+  std::string series;  // a value of the metrics line (training_keys.h), or a family's prefix ending in '*'
   double scale = 1;    // the values are multiplied by it (fractions as %)
 };
 
+std::string Family(key::MaskStat stat) { return key::MaskKey(stat, "*"); }
+
 const PanelSpec kTrainingPanels[] = {
-    {"episode return (recent episodes)", "return", "episode_return"},
-    {"success rate (recent episodes)", "success (%)", "success_rate", 100},
-    {"SPL (recent episodes)", "SPL (%)", "spl", 100},
-    {"critic loss", "loss", "critic_loss"},
-    {"actor loss", "loss", "actor_loss"},
-    {"reconstruction loss (RAE)", "loss", "reconstruction_loss"},
-    {"temperature alpha", "alpha", "alpha"},
-    {"policy entropy", "entropy (nats)", "entropy"},
-    {"mean Q", "Q", "q_mean"},
-    {"CFS masks: features off", "features off (%)", "cfs_zero_fraction_*", 100},
-    {"CFS masks: channels with a gradient", "channels (%)", "cfs_grad_fraction_*", 100},
-    {"critic gradient norm (before any clip)", "L2 norm", "critic_grad_norm"},
+    {"episode return (recent episodes)", "return", std::string(key::kEpisodeReturn)},
+    {"success rate (recent episodes)", "success (%)", std::string(key::kSuccessRate), 100},
+    {"SPL (recent episodes)", "SPL (%)", std::string(key::kSpl), 100},
+    {"critic loss", "loss", std::string(key::kCriticLoss)},
+    {"actor loss", "loss", std::string(key::kActorLoss)},
+    {"reconstruction loss (RAE)", "loss", std::string(key::kReconstructionLoss)},
+    {"temperature alpha", "alpha", std::string(key::kAlpha)},
+    {"policy entropy", "entropy (nats)", std::string(key::kEntropy)},
+    {"mean Q", "Q", std::string(key::kQMean)},
+    {"CFS masks: features off", "features off (%)", Family(key::MaskStat::kZeroFraction), 100},
+    {"CFS masks: channels with a gradient", "channels (%)", Family(key::MaskStat::kGradFraction), 100},
+    {"critic gradient norm (before any clip)", "L2 norm", std::string(key::kCriticGradNorm)},
 };
 
 // The names `series` stands for in `runs` (a prefix: every match, in order of appearance).
@@ -64,7 +69,7 @@ Panel MakePanel(const std::vector<RunLog>& runs, const PanelSpec& spec, const Cu
     for (std::size_t s = 0; s < names.size(); ++s) {
       LineSeries raw;
       for (const metrics::MetricsRecord& record : runs[r].records) {
-        const std::optional<double> x = record.Get(o.wall_time ? "wall_time" : "update");
+        const std::optional<double> x = record.Get(o.wall_time ? key::kWallTime : key::kUpdate);
         const std::optional<double> y = record.Get(names[s]);
         if (!x || !y) continue;
         raw.x.push_back(o.wall_time ? *x / 60 : *x);
@@ -118,7 +123,7 @@ Figure MaskFigure(const std::vector<RunLog>& runs, const CurveOptions& o) {
   f.title = "CFS masks: the fraction of features switched off";
   const PanelSpec* zero_fraction =
       std::find_if(std::begin(kTrainingPanels), std::end(kTrainingPanels),
-                   [](const PanelSpec& s) { return std::string_view(s.series) == "cfs_zero_fraction_*"; });
+                   [](const PanelSpec& s) { return s.series == Family(key::MaskStat::kZeroFraction); });
   Panel p = MakePanel(runs, *zero_fraction, o);
   p.y.log = false;
   p.y.fixed = true;

@@ -39,7 +39,7 @@ ALLOWED = {
     'actor/eval': {'actor/env', 'common/*', 'idl'},
     'actor': {'actor/env', 'common/*', 'idl'},
     'learner': {'common/*', 'idl'},
-    'deploy': {'common/*', 'idl'},
+    'deploy': {'actor/eval', 'common/*', 'idl'},
     'flight': {'common/*', 'idl'},
     'tests': {'*'},
 }
@@ -106,9 +106,8 @@ def idl_generated(name):
     return name.endswith('.pb.h') or re.fullmatch(r'[a-z_]+\.h', name) is not None
 
 
-def check_includes(root):
-    problems = []
-    idl_stems = {os.path.splitext(f)[0] for f in os.listdir(os.path.join(root, 'idl'))}
+def sources(root):
+    """(path relative to root, its room, its lines) of every C++ source in a room."""
     for folder, dirs, files in os.walk(root):
         dirs[:] = sorted(d for d in dirs if d not in SKIP_DIRS and not d.startswith('build'))
         for name in sorted(files):
@@ -119,60 +118,59 @@ def check_includes(root):
             if room is None:
                 continue
             with open(os.path.join(root, path), encoding='utf-8', errors='replace') as f:
-                lines = f.read().splitlines()
-            for number, line in enumerate(lines, 1):
-                m = re.match(r'\s*#\s*include\s*([<"])([^>"]+)[>"]', line)
-                if not m:
-                    continue
-                where = f'{path}:{number}'
-                target = m.group(2)
-                if m.group(1) == '<':
-                    for pattern, library, owners in LIBRARY_OWNERS:
-                        if pattern.search(target) and room != 'tests' and \
-                                not any(path.startswith(owner + '/') for owner in owners):
-                            problems.append(f'{where}: includes <{target}>: only {" and ".join(sorted(owners))} '
-                                            f'may include {library}')
-                    continue
-                beside = os.path.normpath(os.path.join(os.path.dirname(path), target))
-                if os.path.exists(os.path.join(root, target)):
-                    other = room_of(target)
-                elif os.path.exists(os.path.join(root, beside)):
-                    other = room_of(beside)
-                elif idl_generated(target) and target.split('.')[0] in idl_stems:
-                    other = 'idl'
-                elif target.startswith(('common/', 'actor/', 'learner/', 'deploy/')) and \
-                        os.path.exists(os.path.join(root, target + '.in')):
-                    other = room_of(target)  # configured at build time from a .in beside it
-                else:
-                    problems.append(f'{where}: includes "{target}", which is no file of the tree or of idl/')
-                    continue
-                if other is None:
-                    problems.append(f'{where}: includes "{target}", which belongs to no room')
-                elif not may_include(room, other):
-                    problems.append(f'{where}: {room}/ includes "{target}" ({other}/): {room}/ may include '
-                                    f'{", ".join(sorted(ALLOWED[room])) or "nothing"}')
+                yield path, room, f.read().splitlines()
+
+
+def check_includes(root):
+    problems = []
+    idl_stems = {os.path.splitext(f)[0] for f in os.listdir(os.path.join(root, 'idl'))}
+    for path, room, lines in sources(root):
+        for number, line in enumerate(lines, 1):
+            m = re.match(r'\s*#\s*include\s*([<"])([^>"]+)[>"]', line)
+            if not m:
+                continue
+            where = f'{path}:{number}'
+            target = m.group(2)
+            if m.group(1) == '<':
+                for pattern, library, owners in LIBRARY_OWNERS:
+                    if pattern.search(target) and room != 'tests' and \
+                            not any(path.startswith(owner + '/') for owner in owners):
+                        problems.append(f'{where}: includes <{target}>: only {" and ".join(sorted(owners))} '
+                                        f'may include {library}')
+                continue
+            beside = os.path.normpath(os.path.join(os.path.dirname(path), target))
+            if os.path.exists(os.path.join(root, target)):
+                other = room_of(target)
+            elif os.path.exists(os.path.join(root, beside)):
+                other = room_of(beside)
+            elif idl_generated(target) and target.split('.')[0] in idl_stems:
+                other = 'idl'
+            elif target.startswith(('common/', 'actor/', 'learner/', 'deploy/')) and \
+                    os.path.exists(os.path.join(root, target + '.in')):
+                other = room_of(target)  # configured at build time from a .in beside it
+            else:
+                problems.append(f'{where}: includes "{target}", which is no file of the tree or of idl/')
+                continue
+            if other is None:
+                problems.append(f'{where}: includes "{target}", which belongs to no room')
+            elif not may_include(room, other):
+                problems.append(f'{where}: {room}/ includes "{target}" ({other}/): {room}/ may include '
+                                f'{", ".join(sorted(ALLOWED[room])) or "nothing"}')
     return problems
 
 
 def check_owned_names(root):
     problems = []
-    for folder, dirs, files in os.walk(root):
-        dirs[:] = sorted(d for d in dirs if d not in SKIP_DIRS and not d.startswith('build'))
-        for name in sorted(files):
-            if not name.endswith(SOURCE_SUFFIXES):
-                continue
-            path = os.path.relpath(os.path.join(folder, name), root)
-            if room_of(path) in (None, 'tests'):
-                continue
-            with open(os.path.join(root, path), encoding='utf-8', errors='replace') as f:
-                lines = f.read().splitlines()
-            for number, line in enumerate(lines, 1):
-                code = line.split('//', 1)[0] if line.lstrip().startswith('//') else line
-                for literal in STRING_LITERAL.findall(code):
-                    for owned, owner in OWNED_FILE_NAMES.items():
-                        if (literal == owned or literal.endswith('/' + owned)) and path != owner:
-                            problems.append(f'{path}:{number}: spells "{owned}": only {owner} may; call its path '
-                                            'function')
+    for path, room, lines in sources(root):
+        if room == 'tests':
+            continue
+        for number, line in enumerate(lines, 1):
+            code = line.split('//', 1)[0] if line.lstrip().startswith('//') else line
+            for literal in STRING_LITERAL.findall(code):
+                for owned, owner in OWNED_FILE_NAMES.items():
+                    if (literal == owned or literal.endswith('/' + owned)) and path != owner:
+                        problems.append(f'{path}:{number}: spells "{owned}": only {owner} may; call its path '
+                                        'function')
     return problems
 
 

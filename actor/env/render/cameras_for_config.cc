@@ -12,7 +12,7 @@ env::CameraFactory CamerasForConfig(const config::Config& config) {
   if (backend == config::CameraConfig::RAYCAST) return nullptr;
   const int cameras = config.env().num_uavs();
   // On a CPU, llvmpipe draws the open playground faster than Embree traces it (0.8x,
-  // docs/results.md); every scene with scenery is faster traced.
+  // docs/journal/worlds.md); every scene with scenery is faster traced.
   const bool scenery = config.env().scene() != config::EnvConfig::PLAYGROUND;
   return [backend, cameras, scenery](const obs::CameraModel& model) -> Expected<std::unique_ptr<env::DepthCameras>> {
     if (backend == config::CameraConfig::EMBREE) {

@@ -27,7 +27,7 @@ std::string Lower(std::string s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  KeepFreedMemory();  // Mesa's per-frame buffers (docs/results.md, "Speed of the new worlds")
+  KeepFreedMemory();  // Mesa's per-frame buffers (docs/journal/test-worlds.md, "Speed of the new worlds")
   FlagParser flags("cfsnav-depth-sweep", "Depth cameras against Bullet's ray cast over random poses, per scene.");
   std::string backend = "all", scene = "all";
   int64_t poses = 1000, seed = 1, size = 64, uavs = 8, worst = 5;

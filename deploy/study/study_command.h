@@ -1,4 +1,5 @@
-// cfsnav-study's command: a study (actor/eval/study.h) from its file to its tables.
+// cfsnav-study's command: a study (actor/eval/study.h) from its file to its tables, its steps
+// each a module of deploy/study/ (plan, training, evaluation, outputs).
 //   1. check: the study, every method's config with the study's and its own overrides, the
 //      suite, and that the validation seeds are not the suite's (bad input: one line, exit 2)
 //   2. train: every (method, seed) run not yet at max_updates, K at a time, each a
@@ -8,7 +9,7 @@
 //   3. evaluate: each run's chosen checkpoint (best.pb from its validation, else its newest) on
 //      the suite, the results kept per run so that a rerun does not evaluate again
 //   4. report: the results aggregated and compared (study_aggregate.h), written as study.json,
-//      study.csv and study.md (study_report.h: the paper's numbers beside ours, every interval
+//      study.csv, study.md and answers.md (actor/eval/study_report.h: the paper's numbers beside ours, every interval
 //      and test named), with time to 90 % from the runs' validations, curves.png (validation
 //      and training success over updates, mean over seeds with a 95 % band) and bars.png
 //      (success per scenario with 95 % logit-t whiskers and the paper's values as markers)
@@ -25,7 +26,7 @@
 
 #include "common/util/status.h"
 
-namespace cfsnav::actor::eval {
+namespace cfsnav::deploy {
 
 struct StudyCommand {
   std::string study_file;
@@ -39,4 +40,4 @@ struct StudyCommand {
 
 Status RunStudyCommand(const StudyCommand& command);
 
-}  // namespace cfsnav::actor::eval
+}  // namespace cfsnav::deploy

@@ -1,21 +1,21 @@
-// cfsnav-study: the comparison of methods over seeds in one command (actor/eval/study_command.h).
+// cfsnav-study: the comparison of methods over seeds in one command (deploy/study/study_command.h).
 //   build/bin/cfsnav-study --study configs/study/smoke.pbtxt [--parallel-runs K] [--out-dir DIR]
 //       [--domain-base D] [--report-only | --results-only | --power [--power-difference D]]
 // Trains every (method, seed) run of the study on the local cluster, K at a time, continuing
 // unfinished runs and skipping finished ones; evaluates each run's chosen checkpoint on the
-// suite; writes study.json, study.csv, study.md, curves.png and bars.png in its out_dir.
+// suite; writes study.json, study.csv, study.md, answers.md, curves.png and bars.png in its out_dir.
 // --results-only reports the results kept in out_dir/eval again (no training, no evaluation);
 // --power prints the seeds per method a difference needs, from those results.
 // Exit code: 0 when done, 1 when a training or evaluation failed (a rerun continues), 2 for bad
 // input (the study, a method's config, a run directory of another study).
-#include "actor/eval/study_command.h"
 #include "common/config/config_cli.h"
 #include "common/util/logging.h"
+#include "deploy/study/study_command.h"
 
 int main(int argc, char** argv) {
   using namespace cfsnav;
   FlagParser flags("cfsnav-study", "Train and evaluate methods over seeds; tables with confidence intervals.");
-  actor::eval::StudyCommand command;
+  deploy::StudyCommand command;
   flags.AddString("study", &command.study_file, "the study file (configs/study/*.pbtxt)");
   flags.AddInt("parallel-runs", &command.parallel_runs, {1, 64}, "trainings at once (default: the study's)");
   flags.AddString("out-dir", &command.out_dir, "output directory (default: the study's out_dir)");
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   CommonFlags common;
   AddCommonFlags(&flags, &common, CommonFlagSet::kLoggingOnly);
   MainSpec spec{"study", &flags, &common, nullptr,
-                [&](const config::Config&) { return actor::eval::RunStudyCommand(command); }};
+                [&](const config::Config&) { return deploy::RunStudyCommand(command); }};
   spec.source = [] { return Expected<config::Config>(config::Config()); };
   return RunMain(spec, argc, argv);
 }
