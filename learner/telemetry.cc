@@ -200,7 +200,8 @@ std::string Telemetry::StatusJson() const {
   MutexLock lock(&mu_);
   Json out = Json::object();
   // The newest metrics line as the record wrote it (valid JSON: non-finite values are null).
-  out["status"] = history_.empty() ? Json(nullptr) : Json::parse(history_.back().second);
+  Json status = history_.empty() ? Json(nullptr) : Json::parse(history_.back().second, nullptr, false);
+  out["status"] = status.is_discarded() ? Json(nullptr) : std::move(status);
   const double dt = latest_.seconds - previous_.seconds;
   // nlohmann writes a non-finite number (a rate, anything a status held) as null, never "nan".
   out["updates_per_s"] = dt > 0 ? (latest_.update - previous_.update) / dt : 0.0;
@@ -226,8 +227,8 @@ std::string Telemetry::StatusJson() const {
                       {"policy_of_this_learner", s.policy_incarnation == options_.learner_incarnation}});
   }
   out["actors"] = std::move(actors);
-  // A host name is printable ASCII (CheckActorStatus): dump cannot meet invalid UTF-8.
-  return out.dump();
+  // A host name is printable ASCII (CheckActorStatus); nothing here can be invalid UTF-8.
+  return out.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 void Telemetry::Keep(Lines* lines, std::size_t most, int64_t update, std::string line) {

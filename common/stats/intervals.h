@@ -2,7 +2,7 @@
 // study.json print the name):
 //   t        Student's t interval of a mean (extra distance, speed; the charts' bands)
 //   logit-t  the t interval of the seeds' log-odds, mapped back: an interval for a rate (success,
-//            SPL) that stays inside (0, 1) however few the seeds (docs/results.md, "Statistics
+//            SPL) that stays inside (0, 1) however few the seeds (docs/journal/statistics.md, "Statistics
 //            of a study", says why this one)
 //   welch-t  the difference of two means, unpaired (Welch-Satterthwaite degrees of freedom)
 //   paired-t the mean of paired differences

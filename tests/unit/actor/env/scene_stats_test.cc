@@ -19,7 +19,7 @@ SceneStats Measure(const std::string& scene) {
 }
 
 // The test scenes put scenery in front of the UAVs (issue targets over 60 poses, with the
-// margins the 200-pose figures of docs/results.md leave); the playground puts nothing, and
+// margins the 200-pose figures of docs/journal/worlds.md leave); the playground puts nothing, and
 // there the safety term sees nothing either, while the whole image always sees the ground.
 TEST(SceneStatsTest, TestScenesPutSceneryInViewThePlaygroundNothing) {
   const SceneStats playground = Measure("playground");
