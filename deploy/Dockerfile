@@ -19,6 +19,7 @@ COPY actor/ /src/actor/
 # deploy/'s sources and the compiled-in DDS profile only: its stack, compose and Kubernetes files
 # change no binary.
 COPY deploy/CMakeLists.txt deploy/*.cc deploy/*.h deploy/cyclonedds.xml /src/deploy/
+COPY deploy/study/ /src/deploy/study/
 COPY flight/ /src/flight/
 # Build; then list the Debian packages of the shared libraries the binaries link (the runtime
 # stage installs those). ldd names /lib/... where dpkg may know /usr/lib/... (merged /usr):
