@@ -19,6 +19,7 @@
 // either failing is a violation, and any violation fails the soak (exit 1).
 // Prints, and writes to --report, a markdown table: faults by kind, recoveries, the longest
 // recovery, transitions lost per learner or launcher fault, invariant violations (target 0).
+#include <poll.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -163,11 +164,22 @@ class Soak {
     } else if (kind == "disk_full") {
       FillDisk(20s);
     } else if (kind == "rogue") {
+      int published[2] = {-1, -1};
+      if (::pipe(published) != 0) published[0] = published[1] = -1;
       const pid_t rogue = ::fork();
-      if (rogue == 0) ::_exit(PublishRogueBatches(config_, kSide, kUavs * kStepsPerBatch));
+      if (rogue == 0) {
+        if (published[0] >= 0) ::close(published[0]);
+        ::_exit(PublishRogueBatches(config_, kSide, kUavs * kStepsPerBatch, published[1]));
+      }
+      if (published[1] >= 0) ::close(published[1]);
+      // Its 20 s count from its first round of bad batches: beside a build, joining the domain
+      // and matching the learner's reader can take much of them. The pipe reads as ready too
+      // when the rogue ended before publishing (its exit code then says why).
+      WatchUntil([&] { return published[0] < 0 || Ready(published[0]); }, 60s);
+      if (published[0] >= 0) ::close(published[0]);
       Watch(20s);
       ::kill(rogue, SIGTERM);
-      WaitExit(rogue, 30s);
+      rogue_exit_ = WaitExit(rogue, 30s);
     }
     const auto ended = Clock::now();
     if (kind == "launcher_kill") {
@@ -227,11 +239,18 @@ class Soak {
     } else if (kind == "disk_full" && RefusedWriteLines() <= refused_writes_before) {
       missed = "the learner logged no write the full disk refused";
     } else if (kind == "rogue" && !during([&](const Sample& l) { return l.refused > before.refused; })) {
-      missed = "the learner refused none of the rogue's batches";
+      missed = "the learner refused none of the rogue's batches (the rogue publisher's exit code: " +
+               std::to_string(rogue_exit_) + ")";
     }
     if (!missed.empty()) {
       Violation(kind + " at " + std::to_string(static_cast<int>(Elapsed())) + " s not detected: " + missed);
     }
+  }
+
+  // Whether `fd` has something to read, or its writer closed it.
+  static bool Ready(int fd) {
+    pollfd p{fd, POLLIN, 0};
+    return ::poll(&p, 1, 0) > 0;
   }
 
   // Checks the invariants every 2 s for `d`.
@@ -424,6 +443,7 @@ class Soak {
   fs::path dir_, run_, config_;
   int port_;
   bool tmpfs_ = false;
+  int rogue_exit_ = 0;  // the last rogue publisher's (PublishRogueBatches)
   pid_t launcher_ = -1;
   int launches_ = 0;
   Clock::time_point started_ = Clock::now();

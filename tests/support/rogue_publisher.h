@@ -5,6 +5,8 @@
 // Header-only; for tests only.
 #pragma once
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -34,9 +36,12 @@ inline Expected<std::unique_ptr<dds::Connection>> ConnectAs(const std::filesyste
 
 // The rogue publisher, in a child process: rounds of each kind of bad batch, every 50 ms, from
 // when the learner's reader is there until SIGTERM. (Counts are not exact: a volatile reader
-// misses what a writer sends before both sides have discovered each other.) Returns the
-// child's exit code.
-inline int PublishRogueBatches(const std::filesystem::path& config_path, int side, int most_steps) {
+// misses what a writer sends before both sides have discovered each other.) After its first
+// round it writes a byte to `published_fd` (when >= 0) and closes it. Returns the child's exit
+// code: 0 when stopped, 11-14 when it could not connect, create its writer, match the learner
+// within 60 s, or write.
+inline int PublishRogueBatches(const std::filesystem::path& config_path, int side, int most_steps,
+                               int published_fd = -1) {
   auto connection = ConnectAs(config_path, {}, "rogue");
   if (!connection.ok()) return std::fprintf(stderr, "%s\n", connection.status().message().c_str()), 11;
   auto out = dds::Publisher<dds::TransitionBatchMsg>::Create(connection->get(), kRogueActor);
@@ -77,6 +82,12 @@ inline int PublishRogueBatches(const std::filesystem::path& config_path, int sid
     for (dds::TransitionBatchMsg& b : rogue) {
       b.seq = seq++;
       if (!(*out)->Write(b).ok()) return 14;
+    }
+    if (published_fd >= 0) {
+      const char published = 1;
+      (void)!::write(published_fd, &published, 1);
+      ::close(published_fd);
+      published_fd = -1;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
