@@ -101,4 +101,12 @@ std::vector<std::string> ActorKeys() {
   return keys;
 }
 
+bool IsListed(std::string_view name, const std::vector<std::string>& keys) {
+  for (const std::string& k : keys) {
+    const bool family = !k.empty() && k.back() == '*';
+    if (family ? name.starts_with(std::string_view(k).substr(0, k.size() - 1)) : name == k) return true;
+  }
+  return false;
+}
+
 }  // namespace cfsnav::metrics::training

@@ -74,5 +74,7 @@ std::string ActorSecondsKey(std::string_view part);  // "seconds_<part>": the ac
 std::vector<std::string> LineKeys();
 // The same for the names under "per_actor".
 std::vector<std::string> ActorKeys();
+// Whether `name` is one of `keys` (LineKeys' or ActorKeys'), a family's member included.
+bool IsListed(std::string_view name, const std::vector<std::string>& keys);
 
 }  // namespace cfsnav::metrics::training

@@ -62,13 +62,7 @@ TEST(MetricsLineTest, TheActorsAreAveragedTheRefusalsSummedAndEveryValueNamedByI
   ASSERT_EQ(line.values.cfs_zero_fraction.size(), 1u);
   // Every name the line holds is one the keys list.
   const std::vector<std::string> keys = key::LineKeys();
-  for (const auto& [name, value] : r.values()) {
-    bool known = false;
-    for (const std::string& k : keys) {
-      known |= k == name || (k.back() == '*' && name.rfind(k.substr(0, k.size() - 1), 0) == 0);
-    }
-    EXPECT_TRUE(known) << name;
-  }
+  for (const auto& [name, value] : r.values()) EXPECT_TRUE(key::IsListed(name, keys)) << name;
 }
 
 }  // namespace

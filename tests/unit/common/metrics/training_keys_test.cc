@@ -26,6 +26,10 @@ TEST(TrainingKeysTest, EveryNameIsListedOnce) {
   EXPECT_TRUE(unique.contains(std::string(kUpdate)));
   EXPECT_TRUE(unique.contains(EndingRateKey(Outcome::kSceneryCollision)));
   EXPECT_TRUE(unique.contains("cfs_opened_*"));
+  EXPECT_TRUE(IsListed("cfs_opened_hidden1", keys));
+  EXPECT_TRUE(IsListed("update", keys));
+  EXPECT_FALSE(IsListed("updates", keys));
+  EXPECT_FALSE(IsListed("cfs_opened", keys));
   const std::vector<std::string> actor = ActorKeys();
   EXPECT_EQ(std::set<std::string>(actor.begin(), actor.end()).size(), actor.size());
 }

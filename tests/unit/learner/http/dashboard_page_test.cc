@@ -11,14 +11,6 @@
 namespace cfsnav::learner::http {
 namespace {
 
-// Whether `name` is one of `keys` (a family "prefix*" matches every name it starts).
-bool Known(const std::string& name, const std::vector<std::string>& keys) {
-  for (const std::string& k : keys) {
-    if (k == name || (!k.empty() && k.back() == '*' && name.rfind(k.substr(0, k.size() - 1), 0) == 0)) return true;
-  }
-  return false;
-}
-
 std::set<std::string> Matches(const std::string& text, const std::string& pattern) {
   std::set<std::string> names;
   const std::regex re(pattern);
@@ -36,11 +28,13 @@ TEST(DashboardPageTest, EveryMetricsNameThePageReadsIsOneTheLearnerWrites) {
   for (const std::string& k : Matches(page, R"re(rate\("([a-z0-9_]+)"\))re")) read.insert(k);
   read.erase("per_actor");
   ASSERT_GT(read.size(), 20u);
-  for (const std::string& name : read) EXPECT_TRUE(Known(name, line)) << "the page reads m." << name;
+  for (const std::string& name : read)
+    EXPECT_TRUE(metrics::training::IsListed(name, line)) << "the page reads m." << name;
   // x: one actor's values under per_actor.
   const std::set<std::string> per_actor = Matches(page, R"(\bx\.([a-z][a-z0-9_]*))");
   ASSERT_FALSE(per_actor.empty());
-  for (const std::string& name : per_actor) EXPECT_TRUE(Known(name, actor)) << "the page reads per_actor " << name;
+  for (const std::string& name : per_actor)
+    EXPECT_TRUE(metrics::training::IsListed(name, actor)) << "the page reads per_actor " << name;
 }
 
 TEST(DashboardPageTest, TheEndingsPanelIsDrawnFromTheOneListOfOutcomes) {
